@@ -16,10 +16,6 @@ namespace {
 
 constexpr unsigned kTop = GLEANMER_ACCEL_PAGE_TOP;
 
-Register ro(const char* name, std::function<std::uint32_t()> read) {
-  return Register{name, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-}
-
 float asFloat(std::uint32_t bits) {
   return std::bit_cast<float>(bits);
 }
@@ -87,14 +83,14 @@ void Accelerator::build(io::DepthFifo& depth_input, io::QueryFifo* query_in,
 
   // --- Top page ---
   AccelRegisterBlock& reg = *regs_;
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_ID, ro("ID", [] { return GLEANMER_ACCEL_ID_VALUE; }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_VERSION,
-                      ro("VERSION", [] { return GLEANMER_ACCEL_VERSION_VALUE; }));
+  reg.addReadOnly(kTop, GLEANMER_ACCEL_ID, "ID", [] { return GLEANMER_ACCEL_ID_VALUE; });
+  reg.addReadOnly(kTop, GLEANMER_ACCEL_VERSION, "VERSION",
+                  [] { return GLEANMER_ACCEL_VERSION_VALUE; });
   reg.addPageRegister(
       kTop, GLEANMER_ACCEL_CONTROL,
       Register{"CONTROL", RegisterAccess::kWriteOnly, nullptr,
                [this](std::uint32_t v) { return control(v); }, nullptr, bus::kWidth4});
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_STATUS, ro("STATUS", [this] { return status(); }));
+  reg.addReadOnly(kTop, GLEANMER_ACCEL_STATUS, "STATUS", [this] { return status(); });
   reg.addPageRegister(
       kTop, GLEANMER_ACCEL_IRQ_ENABLE,
       Register{"IRQ_ENABLE", RegisterAccess::kReadWrite, [this] { return irq_enable_; },
@@ -116,44 +112,37 @@ void Accelerator::build(io::DepthFifo& depth_input, io::QueryFifo* query_in,
                  return true;
                },
                nullptr, bus::kWidth4});
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_ERROR_INFO,
-                      ro("ERROR_INFO", [this] { return error_info_; }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAME_INDEX,
-                      ro("FRAME_INDEX", [this] { return frame_index_; }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAMES_DONE,
-                      ro("FRAMES_DONE", [this] { return frames_done_; }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_OPTIONS, ro("OPTIONS", [this] {
-                        const AcceleratorOptions& o = config_.options;
-                        std::uint32_t v = 0;
-                        if (o.number_format == gmmap::NumberFormat::kFloat19)
-                          v |= GLEANMER_ACCEL_OPTIONS_FLOAT19;
-                        if (o.free_bases == gmmap::FreeBasesMethod::kOccupiedGaussians)
-                          v |= GLEANMER_ACCEL_OPTIONS_FGBG_GAUSS;
-                        if (o.slope == gmmap::SlopeMode::kApproximate)
-                          v |= GLEANMER_ACCEL_OPTIONS_SLOPE_APPROX;
-                        if (config_.gm.cache.capacity_bytes != 0) v |= GLEANMER_ACCEL_OPTIONS_CACHE;
-                        return v;
-                      }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_PHASE,
-                      ro("PHASE", [this] { return static_cast<std::uint32_t>(phase_); }));
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v); };
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAME_CYCLES,
-                      ro("FRAME_CYCLES", [this, low] { return low(last_.cycles); }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAME_PIXELS,
-                      ro("FRAME_PIXELS", [this, low] { return low(last_.decode.pixels); }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAME_VALID,
-                      ro("FRAME_VALID", [this, low] { return low(last_.decode.valid_pixels); }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAME_NO_RETURN, ro("FRAME_NO_RETURN", [this, low] {
-                        return low(last_.decode.invalid_zero);
-                      }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAME_TOO_FAR,
-                      ro("FRAME_TOO_FAR", [this, low] { return low(last_.decode.invalid_far); }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAME_ROWS,
-                      ro("FRAME_ROWS", [this, low] { return low(last_.decode.rows); }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAME_STALL_IN,
-                      ro("FRAME_STALL_IN", [this, low] { return low(last_.stall_in_cycles); }));
-  reg.addPageRegister(kTop, GLEANMER_ACCEL_FRAME_STALL_OUT,
-                      ro("FRAME_STALL_OUT", [this, low] { return low(last_.stall_out_cycles); }));
+  reg.addReadOnly(kTop, GLEANMER_ACCEL_ERROR_INFO, "ERROR_INFO", [this] { return error_info_; });
+  reg.addReadOnly(kTop, GLEANMER_ACCEL_FRAME_INDEX, "FRAME_INDEX", [this] { return frame_index_; });
+  reg.addReadOnly(kTop, GLEANMER_ACCEL_FRAMES_DONE, "FRAMES_DONE", [this] { return frames_done_; });
+  reg.addReadOnly(kTop, GLEANMER_ACCEL_OPTIONS, "OPTIONS", [this] {
+    const AcceleratorOptions& o = config_.options;
+    std::uint32_t v = 0;
+    if (o.number_format == gmmap::NumberFormat::kFloat19) v |= GLEANMER_ACCEL_OPTIONS_FLOAT19;
+    if (o.free_bases == gmmap::FreeBasesMethod::kOccupiedGaussians)
+      v |= GLEANMER_ACCEL_OPTIONS_FGBG_GAUSS;
+    if (o.slope == gmmap::SlopeMode::kApproximate) v |= GLEANMER_ACCEL_OPTIONS_SLOPE_APPROX;
+    if (config_.gm.cache.capacity_bytes != 0) v |= GLEANMER_ACCEL_OPTIONS_CACHE;
+    return v;
+  });
+  reg.addReadOnly(kTop, GLEANMER_ACCEL_PHASE, "PHASE",
+                  [this] { return static_cast<std::uint32_t>(phase_); });
+  reg.addCounter(kTop, GLEANMER_ACCEL_FRAME_CYCLES, "FRAME_CYCLES",
+                 [this] { return last_.cycles; });
+  reg.addCounter(kTop, GLEANMER_ACCEL_FRAME_PIXELS, "FRAME_PIXELS",
+                 [this] { return last_.decode.pixels; });
+  reg.addCounter(kTop, GLEANMER_ACCEL_FRAME_VALID, "FRAME_VALID",
+                 [this] { return last_.decode.valid_pixels; });
+  reg.addCounter(kTop, GLEANMER_ACCEL_FRAME_NO_RETURN, "FRAME_NO_RETURN",
+                 [this] { return last_.decode.invalid_zero; });
+  reg.addCounter(kTop, GLEANMER_ACCEL_FRAME_TOO_FAR, "FRAME_TOO_FAR",
+                 [this] { return last_.decode.invalid_far; });
+  reg.addCounter(kTop, GLEANMER_ACCEL_FRAME_ROWS, "FRAME_ROWS",
+                 [this] { return last_.decode.rows; });
+  reg.addCounter(kTop, GLEANMER_ACCEL_FRAME_STALL_IN, "FRAME_STALL_IN",
+                 [this] { return last_.stall_in_cycles; });
+  reg.addCounter(kTop, GLEANMER_ACCEL_FRAME_STALL_OUT, "FRAME_STALL_OUT",
+                 [this] { return last_.stall_out_cycles; });
   for (std::uint32_t i = 0; i < GLEANMER_ACCEL_POSE_WORDS; ++i) {
     addTopRegister(GLEANMER_ACCEL_POSE + 4 * i, "POSE", &pose_[i]);
   }

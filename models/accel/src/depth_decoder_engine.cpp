@@ -2,8 +2,6 @@
 
 namespace gleanmer::accel {
 
-using bus::RegisterAccess;
-
 DepthDecoderEngine::DepthDecoderEngine(sc_core::sc_module_name name, const bus::Clock& clock,
                                        AccelRegisterBlock* regs, const DepthDecoderConfig& config,
                                        io::DepthFifo& input, PointFifo& output)
@@ -13,16 +11,9 @@ DepthDecoderEngine::DepthDecoderEngine(sc_core::sc_module_name name, const bus::
       output_(output) {
   if (config_.pixels_per_cycle == 0) config_.pixels_per_cycle = 1;
   setFifoProbes([this] { return input_.size(); }, [this] { return output_.size(); });
-  auto ro = [](const char* n, std::function<std::uint32_t()> read) {
-    return bus::RegisterDevice::Register{
-        n, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-  };
-  addRegister(GLEANMER_DECODER_ROWS,
-              ro("ROWS", [this] { return static_cast<std::uint32_t>(totals_.rows); }));
-  addRegister(GLEANMER_DECODER_PIXELS,
-              ro("PIXELS", [this] { return static_cast<std::uint32_t>(totals_.pixels); }));
-  addRegister(GLEANMER_DECODER_VALID,
-              ro("VALID", [this] { return static_cast<std::uint32_t>(totals_.valid_pixels); }));
+  addCounter(GLEANMER_DECODER_ROWS, "ROWS", [this] { return totals_.rows; });
+  addCounter(GLEANMER_DECODER_PIXELS, "PIXELS", [this] { return totals_.pixels; });
+  addCounter(GLEANMER_DECODER_VALID, "VALID", [this] { return totals_.valid_pixels; });
   SC_THREAD(run);
 }
 

@@ -4,44 +4,35 @@
 
 namespace gleanmer::accel {
 
-using bus::RegisterAccess;
-
 Engine::Engine(sc_core::sc_module_name name, const bus::Clock& clock, AccelRegisterBlock* regs,
                unsigned page)
     : sc_module(name), clock_(clock), regs_(regs), page_(page) {
   if (regs_ == nullptr) return;
-  auto ro = [](const char* n, std::function<std::uint32_t()> read) {
-    return bus::RegisterDevice::Register{
-        n, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-  };
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v); };
-  addRegister(GLEANMER_ENGINE_ID, ro("ID", [this] { return GLEANMER_ENGINE_ID_TAG | page_; }));
-  addRegister(GLEANMER_ENGINE_STATUS, ro("STATUS", [this] {
-                switch (state()) {
-                  case EngineState::kBusy:
-                    return GLEANMER_ENGINE_STATUS_BUSY;
-                  case EngineState::kStallIn:
-                    return GLEANMER_ENGINE_STATUS_STALL_IN;
-                  case EngineState::kStallOut:
-                    return GLEANMER_ENGINE_STATUS_STALL_OUT;
-                  case EngineState::kIdle:
-                    break;
-                }
-                return 0u;
-              }));
-  addRegister(GLEANMER_ENGINE_BUSY_CYCLES,
-              ro("BUSY_CYCLES", [this, low] { return low(cycles(EngineState::kBusy)); }));
-  addRegister(GLEANMER_ENGINE_STALL_IN_CYCLES,
-              ro("STALL_IN_CYCLES", [this, low] { return low(cycles(EngineState::kStallIn)); }));
-  addRegister(GLEANMER_ENGINE_STALL_OUT_CYCLES,
-              ro("STALL_OUT_CYCLES", [this, low] { return low(cycles(EngineState::kStallOut)); }));
-  addRegister(GLEANMER_ENGINE_FRAMES, ro("FRAMES", [this, low] { return low(frames_done_); }));
-  addRegister(GLEANMER_ENGINE_IN_LEVEL, ro("IN_LEVEL", [this] {
-                return in_level_ ? static_cast<std::uint32_t>(in_level_()) : 0u;
-              }));
-  addRegister(GLEANMER_ENGINE_OUT_LEVEL, ro("OUT_LEVEL", [this] {
-                return out_level_ ? static_cast<std::uint32_t>(out_level_()) : 0u;
-              }));
+  addReadOnly(GLEANMER_ENGINE_ID, "ID", [this] { return GLEANMER_ENGINE_ID_TAG | page_; });
+  addReadOnly(GLEANMER_ENGINE_STATUS, "STATUS", [this] {
+    switch (state()) {
+      case EngineState::kBusy:
+        return GLEANMER_ENGINE_STATUS_BUSY;
+      case EngineState::kStallIn:
+        return GLEANMER_ENGINE_STATUS_STALL_IN;
+      case EngineState::kStallOut:
+        return GLEANMER_ENGINE_STATUS_STALL_OUT;
+      case EngineState::kIdle:
+        break;
+    }
+    return 0u;
+  });
+  addCounter(GLEANMER_ENGINE_BUSY_CYCLES, "BUSY_CYCLES",
+             [this] { return cycles(EngineState::kBusy); });
+  addCounter(GLEANMER_ENGINE_STALL_IN_CYCLES, "STALL_IN_CYCLES",
+             [this] { return cycles(EngineState::kStallIn); });
+  addCounter(GLEANMER_ENGINE_STALL_OUT_CYCLES, "STALL_OUT_CYCLES",
+             [this] { return cycles(EngineState::kStallOut); });
+  addCounter(GLEANMER_ENGINE_FRAMES, "FRAMES", [this] { return frames_done_; });
+  addReadOnly(GLEANMER_ENGINE_IN_LEVEL, "IN_LEVEL",
+              [this] { return in_level_ ? static_cast<std::uint32_t>(in_level_()) : 0u; });
+  addReadOnly(GLEANMER_ENGINE_OUT_LEVEL, "OUT_LEVEL",
+              [this] { return out_level_ ? static_cast<std::uint32_t>(out_level_()) : 0u; });
 }
 
 void Engine::setFifoProbes(std::function<std::size_t()> in, std::function<std::size_t()> out) {
@@ -51,6 +42,16 @@ void Engine::setFifoProbes(std::function<std::size_t()> in, std::function<std::s
 
 void Engine::addRegister(std::uint32_t offset, bus::RegisterDevice::Register reg) {
   if (regs_ != nullptr) regs_->addPageRegister(page_, offset, std::move(reg));
+}
+
+void Engine::addReadOnly(std::uint32_t offset, const char* name,
+                         std::function<std::uint32_t()> read) {
+  if (regs_ != nullptr) regs_->addReadOnly(page_, offset, name, std::move(read));
+}
+
+void Engine::addCounter(std::uint32_t offset, const char* name,
+                        std::function<std::uint64_t()> read) {
+  if (regs_ != nullptr) regs_->addCounter(page_, offset, name, std::move(read));
 }
 
 void Engine::syncToEdge() {

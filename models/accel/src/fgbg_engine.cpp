@@ -4,8 +4,6 @@
 
 namespace gleanmer::accel {
 
-using bus::RegisterAccess;
-
 FgbgEngine::FgbgEngine(sc_core::sc_module_name name, const bus::Clock& clock,
                        AccelRegisterBlock* regs, const FgbgEngineConfig& config, ClusterFifo& input,
                        FusionFifo& output)
@@ -14,14 +12,9 @@ FgbgEngine::FgbgEngine(sc_core::sc_module_name name, const bus::Clock& clock,
       input_(input),
       output_(output) {
   setFifoProbes([this] { return input_.size(); }, [this] { return output_.size(); });
-  auto ro = [](const char* n, std::function<std::uint32_t()> read) {
-    return bus::RegisterDevice::Register{
-        n, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-  };
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v); };
-  addRegister(GLEANMER_FGBG_BASES, ro("BASES", [this, low] { return low(totals_.bases); }));
-  addRegister(GLEANMER_FGBG_RAYS, ro("RAYS", [this, low] { return low(totals_.rays_sampled); }));
-  addRegister(GLEANMER_FGBG_METHOD, ro("METHOD", [this] { return method_; }));
+  addCounter(GLEANMER_FGBG_BASES, "BASES", [this] { return totals_.bases; });
+  addCounter(GLEANMER_FGBG_RAYS, "RAYS", [this] { return totals_.rays_sampled; });
+  addReadOnly(GLEANMER_FGBG_METHOD, "METHOD", [this] { return method_; });
   SC_THREAD(run);
 }
 

@@ -2,8 +2,6 @@
 
 namespace gleanmer::accel {
 
-using bus::RegisterAccess;
-
 FusionEngine::FusionEngine(sc_core::sc_module_name name, const bus::Clock& clock,
                            AccelRegisterBlock* regs, const FusionEngineConfig& config,
                            FusionFifo& input, GmJobFifo& map_jobs)
@@ -12,22 +10,15 @@ FusionEngine::FusionEngine(sc_core::sc_module_name name, const bus::Clock& clock
       input_(input),
       map_jobs_(map_jobs) {
   setFifoProbes([this] { return input_.size(); }, [this] { return map_jobs_.size(); });
-  auto ro = [](const char* n, std::function<std::uint32_t()> read) {
-    return bus::RegisterDevice::Register{
-        n, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-  };
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v); };
-  addRegister(GLEANMER_FUSION_LOCAL_OCC, ro("LOCAL_OCC", [this, low] {
-                return low(last_.counters.fusion_occupied.local);
-              }));
-  addRegister(GLEANMER_FUSION_LOCAL_FREE,
-              ro("LOCAL_FREE", [this, low] { return low(last_.counters.fusion_free.local); }));
-  addRegister(GLEANMER_FUSION_MERGES, ro("MERGES", [this, low] {
-                return low(totals_.fusion_free.accepted + totals_.fusion_occupied.accepted);
-              }));
-  addRegister(GLEANMER_FUSION_TESTS, ro("TESTS", [this, low] {
-                return low(totals_.hellinger.unscented_tests + totals_.hellinger.closed_form_tests);
-              }));
+  addCounter(GLEANMER_FUSION_LOCAL_OCC, "LOCAL_OCC",
+             [this] { return last_.counters.fusion_occupied.local; });
+  addCounter(GLEANMER_FUSION_LOCAL_FREE, "LOCAL_FREE",
+             [this] { return last_.counters.fusion_free.local; });
+  addCounter(GLEANMER_FUSION_MERGES, "MERGES",
+             [this] { return totals_.fusion_free.accepted + totals_.fusion_occupied.accepted; });
+  addCounter(GLEANMER_FUSION_TESTS, "TESTS", [this] {
+    return totals_.hellinger.unscented_tests + totals_.hellinger.closed_form_tests;
+  });
   SC_THREAD(run);
 }
 

@@ -4,44 +4,34 @@
 
 namespace gleanmer::accel {
 
-using bus::RegisterAccess;
-
 GaussianManagementEngine::GaussianManagementEngine(sc_core::sc_module_name name,
                                                    const bus::Clock& clock,
                                                    AccelRegisterBlock* regs,
                                                    const GaussianManagementConfig& config,
                                                    GmJobFifo& jobs)
     : Engine(name, clock, regs, GLEANMER_ACCEL_PAGE_GMGMT), config_(config), jobs_(jobs) {
-  memory_ = std::make_unique<AxiBackingMemory>("axi", clock, config_.glb_base,
-                                               config_.capacity_bytes);
+  memory_ =
+      std::make_unique<AxiBackingMemory>("axi", clock, config_.glb_base, config_.capacity_bytes);
   cache_ = std::make_unique<cache::GaussianCache>(config_.cache, *memory_);
   storage_ = std::make_unique<cache::CachedStorage>(*cache_);
   setFifoProbes([this] { return jobs_.size(); }, [] { return std::size_t{0}; });
-  auto ro = [](const char* n, std::function<std::uint32_t()> read) {
-    return bus::RegisterDevice::Register{
-        n, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-  };
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v); };
-  addRegister(GLEANMER_GMGMT_OCCUPIED,
-              ro("OCCUPIED", [this, low] { return map_ ? low(map_->occupiedCount()) : 0u; }));
-  addRegister(GLEANMER_GMGMT_FREE,
-              ro("FREE", [this, low] { return map_ ? low(map_->freeCount()) : 0u; }));
-  addRegister(GLEANMER_GMGMT_HIGH_WATER, ro("HIGH_WATER", [this] {
-                return map_ ? map_->store().highWaterBytes() : 0u;
-              }));
-  addRegister(GLEANMER_GMGMT_LIVE_BYTES, ro("LIVE_BYTES", [this, low] {
-                return map_ ? low(map_->store().liveBytes()) : 0u;
-              }));
-  addRegister(GLEANMER_GMGMT_CAPACITY, ro("CAPACITY", [this] { return config_.capacity_bytes; }));
-  addRegister(GLEANMER_GMGMT_ROOT,
-              ro("ROOT", [this] { return map_ ? map_->store().globalRoot() : 0u; }));
-  addRegister(GLEANMER_GMGMT_CACHE_HITS,
-              ro("CACHE_HITS", [this, low] { return low(cache_->total().hits()); }));
-  addRegister(GLEANMER_GMGMT_CACHE_MISSES,
-              ro("CACHE_MISSES", [this, low] { return low(cache_->total().misses()); }));
-  addRegister(GLEANMER_GMGMT_CACHE_KB,
-              ro("CACHE_KB", [this] { return config_.cache.capacity_bytes / 1024u; }));
-  addRegister(GLEANMER_GMGMT_FLUSHES, ro("FLUSHES", [this, low] { return low(flushes_); }));
+  addCounter(GLEANMER_GMGMT_OCCUPIED, "OCCUPIED",
+             [this] { return map_ ? map_->occupiedCount() : std::uint64_t{0}; });
+  addCounter(GLEANMER_GMGMT_FREE, "FREE",
+             [this] { return map_ ? map_->freeCount() : std::uint64_t{0}; });
+  addReadOnly(GLEANMER_GMGMT_HIGH_WATER, "HIGH_WATER",
+              [this] { return map_ ? map_->store().highWaterBytes() : 0u; });
+  addCounter(GLEANMER_GMGMT_LIVE_BYTES, "LIVE_BYTES",
+             [this] { return map_ ? map_->store().liveBytes() : std::uint64_t{0}; });
+  addReadOnly(GLEANMER_GMGMT_CAPACITY, "CAPACITY", [this] { return config_.capacity_bytes; });
+  addReadOnly(GLEANMER_GMGMT_ROOT, "ROOT",
+              [this] { return map_ ? map_->store().globalRoot() : 0u; });
+  addCounter(GLEANMER_GMGMT_CACHE_HITS, "CACHE_HITS", [this] { return cache_->total().hits(); });
+  addCounter(GLEANMER_GMGMT_CACHE_MISSES, "CACHE_MISSES",
+             [this] { return cache_->total().misses(); });
+  addReadOnly(GLEANMER_GMGMT_CACHE_KB, "CACHE_KB",
+              [this] { return config_.cache.capacity_bytes / 1024u; });
+  addCounter(GLEANMER_GMGMT_FLUSHES, "FLUSHES", [this] { return flushes_; });
   SC_THREAD(run);
 }
 
@@ -77,11 +67,11 @@ void GaussianManagementEngine::fuse(GmJob& job, cache::Cycles& acc) {
     return;
   }
   job.frame = builder_->lastFrame();
-  job.rtree_cycles =
-      rtreeCycles(config_.rtree, job.frame.rtree_local) + rtreeCycles(config_.rtree, job.frame.rtree_global);
-  job.fusion_math_cycles = fusionCycles(config_.fusion, job.frame.fusion_free,
-                                        job.frame.fusion_occupied, job.frame.hellinger,
-                                        job.frame.gaussians);
+  job.rtree_cycles = rtreeCycles(config_.rtree, job.frame.rtree_local) +
+                     rtreeCycles(config_.rtree, job.frame.rtree_global);
+  job.fusion_math_cycles =
+      fusionCycles(config_.fusion, job.frame.fusion_free, job.frame.fusion_occupied,
+                   job.frame.hellinger, job.frame.gaussians);
   construction_.rtree += job.frame.rtree_local;
   construction_.rtree += job.frame.rtree_global;
   construction_.storage += job.frame.storage;

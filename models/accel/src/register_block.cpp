@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "gleanmer/accel_regs.h"
 
@@ -14,6 +15,19 @@ void AccelRegisterBlock::addPageRegister(unsigned page, std::uint32_t offset, Re
                                 " is outside the accelerator window");
   }
   addRegister(page * GLEANMER_ACCEL_PAGE_SIZE + offset, std::move(reg));
+}
+
+void AccelRegisterBlock::addReadOnly(unsigned page, std::uint32_t offset, const char* name,
+                                     std::function<std::uint32_t()> read) {
+  addPageRegister(page, offset,
+                  Register{name, bus::RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr,
+                           bus::kWidth4});
+}
+
+void AccelRegisterBlock::addCounter(unsigned page, std::uint32_t offset, const char* name,
+                                    std::function<std::uint64_t()> read) {
+  addReadOnly(page, offset, name,
+              [count = std::move(read)] { return static_cast<std::uint32_t>(count()); });
 }
 
 }  // namespace gleanmer::accel

@@ -17,32 +17,24 @@ RegressionEngine::RegressionEngine(sc_core::sc_module_name name, const bus::Cloc
                 config.pipeline_batches == 0 ? 1 : config.pipeline_batches) {
   batch_ = config_.batch;
   setFifoProbes([this] { return input_.size(); }, [this] { return output_.size(); });
-  auto ro = [](const char* n, std::function<std::uint32_t()> read) {
-    return bus::RegisterDevice::Register{
-        n, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-  };
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v); };
   addRegister(GLEANMER_REGRESSION_BATCH,
               bus::RegisterDevice::Register{
                   "BATCH", RegisterAccess::kReadWrite, [this] { return batch_; },
                   [this](std::uint32_t v) { return setBatchSize(v); }, nullptr, bus::kWidth4});
-  addRegister(GLEANMER_REGRESSION_COUNT,
-              bus::RegisterDevice::Register{"COUNT", RegisterAccess::kReadWrite,
-                                            [this] { return count_; },
-                                            [this](std::uint32_t v) {
-                                              if (running_) return false;
-                                              count_ = v;
-                                              return true;
-                                            },
-                                            nullptr, bus::kWidth4});
-  addRegister(GLEANMER_REGRESSION_DONE, ro("DONE", [this, low] { return low(done_); }));
-  addRegister(GLEANMER_REGRESSION_BATCHES,
-              ro("BATCHES", [this, low] { return low(phase_.counters.batches); }));
-  addRegister(GLEANMER_REGRESSION_EVALS,
-              ro("EVALS", [this, low] { return low(phase_.counters.evaluations); }));
-  addRegister(GLEANMER_REGRESSION_CYCLES, ro("CYCLES", [this, low] {
-                return low(phase_.end_cycle - phase_.start_cycle);
-              }));
+  addRegister(
+      GLEANMER_REGRESSION_COUNT,
+      bus::RegisterDevice::Register{"COUNT", RegisterAccess::kReadWrite, [this] { return count_; },
+                                    [this](std::uint32_t v) {
+                                      if (running_) return false;
+                                      count_ = v;
+                                      return true;
+                                    },
+                                    nullptr, bus::kWidth4});
+  addCounter(GLEANMER_REGRESSION_DONE, "DONE", [this] { return done_; });
+  addCounter(GLEANMER_REGRESSION_BATCHES, "BATCHES", [this] { return phase_.counters.batches; });
+  addCounter(GLEANMER_REGRESSION_EVALS, "EVALS", [this] { return phase_.counters.evaluations; });
+  addCounter(GLEANMER_REGRESSION_CYCLES, "CYCLES",
+             [this] { return phase_.end_cycle - phase_.start_cycle; });
   SC_THREAD(issue);
   SC_THREAD(evaluate);
 }

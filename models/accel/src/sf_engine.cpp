@@ -2,8 +2,6 @@
 
 namespace gleanmer::accel {
 
-using bus::RegisterAccess;
-
 SfEngine::SfEngine(sc_core::sc_module_name name, const bus::Clock& clock, AccelRegisterBlock* regs,
                    const SfEngineConfig& config, SegmentFifo& input, ClusterFifo& output)
     : Engine(name, clock, regs, GLEANMER_ACCEL_PAGE_SF),
@@ -11,16 +9,9 @@ SfEngine::SfEngine(sc_core::sc_module_name name, const bus::Clock& clock, AccelR
       input_(input),
       output_(output) {
   setFifoProbes([this] { return input_.size(); }, [this] { return output_.size(); });
-  auto ro = [](const char* n, std::function<std::uint32_t()> read) {
-    return bus::RegisterDevice::Register{
-        n, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-  };
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v); };
-  addRegister(GLEANMER_SF_SEGMENTS, ro("SEGMENTS", [this, low] { return low(totals_.segments_in); }));
-  addRegister(GLEANMER_SF_CLUSTERS,
-              ro("CLUSTERS", [this, low] { return low(totals_.clusters_kept); }));
-  addRegister(GLEANMER_SF_GAUSSIANS,
-              ro("GAUSSIANS", [this, low] { return low(gaussians_.occupied_created); }));
+  addCounter(GLEANMER_SF_SEGMENTS, "SEGMENTS", [this] { return totals_.segments_in; });
+  addCounter(GLEANMER_SF_CLUSTERS, "CLUSTERS", [this] { return totals_.clusters_kept; });
+  addCounter(GLEANMER_SF_GAUSSIANS, "GAUSSIANS", [this] { return gaussians_.occupied_created; });
   SC_THREAD(run);
 }
 

@@ -2,8 +2,6 @@
 
 namespace gleanmer::accel {
 
-using bus::RegisterAccess;
-
 SsEngine::SsEngine(sc_core::sc_module_name name, const bus::Clock& clock, AccelRegisterBlock* regs,
                    const SsEngineConfig& config, PointFifo& input, SegmentFifo& output)
     : Engine(name, clock, regs, GLEANMER_ACCEL_PAGE_SS),
@@ -13,16 +11,10 @@ SsEngine::SsEngine(sc_core::sc_module_name name, const bus::Clock& clock, AccelR
   if (config_.cost.pixels_per_cycle == 0) config_.cost.pixels_per_cycle = 1;
   if (config_.cost.interleave_rows == 0) config_.cost.interleave_rows = 1;
   setFifoProbes([this] { return input_.size(); }, [this] { return output_.size(); });
-  auto ro = [](const char* n, std::function<std::uint32_t()> read) {
-    return bus::RegisterDevice::Register{
-        n, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-  };
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v); };
-  addRegister(GLEANMER_SS_POINTS, ro("POINTS", [this, low] { return low(totals_.points); }));
-  addRegister(GLEANMER_SS_SEGMENTS,
-              ro("SEGMENTS", [this, low] { return low(totals_.segments_emitted); }));
-  addRegister(GLEANMER_SS_INTERLEAVE,
-              ro("INTERLEAVE", [this] { return config_.cost.interleave_rows; }));
+  addCounter(GLEANMER_SS_POINTS, "POINTS", [this] { return totals_.points; });
+  addCounter(GLEANMER_SS_SEGMENTS, "SEGMENTS", [this] { return totals_.segments_emitted; });
+  addReadOnly(GLEANMER_SS_INTERLEAVE, "INTERLEAVE",
+              [this] { return config_.cost.interleave_rows; });
   SC_THREAD(run);
 }
 

@@ -56,6 +56,10 @@ class Engine : public sc_core::sc_module {
 
  protected:
   void addRegister(std::uint32_t offset, bus::RegisterDevice::Register reg);
+  // Read-only registers of the engine's page (AccelRegisterBlock::addReadOnly / addCounter):
+  // a 32-bit value, or the low 32 bits of a 64-bit counter.
+  void addReadOnly(std::uint32_t offset, const char* name, std::function<std::uint32_t()> read);
+  void addCounter(std::uint32_t offset, const char* name, std::function<std::uint64_t()> read);
   void enter(EngineState s) { residency_.enter(s, clock_.now()); }
   // Moves to the engine clock's next edge (work starts on an edge of its own domain).
   void syncToEdge();
