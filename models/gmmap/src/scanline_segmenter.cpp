@@ -1,6 +1,11 @@
 #include "gleanmer/gmmap/scanline_segmenter.h"
 
 #include <cmath>
+#include <cstddef>
+#include <cstring>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 namespace gleanmer::gmmap {
 
@@ -17,6 +22,7 @@ ScanlineSegmenter::ScanlineSegmenter(const CameraIntrinsics& k, const GmmapParam
   hist_.resize(slots);
   order_.resize(slots);
   free_slots_.resize(slots);
+  slot_instance_.resize(slots);
 }
 
 namespace {
@@ -35,37 +41,8 @@ float ScanlineSegmenter::depthThreshold(float z) const {
   return clampThreshold(6.0f * (s_over_f_ * (z * z)), p_.noise_floor, p_.noise_thresh);
 }
 
-[[gnu::always_inline]] inline void ScanlineSegmenter::addPoint(const Vec3& p, int u, int depth_idx,
-                                                               SegmentCore& seg) const {
-  // Lane shuffles build the contribution vectors from P = (x, y, z, 0); every lane is the same
-  // IEEE product as the scalar formula (see SegmentSums).
-  typedef int Mask4 __attribute__((vector_size(16)));
-  const Lanes4 pv = {p.x, p.y, p.z, 0.0f};
-  const Lanes4 q1 =
-      __builtin_shuffle(pv, Mask4{0, 1, 1, 2}) * __builtin_shuffle(pv, Mask4{0, 0, 1, 0});
-  const Lanes4 q2 =
-      __builtin_shuffle(pv, Mask4{2, 2, 3, 3}) * __builtin_shuffle(pv, Mask4{1, 2, 3, 3});
-  const float l = std::sqrt(q1[0] + q1[2] + q2[1]);                                // (xx + yy) + zz
-  const Lanes4 r0 = __builtin_shuffle(pv, Lanes4{l, l, l, l}, Mask4{4, 0, 1, 2});  // (l, x, y, z)
-  SegmentSums& sm = seg.sums;
-  sm.raw0 += r0;
-  sm.raw1 += q1;
-  sm.raw2 += q2;
-  if (pixel_rays_) {
-    // The free-space basis of the ray 0 -> p (the reference's hot path), lane by lane the same
-    // arithmetic as FreeBasisSums::addRay with weight 1.
-    const float r = 1.0f / p.z;
-    const float r2 = r * r;
-    const float a = 0.5f * l;
-    const float b = l * (1.0f / 3.0f);
-    const float csb = a * r2, cjb = b * (r2 * r);
-    sm.re0 += r0 * Lanes4{1.0f, a, a, a};  // (l, a x, a y, a z)
-    sm.re1 += b * q1;
-    sm.re2 += b * q2;
-    sm.b0 += r0 * Lanes4{r, csb, csb, csb};  // (l r, csb x, csb y, csb z)
-    sm.b1 += cjb * q1;
-    sm.b2 += cjb * q2;
-  }
+[[gnu::always_inline]] inline void ScanlineSegmenter::addPoint(const Lanes4& p, int u,
+                                                               int depth_idx, SlotState& seg) {
   if (seg.n == 0 || depth_idx < seg.depth_idx) seg.depth_idx = depth_idx;
   seg.n += 1;
   if (seg.n == 1) {
@@ -73,44 +50,93 @@ float ScanlineSegmenter::depthThreshold(float z) const {
     seg.left_pixel = u;
   } else {
     seg.line_vec += p - seg.left_point;
-    seg.slope = seg.line_vec.z / seg.line_vec.x;
+    seg.slope = seg.line_vec[2] / seg.line_vec[0];
   }
   seg.right_pixel = u;
   seg.right_point = p;
-  const Vec3 d = seg.left_point - p;
-  seg.plane_width = dot(d, d);
+  const Lanes4 d = seg.left_point - p;
+  const Lanes4 dd = d * d;
+  seg.plane_width = (dd[0] + dd[1]) + dd[2];  // dot(d, d)
 }
 
 namespace {
 
-struct PointThresholds {
-  float t_x, t_z, max_len2;
-  int depth_idx;
-};
+typedef int Mask4 __attribute__((vector_size(16)));
+
+// Element-wise IEEE square root (sqrtps is correctly rounded per lane, like sqrtss).
+inline Lanes4 sqrt4(Lanes4 v) {
+#if defined(__SSE__)
+  return _mm_sqrt_ps(v);
+#else
+  for (int k = 0; k < 4; ++k)
+    v[k] = std::sqrt(v[k]);
+  return v;
+#endif
+}
+
+// The sums update of one point P = (x, y, z, 0) (the SS datapath's accumulators) with its
+// precomputed coefficients. Lane shuffles build the contribution vectors; every lane is the
+// same IEEE product as the scalar formula (see SegmentSums).
+template <bool kPixelRays>
+[[gnu::always_inline]] inline void addSums(const Lanes4& pv, float l, float r, float a, float b,
+                                           float csb, float cjb, SegmentSums& sm) {
+  const Lanes4 q1 =
+      __builtin_shuffle(pv, Mask4{0, 1, 1, 2}) * __builtin_shuffle(pv, Mask4{0, 0, 1, 0});
+  const Lanes4 q2 =
+      __builtin_shuffle(pv, Mask4{2, 2, 3, 3}) * __builtin_shuffle(pv, Mask4{1, 2, 3, 3});
+  const Lanes4 r0 = __builtin_shuffle(pv, Lanes4{l, l, l, l}, Mask4{4, 0, 1, 2});  // (l, x, y, z)
+  sm.raw0 += r0;
+  sm.raw1 += q1;
+  sm.raw2 += q2;
+  if constexpr (kPixelRays) {
+    // The free-space basis of the ray 0 -> p (the reference's hot path), lane by lane the same
+    // arithmetic as FreeBasisSums::addRay with weight 1.
+    sm.re0 += r0 * Lanes4{1.0f, a, a, a};  // (l, a x, a y, a z)
+    sm.re1 += b * q1;
+    sm.re2 += b * q2;
+    sm.b0 += r0 * Lanes4{r, csb, csb, csb};  // (l r, csb x, csb y, csb z)
+    sm.b1 += cjb * q1;
+    sm.b2 += cjb * q2;
+  } else {
+    (void)r, (void)a, (void)b, (void)csb, (void)cjb;
+  }
+}
 
 // The candidate test of SS (spec 4.2 step 3) for one segment; `slope` is the segment's current
 // slope (exact) or the one the approximation reads.
-template <class Seg>
-inline bool segmentAccepts(const Seg& seg, const Vec3& p, int u, const PointThresholds& t,
-                           int occ_x_t, int ncheck_t, float slope, Count& n_stage1,
-                           Count& n_stage2) {
+template <class Seg, class Tests>
+[[gnu::always_inline]] inline bool segmentAccepts(const Seg& seg, const Lanes4& p, int u,
+                                                  const Tests& t, int occ_x_t, int ncheck_t,
+                                                  float slope, Count& n_stage1, Count& n_stage2) {
   if (u - seg.right_pixel > occ_x_t || !(seg.plane_width < t.max_len2)) return false;
   if (static_cast<int>(seg.n) <= ncheck_t) {
     ++n_stage1;  // stage 1: establish the trend
-    return std::abs(p.z - seg.right_point.z) < t.t_z && std::abs(p.x - seg.right_point.x) < t.t_x;
+    return std::abs(p[2] - seg.right_point[2]) < t.t_z &&
+           std::abs(p[0] - seg.right_point[0]) < t.t_x;
   }
   ++n_stage2;  // stage 2: the point continues z = z_L + (LineVec_z / LineVec_x)(x - x_L)
-  const float z_est = seg.left_point.z + slope * (p.x - seg.left_point.x);
-  return std::abs(z_est - p.z) < t.t_z;
+  const float z_est = seg.left_point[2] + slope * (p[0] - seg.left_point[0]);
+  return std::abs(z_est - p[2]) < t.t_z;
 }
 
 }  // namespace
 
-void ScanlineSegmenter::emit(const SegmentCore& seg, std::vector<Segment>& out, Count& emitted,
-                             Count& discarded) const {
+void ScanlineSegmenter::emit(int slot, std::vector<Segment>& out, Count& emitted,
+                             Count& discarded) {
+  const SlotState& seg = slots_[static_cast<std::size_t>(slot)];
   if (static_cast<int>(seg.n) > p_.sparse_t) {
-    out.emplace_back();
-    static_cast<SegmentCore&>(out.back()) = seg;
+    Segment& o = out.emplace_back();  // sums zero until accumulateSums
+    o.n = seg.n;
+    o.left_point = {seg.left_point[0], seg.left_point[1], seg.left_point[2]};
+    o.right_point = {seg.right_point[0], seg.right_point[1], seg.right_point[2]};
+    o.left_pixel = seg.left_pixel;
+    o.right_pixel = seg.right_pixel;
+    o.line_vec = {seg.line_vec[0], seg.line_vec[1], seg.line_vec[2]};
+    o.slope = seg.slope;
+    o.plane_width = seg.plane_width;
+    o.depth_idx = seg.depth_idx;
+    instance_out_[static_cast<std::size_t>(slot_instance_[static_cast<std::size_t>(slot)])] =
+        static_cast<int>(out.size() - 1);
     ++emitted;
   } else {
     ++discarded;
@@ -119,48 +145,176 @@ void ScanlineSegmenter::emit(const SegmentCore& seg, std::vector<Segment>& out, 
 
 void ScanlineSegmenter::processRow(const std::vector<RowPoint>& points, std::vector<Segment>& out,
                                    SegmentationCounters& c) {
+  // Separate passes over the row's points with the same result as one: the SS decisions depend
+  // only on the scanline geometry, never on the sums, and each segment's sums are accumulated
+  // in the order its points were added.
+  preparePoints(points);
+  if (approximate_slope_) {
+    segmentRow<true>(points, out, c);
+  } else {
+    segmentRow<false>(points, out, c);
+  }
+  if (pixel_rays_) {
+    pointCoefficients<true>(points.size());
+    accumulateSums<true>(out);
+  } else {
+    pointCoefficients<false>(points.size());
+    accumulateSums<false>(out);
+  }
+}
+
+void ScanlineSegmenter::preparePoints(const std::vector<RowPoint>& points) {
+  static_assert(sizeof(RowPoint) == 16 && offsetof(RowPoint, p) == 0);
+  const std::size_t np = points.size();
+  lanes_.resize(np);
+  tests_.resize(np);
+  const RowPoint* pts = points.data();
+  Lanes4* lanes = lanes_.data();
+  PointTests* tests = tests_.data();
+  const float s_over_f = s_over_f_, noise_floor = p_.noise_floor, line_t = p_.line_t,
+              noise_thresh = p_.noise_thresh;
+  const float* upper = slabs_->upperBounds().data();
+  const float* length = slabs_->lengths().data();
+  int last_idx = 0;
+  for (std::size_t i = 0; i < np; ++i) {
+    Lanes4 raw;
+    std::memcpy(&raw, &pts[i], sizeof raw);                          // (x, y, z, column)
+    lanes[i] = __builtin_shuffle(raw, Lanes4{}, Mask4{0, 1, 2, 4});  // (x, y, z, 0)
+    const float z = pts[i].p.z;
+    PointTests& t = tests[i];
+    const float t_x_raw = s_over_f * (z * z);
+    t.t_x = clampThreshold(t_x_raw, noise_floor, line_t);
+    t.t_z = clampThreshold(6.0f * t_x_raw, noise_floor, noise_thresh);
+    // Neighbouring pixels are usually in the same slab: try the last index first.
+    if (!(z <= upper[last_idx] && (last_idx == 0 || z > upper[last_idx - 1]))) {
+      last_idx = slabs_->depthIndex(z);
+    }
+    t.depth_idx = last_idx;
+    const float max_len = length[last_idx];
+    t.max_len2 = max_len * max_len;
+  }
+}
+
+template <bool kPixelRays>
+void ScanlineSegmenter::pointCoefficients(std::size_t np) {
+  const std::size_t stride = (np + 3) & ~std::size_t{3};
+  coef_stride_ = stride;
+  coef_.resize(stride * (kPixelRays ? 6 : 1));
+  float* const cl = coef_.data();
+  float* const cr = cl + (kPixelRays ? stride : 0);
+  float* const ca = cr + (kPixelRays ? stride : 0);
+  float* const cb = ca + (kPixelRays ? stride : 0);
+  float* const csb = cb + (kPixelRays ? stride : 0);
+  float* const cjb = csb + (kPixelRays ? stride : 0);
+  const Lanes4* pts = lanes_.data();
+  std::size_t i = 0;
+  // Four points per vector operation: l = sqrt((xx + yy) + zz), r = 1/z, a = 0.5 l,
+  // b = l (1/3), a r^2 = a (r r), b r^3 = b ((r r) r): the scalar formulas, lane by lane.
+  for (; i + 4 <= np; i += 4) {
+    const Lanes4 t0 = __builtin_shuffle(pts[i], pts[i + 1], Mask4{0, 4, 1, 5});      // x0 x1 y0 y1
+    const Lanes4 t1 = __builtin_shuffle(pts[i + 2], pts[i + 3], Mask4{0, 4, 1, 5});  // x2 x3 y2 y3
+    const Lanes4 t2 = __builtin_shuffle(pts[i], pts[i + 1], Mask4{2, 6, 2, 6});      // z0 z1 . .
+    const Lanes4 t3 = __builtin_shuffle(pts[i + 2], pts[i + 3], Mask4{2, 6, 2, 6});  // z2 z3 . .
+    const Lanes4 x = __builtin_shuffle(t0, t1, Mask4{0, 1, 4, 5});
+    const Lanes4 y = __builtin_shuffle(t0, t1, Mask4{2, 3, 6, 7});
+    const Lanes4 z = __builtin_shuffle(t2, t3, Mask4{0, 1, 4, 5});
+    const Lanes4 l = sqrt4((x * x + y * y) + z * z);
+    std::memcpy(cl + i, &l, sizeof l);
+    if constexpr (kPixelRays) {
+      const Lanes4 r = Lanes4{1.0f, 1.0f, 1.0f, 1.0f} / z;
+      const Lanes4 r2 = r * r;
+      const Lanes4 a = 0.5f * l;
+      const Lanes4 b = l * (1.0f / 3.0f);
+      const Lanes4 vsb = a * r2, vjb = b * (r2 * r);
+      std::memcpy(cr + i, &r, sizeof r);
+      std::memcpy(ca + i, &a, sizeof a);
+      std::memcpy(cb + i, &b, sizeof b);
+      std::memcpy(csb + i, &vsb, sizeof vsb);
+      std::memcpy(cjb + i, &vjb, sizeof vjb);
+    }
+  }
+  for (; i < np; ++i) {
+    const float x = pts[i][0], y = pts[i][1], z = pts[i][2];
+    const float l = std::sqrt((x * x + y * y) + z * z);
+    cl[i] = l;
+    if constexpr (kPixelRays) {
+      const float r = 1.0f / z;
+      const float r2 = r * r;
+      const float a = 0.5f * l;
+      const float b = l * (1.0f / 3.0f);
+      cr[i] = r;
+      ca[i] = a;
+      cb[i] = b;
+      csb[i] = a * r2;
+      cjb[i] = b * (r2 * r);
+    }
+  }
+}
+
+template <bool kPixelRays>
+void ScanlineSegmenter::accumulateSums(std::vector<Segment>& out) const {
+  const Lanes4* pts = lanes_.data();
+  const std::size_t stride = kPixelRays ? coef_stride_ : 0;
+  const float* const cl = coef_.data();
+  const float* const cr = cl + stride;
+  const float* const ca = cr + stride;
+  const float* const cb = ca + stride;
+  const float* const csb = cb + stride;
+  const float* const cjb = csb + stride;
+  for (const PointRun& run : runs_) {
+    const int k = instance_out_[static_cast<std::size_t>(run.instance)];
+    if (k < 0) continue;  // a discarded segment: nothing reads its sums
+    SegmentSums& dst = out[static_cast<std::size_t>(k)].sums;
+    SegmentSums acc = dst;
+    for (int i = run.begin; i < run.end; ++i) {
+      addSums<kPixelRays>(pts[i], cl[i], cr[i], ca[i], cb[i], csb[i], cjb[i], acc);
+    }
+    dst = acc;
+  }
+}
+
+template <bool kApproximate>
+void ScanlineSegmenter::segmentRow(const std::vector<RowPoint>& points, std::vector<Segment>& out,
+                                   SegmentationCounters& c) {
   out.clear();
+  runs_.clear();
+  instance_out_.clear();
   int count = 0;  // order_[0..count) in use, order_[0] = newest
   int n_free = static_cast<int>(free_slots_.size());
   for (int k = 0; k < n_free; ++k)
     free_slots_[static_cast<std::size_t>(k)] = k;
-  int last_idx = 0;
   const int beta = p_.max_incomplete_clusters;
   const int occ_x_t = p_.occ_x_t, ncheck_t = p_.ncheck_t, lag = p_.slope_lag_pixels;
   // Counters in locals (a memory counter update per pixel would cost more than the pixel).
   Count n_checks = 0, n_stage1 = 0, n_stage2 = 0, n_accepts = 0, n_created = 0, n_evicted = 0;
   Count n_emitted = 0, n_discarded = 0;
-  auto thresholds = [&](const Vec3& p) {
-    PointThresholds t;
-    const float t_x_raw = s_over_f_ * (p.z * p.z);
-    t.t_x = clampThreshold(t_x_raw, p_.noise_floor, p_.line_t);
-    t.t_z = clampThreshold(6.0f * t_x_raw, p_.noise_floor, p_.noise_thresh);
-    // Neighbouring pixels are usually in the same slab: try the last index first.
-    if (!(p.z <= slabs_->upper(last_idx) && (last_idx == 0 || p.z > slabs_->upper(last_idx - 1)))) {
-      last_idx = slabs_->depthIndex(p.z);
-    }
-    t.depth_idx = last_idx;
-    const float max_len = slabs_->length(last_idx);
-    t.max_len2 = max_len * max_len;
-    return t;
-  };
+  const Lanes4* lanes = lanes_.data();
+  const PointTests* tests = tests_.data();
+  const RowPoint* pts = points.data();
   const std::size_t np = points.size();
   std::size_t i = 0;
   int first_candidate = 0;  // 1 after the fast path's own rejection of the newest segment
   while (i < np) {
-    const Vec3& p = points[i].p;
-    const int u = points[i].u;
-    const PointThresholds t = thresholds(p);
+    const Lanes4 p = lanes[i];
+    const int u = pts[i].u;
+    const PointTests& t = tests[i];
     int taken = -1;
     for (int qi = first_candidate; qi < count; ++qi) {
       const std::size_t s = static_cast<std::size_t>(order_[static_cast<std::size_t>(qi)]);
-      SegmentCore& seg = slots_[s];
+      SlotState& seg = slots_[s];
       ++n_checks;
-      const float slope = approximate_slope_ ? hist_[s].asOf(u - lag).slope : seg.slope;
+      const float slope = kApproximate ? hist_[s].asOf(u - lag).slope : seg.slope;
       if (segmentAccepts(seg, p, u, t, occ_x_t, ncheck_t, slope, n_stage1, n_stage2)) {
         addPoint(p, u, t.depth_idx, seg);
-        if (approximate_slope_) hist_[s].push(u, seg.slope, lag);
+        if constexpr (kApproximate) hist_[s].push(u, seg.slope, lag);
         ++n_accepts;
+        const int inst = slot_instance_[s];
+        const int pi = static_cast<int>(i);
+        if (!runs_.empty() && runs_.back().instance == inst && runs_.back().end == pi) {
+          ++runs_.back().end;
+        } else {
+          runs_.push_back({inst, pi, pi + 1});
+        }
         taken = qi;
         break;  // the first accepting segment (newest first) wins
       }
@@ -169,13 +323,17 @@ void ScanlineSegmenter::processRow(const std::vector<RowPoint>& points, std::vec
     if (taken < 0) {
       // A new segment at the front; evict the oldest when the queue exceeds beta.
       const int s = free_slots_[static_cast<std::size_t>(--n_free)];
-      SegmentCore& seg = slots_[static_cast<std::size_t>(s)];
-      seg = SegmentCore{};
+      SlotState& seg = slots_[static_cast<std::size_t>(s)];
+      seg = SlotState{};
       addPoint(p, u, t.depth_idx, seg);
-      if (approximate_slope_) {
+      if constexpr (kApproximate) {
         hist_[static_cast<std::size_t>(s)] = SlopeHistory{};
         hist_[static_cast<std::size_t>(s)].push(u, seg.slope, lag);
       }
+      const int inst = static_cast<int>(instance_out_.size());
+      slot_instance_[static_cast<std::size_t>(s)] = inst;
+      instance_out_.push_back(-1);
+      runs_.push_back({inst, static_cast<int>(i), static_cast<int>(i) + 1});
       for (int qi = count; qi > 0; --qi) {
         order_[static_cast<std::size_t>(qi)] = order_[static_cast<std::size_t>(qi - 1)];
       }
@@ -185,39 +343,56 @@ void ScanlineSegmenter::processRow(const std::vector<RowPoint>& points, std::vec
       if (count > beta) {
         const int old = order_[static_cast<std::size_t>(count - 1)];
         ++n_evicted;
-        emit(slots_[static_cast<std::size_t>(old)], out, n_emitted, n_discarded);
+        emit(old, out, n_emitted, n_discarded);
         free_slots_[static_cast<std::size_t>(n_free++)] = old;
         --count;
       }
       taken = 0;
     }
     ++i;
-    if (taken != 0 || approximate_slope_) continue;
-    // Fast path (exact slope): while the newest segment keeps accepting the next points, no
-    // other segment is consulted (it is tested first), so its state can live in registers.
-    // The tests and updates are the same functions as above. A point it rejects continues
-    // with the next segment of the queue.
-    SegmentCore& front = slots_[static_cast<std::size_t>(order_[0])];
-    SegmentCore hot = front;
+    if (taken != 0) continue;
+    // Fast path: while the newest segment keeps accepting the next points, no other segment is
+    // consulted (it is tested first), so its state can live in registers. The tests and the
+    // update are those of the general path (the segment has >= 1 point, so addPoint's first-
+    // point case cannot occur; p - p_L serves both LineVec and the plane width, whose square
+    // is the same for p_L - p). A point it rejects continues with the next segment of the
+    // queue (first_candidate = 1: that test is already counted). Point i - 1 went to the newest
+    // segment, so the last run is its run.
+    const std::size_t front_slot = static_cast<std::size_t>(order_[0]);
+    SlotState& front = slots_[front_slot];
+    SlotState hot = front;
+    SlopeHistory* hist = kApproximate ? &hist_[front_slot] : nullptr;
+    const std::size_t begin = i;
     while (i < np) {
-      const Vec3& q = points[i].p;
-      const int v = points[i].u;
-      const PointThresholds tq = thresholds(q);
-      ++n_checks;
-      if (!segmentAccepts(hot, q, v, tq, occ_x_t, ncheck_t, hot.slope, n_stage1, n_stage2)) {
+      const Lanes4 q = lanes[i];
+      const int v = pts[i].u;
+      const PointTests& tq = tests[i];
+      const float slope = kApproximate ? hist->asOf(v - lag).slope : hot.slope;
+      if (!segmentAccepts(hot, q, v, tq, occ_x_t, ncheck_t, slope, n_stage1, n_stage2)) {
         first_candidate = 1;
+        ++n_checks;
         break;
       }
-      ++n_accepts;
-      addPoint(q, v, tq.depth_idx, hot);
+      if (tq.depth_idx < hot.depth_idx) hot.depth_idx = tq.depth_idx;
+      hot.n += 1;
+      const Lanes4 dp = q - hot.left_point;
+      hot.line_vec += dp;
+      hot.slope = hot.line_vec[2] / hot.line_vec[0];
+      hot.right_pixel = v;
+      hot.right_point = q;
+      const Lanes4 dd = dp * dp;
+      hot.plane_width = (dd[0] + dd[1]) + dd[2];
+      if constexpr (kApproximate) hist->push(v, hot.slope, lag);
       ++i;
     }
+    n_checks += i - begin;
+    n_accepts += i - begin;
+    runs_.back().end = static_cast<int>(i);
     front = hot;
   }
   // End of the row: remaining segments, newest first.
   for (int qi = 0; qi < count; ++qi) {
-    emit(slots_[static_cast<std::size_t>(order_[static_cast<std::size_t>(qi)])], out, n_emitted,
-         n_discarded);
+    emit(order_[static_cast<std::size_t>(qi)], out, n_emitted, n_discarded);
   }
   c.rows += 1;
   c.points += np;

@@ -1,6 +1,7 @@
 #pragma once
 // Stage 2: scanline segmentation (SS), one image row at a time (spec section 4.2).
 
+#include <cstdint>
 #include <vector>
 
 #include "gleanmer/gmmap/counters.h"
@@ -26,8 +27,52 @@ class ScanlineSegmenter {
   float lineThreshold(float z) const;
 
  private:
-  // Adds a point to a segment (the SS datapath's update; no history).
-  void addPoint(const Vec3& p, int u, int depth_idx, SegmentCore& seg) const;
+  // A maximal run of consecutive row points [begin, end) accepted by one segment instance.
+  struct PointRun {
+    int instance;
+    int begin;
+    int end;
+  };
+
+  // What the SS tests read of a point besides its coordinates (functions of its depth only).
+  struct PointTests {
+    float t_x, t_z, max_len2;  // adaptive thresholds; squared slab length of its slab
+    int depth_idx;             // its slab
+  };
+
+  // What the SS tests read and write per pixel: a SegmentCore without its sums, points as
+  // (x, y, z, 0) lanes (each lane the same IEEE operation as the Vec3 arithmetic).
+  struct SlotState {
+    Lanes4 left_point{};   // first point
+    Lanes4 right_point{};  // last point
+    Lanes4 line_vec{};     // sum over points i >= 2 of (p_i - p_L)
+    std::uint32_t n = 0;
+    int left_pixel = 0;
+    int right_pixel = 0;
+    float slope = 0.0f;
+    float plane_width = 0.0f;
+    int depth_idx = 0;
+  };
+
+  // Per row, before the decisions: the points as lanes and their thresholds and slabs.
+  void preparePoints(const std::vector<RowPoint>& points);
+  // The decision pass of one row: every SS test, every counter and the scanline geometry of
+  // the segments, no sums. Records which segment instance took each point (as runs) and which
+  // output segment each instance became (-1: discarded).
+  template <bool kApproximate>
+  void segmentRow(const std::vector<RowPoint>& points, std::vector<Segment>& out,
+                  SegmentationCounters& c);
+  // The sums pass: the per-point coefficients of the whole row (element-wise, four points per
+  // vector operation), then the sums of every emitted segment, its points in the order they
+  // were added.
+  template <bool kPixelRays>
+  void pointCoefficients(std::size_t np);
+  template <bool kPixelRays>
+  void accumulateSums(std::vector<Segment>& out) const;
+
+  // Adds a point to a segment's scanline geometry (the SS datapath's update; no sums).
+  static void addPoint(const Lanes4& p, int u, int depth_idx, SlotState& seg);
+  void emit(int slot, std::vector<Segment>& out, Count& emitted, Count& discarded);
 
   GmmapParams p_;
   const SlabTable* slabs_;
@@ -35,14 +80,24 @@ class ScanlineSegmenter {
   float s_over_f_;  // adaptive_thresh_scale / f
   bool pixel_rays_;
   bool approximate_slope_;
-  void emit(const SegmentCore& seg, std::vector<Segment>& out, Count& emitted,
-            Count& discarded) const;
 
   // The queue of incomplete segments: order_[0..count) are slots, order_[0] the newest.
-  std::vector<SegmentCore> slots_;  // beta + 1
+  std::vector<SlotState> slots_;    // beta + 1
   std::vector<SlopeHistory> hist_;  // beta + 1 (SlopeMode::kApproximate)
   std::vector<int> order_;          // beta + 1
   std::vector<int> free_slots_;     // beta + 1
+  std::vector<int> slot_instance_;  // beta + 1: the segment instance in each slot
+  // Per row (buffers reused across rows and frames): the points as lanes and their tests, the
+  // point runs, and the output segment of each segment instance (instances are numbered per
+  // row in creation order).
+  std::vector<Lanes4> lanes_;
+  std::vector<PointTests> tests_;
+  std::vector<PointRun> runs_;
+  std::vector<int> instance_out_;
+  // Per-point coefficients of the row, one array each of the padded point count: l = |p|, and
+  // for the pixel-rays basis r = 1/z, a = l/2, b = l * (1/3), a r^2, b r^3.
+  std::vector<float> coef_;
+  std::size_t coef_stride_ = 0;
 };
 
 }  // namespace gleanmer::gmmap
