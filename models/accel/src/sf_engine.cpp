@@ -15,13 +15,6 @@ SfEngine::SfEngine(sc_core::sc_module_name name, const bus::Clock& clock, AccelR
   SC_THREAD(run);
 }
 
-void SfEngine::prepare(const FrameSetupPtr& setup) {
-  if (setup->kernel_epoch == epoch_) return;
-  slabs_.emplace(setup->config.intrinsics, setup->params);
-  kernel_.emplace(setup->config.intrinsics, setup->params, *slabs_);
-  epoch_ = setup->kernel_epoch;
-}
-
 void SfEngine::run() {
   for (;;) {
     enter(in_frame_ ? EngineState::kStallIn : EngineState::kIdle);
@@ -38,14 +31,14 @@ void SfEngine::run() {
       continue;
     }
     syncToEdge();
-    prepare(row.setup);
+    gmmap::SegmentFusion& kernel = kernel_.prepare(*row.setup);
     if (!in_frame_) {
-      kernel_->beginFrame();
+      kernel.beginFrame();
       in_frame_ = true;
     }
     gmmap::SegmentFusionCounters c;
     completed_.clear();
-    kernel_->processRow(row.segments, row.last_row, completed_, c);
+    kernel.processRow(row.segments, row.last_row, completed_, c);
     // The occupied Gaussian of each completed cluster (FrameProcessor::completeCluster's first
     // half; the basis is FGBG's).
     ClusterRow out;

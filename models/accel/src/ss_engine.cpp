@@ -18,13 +18,6 @@ SsEngine::SsEngine(sc_core::sc_module_name name, const bus::Clock& clock, AccelR
   SC_THREAD(run);
 }
 
-void SsEngine::prepare(const FrameSetupPtr& setup) {
-  if (setup->kernel_epoch == epoch_) return;
-  slabs_.emplace(setup->config.intrinsics, setup->params);
-  kernel_.emplace(setup->config.intrinsics, setup->params, *slabs_);
-  epoch_ = setup->kernel_epoch;
-}
-
 void SsEngine::processGroup() {
   if (group_.empty()) return;
   syncToEdge();
@@ -32,10 +25,10 @@ void SsEngine::processGroup() {
   gmmap::Count segments = 0;
   for (std::size_t i = 0; i < group_.size(); ++i) {
     PointRow& row = group_[i];
-    prepare(row.setup);
+    gmmap::ScanlineSegmenter& kernel = kernel_.prepare(*row.setup);
     gmmap::SegmentationCounters c;
     SegmentRow& s = out[i];
-    kernel_->processRow(row.points, s.segments, c);
+    kernel.processRow(row.points, s.segments, c);
     s.frame_index = row.frame_index;
     s.v = row.v;
     s.last_row = row.v + 1 == row.height;

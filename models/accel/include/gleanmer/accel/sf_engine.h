@@ -7,14 +7,14 @@
 // Timing: cost_model.h sfRowCycles (per segment, per segment x cluster overlap test, per merge
 // and on-plane test, per Gaussian created).
 #include <cstdint>
-#include <optional>
 #include <systemc>
+#include <vector>
 
 #include "gleanmer/accel/cost_model.h"
 #include "gleanmer/accel/engine.h"
 #include "gleanmer/accel/engine_streams.h"
+#include "gleanmer/accel/epoch_kernel.h"
 #include "gleanmer/gmmap/segment_fusion.h"
-#include "gleanmer/gmmap/slab_table.h"
 
 namespace gleanmer::accel {
 
@@ -34,14 +34,11 @@ class SfEngine : public Engine {
 
  private:
   void run();
-  void prepare(const FrameSetupPtr& setup);
 
   SfEngineConfig config_;
   SegmentFifo& input_;
   ClusterFifo& output_;
-  std::uint64_t epoch_ = ~0ull;
-  std::optional<gmmap::SlabTable> slabs_;
-  std::optional<gmmap::SegmentFusion> kernel_;
+  EpochKernel<gmmap::SegmentFusion> kernel_;
   bool in_frame_ = false;
   std::vector<gmmap::Segment> completed_;
   gmmap::SegmentFusionCounters totals_;

@@ -11,15 +11,14 @@
 // needs no feedback: one row at a time. The kernel is the same in both timing modes (the slope
 // option itself is a kernel parameter, so results follow the option, never the timing).
 #include <cstdint>
-#include <optional>
 #include <systemc>
 #include <vector>
 
 #include "gleanmer/accel/cost_model.h"
 #include "gleanmer/accel/engine.h"
 #include "gleanmer/accel/engine_streams.h"
+#include "gleanmer/accel/epoch_kernel.h"
 #include "gleanmer/gmmap/scanline_segmenter.h"
-#include "gleanmer/gmmap/slab_table.h"
 
 namespace gleanmer::accel {
 
@@ -44,15 +43,12 @@ class SsEngine : public Engine {
 
  private:
   void run();
-  void prepare(const FrameSetupPtr& setup);
   void processGroup();
 
   SsEngineConfig config_;
   PointFifo& input_;
   SegmentFifo& output_;
-  std::uint64_t epoch_ = ~0ull;
-  std::optional<gmmap::SlabTable> slabs_;
-  std::optional<gmmap::ScanlineSegmenter> kernel_;
+  EpochKernel<gmmap::ScanlineSegmenter> kernel_;
   std::vector<PointRow> group_;
   gmmap::SegmentationCounters totals_;
   std::uint64_t groups_ = 0;
