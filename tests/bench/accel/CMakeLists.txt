@@ -5,4 +5,8 @@ if(TARGET gleanmer_firmware)
   gleanmer_add_benchmark(bench_accel SOURCES accel_bench.cpp
     LIBS gleanmer::platform gleanmer::scenarios gleanmer::gmmap
     SMOKE_ARGS --benchmark_filter=BM_RoomThroughVp/4/)
+  # The frame-loop harness shared with bench_platform_frame (tests/bench/platform/vp_run_bench.h).
+  if(TARGET bench_accel)
+    target_include_directories(bench_accel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../platform)
+  endif()
 endif()

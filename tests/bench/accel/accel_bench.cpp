@@ -16,9 +16,8 @@
 #include <vector>
 
 #include "gleanmer/gmmap/host.h"
-#include "gleanmer/platform/config.h"
-#include "gleanmer/platform/run_options.h"
 #include "gleanmer/scenarios/source_options.h"
+#include "vp_run_bench.h"
 
 namespace {
 
@@ -26,16 +25,14 @@ using namespace gleanmer;
 using Clock = std::chrono::steady_clock;
 
 // The first `frames` frames of a source, held in memory.
-class InMemorySource : public scenarios::FrameSource {
+class InMemorySource : public bench::InnerCameraSource {
  public:
   InMemorySource(const scenarios::FrameSource& inner, int frames)
-      : name_(inner.name()), k_(inner.intrinsics()), params_(inner.params()) {
+      : InnerCameraSource(inner), name_(inner.name()) {
     for (int i = 0; i < frames && i < inner.frameCount(); ++i)
       frames_.push_back(inner.frame(i));
   }
   std::string name() const override { return name_ + " (in memory)"; }
-  const gmmap::CameraIntrinsics& intrinsics() const override { return k_; }
-  const gmmap::GmmapParams& params() const override { return params_; }
   int frameCount() const override { return static_cast<int>(frames_.size()); }
   scenarios::Frame frame(int index) const override {
     return frames_.at(static_cast<std::size_t>(index));
@@ -43,8 +40,6 @@ class InMemorySource : public scenarios::FrameSource {
 
  private:
   std::string name_;
-  gmmap::CameraIntrinsics k_;
-  gmmap::GmmapParams params_;
   std::vector<scenarios::Frame> frames_;
 };
 
@@ -79,19 +74,9 @@ void BM_RoomThroughVp(benchmark::State& state) {
   }
   const double golden_s = std::chrono::duration<double>(Clock::now() - g0).count();
 
-  platform::Config config;
-  config.set("firmware.report_every=0");
-  config.set("query.coordinates=" + std::to_string(queries));
-  platform::RunOptions options;
-  options.source_object = &source;
   platform::RunSummary s;
-  for (auto _ : state) {
-    const int code = platform::run(config, options, &s);
-    if (code != 0) {
-      state.SkipWithError("the run did not exit 0");
-      return;
-    }
-    state.SetIterationTime(s.host_seconds);
+  if (!bench::runFrameLoop(state, source, {"query.coordinates=" + std::to_string(queries)}, s)) {
+    return;
   }
   const double n = static_cast<double>(s.framesDone());
   const double vp_ms = 1e3 * s.accel.host_seconds_construction / n;

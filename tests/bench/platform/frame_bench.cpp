@@ -6,25 +6,21 @@
 // benchmark runs one iteration of N frames with manual timing.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
 #include <memory>
 
-#include "gleanmer/platform/config.h"
-#include "gleanmer/platform/run_options.h"
 #include "gleanmer/scenarios/source_options.h"
+#include "vp_run_bench.h"
 
 namespace {
 
 using namespace gleanmer;
 
 // Frame 0 of a source, served `frames` times with the frame index and a moving pose.
-class RepeatedFrame : public scenarios::FrameSource {
+class RepeatedFrame : public bench::InnerCameraSource {
  public:
   RepeatedFrame(const scenarios::FrameSource& inner, int frames)
-      : k_(inner.intrinsics()), params_(inner.params()), frame_(inner.frame(0)), frames_(frames) {}
+      : InnerCameraSource(inner), frame_(inner.frame(0)), frames_(frames) {}
   std::string name() const override { return "room frame 0 (repeated)"; }
-  const gmmap::CameraIntrinsics& intrinsics() const override { return k_; }
-  const gmmap::GmmapParams& params() const override { return params_; }
   int frameCount() const override { return frames_; }
   scenarios::Frame frame(int index) const override {
     scenarios::Frame f = frame_;
@@ -34,8 +30,6 @@ class RepeatedFrame : public scenarios::FrameSource {
   }
 
  private:
-  gmmap::CameraIntrinsics k_;
-  gmmap::GmmapParams params_;
   scenarios::Frame frame_;
   int frames_;
 };
@@ -47,19 +41,8 @@ void BM_FrameThroughIoDecoderFirmware(benchmark::State& state) {
   so.frames = 1;
   const std::unique_ptr<scenarios::FrameSource> room = scenarios::openSource(so);
   const RepeatedFrame source(*room, frames);
-  platform::Config config;
-  config.set("firmware.report_every=0");  // only the final console line
-  platform::RunOptions options;
-  options.source_object = &source;
   platform::RunSummary summary;
-  for (auto _ : state) {
-    const int code = platform::run(config, options, &summary);
-    if (code != 0) {
-      state.SkipWithError("the run did not exit 0");
-      return;
-    }
-    state.SetIterationTime(summary.host_seconds);
-  }
+  if (!bench::runFrameLoop(state, source, {}, summary)) return;
   state.counters["ms_per_frame"] = summary.hostMsPerFrame();
   state.counters["frames"] = static_cast<double>(summary.framesDone());
   state.counters["sim_cycles_per_s"] =
