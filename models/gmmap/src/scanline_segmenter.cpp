@@ -363,14 +363,15 @@ void ScanlineSegmenter::segmentRow(const std::vector<RowPoint>& points, std::vec
     SlotState hot = front;
     SlopeHistory* hist = kApproximate ? &hist_[front_slot] : nullptr;
     const std::size_t begin = i;
-    while (i < np) {
+    bool rejected = false;
+    // Stage 1 (N <= ncheck_t): the full test and update.
+    while (i < np && static_cast<int>(hot.n) <= ncheck_t) {
       const Lanes4 q = lanes[i];
       const int v = pts[i].u;
       const PointTests& tq = tests[i];
       const float slope = kApproximate ? hist->asOf(v - lag).slope : hot.slope;
       if (!segmentAccepts(hot, q, v, tq, occ_x_t, ncheck_t, slope, n_stage1, n_stage2)) {
-        first_candidate = 1;
-        ++n_checks;
+        rejected = true;
         break;
       }
       if (tq.depth_idx < hot.depth_idx) hot.depth_idx = tq.depth_idx;
@@ -384,6 +385,48 @@ void ScanlineSegmenter::segmentRow(const std::vector<RowPoint>& points, std::vec
       hot.plane_width = (dd[0] + dd[1]) + dd[2];
       if constexpr (kApproximate) hist->push(v, hot.slope, lag);
       ++i;
+    }
+    if (!rejected && i < np) {
+      // Stage 2 (N > ncheck_t, for good): the same test and update with N, the stage-2
+      // counter and the last point kept out of the loop (N only grows, so every test that gets
+      // past the gap and width checks is a stage-2 test).
+      const std::size_t begin2 = i;
+      Count stage2_rejects = 0;
+      Lanes4 last = hot.right_point;
+      const float left_x = hot.left_point[0], left_z = hot.left_point[2];
+      while (i < np) {
+        const Lanes4 q = lanes[i];
+        const int v = pts[i].u;
+        const PointTests& tq = tests[i];
+        if (v - hot.right_pixel > occ_x_t || !(hot.plane_width < tq.max_len2)) {
+          rejected = true;
+          break;
+        }
+        const float slope = kApproximate ? hist->asOf(v - lag).slope : hot.slope;
+        const float z_est = left_z + slope * (q[0] - left_x);
+        if (!(std::abs(z_est - q[2]) < tq.t_z)) {
+          rejected = true;
+          stage2_rejects = 1;
+          break;
+        }
+        if (tq.depth_idx < hot.depth_idx) hot.depth_idx = tq.depth_idx;
+        const Lanes4 dp = q - hot.left_point;
+        hot.line_vec += dp;
+        hot.slope = hot.line_vec[2] / hot.line_vec[0];
+        hot.right_pixel = v;
+        last = q;
+        const Lanes4 dd = dp * dp;
+        hot.plane_width = (dd[0] + dd[1]) + dd[2];
+        if constexpr (kApproximate) hist->push(v, hot.slope, lag);
+        ++i;
+      }
+      hot.n += static_cast<std::uint32_t>(i - begin2);
+      hot.right_point = last;
+      n_stage2 += (i - begin2) + stage2_rejects;
+    }
+    if (rejected) {
+      first_candidate = 1;
+      ++n_checks;
     }
     n_checks += i - begin;
     n_accepts += i - begin;

@@ -82,8 +82,11 @@ struct SlopeHistory {
   int count = 0;  // valid entries (<= capacity)
   int head = 0;   // index of the newest entry
 
+  static_assert((kCapacity & (kCapacity - 1)) == 0, "ring index by mask");
+  static constexpr int kMask = kCapacity - 1;
+
   void push(int column, float slope, int keep) {
-    head = (head + 1) % kCapacity;
+    head = (head + 1) & kMask;
     entries[static_cast<std::size_t>(head)] = {column, slope};
     if (count < keep) ++count;
   }
@@ -93,7 +96,7 @@ struct SlopeHistory {
     for (int i = 0; i < count; ++i) {
       const Entry& e = entries[static_cast<std::size_t>(idx)];
       if (e.column <= max_column || i == count - 1) return e;
-      idx = (idx + kCapacity - 1) % kCapacity;
+      idx = (idx - 1) & kMask;
     }
     return entries[static_cast<std::size_t>(head)];
   }
