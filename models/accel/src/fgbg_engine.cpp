@@ -22,17 +22,14 @@ void FgbgEngine::run() {
   for (;;) {
     enter(in_frame_ ? EngineState::kStallIn : EngineState::kIdle);
     ClusterRow row = input_.pop();
+    if (row.kind == ClusterRow::Kind::kEndOfFrame) {
+      in_frame_ = false;
+      forwardEndOfFrame(row, output_);
+      continue;
+    }
     FusionItem out;
     out.frame_index = row.frame_index;
     out.setup = row.setup;
-    if (row.kind == ClusterRow::Kind::kEndOfFrame) {
-      in_frame_ = false;
-      out.kind = FusionItem::Kind::kEndOfFrame;
-      enter(EngineState::kStallOut);
-      output_.push(std::move(out));
-      countFrame();
-      continue;
-    }
     in_frame_ = true;
     syncToEdge();
     const FrameSetup& s = *row.setup;

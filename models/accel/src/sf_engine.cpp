@@ -21,13 +21,7 @@ void SfEngine::run() {
     SegmentRow row = input_.pop();
     if (row.kind == SegmentRow::Kind::kEndOfFrame) {
       in_frame_ = false;
-      ClusterRow eof;
-      eof.kind = ClusterRow::Kind::kEndOfFrame;
-      eof.frame_index = row.frame_index;
-      eof.setup = row.setup;
-      enter(EngineState::kStallOut);
-      output_.push(std::move(eof));
-      countFrame();
+      forwardEndOfFrame(row, output_);
       continue;
     }
     syncToEdge();

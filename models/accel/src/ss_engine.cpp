@@ -51,13 +51,7 @@ void SsEngine::run() {
     PointRow row = input_.pop();
     if (row.kind == PointRow::Kind::kEndOfFrame) {
       processGroup();  // a short last group
-      SegmentRow eof;
-      eof.kind = SegmentRow::Kind::kEndOfFrame;
-      eof.frame_index = row.frame_index;
-      eof.setup = row.setup;
-      enter(EngineState::kStallOut);
-      output_.push(std::move(eof));
-      countFrame();
+      forwardEndOfFrame(row, output_);
       continue;
     }
     if (record_) recorded_.push_back(row);

@@ -22,6 +22,7 @@
 #include "gleanmer/accel/engine_residency.h"
 #include "gleanmer/accel/register_block.h"
 #include "gleanmer/bus/clock.h"
+#include "gleanmer/bus/stream_fifo.h"
 
 namespace gleanmer::accel {
 
@@ -73,6 +74,18 @@ class Engine : public sc_core::sc_module {
   void workUntil(const sc_core::sc_time& base, std::uint64_t n);
   void reportFrameDone(std::uint32_t frame_index);
   void countFrame() { frames_done_++; }
+  // Passes the end-of-frame marker `in` on: pushes an `Out` of kind kEndOfFrame with the
+  // marker's frame index and setup (stalling on a full FIFO), then counts the frame.
+  template <class Out, class In>
+  void forwardEndOfFrame(const In& in, bus::StreamFifo<Out>& out) {
+    Out eof;
+    eof.kind = Out::Kind::kEndOfFrame;
+    eof.frame_index = in.frame_index;
+    eof.setup = in.setup;
+    enter(EngineState::kStallOut);
+    out.push(std::move(eof));
+    countFrame();
+  }
 
  private:
   const bus::Clock& clock_;
