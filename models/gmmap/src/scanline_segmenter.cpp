@@ -148,55 +148,29 @@ void ScanlineSegmenter::processRow(const std::vector<RowPoint>& points, std::vec
   // Separate passes over the row's points with the same result as one: the SS decisions depend
   // only on the scanline geometry, never on the sums, and each segment's sums are accumulated
   // in the order its points were added.
-  preparePoints(points);
+  if (pixel_rays_) {
+    preparePoints<true>(points);
+  } else {
+    preparePoints<false>(points);
+  }
   if (approximate_slope_) {
     segmentRow<true>(points, out, c);
   } else {
     segmentRow<false>(points, out, c);
   }
   if (pixel_rays_) {
-    pointCoefficients<true>(points.size());
     accumulateSums<true>(out);
   } else {
-    pointCoefficients<false>(points.size());
     accumulateSums<false>(out);
   }
 }
 
+template <bool kPixelRays>
 void ScanlineSegmenter::preparePoints(const std::vector<RowPoint>& points) {
   static_assert(sizeof(RowPoint) == 16 && offsetof(RowPoint, p) == 0);
   const std::size_t np = points.size();
   lanes_.resize(np);
   tests_.resize(np);
-  const RowPoint* pts = points.data();
-  Lanes4* lanes = lanes_.data();
-  PointTests* tests = tests_.data();
-  const float s_over_f = s_over_f_, noise_floor = p_.noise_floor, line_t = p_.line_t,
-              noise_thresh = p_.noise_thresh;
-  const float* upper = slabs_->upperBounds().data();
-  const float* length = slabs_->lengths().data();
-  int last_idx = 0;
-  for (std::size_t i = 0; i < np; ++i) {
-    Lanes4 raw;
-    std::memcpy(&raw, &pts[i], sizeof raw);                          // (x, y, z, column)
-    lanes[i] = __builtin_shuffle(raw, Lanes4{}, Mask4{0, 1, 2, 4});  // (x, y, z, 0)
-    const float z = pts[i].p.z;
-    PointTests& t = tests[i];
-    const float t_x_raw = s_over_f * (z * z);
-    t.t_x = clampThreshold(t_x_raw, noise_floor, line_t);
-    t.t_z = clampThreshold(6.0f * t_x_raw, noise_floor, noise_thresh);
-    // Neighbouring pixels are usually in the same slab: try the last index first.
-    if (!(z <= upper[last_idx] && (last_idx == 0 || z > upper[last_idx - 1]))) {
-      last_idx = slabs_->depthIndex(z);
-    }
-    t.depth_idx = last_idx;
-    const float max_len = length[last_idx];
-    t.max_len2 = max_len * max_len;
-  }
-}
-
-template <bool kPixelRays>
-void ScanlineSegmenter::pointCoefficients(std::size_t np) {
   const std::size_t stride = (np + 3) & ~std::size_t{3};
   coef_stride_ = stride;
   coef_.resize(stride * (kPixelRays ? 6 : 1));
@@ -206,18 +180,49 @@ void ScanlineSegmenter::pointCoefficients(std::size_t np) {
   float* const cb = ca + (kPixelRays ? stride : 0);
   float* const csb = cb + (kPixelRays ? stride : 0);
   float* const cjb = csb + (kPixelRays ? stride : 0);
-  const Lanes4* pts = lanes_.data();
+  const RowPoint* pts = points.data();
+  Lanes4* lanes = lanes_.data();
+  PointTests* tests = tests_.data();
+  const float* upper = slabs_->upperBounds().data();
+  const float* length = slabs_->lengths().data();
+  int last_idx = 0;
+  auto slab = [&](float z, PointTests& t) {
+    // Neighbouring pixels are usually in the same slab: try the last index first.
+    if (!(z <= upper[last_idx] && (last_idx == 0 || z > upper[last_idx - 1]))) {
+      last_idx = slabs_->depthIndex(z);
+    }
+    t.depth_idx = last_idx;
+    const float max_len = length[last_idx];
+    t.max_len2 = max_len * max_len;
+  };
+  auto splat = [](float v) { return Lanes4{v, v, v, v}; };
+  const Lanes4 s_over_f = splat(s_over_f_), noise_floor = splat(p_.noise_floor),
+               line_t = splat(p_.line_t), noise_thresh = splat(p_.noise_thresh);
+  auto clamp4 = [](Lanes4 t, Lanes4 lo, Lanes4 hi) {
+    const Lanes4 m = t > lo ? t : lo;
+    return m < hi ? m : hi;
+  };
+  // Four points per vector operation, the scalar formulas lane by lane: the thresholds
+  // t_x = clamp((s/f) z^2), t_z = clamp(6 (s/f) z^2), and the sums' coefficients
+  // l = sqrt((xx + yy) + zz), r = 1/z, a = 0.5 l, b = l (1/3), a r^2 = a (r r),
+  // b r^3 = b ((r r) r). The slab of each point after them.
   std::size_t i = 0;
-  // Four points per vector operation: l = sqrt((xx + yy) + zz), r = 1/z, a = 0.5 l,
-  // b = l (1/3), a r^2 = a (r r), b r^3 = b ((r r) r): the scalar formulas, lane by lane.
   for (; i + 4 <= np; i += 4) {
-    const Lanes4 t0 = __builtin_shuffle(pts[i], pts[i + 1], Mask4{0, 4, 1, 5});      // x0 x1 y0 y1
-    const Lanes4 t1 = __builtin_shuffle(pts[i + 2], pts[i + 3], Mask4{0, 4, 1, 5});  // x2 x3 y2 y3
-    const Lanes4 t2 = __builtin_shuffle(pts[i], pts[i + 1], Mask4{2, 6, 2, 6});      // z0 z1 . .
-    const Lanes4 t3 = __builtin_shuffle(pts[i + 2], pts[i + 3], Mask4{2, 6, 2, 6});  // z2 z3 . .
+    Lanes4 p[4];
+    std::memcpy(p, &pts[i], sizeof p);  // (x, y, z, column) each
+    for (int k = 0; k < 4; ++k)
+      lanes[i + static_cast<std::size_t>(k)] =
+          __builtin_shuffle(p[k], Lanes4{}, Mask4{0, 1, 2, 4});          // (x, y, z, 0)
+    const Lanes4 t0 = __builtin_shuffle(p[0], p[1], Mask4{0, 4, 1, 5});  // x0 x1 y0 y1
+    const Lanes4 t1 = __builtin_shuffle(p[2], p[3], Mask4{0, 4, 1, 5});  // x2 x3 y2 y3
+    const Lanes4 t2 = __builtin_shuffle(p[0], p[1], Mask4{2, 6, 2, 6});  // z0 z1 . .
+    const Lanes4 t3 = __builtin_shuffle(p[2], p[3], Mask4{2, 6, 2, 6});  // z2 z3 . .
     const Lanes4 x = __builtin_shuffle(t0, t1, Mask4{0, 1, 4, 5});
     const Lanes4 y = __builtin_shuffle(t0, t1, Mask4{2, 3, 6, 7});
     const Lanes4 z = __builtin_shuffle(t2, t3, Mask4{0, 1, 4, 5});
+    const Lanes4 t_x_raw = s_over_f * (z * z);
+    const Lanes4 t_x = clamp4(t_x_raw, noise_floor, line_t);
+    const Lanes4 t_z = clamp4(6.0f * t_x_raw, noise_floor, noise_thresh);
     const Lanes4 l = sqrt4((x * x + y * y) + z * z);
     std::memcpy(cl + i, &l, sizeof l);
     if constexpr (kPixelRays) {
@@ -232,9 +237,22 @@ void ScanlineSegmenter::pointCoefficients(std::size_t np) {
       std::memcpy(csb + i, &vsb, sizeof vsb);
       std::memcpy(cjb + i, &vjb, sizeof vjb);
     }
+    for (int k = 0; k < 4; ++k) {
+      PointTests& t = tests[i + static_cast<std::size_t>(k)];
+      t.t_x = t_x[k];
+      t.t_z = t_z[k];
+      slab(z[k], t);
+    }
   }
   for (; i < np; ++i) {
-    const float x = pts[i][0], y = pts[i][1], z = pts[i][2];
+    Lanes4 raw;
+    std::memcpy(&raw, &pts[i], sizeof raw);
+    lanes[i] = __builtin_shuffle(raw, Lanes4{}, Mask4{0, 1, 2, 4});
+    const float x = pts[i].p.x, y = pts[i].p.y, z = pts[i].p.z;
+    PointTests& t = tests[i];
+    const float t_x_raw = s_over_f_ * (z * z);
+    t.t_x = clampThreshold(t_x_raw, p_.noise_floor, p_.line_t);
+    t.t_z = clampThreshold(6.0f * t_x_raw, p_.noise_floor, p_.noise_thresh);
     const float l = std::sqrt((x * x + y * y) + z * z);
     cl[i] = l;
     if constexpr (kPixelRays) {
@@ -248,6 +266,7 @@ void ScanlineSegmenter::pointCoefficients(std::size_t np) {
       csb[i] = a * r2;
       cjb[i] = b * (r2 * r);
     }
+    slab(z, t);
   }
 }
 

@@ -54,7 +54,9 @@ class ScanlineSegmenter {
     int depth_idx = 0;
   };
 
-  // Per row, before the decisions: the points as lanes and their thresholds and slabs.
+  // Per row, before the decisions: the points as lanes, their thresholds and slabs, and the
+  // per-point coefficients of the sums (element-wise, four points per vector operation).
+  template <bool kPixelRays>
   void preparePoints(const std::vector<RowPoint>& points);
   // The decision pass of one row: every SS test, every counter and the scanline geometry of
   // the segments, no sums. Records which segment instance took each point (as runs) and which
@@ -62,11 +64,7 @@ class ScanlineSegmenter {
   template <bool kApproximate>
   void segmentRow(const std::vector<RowPoint>& points, std::vector<Segment>& out,
                   SegmentationCounters& c);
-  // The sums pass: the per-point coefficients of the whole row (element-wise, four points per
-  // vector operation), then the sums of every emitted segment, its points in the order they
-  // were added.
-  template <bool kPixelRays>
-  void pointCoefficients(std::size_t np);
+  // The sums pass: the sums of every emitted segment, its points in the order they were added.
   template <bool kPixelRays>
   void accumulateSums(std::vector<Segment>& out) const;
 
