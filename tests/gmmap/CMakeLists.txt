@@ -6,6 +6,7 @@ gleanmer_add_gtest(test_gmmap_units
     free_space_fusion_test.cpp
     rtree_test.cpp
     map_test.cpp
+    ss_golden_test.cpp
   LIBS gleanmer::gmmap)
 # The query workloads (owned by the scenario-realism work, docs/briefs/realism.md).
 gleanmer_add_gtest(test_gmmap_query_workload SOURCES query_workload_test.cpp LIBS gleanmer::gmmap)
