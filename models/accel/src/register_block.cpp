@@ -19,9 +19,7 @@ void AccelRegisterBlock::addPageRegister(unsigned page, std::uint32_t offset, Re
 
 void AccelRegisterBlock::addReadOnly(unsigned page, std::uint32_t offset, const char* name,
                                      std::function<std::uint32_t()> read) {
-  addPageRegister(page, offset,
-                  Register{name, bus::RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr,
-                           bus::kWidth4});
+  addPageRegister(page, offset, readOnly(name, std::move(read)));
 }
 
 void AccelRegisterBlock::addCounter(unsigned page, std::uint32_t offset, const char* name,

@@ -18,9 +18,7 @@ Console::Console(sc_core::sc_module_name name, const bus::Clock& clock,
                                      return true;
                                    },
                                    nullptr, bus::kWidth1 | bus::kWidth2 | bus::kWidth4});
-  addRegister(kConsoleStatus,
-              Register{"STATUS", RegisterAccess::kReadOnly, [] { return std::uint32_t{1}; },
-                       nullptr, nullptr, bus::kWidth4});
+  addRegister(kConsoleStatus, readOnly("STATUS", [] { return std::uint32_t{1}; }));
 }
 
 Console::~Console() {

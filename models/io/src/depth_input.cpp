@@ -6,13 +6,6 @@ namespace gleanmer::io {
 
 using bus::RegisterAccess;
 
-namespace {
-bus::RegisterDevice::Register readOnly(const char* name, std::function<std::uint32_t()> read) {
-  return bus::RegisterDevice::Register{
-      name, RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr, bus::kWidth4};
-}
-}  // namespace
-
 DepthInput::DepthInput(sc_core::sc_module_name name, const bus::Clock& clock,
                        std::uint32_t latency_cycles, const DepthInputConfig& config)
     : RegisterDevice(name, clock, latency_cycles),

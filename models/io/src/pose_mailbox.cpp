@@ -9,9 +9,7 @@ using bus::RegisterAccess;
 PoseMailbox::PoseMailbox(sc_core::sc_module_name name, const bus::Clock& clock,
                          std::uint32_t latency_cycles)
     : RegisterDevice(name, clock, latency_cycles) {
-  addRegister(GLEANMER_POSE_STATUS,
-              Register{"STATUS", RegisterAccess::kReadOnly, [this] { return status(); }, nullptr,
-                       nullptr, bus::kWidth4});
+  addRegister(GLEANMER_POSE_STATUS, readOnly("STATUS", [this] { return status(); }));
   addRegister(
       GLEANMER_POSE_CONTROL,
       Register{"CONTROL", RegisterAccess::kWriteOnly, nullptr,
@@ -26,16 +24,12 @@ PoseMailbox::PoseMailbox(sc_core::sc_module_name name, const bus::Clock& clock,
                  return true;
                },
                nullptr, bus::kWidth4});
-  addRegister(GLEANMER_POSE_FRAME_INDEX,
-              Register{"FRAME_INDEX", RegisterAccess::kReadOnly, [this] { return frame_index_; },
-                       nullptr, nullptr, bus::kWidth4});
-  addRegister(GLEANMER_POSE_COUNT, Register{"COUNT", RegisterAccess::kReadOnly,
-                                            [this] { return static_cast<std::uint32_t>(poses_); },
-                                            nullptr, nullptr, bus::kWidth4});
+  addRegister(GLEANMER_POSE_FRAME_INDEX, readOnly("FRAME_INDEX", [this] { return frame_index_; }));
+  addRegister(GLEANMER_POSE_COUNT,
+              readOnly("COUNT", [this] { return static_cast<std::uint32_t>(poses_); }));
   for (std::uint32_t i = 0; i < GLEANMER_POSE_WORDS; ++i) {
     addRegister(GLEANMER_POSE_DATA + 4 * i,
-                Register{"DATA" + std::to_string(i), RegisterAccess::kReadOnly,
-                         [this, i] { return pose_[i]; }, nullptr, nullptr, bus::kWidth4});
+                readOnly("DATA" + std::to_string(i), [this, i] { return pose_[i]; }));
   }
 }
 

@@ -46,6 +46,12 @@ class RegisterDevice : public sc_core::sc_module {
     std::function<std::uint32_t()> peek;       // debug read without side effects
     std::uint32_t widths = kWidth4;
   };
+  // A read-only register of 4-byte accesses; no peek, so debug reads call `read` (which must
+  // then have no side effects).
+  static Register readOnly(std::string name, std::function<std::uint32_t()> read) {
+    return Register{std::move(name), RegisterAccess::kReadOnly, std::move(read), nullptr, nullptr,
+                    kWidth4};
+  }
   const std::map<std::uint32_t, Register>& registers() const { return registers_; }
   std::uint64_t slaveErrors() const { return slave_errors_; }
 
