@@ -32,6 +32,7 @@ add_library(gleanmer_scenarios
   src/prefetch_source.cpp
   src/primitive.cpp
   src/ray_labels.cpp
+  src/recorded_sequence.cpp
   src/scenario.cpp
   src/scenario_json.cpp
   src/scene.cpp

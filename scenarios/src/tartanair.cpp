@@ -10,6 +10,7 @@
 
 #include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/npy_io.h"
+#include "recorded_sequence.h"
 #include "sequence_sidecar.h"
 #include "text_io.h"
 
@@ -18,37 +19,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kQuaternionTolerance = 1e-3;
-
 std::string depthFileName(int i) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%06d_left_depth.npy", i);
   return buf;
 }
 
-class TartanAirSequence : public FrameSource {
+class TartanAirSequence : public detail::RecordedSequence {
  public:
   TartanAirSequence(std::string name, std::string dir, gmmap::CameraIntrinsics k, float scale,
                     gmmap::GmmapParams params, std::vector<gmmap::Pose> poses,
                     std::vector<double> timestamps)
-      : name_(std::move(name)),
+      : RecordedSequence("TartanAir", std::move(name), k, scale, params),
         dir_(std::move(dir)),
-        k_(k),
-        scale_(scale),
-        params_(params),
         poses_(std::move(poses)),
         timestamps_(std::move(timestamps)) {}
 
-  std::string name() const override { return name_; }
-  const gmmap::CameraIntrinsics& intrinsics() const override { return k_; }
-  const gmmap::GmmapParams& params() const override { return params_; }
   int frameCount() const override { return static_cast<int>(poses_.size()); }
 
   Frame frame(int index) const override {
-    if (index < 0 || index >= frameCount()) {
-      throw std::out_of_range("TartanAir sequence '" + name_ + "': frame " + std::to_string(index) +
-                              " out of range [0, " + std::to_string(frameCount()) + ")");
-    }
+    checkFrameIndex(index);
     const std::string path = (fs::path(dir_) / "depth_left" / depthFileName(index)).string();
     int rows = 0, cols = 0;
     const std::vector<float> m = readNpyFloat32(path, rows, cols);
@@ -84,11 +74,7 @@ class TartanAirSequence : public FrameSource {
   }
 
  private:
-  std::string name_;
   std::string dir_;
-  gmmap::CameraIntrinsics k_;
-  float scale_;
-  gmmap::GmmapParams params_;
   std::vector<gmmap::Pose> poses_;
   std::vector<double> timestamps_;
 };
@@ -125,8 +111,7 @@ std::unique_ptr<FrameSource> openTartanAir(const std::string& dir, float depth_s
   k.cx = 320.0f;
   k.cy = 240.0f;
   gmmap::GmmapParams params = gmmap::presetByName("soulcity");
-  std::string name = fs::path(dir).filename().string();
-  if (name.empty()) name = fs::path(dir).parent_path().filename().string();
+  std::string name = detail::folderName(dir);
   if (sidecar) {
     k = sidecar->intrinsics;
     params = sidecar->params;
@@ -134,15 +119,11 @@ std::unique_ptr<FrameSource> openTartanAir(const std::string& dir, float depth_s
   }
 
   const std::string pose_path = (fs::path(dir) / "pose_left.txt").string();
-  const auto lines = detail::splitLines(detail::readTextFile(pose_path));
   const Eigen::Matrix3f m = nedBodyFromOptical();
   std::vector<gmmap::Pose> poses;
   std::vector<double> v;
   std::string bad;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const std::string line = detail::trim(lines[i]);
-    if (line.empty() || line[0] == '#') continue;
-    const std::string where = pose_path + ":" + std::to_string(i + 1);
+  detail::forEachDataLine(pose_path, [&](const std::string& line, const std::string& where) {
     if (!detail::parseNumbers(line, v, bad)) {
       throw InputError(where + ": '" + bad + "' is not a number (expected 'tx ty tz qx qy qz qw')");
     }
@@ -150,23 +131,11 @@ std::unique_ptr<FrameSource> openTartanAir(const std::string& dir, float depth_s
       throw InputError(where + ": expected 7 numbers 'tx ty tz qx qy qz qw', got " +
                        std::to_string(v.size()));
     }
-    for (double x : v) {
-      if (!std::isfinite(x)) throw InputError(where + ": non-finite pose value");
-    }
-    const double n = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
-    if (std::fabs(n - 1.0) > kQuaternionTolerance) {
-      std::ostringstream s;
-      s << where << ": quaternion (qx qy qz qw) has norm " << n << ", expected 1 (tolerance "
-        << kQuaternionTolerance << ")";
-      throw InputError(s.str());
-    }
-    gmmap::Pose p;
-    const Eigen::Matrix3f r_ned =
-        Eigen::Quaterniond(v[6] / n, v[3] / n, v[4] / n, v[5] / n).toRotationMatrix().cast<float>();
+    gmmap::Pose p = detail::poseFromValues(v, 0, where);  // rotation: NED camera to world
+    const Eigen::Matrix3f r_ned = p.rotation;
     p.rotation = r_ned * m;
-    p.translation = Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
     poses.push_back(p);
-  }
+  });
   if (poses.empty()) throw InputError(pose_path + ": no poses");
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const std::string path =
@@ -214,9 +183,7 @@ void writeTartanAir(const FrameSource& src, const std::string& dir, int frames) 
                     f.depth.width, metres);
     const Eigen::Matrix3f r = w * f.pose.rotation * mt;
     const Eigen::Vector3f t = w * f.pose.translation;
-    Eigen::Quaternionf q(r);
-    q.normalize();
-    if (q.w() < 0.0f) q.coeffs() = -q.coeffs();
+    const Eigen::Quaternionf q = detail::printedQuaternion(r);
     char line[256];
     std::snprintf(
         line, sizeof line, "%.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", static_cast<double>(t.x()),

@@ -10,6 +10,7 @@
 
 #include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/png_io.h"
+#include "recorded_sequence.h"
 #include "sequence_sidecar.h"
 #include "text_io.h"
 
@@ -17,8 +18,6 @@ namespace gleanmer::scenarios {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr double kQuaternionTolerance = 1e-3;
 
 struct TumFrame {
   double timestamp = 0.0;
@@ -31,43 +30,16 @@ struct StampedPose {
   gmmap::Pose pose;
 };
 
-// Camera-to-world pose from "tx ty tz qx qy qz qw" (values[offset..offset+6]); the quaternion
-// must be unit within kQuaternionTolerance. `where` is "file:line".
-gmmap::Pose poseFromValues(const std::vector<double>& v, std::size_t offset,
-                           const std::string& where) {
-  for (std::size_t i = offset; i < offset + 7; ++i) {
-    if (!std::isfinite(v[i])) throw InputError(where + ": non-finite pose value");
-  }
-  const double qx = v[offset + 3], qy = v[offset + 4], qz = v[offset + 5], qw = v[offset + 6];
-  const double n = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
-  if (std::fabs(n - 1.0) > kQuaternionTolerance) {
-    std::ostringstream s;
-    s << where << ": quaternion (qx qy qz qw) has norm " << n << ", expected 1 (tolerance "
-      << kQuaternionTolerance << ")";
-    throw InputError(s.str());
-  }
-  gmmap::Pose p;
-  p.rotation = Eigen::Quaterniond(qw / n, qx / n, qy / n, qz / n).toRotationMatrix().cast<float>();
-  p.translation = Eigen::Vector3d(v[offset], v[offset + 1], v[offset + 2]).cast<float>();
-  return p;
-}
-
-class TumSequence : public FrameSource {
+class TumSequence : public detail::RecordedSequence {
  public:
   TumSequence(std::string name, gmmap::CameraIntrinsics k, float scale, gmmap::GmmapParams params,
               std::vector<TumFrame> frames)
-      : name_(std::move(name)), k_(k), scale_(scale), params_(params), frames_(std::move(frames)) {}
+      : RecordedSequence("TUM", std::move(name), k, scale, params), frames_(std::move(frames)) {}
 
-  std::string name() const override { return name_; }
-  const gmmap::CameraIntrinsics& intrinsics() const override { return k_; }
-  const gmmap::GmmapParams& params() const override { return params_; }
   int frameCount() const override { return static_cast<int>(frames_.size()); }
 
   Frame frame(int index) const override {
-    if (index < 0 || index >= frameCount()) {
-      throw std::out_of_range("TUM sequence '" + name_ + "': frame " + std::to_string(index) +
-                              " out of range [0, " + std::to_string(frameCount()) + ")");
-    }
+    checkFrameIndex(index);
     const TumFrame& t = frames_[static_cast<std::size_t>(index)];
     Frame f;
     f.index = index;
@@ -86,22 +58,14 @@ class TumSequence : public FrameSource {
   }
 
  private:
-  std::string name_;
-  gmmap::CameraIntrinsics k_;
-  float scale_;
-  gmmap::GmmapParams params_;
   std::vector<TumFrame> frames_;
 };
 
 std::vector<StampedPose> readGroundTruth(const std::string& path) {
-  const auto lines = detail::splitLines(detail::readTextFile(path));
   std::vector<StampedPose> poses;
   std::vector<double> v;
   std::string bad;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const std::string line = detail::trim(lines[i]);
-    if (line.empty() || line[0] == '#') continue;
-    const std::string where = path + ":" + std::to_string(i + 1);
+  detail::forEachDataLine(path, [&](const std::string& line, const std::string& where) {
     if (!detail::parseNumbers(line, v, bad)) {
       throw InputError(where + ": '" + bad +
                        "' is not a number (expected 'timestamp tx ty tz qx qy qz qw')");
@@ -111,8 +75,8 @@ std::vector<StampedPose> readGroundTruth(const std::string& path) {
                        std::to_string(v.size()));
     }
     if (!std::isfinite(v[0])) throw InputError(where + ": non-finite timestamp");
-    poses.push_back({v[0], poseFromValues(v, 1, where)});
-  }
+    poses.push_back({v[0], detail::poseFromValues(v, 1, where)});
+  });
   if (poses.empty()) throw InputError(path + ": no poses");
   std::stable_sort(poses.begin(), poses.end(),
                    [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
@@ -134,8 +98,7 @@ std::unique_ptr<FrameSource> openTum(const std::string& dir, float max_dt_s) {
   gmmap::CameraIntrinsics k;  // the TUM defaults (types.h): 640x480, 525, 319.5, 239.5
   float scale = 5000.0f;
   gmmap::GmmapParams params = gmmap::presetByName("tum");
-  std::string name = fs::path(dir).filename().string();
-  if (name.empty()) name = fs::path(dir).parent_path().filename().string();
+  std::string name = detail::folderName(dir);
   if (sidecar) {
     k = sidecar->intrinsics;
     scale = sidecar->depth_scale;
@@ -146,13 +109,9 @@ std::unique_ptr<FrameSource> openTum(const std::string& dir, float max_dt_s) {
   const std::vector<StampedPose> gt = readGroundTruth((fs::path(dir) / "groundtruth.txt").string());
 
   const std::string depth_list = (fs::path(dir) / "depth.txt").string();
-  const auto lines = detail::splitLines(detail::readTextFile(depth_list));
   std::vector<TumFrame> frames;
   int listed = 0;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const std::string line = detail::trim(lines[i]);
-    if (line.empty() || line[0] == '#') continue;
-    const std::string where = depth_list + ":" + std::to_string(i + 1);
+  detail::forEachDataLine(depth_list, [&](const std::string& line, const std::string& where) {
     std::istringstream ss(line);
     std::string ts, file, extra;
     ss >> ts >> file;
@@ -179,9 +138,9 @@ std::unique_ptr<FrameSource> openTum(const std::string& dir, float max_dt_s) {
       const StampedPose* prev = &*(it - 1);
       if (!best || std::fabs(prev->t - t) <= std::fabs(best->t - t)) best = prev;
     }
-    if (!best || std::fabs(best->t - t) > static_cast<double>(max_dt_s)) continue;
+    if (!best || std::fabs(best->t - t) > static_cast<double>(max_dt_s)) return;
     frames.push_back({t, path, best->pose});
-  }
+  });
   if (listed == 0) throw InputError(depth_list + ": no depth frames listed");
   if (frames.empty()) {
     throw InputError(dir + ": none of the " + std::to_string(listed) +
@@ -211,9 +170,7 @@ void writeTum(const FrameSource& src, const std::string& dir, int frames) {
     const std::string rel = "depth/" + ts + ".png";
     writePng16((fs::path(dir) / rel).string(), f.depth.width, f.depth.height, f.depth.units);
     depth_txt += ts + " " + rel + "\n";
-    Eigen::Quaternionf q(f.pose.rotation);
-    q.normalize();
-    if (q.w() < 0.0f) q.coeffs() = -q.coeffs();
+    const Eigen::Quaternionf q = detail::printedQuaternion(f.pose.rotation);
     char line[256];
     std::snprintf(
         line, sizeof line, "%s %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", ts.c_str(),
