@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "gleanmer/gmmap/record_codec.h"
 
@@ -93,6 +95,24 @@ void readInt(const json& config, const std::string& key, int& out, double min, d
   out = static_cast<int>(d);
 }
 
+// A key whose value is one of two names: `out` becomes the value of the name given; any other
+// name is an error listing both.
+template <class T>
+void readChoice(const json& config, const std::string& key, T& out,
+                const std::pair<const char*, T>& first, const std::pair<const char*, T>& second) {
+  const json* v = findKey(config, key);
+  if (!v) return;
+  const std::string s = text(*v, key);
+  if (s == first.first) {
+    out = first.second;
+  } else if (s == second.first) {
+    out = second.second;
+  } else {
+    throw std::invalid_argument("config key " + key + ": '" + s + "' is not " + first.first +
+                                " or " + second.first);
+  }
+}
+
 int ceilLog2(double x) {
   int bits = 0;
   while (std::ldexp(1.0, bits) < x)
@@ -104,39 +124,12 @@ int ceilLog2(double x) {
 
 Architecture Architecture::fromConfig(const json& config) {
   Architecture a;
-  if (const json* v = findKey(config, "accel.number_format")) {
-    const std::string s = text(*v, "accel.number_format");
-    if (s == "float32") {
-      a.number_format = gmmap::NumberFormat::kFloat32;
-    } else if (s == "float19") {
-      a.number_format = gmmap::NumberFormat::kFloat19;
-    } else {
-      throw std::invalid_argument("config key accel.number_format: '" + s +
-                                  "' is not float32 or float19");
-    }
-  }
-  if (const json* v = findKey(config, "accel.fgbg.method")) {
-    const std::string s = text(*v, "accel.fgbg.method");
-    if (s == "segments") {
-      a.fgbg_method = FgbgMethod::kSegments;
-    } else if (s == "gaussians") {
-      a.fgbg_method = FgbgMethod::kGaussians;
-    } else {
-      throw std::invalid_argument("config key accel.fgbg.method: '" + s +
-                                  "' is not segments or gaussians");
-    }
-  }
-  if (const json* v = findKey(config, "accel.ss.slope")) {
-    const std::string s = text(*v, "accel.ss.slope");
-    if (s == "exact") {
-      a.ss_interleave_rows = 4;
-    } else if (s == "approximate") {
-      a.ss_interleave_rows = 1;
-    } else {
-      throw std::invalid_argument("config key accel.ss.slope: '" + s +
-                                  "' is not exact or approximate");
-    }
-  }
+  readChoice(config, "accel.number_format", a.number_format,
+             {"float32", gmmap::NumberFormat::kFloat32},
+             {"float19", gmmap::NumberFormat::kFloat19});
+  readChoice(config, "accel.fgbg.method", a.fgbg_method, {"segments", FgbgMethod::kSegments},
+             {"gaussians", FgbgMethod::kGaussians});
+  readChoice(config, "accel.ss.slope", a.ss_interleave_rows, {"exact", 4}, {"approximate", 1});
   readInt(config, "accel.ss.interleave_rows", a.ss_interleave_rows, 1, 64);
   readInt(config, "accel.fgbg.rays", a.fgbg_rays, 1, 64);
   readInt(config, "accel.regression.batch", a.query_batch, 1, 4096);

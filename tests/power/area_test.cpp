@@ -121,5 +121,31 @@ TEST(Architecture, FromConfigReadsNestedFlatAndStringValues) {
                std::invalid_argument);
 }
 
+TEST(Architecture, FromConfigChoicesTakeEitherNameAndNameBothInTheError) {
+  const Architecture a = Architecture::fromConfig(nlohmann::json::parse(
+      R"({"accel.number_format": "float19", "accel.fgbg.method": "gaussians",
+          "accel.ss.slope": "approximate", "accel.ss.interleave_rows": 1})"));
+  EXPECT_EQ(a.number_format, gmmap::NumberFormat::kFloat19);
+  EXPECT_EQ(a.fgbg_method, FgbgMethod::kGaussians);
+  EXPECT_EQ(a.ss_interleave_rows, 1);
+  EXPECT_EQ(Architecture::fromConfig(nlohmann::json::parse(R"({"accel.ss.slope": "exact"})"))
+                .ss_interleave_rows,
+            4);
+  const auto message = [](const char* config) {
+    try {
+      Architecture::fromConfig(nlohmann::json::parse(config));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(R"({"accel.number_format": "f16"})"),
+            "config key accel.number_format: 'f16' is not float32 or float19");
+  EXPECT_EQ(message(R"({"accel": {"fgbg": {"method": "rays"}}})"),
+            "config key accel.fgbg.method: 'rays' is not segments or gaussians");
+  EXPECT_EQ(message(R"({"accel.ss.slope": "fast"})"),
+            "config key accel.ss.slope: 'fast' is not exact or approximate");
+}
+
 }  // namespace
 }  // namespace gleanmer::power
