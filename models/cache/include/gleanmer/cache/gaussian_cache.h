@@ -149,6 +149,11 @@ class GaussianCache {
   std::int32_t lookup(std::uint32_t line) const {
     return line < line_slot_.size() ? line_slot_[line] : -1;
   }
+  // The walk of a cached access [off, off + n) (n > 0) line by line: for each piece of one line
+  // (`take` bytes at `in_line` of `line`) charges the hit latency to t, then calls
+  // piece(line, in_line, take, slot, t) with the line's slot (-1 = not resident). Returns t.
+  template <class Piece>
+  Cycles walkLines(std::uint32_t off, std::uint32_t n, Piece&& piece);
   CacheCounters& countersFor(RequesterId who) {
     if (who < counters_.size()) return counters_[who];
     return growCounters(who);
@@ -213,6 +218,25 @@ class GaussianCache {
 // ---------------------------------------------------------------------------------------------
 // The hit path, inline.
 
+template <class Piece>
+inline Cycles GaussianCache::walkLines(std::uint32_t off, std::uint32_t n, Piece&& piece) {
+  Cycles t = 0;
+  std::uint32_t line = off >> geo_.line_shift;
+  std::uint32_t in_line = off & line_mask_;
+  for (;;) {
+    const std::uint32_t room = geo_.line_bytes - in_line;
+    const std::uint32_t take = n < room ? n : room;
+    const std::int32_t slot = lookup(line);
+    t += config_.hit_latency_cycles;
+    piece(line, in_line, take, slot, t);
+    n -= take;
+    if (n == 0) break;
+    ++line;
+    in_line = 0;
+  }
+  return t;
+}
+
 inline Cycles GaussianCache::read(std::uint32_t off, void* dst, std::uint32_t n, RequesterId who,
                                   Cycles now) {
   if (n == 0) return 0;
@@ -227,31 +251,24 @@ inline Cycles GaussianCache::read(std::uint32_t off, void* dst, std::uint32_t n,
     c.cycles += t;
     return t;
   }
-  Cycles t = 0;
-  std::uint32_t line = off >> geo_.line_shift;
-  std::uint32_t in_line = off & line_mask_;
-  for (;;) {
-    const std::uint32_t room = geo_.line_bytes - in_line;
-    const std::uint32_t take = n < room ? n : room;
-    std::int32_t slot = lookup(line);
-    t += config_.hit_latency_cycles;
-    if (slot >= 0) {
-      c.read_hits += 1;
-      touch(slot);
-    } else {
-      c.read_misses += 1;
-      slot = allocate(line, who, c, now, t);
-    }
-    std::memcpy(out, data_.data() + (static_cast<std::size_t>(slot) << geo_.line_shift) + in_line,
-                take);
-    n -= take;
-    if (n == 0) break;
-    out += take;
-    ++line;
-    in_line = 0;
-  }
-  c.cycles += t;
-  return t;
+  const Cycles total = walkLines(
+      off, n,
+      [&](std::uint32_t line, std::uint32_t in_line, std::uint32_t take, std::int32_t slot,
+          Cycles& t) {
+        if (slot >= 0) {
+          c.read_hits += 1;
+          touch(slot);
+        } else {
+          c.read_misses += 1;
+          slot = allocate(line, who, c, now, t);
+        }
+        std::memcpy(out,
+                    data_.data() + (static_cast<std::size_t>(slot) << geo_.line_shift) + in_line,
+                    take);
+        out += take;
+      });
+  c.cycles += total;
+  return total;
 }
 
 inline Cycles GaussianCache::write(std::uint32_t off, const void* src, std::uint32_t n,
@@ -269,44 +286,36 @@ inline Cycles GaussianCache::write(std::uint32_t off, const void* src, std::uint
     return t;
   }
   const bool write_back = config_.write_policy == WritePolicy::kWriteBack;
-  Cycles t = 0;
-  std::uint32_t line = off >> geo_.line_shift;
-  std::uint32_t in_line = off & line_mask_;
-  for (;;) {
-    const std::uint32_t room = geo_.line_bytes - in_line;
-    const std::uint32_t take = n < room ? n : room;
-    std::int32_t slot = lookup(line);
-    t += config_.hit_latency_cycles;
-    if (slot >= 0) {
-      c.write_hits += 1;
-      touch(slot);
-    } else {
-      c.write_misses += 1;
-      if (config_.write_allocate) {
-        slot = allocate(line, who, c, now, t);
-      } else {
-        t += memWrite((line << geo_.line_shift) + in_line, in, take, who, now + t,
-                      BurstKind::kUncachedWrite, c);
-      }
-    }
-    if (slot >= 0) {
-      std::memcpy(data_.data() + (static_cast<std::size_t>(slot) << geo_.line_shift) + in_line, in,
-                  take);
-      if (write_back) {
-        dirty_[static_cast<std::size_t>(slot)] = 1;
-      } else {
-        t += memWrite((line << geo_.line_shift) + in_line, in, take, who, now + t,
-                      BurstKind::kWriteThrough, c);
-      }
-    }
-    n -= take;
-    if (n == 0) break;
-    in += take;
-    ++line;
-    in_line = 0;
-  }
-  c.cycles += t;
-  return t;
+  const Cycles total = walkLines(
+      off, n,
+      [&](std::uint32_t line, std::uint32_t in_line, std::uint32_t take, std::int32_t slot,
+          Cycles& t) {
+        if (slot >= 0) {
+          c.write_hits += 1;
+          touch(slot);
+        } else {
+          c.write_misses += 1;
+          if (config_.write_allocate) {
+            slot = allocate(line, who, c, now, t);
+          } else {
+            t += memWrite((line << geo_.line_shift) + in_line, in, take, who, now + t,
+                          BurstKind::kUncachedWrite, c);
+          }
+        }
+        if (slot >= 0) {
+          std::memcpy(data_.data() + (static_cast<std::size_t>(slot) << geo_.line_shift) + in_line,
+                      in, take);
+          if (write_back) {
+            dirty_[static_cast<std::size_t>(slot)] = 1;
+          } else {
+            t += memWrite((line << geo_.line_shift) + in_line, in, take, who, now + t,
+                          BurstKind::kWriteThrough, c);
+          }
+        }
+        in += take;
+      });
+  c.cycles += total;
+  return total;
 }
 
 }  // namespace gleanmer::cache
