@@ -14,8 +14,7 @@ constexpr std::uint32_t kSourceMask = ~std::uint32_t{1};  // source 0 does not e
 InterruptController::InterruptController(sc_core::sc_module_name name, const bus::Clock& clock,
                                          std::uint32_t latency_cycles)
     : RegisterDevice(name, clock, latency_cycles), irq("irq") {
-  addRegister(kIntcPending, Register{"PENDING", RegisterAccess::kReadOnly,
-                                     [this] { return pending_; }, nullptr, nullptr, bus::kWidth4});
+  addRegister(kIntcPending, readOnly("PENDING", [this] { return pending_; }));
   addRegister(kIntcEnable,
               Register{"ENABLE", RegisterAccess::kReadWrite, [this] { return enable_; },
                        [this](std::uint32_t v) {
@@ -27,8 +26,7 @@ InterruptController::InterruptController(sc_core::sc_module_name name, const bus
   addRegister(kIntcClaim, Register{"CLAIM", RegisterAccess::kReadWrite, [this] { return claim(); },
                                    [this](std::uint32_t v) { return complete(v); },
                                    /*peek=*/[] { return std::uint32_t{0}; }, bus::kWidth4});
-  addRegister(kIntcLevel, Register{"LEVEL", RegisterAccess::kReadOnly, [this] { return level_; },
-                                   nullptr, nullptr, bus::kWidth4});
+  addRegister(kIntcLevel, readOnly("LEVEL", [this] { return level_; }));
   addRegister(kIntcTrigger, Register{"TRIGGER", RegisterAccess::kWriteOnly, nullptr,
                                      [this](std::uint32_t v) {
                                        if (v == 0 || v >= kIntcMaxSources) return false;
