@@ -143,6 +143,14 @@ void ScanlineSegmenter::emit(int slot, std::vector<Segment>& out, Count& emitted
   }
 }
 
+// Compiled twice, for AVX2 and for the baseline x86-64 ISA, and chosen once at load time by the
+// CPU (GCC target_clones, an ifunc): the three passes are inlined into each clone. Both clones
+// execute the same IEEE operations in the same order (no FMA: -ffp-contract=off, and AVX2 does
+// not enable FMA), so the results are bit-identical; the AVX2 clone only encodes them better
+// (three-operand VEX forms, fewer register moves): decision 0212.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void ScanlineSegmenter::processRow(const std::vector<RowPoint>& points, std::vector<Segment>& out,
                                    SegmentationCounters& c) {
   // Separate passes over the row's points with the same result as one: the SS decisions depend
@@ -166,7 +174,8 @@ void ScanlineSegmenter::processRow(const std::vector<RowPoint>& points, std::vec
 }
 
 template <bool kPixelRays>
-void ScanlineSegmenter::preparePoints(const std::vector<RowPoint>& points) {
+[[gnu::always_inline]] inline void ScanlineSegmenter::preparePoints(
+    const std::vector<RowPoint>& points) {
   static_assert(sizeof(RowPoint) == 16 && offsetof(RowPoint, p) == 0);
   const std::size_t np = points.size();
   lanes_.resize(np);
@@ -271,7 +280,8 @@ void ScanlineSegmenter::preparePoints(const std::vector<RowPoint>& points) {
 }
 
 template <bool kPixelRays>
-void ScanlineSegmenter::accumulateSums(std::vector<Segment>& out) const {
+[[gnu::always_inline]] inline void ScanlineSegmenter::accumulateSums(
+    std::vector<Segment>& out) const {
   const Lanes4* pts = lanes_.data();
   const std::size_t stride = kPixelRays ? coef_stride_ : 0;
   const float* const cl = coef_.data();
@@ -293,8 +303,8 @@ void ScanlineSegmenter::accumulateSums(std::vector<Segment>& out) const {
 }
 
 template <bool kApproximate>
-void ScanlineSegmenter::segmentRow(const std::vector<RowPoint>& points, std::vector<Segment>& out,
-                                   SegmentationCounters& c) {
+[[gnu::always_inline]] inline void ScanlineSegmenter::segmentRow(
+    const std::vector<RowPoint>& points, std::vector<Segment>& out, SegmentationCounters& c) {
   out.clear();
   runs_.clear();
   instance_out_.clear();

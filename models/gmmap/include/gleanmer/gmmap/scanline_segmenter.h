@@ -57,16 +57,16 @@ class ScanlineSegmenter {
   // Per row, before the decisions: the points as lanes, their thresholds and slabs, and the
   // per-point coefficients of the sums (element-wise, four points per vector operation).
   template <bool kPixelRays>
-  void preparePoints(const std::vector<RowPoint>& points);
+  [[gnu::always_inline]] inline void preparePoints(const std::vector<RowPoint>& points);
   // The decision pass of one row: every SS test, every counter and the scanline geometry of
   // the segments, no sums. Records which segment instance took each point (as runs) and which
   // output segment each instance became (-1: discarded).
   template <bool kApproximate>
-  void segmentRow(const std::vector<RowPoint>& points, std::vector<Segment>& out,
-                  SegmentationCounters& c);
+  [[gnu::always_inline]] inline void segmentRow(const std::vector<RowPoint>& points,
+                                                std::vector<Segment>& out, SegmentationCounters& c);
   // The sums pass: the sums of every emitted segment, its points in the order they were added.
   template <bool kPixelRays>
-  void accumulateSums(std::vector<Segment>& out) const;
+  [[gnu::always_inline]] inline void accumulateSums(std::vector<Segment>& out) const;
 
   // Adds a point to a segment's scanline geometry (the SS datapath's update; no sums).
   static void addPoint(const Lanes4& p, int u, int depth_idx, SlotState& seg);
