@@ -214,18 +214,20 @@ template <bool kPixelRays>
   // Four points per vector operation, the scalar formulas lane by lane: the thresholds
   // t_x = clamp((s/f) z^2), t_z = clamp(6 (s/f) z^2), and the sums' coefficients
   // l = sqrt((xx + yy) + zz), r = 1/z, a = 0.5 l, b = l (1/3), a r^2 = a (r r),
-  // b r^3 = b ((r r) r). The slab of each point after them.
-  std::size_t i = 0;
-  for (; i + 4 <= np; i += 4) {
+  // b r^3 = b ((r r) r). The slab of each point after them. `valid` < 4 only for the row's
+  // last block, whose missing points repeat its last one: their lanes are computed and dropped
+  // (the coefficient arrays are padded to a multiple of 4), so no scalar copy of the formulas
+  // is needed for the tail.
+  auto block = [&](const RowPoint* four, std::size_t i, std::size_t valid)
+      __attribute__((always_inline)) {
     Lanes4 p[4];
-    std::memcpy(p, &pts[i], sizeof p);  // (x, y, z, column) each
-    for (int k = 0; k < 4; ++k)
-      lanes[i + static_cast<std::size_t>(k)] =
-          __builtin_shuffle(p[k], Lanes4{}, Mask4{0, 1, 2, 4});          // (x, y, z, 0)
-    const Lanes4 t0 = __builtin_shuffle(p[0], p[1], Mask4{0, 4, 1, 5});  // x0 x1 y0 y1
-    const Lanes4 t1 = __builtin_shuffle(p[2], p[3], Mask4{0, 4, 1, 5});  // x2 x3 y2 y3
-    const Lanes4 t2 = __builtin_shuffle(p[0], p[1], Mask4{2, 6, 2, 6});  // z0 z1 . .
-    const Lanes4 t3 = __builtin_shuffle(p[2], p[3], Mask4{2, 6, 2, 6});  // z2 z3 . .
+    std::memcpy(p, four, sizeof p);  // (x, y, z, column) each
+    for (std::size_t k = 0; k < valid; ++k)
+      lanes[i + k] = __builtin_shuffle(p[k], Lanes4{}, Mask4{0, 1, 2, 4});  // (x, y, z, 0)
+    const Lanes4 t0 = __builtin_shuffle(p[0], p[1], Mask4{0, 4, 1, 5});     // x0 x1 y0 y1
+    const Lanes4 t1 = __builtin_shuffle(p[2], p[3], Mask4{0, 4, 1, 5});     // x2 x3 y2 y3
+    const Lanes4 t2 = __builtin_shuffle(p[0], p[1], Mask4{2, 6, 2, 6});     // z0 z1 . .
+    const Lanes4 t3 = __builtin_shuffle(p[2], p[3], Mask4{2, 6, 2, 6});     // z2 z3 . .
     const Lanes4 x = __builtin_shuffle(t0, t1, Mask4{0, 1, 4, 5});
     const Lanes4 y = __builtin_shuffle(t0, t1, Mask4{2, 3, 6, 7});
     const Lanes4 z = __builtin_shuffle(t2, t3, Mask4{0, 1, 4, 5});
@@ -246,36 +248,21 @@ template <bool kPixelRays>
       std::memcpy(csb + i, &vsb, sizeof vsb);
       std::memcpy(cjb + i, &vjb, sizeof vjb);
     }
-    for (int k = 0; k < 4; ++k) {
-      PointTests& t = tests[i + static_cast<std::size_t>(k)];
+    for (std::size_t k = 0; k < valid; ++k) {
+      PointTests& t = tests[i + k];
       t.t_x = t_x[k];
       t.t_z = t_z[k];
       slab(z[k], t);
     }
-  }
-  for (; i < np; ++i) {
-    Lanes4 raw;
-    std::memcpy(&raw, &pts[i], sizeof raw);
-    lanes[i] = __builtin_shuffle(raw, Lanes4{}, Mask4{0, 1, 2, 4});
-    const float x = pts[i].p.x, y = pts[i].p.y, z = pts[i].p.z;
-    PointTests& t = tests[i];
-    const float t_x_raw = s_over_f_ * (z * z);
-    t.t_x = clampThreshold(t_x_raw, p_.noise_floor, p_.line_t);
-    t.t_z = clampThreshold(6.0f * t_x_raw, p_.noise_floor, p_.noise_thresh);
-    const float l = std::sqrt((x * x + y * y) + z * z);
-    cl[i] = l;
-    if constexpr (kPixelRays) {
-      const float r = 1.0f / z;
-      const float r2 = r * r;
-      const float a = 0.5f * l;
-      const float b = l * (1.0f / 3.0f);
-      cr[i] = r;
-      ca[i] = a;
-      cb[i] = b;
-      csb[i] = a * r2;
-      cjb[i] = b * (r2 * r);
-    }
-    slab(z, t);
+  };
+  std::size_t i = 0;
+  for (; i + 4 <= np; i += 4)
+    block(&pts[i], i, 4);
+  if (i < np) {
+    RowPoint tail[4];
+    for (std::size_t k = 0; k < 4; ++k)
+      tail[k] = pts[i + k < np ? i + k : np - 1];
+    block(tail, i, np - i);
   }
 }
 
