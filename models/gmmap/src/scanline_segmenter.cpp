@@ -1,5 +1,6 @@
 #include "gleanmer/gmmap/scanline_segmenter.h"
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -74,31 +75,35 @@ inline Lanes4 sqrt4(Lanes4 v) {
 #endif
 }
 
-// The sums update of one point P = (x, y, z, 0) (the SS datapath's accumulators) with its
-// precomputed coefficients. Lane shuffles build the contribution vectors; every lane is the
-// same IEEE product as the scalar formula (see SegmentSums).
+// The sums update of one point P = (x, y, z, l) (the SS datapath's accumulators) with its
+// precomputed coefficients. The accumulators raw0, re0 and b0 are held here with their lanes
+// rotated to (x, y, z, w) order (accumulateSums rotates them in and out of SegmentSums' (w, x,
+// y, z) layout once per run), so P itself is the raw contribution and no per-point shuffle
+// builds it. Every lane is the same IEEE product and sum as the scalar formula (see
+// SegmentSums): a lane permutation of an element-wise accumulator does not change its values.
 template <bool kPixelRays>
-[[gnu::always_inline]] inline void addSums(const Lanes4& pv, float l, float r, float a, float b,
-                                           float csb, float cjb, SegmentSums& sm) {
+[[gnu::always_inline]] inline void addSums(const Lanes4& pv, const float* c, SegmentSums& sm) {
+  const Lanes4 zero{};
   const Lanes4 q1 =
       __builtin_shuffle(pv, Mask4{0, 1, 1, 2}) * __builtin_shuffle(pv, Mask4{0, 0, 1, 0});
-  const Lanes4 q2 =
-      __builtin_shuffle(pv, Mask4{2, 2, 3, 3}) * __builtin_shuffle(pv, Mask4{1, 2, 3, 3});
-  const Lanes4 r0 = __builtin_shuffle(pv, Lanes4{l, l, l, l}, Mask4{4, 0, 1, 2});  // (l, x, y, z)
-  sm.raw0 += r0;
+  const Lanes4 q2 = __builtin_shuffle(pv, zero, Mask4{2, 2, 4, 4}) *
+                    __builtin_shuffle(pv, zero, Mask4{1, 2, 4, 4});
+  sm.raw0 += pv;  // (x, y, z, l)
   sm.raw1 += q1;
   sm.raw2 += q2;
   if constexpr (kPixelRays) {
     // The free-space basis of the ray 0 -> p (the reference's hot path), lane by lane the same
-    // arithmetic as FreeBasisSums::addRay with weight 1.
-    sm.re0 += r0 * Lanes4{1.0f, a, a, a};  // (l, a x, a y, a z)
+    // arithmetic as FreeBasisSums::addRay with weight 1; c points at the point's coefficients
+    // r, a, b, a r^2, b r^3, one per 4 floats (ScanlineSegmenter::preparePoints).
+    const float r = c[0], a = c[4], b = c[8], csb = c[12], cjb = c[16];
+    sm.re0 += pv * Lanes4{a, a, a, 1.0f};  // (a x, a y, a z, l)
     sm.re1 += b * q1;
     sm.re2 += b * q2;
-    sm.b0 += r0 * Lanes4{r, csb, csb, csb};  // (l r, csb x, csb y, csb z)
+    sm.b0 += pv * Lanes4{csb, csb, csb, r};  // (csb x, csb y, csb z, l r)
     sm.b1 += cjb * q1;
     sm.b2 += cjb * q2;
   } else {
-    (void)r, (void)a, (void)b, (void)csb, (void)cjb;
+    (void)c;
   }
 }
 
@@ -177,33 +182,20 @@ template <bool kPixelRays>
 [[gnu::always_inline]] inline void ScanlineSegmenter::preparePoints(
     const std::vector<RowPoint>& points) {
   static_assert(sizeof(RowPoint) == 16 && offsetof(RowPoint, p) == 0);
+  static_assert(sizeof(PointTests) == 16 && offsetof(PointTests, depth_idx) == 12);
   const std::size_t np = points.size();
   lanes_.resize(np);
   tests_.resize(np);
-  const std::size_t stride = (np + 3) & ~std::size_t{3};
-  coef_stride_ = stride;
-  coef_.resize(stride * (kPixelRays ? 6 : 1));
-  float* const cl = coef_.data();
-  float* const cr = cl + (kPixelRays ? stride : 0);
-  float* const ca = cr + (kPixelRays ? stride : 0);
-  float* const cb = ca + (kPixelRays ? stride : 0);
-  float* const csb = cb + (kPixelRays ? stride : 0);
-  float* const cjb = csb + (kPixelRays ? stride : 0);
+  // Pixel rays: per block of 4 points, 4 floats each of r, a, b, a r^2, b r^3 (one pointer and
+  // constant offsets for both passes).
+  coef_.resize(kPixelRays ? ((np + 3) & ~std::size_t{3}) * kCoefsPerPoint : 0);
+  float* const coef = coef_.data();
   const RowPoint* pts = points.data();
   Lanes4* lanes = lanes_.data();
   PointTests* tests = tests_.data();
   const float* upper = slabs_->upperBounds().data();
   const float* length = slabs_->lengths().data();
   int last_idx = 0;
-  auto slab = [&](float z, PointTests& t) {
-    // Neighbouring pixels are usually in the same slab: try the last index first.
-    if (!(z <= upper[last_idx] && (last_idx == 0 || z > upper[last_idx - 1]))) {
-      last_idx = slabs_->depthIndex(z);
-    }
-    t.depth_idx = last_idx;
-    const float max_len = length[last_idx];
-    t.max_len2 = max_len * max_len;
-  };
   auto splat = [](float v) { return Lanes4{v, v, v, v}; };
   const Lanes4 s_over_f = splat(s_over_f_), noise_floor = splat(p_.noise_floor),
                line_t = splat(p_.line_t), noise_thresh = splat(p_.noise_thresh);
@@ -211,23 +203,35 @@ template <bool kPixelRays>
     const Lanes4 m = t > lo ? t : lo;
     return m < hi ? m : hi;
   };
+  // (a0..3), (b0..3), (c0..3), (d0..3) -> (a_k, b_k, c_k, d_k) for k = 0..3.
+  auto transpose =
+      [](Lanes4 a, Lanes4 b, Lanes4 c, Lanes4 d, Lanes4 out[4]) __attribute__((always_inline)) {
+    const Lanes4 t0 = __builtin_shuffle(a, b, Mask4{0, 4, 1, 5});
+    const Lanes4 t1 = __builtin_shuffle(a, b, Mask4{2, 6, 3, 7});
+    const Lanes4 t2 = __builtin_shuffle(c, d, Mask4{0, 4, 1, 5});
+    const Lanes4 t3 = __builtin_shuffle(c, d, Mask4{2, 6, 3, 7});
+    out[0] = __builtin_shuffle(t0, t2, Mask4{0, 1, 4, 5});
+    out[1] = __builtin_shuffle(t0, t2, Mask4{2, 3, 6, 7});
+    out[2] = __builtin_shuffle(t1, t3, Mask4{0, 1, 4, 5});
+    out[3] = __builtin_shuffle(t1, t3, Mask4{2, 3, 6, 7});
+  };
   // Four points per vector operation, the scalar formulas lane by lane: the thresholds
-  // t_x = clamp((s/f) z^2), t_z = clamp(6 (s/f) z^2), and the sums' coefficients
-  // l = sqrt((xx + yy) + zz), r = 1/z, a = 0.5 l, b = l (1/3), a r^2 = a (r r),
-  // b r^3 = b ((r r) r). The slab of each point after them. `valid` < 4 only for the row's
-  // last block, whose missing points repeat its last one: their lanes are computed and dropped
-  // (the coefficient arrays are padded to a multiple of 4), so no scalar copy of the formulas
-  // is needed for the tail.
+  // t_x = clamp((s/f) z^2), t_z = clamp(6 (s/f) z^2), l = sqrt((xx + yy) + zz), and the sums'
+  // coefficients r = 1/z, a = 0.5 l, b = l (1/3), a r^2 = a (r r), b r^3 = b ((r r) r). The
+  // points are stored as (x, y, z, l). `valid` < 4 only for the row's last block, whose missing
+  // points repeat its last one: their lanes are computed and dropped (the coefficient array is
+  // padded to a multiple of 4 points), so no scalar copy of the formulas is needed for the tail.
   auto block = [&](const RowPoint* four, std::size_t i, std::size_t valid)
       __attribute__((always_inline)) {
-    Lanes4 p[4];
-    std::memcpy(p, four, sizeof p);  // (x, y, z, column) each
-    for (std::size_t k = 0; k < valid; ++k)
-      lanes[i + k] = __builtin_shuffle(p[k], Lanes4{}, Mask4{0, 1, 2, 4});  // (x, y, z, 0)
-    const Lanes4 t0 = __builtin_shuffle(p[0], p[1], Mask4{0, 4, 1, 5});     // x0 x1 y0 y1
-    const Lanes4 t1 = __builtin_shuffle(p[2], p[3], Mask4{0, 4, 1, 5});     // x2 x3 y2 y3
-    const Lanes4 t2 = __builtin_shuffle(p[0], p[1], Mask4{2, 6, 2, 6});     // z0 z1 . .
-    const Lanes4 t3 = __builtin_shuffle(p[2], p[3], Mask4{2, 6, 2, 6});     // z2 z3 . .
+    Lanes4 p0, p1, p2, p3;  // (x, y, z, column bits) each
+    std::memcpy(&p0, four + 0, sizeof p0);
+    std::memcpy(&p1, four + 1, sizeof p1);
+    std::memcpy(&p2, four + 2, sizeof p2);
+    std::memcpy(&p3, four + 3, sizeof p3);
+    const Lanes4 t0 = __builtin_shuffle(p0, p1, Mask4{0, 4, 1, 5});  // x0 x1 y0 y1
+    const Lanes4 t1 = __builtin_shuffle(p2, p3, Mask4{0, 4, 1, 5});  // x2 x3 y2 y3
+    const Lanes4 t2 = __builtin_shuffle(p0, p1, Mask4{2, 6, 2, 6});  // z0 z1 . .
+    const Lanes4 t3 = __builtin_shuffle(p2, p3, Mask4{2, 6, 2, 6});  // z2 z3 . .
     const Lanes4 x = __builtin_shuffle(t0, t1, Mask4{0, 1, 4, 5});
     const Lanes4 y = __builtin_shuffle(t0, t1, Mask4{2, 3, 6, 7});
     const Lanes4 z = __builtin_shuffle(t2, t3, Mask4{0, 1, 4, 5});
@@ -235,25 +239,50 @@ template <bool kPixelRays>
     const Lanes4 t_x = clamp4(t_x_raw, noise_floor, line_t);
     const Lanes4 t_z = clamp4(6.0f * t_x_raw, noise_floor, noise_thresh);
     const Lanes4 l = sqrt4((x * x + y * y) + z * z);
-    std::memcpy(cl + i, &l, sizeof l);
+    const Lanes4 q[4] = {
+        __builtin_shuffle(p0, l, Mask4{0, 1, 2, 4}), __builtin_shuffle(p1, l, Mask4{0, 1, 2, 5}),
+        __builtin_shuffle(p2, l, Mask4{0, 1, 2, 6}), __builtin_shuffle(p3, l, Mask4{0, 1, 2, 7})};
+    for (std::size_t k = 0; k < valid; ++k)
+      lanes[i + k] = q[k];
     if constexpr (kPixelRays) {
       const Lanes4 r = Lanes4{1.0f, 1.0f, 1.0f, 1.0f} / z;
       const Lanes4 r2 = r * r;
       const Lanes4 a = 0.5f * l;
       const Lanes4 b = l * (1.0f / 3.0f);
       const Lanes4 vsb = a * r2, vjb = b * (r2 * r);
-      std::memcpy(cr + i, &r, sizeof r);
-      std::memcpy(ca + i, &a, sizeof a);
-      std::memcpy(cb + i, &b, sizeof b);
-      std::memcpy(csb + i, &vsb, sizeof vsb);
-      std::memcpy(cjb + i, &vjb, sizeof vjb);
+      float* const c = coef + i * kCoefsPerPoint;
+      std::memcpy(c + 0, &r, sizeof r);
+      std::memcpy(c + 4, &a, sizeof a);
+      std::memcpy(c + 8, &b, sizeof b);
+      std::memcpy(c + 12, &vsb, sizeof vsb);
+      std::memcpy(c + 16, &vjb, sizeof vjb);
     }
-    for (std::size_t k = 0; k < valid; ++k) {
-      PointTests& t = tests[i + k];
-      t.t_x = t_x[k];
-      t.t_z = t_z[k];
-      slab(z[k], t);
+    // The slab of each point: neighbouring pixels are usually all in the slab of the last one
+    // (one vector test); otherwise each point looks its slab up, trying the last index first.
+    Lanes4 len2;
+    Mask4 idx;
+    const Mask4 in_last = (z <= splat(upper[last_idx])) &
+                          (last_idx == 0 ? Mask4{-1, -1, -1, -1}
+                                         : (z > splat(upper[last_idx > 0 ? last_idx - 1 : 0])));
+    if ((in_last[0] & in_last[1] & in_last[2] & in_last[3]) != 0) {
+      const float max_len = length[last_idx];
+      len2 = splat(max_len * max_len);
+      idx = Mask4{last_idx, last_idx, last_idx, last_idx};
+    } else {
+      for (std::size_t k = 0; k < 4; ++k) {
+        const float zk = z[k];
+        if (!(zk <= upper[last_idx] && (last_idx == 0 || zk > upper[last_idx - 1]))) {
+          last_idx = slabs_->depthIndex(zk);
+        }
+        const float max_len = length[last_idx];
+        len2[k] = max_len * max_len;
+        idx[k] = last_idx;
+      }
     }
+    Lanes4 t[4];
+    transpose(t_x, t_z, len2, std::bit_cast<Lanes4>(idx), t);  // depth_idx: its bits
+    for (std::size_t k = 0; k < valid; ++k)
+      std::memcpy(&tests[i + k], &t[k], sizeof t[k]);
   };
   std::size_t i = 0;
   for (; i + 4 <= np; i += 4)
@@ -270,20 +299,28 @@ template <bool kPixelRays>
 [[gnu::always_inline]] inline void ScanlineSegmenter::accumulateSums(
     std::vector<Segment>& out) const {
   const Lanes4* pts = lanes_.data();
-  const std::size_t stride = kPixelRays ? coef_stride_ : 0;
-  const float* const cl = coef_.data();
-  const float* const cr = cl + stride;
-  const float* const ca = cr + stride;
-  const float* const cb = ca + stride;
-  const float* const csb = cb + stride;
-  const float* const cjb = csb + stride;
+  const float* const coef = coef_.data();
+  // SegmentSums' (w, x, y, z) blocks <-> the (x, y, z, w) order of addSums.
+  auto in = [](Lanes4 v) { return __builtin_shuffle(v, Mask4{1, 2, 3, 0}); };
+  auto back = [](Lanes4 v) { return __builtin_shuffle(v, Mask4{3, 0, 1, 2}); };
   for (const PointRun& run : runs_) {
     const int k = instance_out_[static_cast<std::size_t>(run.instance)];
     if (k < 0) continue;  // a discarded segment: nothing reads its sums
     SegmentSums& dst = out[static_cast<std::size_t>(k)].sums;
     SegmentSums acc = dst;
+    acc.raw0 = in(acc.raw0);
+    if constexpr (kPixelRays) {
+      acc.re0 = in(acc.re0);
+      acc.b0 = in(acc.b0);
+    }
     for (int i = run.begin; i < run.end; ++i) {
-      addSums<kPixelRays>(pts[i], cl[i], cr[i], ca[i], cb[i], csb[i], cjb[i], acc);
+      const std::size_t u = static_cast<std::size_t>(i);
+      addSums<kPixelRays>(pts[u], coef + (u & ~std::size_t{3}) * kCoefsPerPoint + (u & 3), acc);
+    }
+    acc.raw0 = back(acc.raw0);
+    if constexpr (kPixelRays) {
+      acc.re0 = back(acc.re0);
+      acc.b0 = back(acc.b0);
     }
     dst = acc;
   }

@@ -41,7 +41,8 @@ class ScanlineSegmenter {
   };
 
   // What the SS tests read and write per pixel: a SegmentCore without its sums, points as
-  // (x, y, z, 0) lanes (each lane the same IEEE operation as the Vec3 arithmetic).
+  // (x, y, z, l) lanes (each lane the same IEEE operation as the Vec3 arithmetic; the tests and
+  // the geometry read lanes 0-2 only, l = |p| is there for the sums pass).
   struct SlotState {
     Lanes4 left_point{};   // first point
     Lanes4 right_point{};  // last point
@@ -92,10 +93,10 @@ class ScanlineSegmenter {
   std::vector<PointTests> tests_;
   std::vector<PointRun> runs_;
   std::vector<int> instance_out_;
-  // Per-point coefficients of the row, one array each of the padded point count: l = |p|, and
-  // for the pixel-rays basis r = 1/z, a = l/2, b = l * (1/3), a r^2, b r^3.
+  // Per-point coefficients of the sums (pixel-rays basis only): r = 1/z, a = l/2, b = l * (1/3),
+  // a r^2, b r^3, in blocks of 4 points (4 r, then 4 a, ...). l = |p| is lane 3 of lanes_.
+  static constexpr std::size_t kCoefsPerPoint = 5;
   std::vector<float> coef_;
-  std::size_t coef_stride_ = 0;
 };
 
 }  // namespace gleanmer::gmmap
