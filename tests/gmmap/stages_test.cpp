@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "gleanmer/gmmap/frame_processor.h"
@@ -83,6 +84,53 @@ TEST(DepthDecoder, BackProjectsAndSkipsInvalidPixels) {
   EXPECT_EQ(pts[0].u, 5);
   EXPECT_EQ(c2.invalid_nan, 1u);
   EXPECT_EQ(c2.invalid_far, 6u);
+}
+
+// The row loop runs 4 pixels at a time with a scalar tail: every kind of pixel in every lane
+// position and in the tail gives the points and counters of the per-pixel rule, whatever the
+// output vector held before.
+TEST(DepthDecoder, VectorBlocksAndTailMatchThePerPixelRule) {
+  const CameraIntrinsics k = smallCamera(11, 4);
+  DepthDecoder dec(k, 20.0f);
+  const float nan = std::nanf("");
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::vector<std::vector<float>> rows = {
+      {1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f, 8.0f, 9.0f, 10.0f, 11.0f},
+      {0.0f, -0.0f, -1.0f, nan, 25.0f, inf, 20.0f, 0.5f, nan, 3.0f, 0.0f},
+      {2.0f, nan, 2.0f, 21.0f, 2.0f, 2.0f, 0.0f, 2.0f, 2.0f, 2.0f, 30.0f},
+      {nan, nan, nan, nan, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f}};
+  std::vector<RowPoint> pts(40);  // stale content and size from an earlier row
+  for (int v = 0; v < 4; ++v) {
+    const std::vector<float>& d = rows[static_cast<std::size_t>(v)];
+    DecodeCounters c;
+    dec.backProjectRow(d.data(), 11, v, pts, c);
+    std::size_t n = 0;
+    Count zero = 0, nans = 0, far = 0;
+    const float ray_y = (static_cast<float>(v) - k.cy) / k.fy;
+    for (int u = 0; u < 11; ++u) {
+      const float z = d[static_cast<std::size_t>(u)];
+      if (std::isnan(z)) {
+        ++nans;
+      } else if (!(z > 0.0f)) {
+        ++zero;
+      } else if (z > 20.0f) {
+        ++far;
+      } else {
+        ASSERT_LT(n, pts.size()) << "row " << v;
+        EXPECT_EQ(pts[n].u, u) << "row " << v;
+        EXPECT_EQ(pts[n].p.x, ((static_cast<float>(u) - k.cx) / k.fx) * z) << "row " << v;
+        EXPECT_EQ(pts[n].p.y, ray_y * z) << "row " << v;
+        EXPECT_EQ(pts[n].p.z, z) << "row " << v;
+        ++n;
+      }
+    }
+    EXPECT_EQ(pts.size(), n) << "row " << v;
+    EXPECT_EQ(c.valid_pixels, n);
+    EXPECT_EQ(c.invalid_zero, zero) << "row " << v;
+    EXPECT_EQ(c.invalid_nan, nans) << "row " << v;
+    EXPECT_EQ(c.invalid_far, far) << "row " << v;
+    EXPECT_EQ(c.pixels, 11u);
+  }
 }
 
 TEST(ScanlineSegmentation, FlatRowIsOneSegment) {

@@ -62,8 +62,6 @@ float ScanlineSegmenter::depthThreshold(float z) const {
 
 namespace {
 
-typedef int Mask4 __attribute__((vector_size(16)));
-
 // Element-wise IEEE square root (sqrtps is correctly rounded per lane, like sqrtss).
 inline Lanes4 sqrt4(Lanes4 v) {
 #if defined(__SSE__)
@@ -196,25 +194,13 @@ template <bool kPixelRays>
   const float* upper = slabs_->upperBounds().data();
   const float* length = slabs_->lengths().data();
   int last_idx = 0;
-  auto splat = [](float v) { return Lanes4{v, v, v, v}; };
-  const Lanes4 s_over_f = splat(s_over_f_), noise_floor = splat(p_.noise_floor),
-               line_t = splat(p_.line_t), noise_thresh = splat(p_.noise_thresh);
+  const Lanes4 s_over_f = splat4(s_over_f_), noise_floor = splat4(p_.noise_floor),
+               line_t = splat4(p_.line_t), noise_thresh = splat4(p_.noise_thresh);
   auto clamp4 = [](Lanes4 t, Lanes4 lo, Lanes4 hi) {
     const Lanes4 m = t > lo ? t : lo;
     return m < hi ? m : hi;
   };
-  // (a0..3), (b0..3), (c0..3), (d0..3) -> (a_k, b_k, c_k, d_k) for k = 0..3.
-  auto transpose =
-      [](Lanes4 a, Lanes4 b, Lanes4 c, Lanes4 d, Lanes4 out[4]) __attribute__((always_inline)) {
-    const Lanes4 t0 = __builtin_shuffle(a, b, Mask4{0, 4, 1, 5});
-    const Lanes4 t1 = __builtin_shuffle(a, b, Mask4{2, 6, 3, 7});
-    const Lanes4 t2 = __builtin_shuffle(c, d, Mask4{0, 4, 1, 5});
-    const Lanes4 t3 = __builtin_shuffle(c, d, Mask4{2, 6, 3, 7});
-    out[0] = __builtin_shuffle(t0, t2, Mask4{0, 1, 4, 5});
-    out[1] = __builtin_shuffle(t0, t2, Mask4{2, 3, 6, 7});
-    out[2] = __builtin_shuffle(t1, t3, Mask4{0, 1, 4, 5});
-    out[3] = __builtin_shuffle(t1, t3, Mask4{2, 3, 6, 7});
-  };
+
   // Four points per vector operation, the scalar formulas lane by lane: the thresholds
   // t_x = clamp((s/f) z^2), t_z = clamp(6 (s/f) z^2), l = sqrt((xx + yy) + zz), and the sums'
   // coefficients r = 1/z, a = 0.5 l, b = l (1/3), a r^2 = a (r r), b r^3 = b ((r r) r). The
@@ -261,12 +247,12 @@ template <bool kPixelRays>
     // (one vector test); otherwise each point looks its slab up, trying the last index first.
     Lanes4 len2;
     Mask4 idx;
-    const Mask4 in_last = (z <= splat(upper[last_idx])) &
+    const Mask4 in_last = (z <= splat4(upper[last_idx])) &
                           (last_idx == 0 ? Mask4{-1, -1, -1, -1}
-                                         : (z > splat(upper[last_idx > 0 ? last_idx - 1 : 0])));
-    if ((in_last[0] & in_last[1] & in_last[2] & in_last[3]) != 0) {
+                                         : (z > splat4(upper[last_idx > 0 ? last_idx - 1 : 0])));
+    if (allLanes(in_last)) {
       const float max_len = length[last_idx];
-      len2 = splat(max_len * max_len);
+      len2 = splat4(max_len * max_len);
       idx = Mask4{last_idx, last_idx, last_idx, last_idx};
     } else {
       for (std::size_t k = 0; k < 4; ++k) {
@@ -280,7 +266,7 @@ template <bool kPixelRays>
       }
     }
     Lanes4 t[4];
-    transpose(t_x, t_z, len2, std::bit_cast<Lanes4>(idx), t);  // depth_idx: its bits
+    transpose4(t_x, t_z, len2, std::bit_cast<Lanes4>(idx), t);  // depth_idx: its bits
     for (std::size_t k = 0; k < valid; ++k)
       std::memcpy(&tests[i + k], &t[k], sizeof t[k]);
   };

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "gleanmer/gmmap/lanes4.h"
 #include "gleanmer/gmmap/math3.h"
 
 namespace gleanmer::gmmap {
@@ -102,12 +103,8 @@ struct SlopeHistory {
   }
 };
 
-// Four float lanes (GCC/Clang vector extension). Arithmetic is element-wise IEEE single
-// precision, one operation per lane, so every lane is bit-identical to the scalar computation;
-// it only lets a pixel update its 30 sums with 9 vector stores instead of 30 scalar ones.
-typedef float Lanes4 __attribute__((vector_size(16)));
-
-// The per-point sums of a segment or cluster, three blocks of three vectors (raw*, re*, b*):
+// The per-point sums of a segment or cluster, three blocks of three vectors (raw*, re*, b*; a
+// pixel updates its 30 sums with 9 vector operations instead of 30 scalar ones):
 //   [c_w, c_s x, c_s y, c_s z], [c_j xx, c_j yx, c_j yy, c_j zx], [c_j zy, c_j zz, 0, 0]
 // raw: (c_w, c_s, c_j) = (l, 1, 1): W = sum l, S = sum p, J = sum p p^T
 // re:  (l, a, b), b: (l r, a r^2, b r^3) with l = |p|, r = 1/z, a = l/2, b = l * (1/3): the
