@@ -8,3 +8,5 @@ gleanmer_add_gtest(test_bus_memory SYSTEMC SOURCES memory_test.cpp LIBS gleanmer
 gleanmer_add_gtest(test_bus_fifo_occupancy SOURCES fifo_occupancy_test.cpp LIBS gleanmer::bus_core)
 gleanmer_add_gtest(test_bus_stream_fifo SYSTEMC SOURCES stream_fifo_test.cpp LIBS gleanmer::bus
   TIMEOUT 30)
+gleanmer_add_gtest(test_bus_dmi_contention SYSTEMC SOURCES dmi_contention_test.cpp
+  LIBS gleanmer::bus TIMEOUT 30)

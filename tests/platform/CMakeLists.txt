@@ -133,14 +133,20 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
                   -P ${CMAKE_CURRENT_SOURCE_DIR}/dataset_run.cmake)
         set_tests_properties(platform.cli.RecordedSequencesTumAndTartanAir PROPERTIES TIMEOUT 120)
       endif()
-      # DMI on/off with one channel pair per target: the CPU's SRAM traffic and the Gaussian
-      # management engine's bursts do not share a channel (decision 0654); the default shared
-      # bus with every quantum.
+      # DMI on/off and the quantum on the default shared bus, where the CPU's SRAM traffic and
+      # the Gaussian management engine's write-back bursts share the channels (the router
+      # revokes DMI while the engine uses them, decision 0655); and with one channel pair per
+      # target. SameCyclesAcrossQuanta adds a quantum of 100000 cycles (DMI on).
       add_test(NAME platform.cli.SameCyclesWithAndWithoutDmi.scenario
+        COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp> "-DARGS=--scenario;room;--frames;2"
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/same_cycles.cmake)
+      set_tests_properties(platform.cli.SameCyclesWithAndWithoutDmi.scenario PROPERTIES TIMEOUT 120)
+      add_test(NAME platform.cli.SameCyclesWithAndWithoutDmi.scenario_crossbar
         COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp>
                 "-DARGS=--scenario;room;--frames;2;--set;bus.topology=crossbar"
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/same_cycles.cmake)
-      set_tests_properties(platform.cli.SameCyclesWithAndWithoutDmi.scenario PROPERTIES TIMEOUT 120)
+      set_tests_properties(platform.cli.SameCyclesWithAndWithoutDmi.scenario_crossbar
+                           PROPERTIES TIMEOUT 120)
       add_test(NAME platform.cli.SameCyclesAcrossQuanta.scenario
         COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp> "-DARGS=--scenario;room;--frames;2"
                 -DQUANTA_ONLY=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/same_cycles.cmake)

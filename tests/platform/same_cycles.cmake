@@ -10,8 +10,8 @@ set(first "")
 set(first_frames "")
 # QUANTA_ONLY: only the quantum varies (DMI on). A bus master that runs while the CPU executes
 # (the Gaussian management engine's AXI bursts during a cache flush) contends with the CPU's SRAM
-# traffic on the shared bus when DMI is off; DMI accesses bypass the router's contention
-# (decision 0401), so DMI on/off is compared with bus.topology=crossbar (decision 0654).
+# traffic on the shared bus; the router revokes the CPU's DMI meanwhile and the CPU syncs after
+# device accesses, so every variant gives the same cycles (decision 0655).
 # (Variants: options separated by commas, "-" for none.)
 set(variants "-" "--no-dmi" "--quantum-cycles,1" "--no-dmi,--quantum-cycles,1" "--quantum-cycles,1000")
 if(QUANTA_ONLY)

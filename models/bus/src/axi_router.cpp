@@ -62,7 +62,7 @@ void AxiRouter::addRegion(const std::string& name, std::uint64_t base, std::uint
 
 AxiRouter::ChannelState& AxiRouter::channelFor(bool write, std::size_t target) {
   auto& channels = write ? write_channels_ : read_channels_;
-  const std::size_t index = config_.topology == BusTopology::kCrossbar ? target : 0;
+  const std::size_t index = channelIndex(target);
   if (channels.size() <= index) channels.resize(index + 1);
   if (!channels[index]) {
     channels[index] = std::make_unique<ChannelState>();
@@ -70,6 +70,31 @@ AxiRouter::ChannelState& AxiRouter::channelFor(bool write, std::size_t target) {
         config_.arbitration, static_cast<std::uint32_t>(std::max<std::size_t>(masters_.size(), 1)));
   }
   return *channels[index];
+}
+
+bool AxiRouter::channelsFreeFor(std::uint32_t master, std::size_t target,
+                                std::uint64_t cycle) const {
+  const std::size_t index = channelIndex(target);
+  for (const auto* channels : {&read_channels_, &write_channels_}) {
+    if (index >= channels->size() || !(*channels)[index]) continue;  // never used: free
+    const ChannelState& ch = *(*channels)[index];
+    if (!ch.serve.empty() || !ch.gathering.empty()) return false;
+    if (ch.channel.busyUntilFor(master) > cycle) return false;
+  }
+  return true;
+}
+
+void AxiRouter::revokeDmiBehind(std::size_t index, std::uint32_t master) {
+  if (dmi_grants_.empty()) return;
+  std::vector<DmiGrant> revoked;
+  std::erase_if(dmi_grants_, [&](const DmiGrant& g) {
+    if (g.master == master || channelIndex(g.target) != index) return false;
+    revoked.push_back(g);
+    return true;
+  });
+  for (const DmiGrant& g : revoked) {
+    target_socket[static_cast<int>(g.master)]->invalidate_direct_mem_ptr(g.lo, g.hi);
+  }
 }
 
 std::uint64_t AxiRouter::readChannelBusyCycles(std::size_t target) const {
@@ -193,6 +218,9 @@ void AxiRouter::b_transport(int port, tlm::tlm_generic_payload& gp, sc_time& del
   const std::uint64_t ready = master.window.admit(ready0);
   const bool write = gp.is_write();
   ChannelState& ch = channelFor(write, region->target);
+  // Another master's DMI to targets behind this channel would bypass this transaction's
+  // occupancy (and its own accesses would not delay this one): revoke it (decision 0655).
+  revokeDmiBehind(channelIndex(region->target), master_id);
   std::uint64_t grant = ready;
   Waiter me{master_id, ext != nullptr ? ext->qos : master.config.qos};
   const bool contended =
@@ -256,9 +284,18 @@ void AxiRouter::b_transport(int port, tlm::tlm_generic_payload& gp, sc_time& del
   const std::uint64_t completion = grant + cost;
   ch.channel.occupy(master_id, grant, cost);
   master.window.issue(completion);
+  master.last_completion = completion;
   if (contended) {
     ch.serve.pop_front();
     ch.turn.notify(sc_core::SC_ZERO_TIME);
+  }
+  BusWaitExtension* waited = nullptr;
+  gp.get_extension(waited);
+  if (waited != nullptr) waited->wait = clock_.cycles(grant) - clock_.cycles(ready0);
+  // The DMI hint only while DMI would be exact: nobody else on the target's channels from the
+  // completion on (get_direct_mem_ptr checks the same).
+  if (gp.is_dmi_allowed() && !channelsFreeFor(master_id, region->target, completion)) {
+    gp.set_dmi_allowed(false);
   }
   delay = clock_.cycles(completion) - sc_time_stamp();
 
@@ -292,10 +329,20 @@ unsigned int AxiRouter::transport_dbg(int /*port*/, tlm::tlm_generic_payload& gp
   return n;
 }
 
-bool AxiRouter::get_direct_mem_ptr(int /*port*/, tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi) {
+bool AxiRouter::get_direct_mem_ptr(int port, tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi) {
   const std::uint64_t address = gp.get_address();
   const Region* region = map_.decode(address, 1);
   if (region == nullptr) {
+    dmi.allow_none();
+    return false;
+  }
+  const auto master_id = static_cast<std::uint32_t>(port);
+  if (master_id < masters_.size() &&
+      !channelsFreeFor(master_id, region->target, masters_[master_id].last_completion)) {
+    // Another master occupies or waits for the channel: DMI would not be exact now (decision
+    // 0655). Refused for this address only, so that the master may ask again later.
+    dmi.set_start_address(address);
+    dmi.set_end_address(address);
     dmi.allow_none();
     return false;
   }
@@ -316,6 +363,14 @@ bool AxiRouter::get_direct_mem_ptr(int /*port*/, tlm::tlm_generic_payload& gp, t
     const sc_time bus = clock_.cycles(singleBeatCycles());
     dmi.set_read_latency(dmi.get_read_latency() + bus);
     dmi.set_write_latency(dmi.get_write_latency() + bus);
+    if (master_id < masters_.size()) {
+      const DmiGrant g{master_id, region->target, dmi.get_start_address(), dmi.get_end_address()};
+      const bool known =
+          std::any_of(dmi_grants_.begin(), dmi_grants_.end(), [&](const DmiGrant& d) {
+            return d.master == g.master && d.target == g.target && d.lo == g.lo && d.hi == g.hi;
+          });
+      if (!known) dmi_grants_.push_back(g);
+    }
     return true;
   }
   dmi.set_start_address(region->base);
@@ -333,6 +388,9 @@ void AxiRouter::invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::
     if (end < local_lo || start > local_hi) continue;
     const std::uint64_t lo = std::max<std::uint64_t>(start, local_lo) - local_lo + r.base;
     const std::uint64_t hi = std::min<std::uint64_t>(end, local_hi) - local_lo + r.base;
+    std::erase_if(dmi_grants_, [&](const DmiGrant& g) {
+      return g.target == target && g.lo <= hi && lo <= g.hi;
+    });
     for (unsigned int m = 0; m < target_socket.size(); ++m) {
       target_socket[static_cast<int>(m)]->invalidate_direct_mem_ptr(lo, hi);
     }

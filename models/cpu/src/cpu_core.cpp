@@ -53,6 +53,7 @@ CpuCore::CpuCore(sc_core::sc_module_name name, const bus::Clock& clock, const Cp
   hart_->setMisalignedMode(config_.misaligned);
   hart_->configurePmp(config_.pmp.entries, config_.pmp.granularity);
   socket.register_invalidate_direct_mem_ptr(this, &CpuCore::invalidate_direct_mem_ptr);
+  gp_.set_extension(&bus_wait_);
   period_ps_ = clock_.period().value();
   SC_HAS_PROCESS(CpuCore);
   SC_THREAD(run);
@@ -62,7 +63,9 @@ CpuCore::CpuCore(sc_core::sc_module_name name, const bus::Clock& clock, const Cp
   dont_initialize();
 }
 
-CpuCore::~CpuCore() = default;
+CpuCore::~CpuCore() {
+  gp_.clear_extension(&bus_wait_);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Set-up
@@ -351,7 +354,10 @@ void CpuCore::run() {
       stop(StopReason::kMaxCycles, 0);
       break;
     }
-    if (c >= next_sync_cycle_) syncTo(c);
+    if (c >= next_sync_cycle_ || sync_after_device_) {
+      sync_after_device_ = false;
+      syncTo(c);
+    }
     if ((gdb_ != nullptr || config_.max_seconds > 0.0) && --poll_countdown == 0) {
       poll_countdown = kHostPollEvery;
       if (!checkWallClock()) break;
@@ -505,7 +511,13 @@ void CpuCore::requestDmi(std::uint32_t addr, bool write) {
   const std::uint64_t hi =
       std::min<std::uint64_t>(dmi.get_end_address(), region->first + region->second - 1);
   if (!granted || dmi.get_dmi_ptr() == nullptr || lo > hi || addr < lo || addr > hi) {
-    dmi_refused_.emplace_back(region->first, region->first + region->second - 1);
+    // Remember the range the target refused (the router refuses a single address while another
+    // master shares the channel, decision 0655), or the whole region if it named none.
+    if (!granted && lo <= hi && addr >= lo && addr <= hi) {
+      dmi_refused_.emplace_back(lo, hi);
+    } else {
+      dmi_refused_.emplace_back(region->first, region->first + region->second - 1);
+    }
     return;
   }
   DmiRegion r;
@@ -556,11 +568,19 @@ BusResult CpuCore::transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned 
                                ? sc_core::sc_time::from_value(at - now.value())
                                : sc_core::SC_ZERO_TIME;
   const sc_core::sc_time issued = now + delay;
+  bus_wait_.wait = sc_core::SC_ZERO_TIME;
   socket->b_transport(gp_, delay);
   const sc_core::sc_time done = sc_core::sc_time_stamp() + delay;
   BusResult result;
   result.ok = gp_.is_response_ok();
-  result.latency_cycles = latencyCycles(done > issued ? done - issued : sc_core::SC_ZERO_TIME);
+  const sc_core::sc_time took = done > issued ? done - issued : sc_core::SC_ZERO_TIME;
+  result.latency_cycles = latencyCycles(took);
+  if (bus_wait_.wait != sc_core::SC_ZERO_TIME) {
+    // The router's wait for other masters (decision 0655): the uncontended latency is the rest.
+    const sc_core::sc_time uncontended =
+        took > bus_wait_.wait ? took - bus_wait_.wait : sc_core::SC_ZERO_TIME;
+    result.wait_cycles = result.latency_cycles - latencyCycles(uncontended);
+  }
   if (cmd == tlm::TLM_READ_COMMAND) {
     value = 0;
     if (result.ok) std::memcpy(&value, buf, size);
@@ -576,6 +596,10 @@ BusResult CpuCore::transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned 
     sc_core::wait(sc_core::SC_ZERO_TIME);  // let the device's interrupt lines settle
     updateInterruptLines();
     hart_->requestBreak();  // re-plan the run (a timer may have been reprogrammed)
+    // Resume synchronised at the end of this instruction: whatever the access started (an
+    // engine's bus traffic) runs at its own time before the CPU books anything later, as with a
+    // quantum of one cycle (decision 0655).
+    sync_after_device_ = true;
   } else if (config_.dmi && result.ok && gp_.is_dmi_allowed()) {
     requestDmi(addr, cmd == tlm::TLM_WRITE_COMMAND);
   }

@@ -531,8 +531,9 @@ Hart::CodePage* Hart::codePageFor(std::uint32_t pc) {
 }
 
 bool Hart::fetchWord(std::uint32_t addr, std::uint64_t issue, std::uint32_t& word,
-                     std::uint32_t& latency) {
+                     std::uint32_t& latency, std::uint32_t& wait) {
   bool ok = true;
+  wait = 0;
   if (pmp_active_ && !pmpAllows(addr, 4, AccessType::kFetch)) {
     word = 0;
     latency = 0;
@@ -545,6 +546,7 @@ bool Hart::fetchWord(std::uint32_t addr, std::uint64_t issue, std::uint32_t& wor
     word = 0;
     const BusResult b = bus_.read(addr, 4, word, AccessType::kFetch, issue);
     latency = b.latency_cycles;
+    wait = std::min(b.wait_cycles, b.latency_cycles);
     ok = b.ok;
   }
   return ok;
@@ -560,11 +562,12 @@ const Hart::Slot* Hart::decodeAt(Slot* slot, std::uint32_t pc, bool honour_break
   if (slot != &scratch_ && !inMemoryRegion(pc)) slot = &scratch_;
   std::uint32_t word = 0;
   std::uint32_t latency = 0;
+  std::uint32_t wait = 0;  // of the latency, cycles waited for other masters (not steady state)
   // A decode miss fetches the instruction's aligned word(s), one access after the other, and
   // the instruction executes once they arrived: the miss costs the whole fetch latency, on top
   // of the steady-state fetch stall in the slot's cost. The CPU thus never overlaps its own bus
   // accesses, and DMI and b_transport see the same sequence of accesses at the same cycles.
-  if (!fetchWord(pc & ~3u, cycle_, word, latency)) {
+  if (!fetchWord(pc & ~3u, cycle_, word, latency, wait)) {
     enterTrap(cause::kFetchAccess, pc, pc);
     return nullptr;
   }
@@ -573,19 +576,23 @@ const Hart::Slot* Hart::decodeAt(Slot* slot, std::uint32_t pc, bool honour_break
     // The instruction straddles two words: fetch the next one too.
     std::uint32_t next = 0;
     std::uint32_t latency_next = 0;
-    if (!fetchWord(pc + 2, cycle_ + latency, next, latency_next)) {
+    std::uint32_t wait_next = 0;
+    if (!fetchWord(pc + 2, cycle_ + latency, next, latency_next, wait_next)) {
       enterTrap(cause::kFetchAccess, pc + 2, pc);
       return nullptr;
     }
     raw = (raw & 0xFFFFu) | (next << 16);
     latency += latency_next;
+    wait += wait_next;
     // A cached instruction crossing into the next page needs that page to exist, so that stores
     // there invalidate it (invalidateSlots looks at the page of the stored address).
     if (slot != &scratch_ && ((pc + 2) & (kPageSize - 1)) == 0 && codePageFor(pc + 2) == nullptr) {
       slot = &scratch_;
     }
   }
-  fillSlot(*slot, decode(raw), latency);
+  // The steady-state fetch stall comes from the uncontended latency: a miss that waited for
+  // another master pays the wait once (decision 0655), as with DMI, which never waits.
+  fillSlot(*slot, decode(raw), latency - wait);
   cycle_ += latency;
   return slot;
 }

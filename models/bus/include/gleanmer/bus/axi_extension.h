@@ -30,6 +30,20 @@ class AxiExtension : public tlm::tlm_extension<AxiExtension> {
   }
 };
 
+// A response attribute (ignorable): when a payload carries it, the router stores how long the
+// transaction waited for other masters and for its outstanding window (grant - ready), as time.
+// The CPU uses it to keep contention out of the steady-state fetch cost it derives from a
+// decode-miss fetch (decision 0655): a contended miss pays the wait once, not every execution.
+class BusWaitExtension : public tlm::tlm_extension<BusWaitExtension> {
+ public:
+  sc_core::sc_time wait = sc_core::SC_ZERO_TIME;
+
+  tlm::tlm_extension_base* clone() const override { return new BusWaitExtension(*this); }
+  void copy_from(const tlm::tlm_extension_base& other) override {
+    *this = static_cast<const BusWaitExtension&>(other);
+  }
+};
+
 // The master id of a payload, or kUnknownMaster if it carries no extension.
 inline std::uint32_t masterIdOf(const tlm::tlm_generic_payload& gp) {
   const AxiExtension* ext = nullptr;

@@ -23,8 +23,16 @@
 // - transport_dbg and DMI are forwarded with address translation. DMI latencies granted by a
 //   target get the router's uncontended single-beat cost (address phase + 1 beat) added, so an
 //   initiator charging the DMI latencies charges exactly what a one-beat b_transport would.
-//   DMI accesses bypass the router, so they are not counted in its statistics nor delayed by
-//   contention (docs/decisions/0401-bus-timing-and-arbitration.md).
+//   DMI accesses bypass the router (not counted in its statistics), so DMI is only handed out
+//   while it is exact: a master holds DMI to a target only while no *other* master occupies or
+//   waits for that target's channels
+//   (docs/decisions/0655-dmi-revoked-while-the-channel-is-shared.md):
+//   * the request of another master for a channel revokes (invalidate_direct_mem_ptr on the
+//     backward path) the DMI grants of every other master to the targets behind that channel;
+//   * a b_transport response carries the target's DMI hint only if the target's channels are
+//     free of other masters from the transaction's completion on, and get_direct_mem_ptr
+//     refuses while they are not (measured from the completion of the master's last
+//     transaction). Meanwhile the master uses b_transport, which is the exact model.
 
 #include <tlm_utils/multi_passthrough_initiator_socket.h>
 #include <tlm_utils/multi_passthrough_target_socket.h>
@@ -126,7 +134,15 @@ class AxiRouter : public sc_core::sc_module {
     MasterConfig config;
     BusStats stats;
     OutstandingWindow window;
-    AxiExtension own_extension;  // attached when a payload arrives without one
+    AxiExtension own_extension;         // attached when a payload arrives without one
+    std::uint64_t last_completion = 0;  // cycle its last transaction completed
+  };
+  // A DMI grant handed to a master: [lo, hi] in global addresses, behind `target`.
+  struct DmiGrant {
+    std::uint32_t master = 0;
+    std::size_t target = 0;
+    std::uint64_t lo = 0;
+    std::uint64_t hi = 0;
   };
   struct Target {
     std::string name;
@@ -153,6 +169,14 @@ class AxiRouter : public sc_core::sc_module {
   void invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::uint64 end);
 
   ChannelState& channelFor(bool write, std::size_t target);
+  std::size_t channelIndex(std::size_t target) const {
+    return config_.topology == BusTopology::kCrossbar ? target : 0;
+  }
+  // Whether the read and write channels of `target` are free of masters other than `master`
+  // from `cycle` on (nobody else occupies them later, nobody waits for them).
+  bool channelsFreeFor(std::uint32_t master, std::size_t target, std::uint64_t cycle) const;
+  // Revokes the DMI grants of masters other than `master` behind channel `index`.
+  void revokeDmiBehind(std::size_t index, std::uint32_t master);
   std::uint64_t readyCycle(const sc_core::sc_time& t) const;
   void waitForTurn(ChannelState& ch, Waiter& me, std::uint64_t ready);
   void trace(std::uint32_t master, const tlm::tlm_generic_payload& gp, std::uint64_t address,
@@ -167,6 +191,7 @@ class AxiRouter : public sc_core::sc_module {
   std::vector<Target> targets_;
   std::vector<std::unique_ptr<ChannelState>> read_channels_;
   std::vector<std::unique_ptr<ChannelState>> write_channels_;
+  std::vector<DmiGrant> dmi_grants_;
   std::ostream* trace_ = nullptr;
 };
 

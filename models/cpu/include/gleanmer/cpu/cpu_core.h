@@ -14,6 +14,12 @@
 //   instruction; with a connected Clint the run-ahead stops at the next mtimecmp crossing, so
 //   the cycle at which a timer interrupt is taken does not depend on the quantum or on DMI.
 //   WFI sleeps on an event (interrupt lines, timer crossing, stop request): no spinning.
+// - After a device access the CPU syncs at the end of the instruction, so that what the access
+//   started (an engine's bus traffic) runs before the CPU books later bus slots: the host order
+//   of bus requests is then the simulated order, whatever the quantum. The router revokes DMI
+//   while another master shares a channel (the CPU then uses b_transport), so DMI on/off gives
+//   the same cycles on the shared bus too
+//   (docs/decisions/0655-dmi-revoked-while-the-channel-is-shared.md).
 // - Stopping: on a sim-control exit (requestStop), a tohost write, max_cycles, max_seconds, a
 //   fatal CPU state or a debugger kill, the CPU syncs its local time and calls sc_stop(), so
 //   sc_time_stamp() is the exact simulated end time. If the firmware sleeps in WFI with nothing
@@ -38,6 +44,7 @@
 #include <utility>
 #include <vector>
 
+#include "gleanmer/bus/axi_extension.h"
 #include "gleanmer/bus/clock.h"
 #include "gleanmer/cpu/cpu_config.h"
 #include "gleanmer/cpu/elf_loader.h"
@@ -178,6 +185,7 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   std::uint64_t clint_generation_ = kNever;
   sc_core::sc_event wake_event_;
   bool asleep_ = false;
+  bool sync_after_device_ = false;  // a device access: sync at the end of the instruction
 
   StopReason stop_reason_ = StopReason::kNone;
   int exit_code_ = 0;
@@ -191,6 +199,7 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   bool ebreak_stop_ = false;
 
   tlm::tlm_generic_payload gp_;
+  bus::BusWaitExtension bus_wait_;  // attached to gp_: the router's wait for other masters
   std::uint64_t device_accesses_ = 0;
   std::uint64_t syncs_ = 0;
   mutable CpuStats stats_;

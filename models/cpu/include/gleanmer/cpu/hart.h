@@ -212,7 +212,7 @@ class Hart {
   // returns the slot used; nullptr if the fetch faulted (the trap was taken).
   const Slot* decodeAt(Slot* slot, std::uint32_t pc, bool honour_breakpoints);
   bool fetchWord(std::uint32_t addr, std::uint64_t issue, std::uint32_t& word,
-                 std::uint32_t& latency);
+                 std::uint32_t& latency, std::uint32_t& wait);
   void fillSlot(Slot& slot, const DecodedInsn& d, std::uint32_t fetch_latency) const;
   void invalidateSlots(std::uint32_t addr, unsigned size);
 

@@ -12,6 +12,7 @@ enum class AccessType : std::uint8_t { kFetch, kLoad, kStore };
 struct BusResult {
   bool ok = true;                    // false: bus error (DECERR/SLVERR) -> access-fault trap
   std::uint32_t latency_cycles = 0;  // CPU cycles the access took beyond the instruction's cost
+  std::uint32_t wait_cycles = 0;     // part of latency_cycles spent waiting for other masters
 };
 
 class MemoryInterface {
