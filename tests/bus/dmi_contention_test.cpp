@@ -39,7 +39,8 @@ class DmiUser : public sc_core::sc_module {
  public:
   tlm_utils::simple_initiator_socket<DmiUser> socket{"socket"};
   std::vector<Access> accesses;
-  std::vector<std::uint64_t> done;  // completion cycle of each access
+  std::vector<std::uint64_t> done;   // completion cycle of each access
+  std::vector<std::uint64_t> waits;  // cycles the router reported waiting (BusWaitExtension)
   bool use_dmi = true;
   unsigned dmi_accesses = 0;
   unsigned invalidations = 0;
@@ -81,7 +82,12 @@ class DmiUser : public sc_core::sc_module {
         gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
         sc_core::sc_time delay =
             at > sc_core::sc_time_stamp() ? at - sc_core::sc_time_stamp() : sc_core::SC_ZERO_TIME;
+        BusWaitExtension waited;
+        waited.wait = clock_.cycles(1000);  // overwritten by the router
+        gp.set_extension(&waited);
         socket->b_transport(gp, delay);
+        gp.clear_extension(&waited);
+        waits.push_back(clock_.cyclesIn(waited.wait));
         EXPECT_TRUE(gp.is_response_ok());
         previous = clock_.cyclesIn(sc_core::sc_time_stamp() + delay);
         if (use_dmi && gp.is_dmi_allowed()) {
@@ -166,6 +172,9 @@ TEST(DmiContention, DmiUserAndBusMasterOnASharedChannelCompleteAsWithTransportOn
   // The write at cycle 11 waits for the engine's burst (28) and then costs 1 + 1 + 1 cycles;
   // uncontended it would complete at 14.
   EXPECT_EQ(transport.user.done[2], 28u + 3u);
+  // The router reports that wait (BusWaitExtension), and none for uncontended accesses.
+  ASSERT_EQ(transport.user.waits.size(), 6u);
+  EXPECT_EQ(transport.user.waits, (std::vector<std::uint64_t>{0, 0, 28 - 11, 0, 0, 0}));
   EXPECT_EQ(with_dmi.user.done, transport.user.done);
   // DMI was used before and after the engine's burst, and revoked once for it.
   EXPECT_EQ(with_dmi.user.dmi_accesses, 4u);
