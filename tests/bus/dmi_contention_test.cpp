@@ -9,6 +9,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gleanmer/bus/axi_router.h"
@@ -42,6 +43,7 @@ class DmiUser : public sc_core::sc_module {
   std::vector<std::uint64_t> done;   // completion cycle of each access
   std::vector<std::uint64_t> waits;  // cycles the router reported waiting (BusWaitExtension)
   bool use_dmi = true;
+  bool book_dmi = true;  // book DMI accesses on the router (DmiBooking) before yielding
   unsigned dmi_accesses = 0;
   unsigned invalidations = 0;
 
@@ -57,7 +59,10 @@ class DmiUser : public sc_core::sc_module {
     for (const Access& a : accesses) {
       const std::uint64_t issue = std::max(a.cycle, previous);
       const sc_core::sc_time at = clock_.cycles(issue);
-      if (a.sync_before && at > sc_core::sc_time_stamp()) wait(at - sc_core::sc_time_stamp());
+      if (a.sync_before && at > sc_core::sc_time_stamp()) {
+        book();
+        wait(at - sc_core::sc_time_stamp());
+      }
       std::uint8_t data[4] = {1, 2, 3, 4};
       if (use_dmi && has_dmi_ && a.address >= dmi_.get_start_address() &&
           a.address + 4 <= dmi_.get_end_address() + 1) {
@@ -70,6 +75,7 @@ class DmiUser : public sc_core::sc_module {
         const sc_core::sc_time lat = a.write ? dmi_.get_write_latency() : dmi_.get_read_latency();
         previous = clock_.cyclesIn(at + lat);
         ++dmi_accesses;
+        (a.write ? last_write_ : last_read_) = std::make_pair(issue, a.address);
       } else {
         tlm::tlm_generic_payload& gp = gp_;
         gp.set_command(a.write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
@@ -82,6 +88,7 @@ class DmiUser : public sc_core::sc_module {
         gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
         sc_core::sc_time delay =
             at > sc_core::sc_time_stamp() ? at - sc_core::sc_time_stamp() : sc_core::SC_ZERO_TIME;
+        book();
         BusWaitExtension waited;
         waited.wait = clock_.cycles(1000);  // overwritten by the router
         gp.set_extension(&waited);
@@ -94,10 +101,28 @@ class DmiUser : public sc_core::sc_module {
           tlm::tlm_generic_payload req;
           req.set_command(gp.get_command());
           req.set_address(a.address);
+          DmiBookingExtension booking;
+          req.set_extension(&booking);
           has_dmi_ = socket->get_direct_mem_ptr(req, dmi_);
+          req.clear_extension(&booking);
+          if (has_dmi_ && book_dmi) {
+            booking_ = booking.booking;
+            master_ = booking.master;
+          }
         }
       }
       done.push_back(previous);
+    }
+  }
+
+  // Books the last DMI read and write on the router before this thread yields (as the CPU).
+  void book() {
+    if (booking_ == nullptr) return;
+    for (auto* last : {&last_read_, &last_write_}) {
+      if (last->first == kNone) continue;
+      booking_->bookDmiAccess(master_, last == &last_write_, last->second,
+                              clock_.cycles(last->first));
+      last->first = kNone;
     }
   }
 
@@ -112,6 +137,11 @@ class DmiUser : public sc_core::sc_module {
   tlm::tlm_generic_payload gp_;
   tlm::tlm_dmi dmi_;
   bool has_dmi_ = false;
+  static constexpr std::uint64_t kNone = ~std::uint64_t{0};
+  DmiBooking* booking_ = nullptr;
+  std::uint32_t master_ = 0;
+  std::pair<std::uint64_t, std::uint64_t> last_read_{kNone, 0};  // issue cycle, address
+  std::pair<std::uint64_t, std::uint64_t> last_write_{kNone, 0};
 };
 
 // One router (shared topology), two memories, the DMI user (master 0) and a bus master (1).
@@ -218,4 +248,33 @@ TEST(DmiContention, NoDmiWhileAnotherMasterHoldsTheChannel) {
   EXPECT_EQ(bus.user.done[4], 44u + 1u + 1u + kWriteLatency);
   EXPECT_EQ(bus.user.dmi_accesses, 2u);
   EXPECT_EQ(bus.router.masterStats(0).transactions, 3u);
+}
+
+TEST(DmiContention, BookedDmiAccessesDelayAnotherMasterAsTransportDoes) {
+  Clock clock("bus", 125e6);
+  SharedBus with_dmi("dmi", clock, true);
+  SharedBus transport("tlm", clock, false);
+  SharedBus unbooked("unbooked", clock, true);
+  unbooked.user.book_dmi = false;
+  for (SharedBus* b : {&with_dmi, &transport, &unbooked}) {
+    // The user runs ahead (no sync) through writes at cycles 4..20, then syncs at 30; the
+    // engine's burst, ready at cycle 8, reaches the router only then, and must wait for the
+    // user's last write (issued at 20, done at 23) as it does with b_transport.
+    b->user.accesses = {{0, false, kMemBase, false},      {4, true, kMemBase + 4, false},
+                        {8, true, kMemBase + 8, false},   {12, true, kMemBase + 12, false},
+                        {16, true, kMemBase + 16, false}, {20, true, kMemBase + 20, false},
+                        {30, false, kMemBase, true}};
+    b->engine.transfers = {burstWrite(8, kMem2Base, 64)};
+    b->engine.transfers[0].expect_done_cycle = 23 + 8 + 1 + kWriteLatency;
+  }
+  // Without booking, the DMI writes would not delay the engine.
+  unbooked.engine.transfers[0].expect_done_cycle = 8 + 8 + 1 + kWriteLatency;
+  sc_core::sc_start();
+  EXPECT_EQ(with_dmi.engine.check(), "");
+  EXPECT_EQ(transport.engine.check(), "");
+  EXPECT_EQ(unbooked.engine.check(), "");
+  EXPECT_EQ(with_dmi.user.done, transport.user.done);
+  // The five writes through DMI; the engine's request revoked it before the read at 30.
+  EXPECT_EQ(with_dmi.user.dmi_accesses, 5u);
+  EXPECT_EQ(with_dmi.user.invalidations, 1u);
 }

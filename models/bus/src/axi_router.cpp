@@ -364,12 +364,23 @@ bool AxiRouter::get_direct_mem_ptr(int port, tlm::tlm_generic_payload& gp, tlm::
     dmi.set_read_latency(dmi.get_read_latency() + bus);
     dmi.set_write_latency(dmi.get_write_latency() + bus);
     if (master_id < masters_.size()) {
-      const DmiGrant g{master_id, region->target, dmi.get_start_address(), dmi.get_end_address()};
-      const bool known =
-          std::any_of(dmi_grants_.begin(), dmi_grants_.end(), [&](const DmiGrant& d) {
-            return d.master == g.master && d.target == g.target && d.lo == g.lo && d.hi == g.hi;
-          });
-      if (!known) dmi_grants_.push_back(g);
+      const std::uint64_t period = clock_.period().value();
+      const DmiGrant g{master_id,
+                       region->target,
+                       dmi.get_start_address(),
+                       dmi.get_end_address(),
+                       (dmi.get_read_latency().value() + period - 1) / period,
+                       (dmi.get_write_latency().value() + period - 1) / period};
+      std::erase_if(dmi_grants_, [&](const DmiGrant& d) {
+        return d.master == g.master && d.target == g.target && d.lo == g.lo && d.hi == g.hi;
+      });
+      dmi_grants_.push_back(g);
+      DmiBookingExtension* booking = nullptr;
+      gp.get_extension(booking);
+      if (booking != nullptr) {
+        booking->booking = this;
+        booking->master = master_id;
+      }
     }
     return true;
   }
@@ -377,6 +388,20 @@ bool AxiRouter::get_direct_mem_ptr(int port, tlm::tlm_generic_payload& gp, tlm::
   dmi.set_end_address(region->end() - 1);
   dmi.allow_none();
   return false;
+}
+
+void AxiRouter::bookDmiAccess(std::uint32_t master, bool write, std::uint64_t address,
+                              const sc_time& issue) {
+  const Region* region = map_.decode(address, 1);
+  if (region == nullptr) return;
+  const auto grant = std::find_if(dmi_grants_.begin(), dmi_grants_.end(), [&](const DmiGrant& g) {
+    return g.master == master && g.target == region->target && address >= g.lo && address <= g.hi;
+  });
+  if (grant == dmi_grants_.end()) return;  // revoked meanwhile: nothing was done through it
+  const std::uint64_t ready = readyCycle(issue);
+  ChannelState& ch = channelFor(write, region->target);
+  ch.channel.occupyUntil(master, ready + (write ? grant->write_cycles : grant->read_cycles));
+  ch.arbiter->granted(master);
 }
 
 void AxiRouter::invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::uint64 end) {

@@ -74,6 +74,12 @@ void Channel::occupy(std::uint32_t master, std::uint64_t grant, std::uint64_t cy
   busy_cycles_ += cycles;
 }
 
+void Channel::occupyUntil(std::uint32_t master, std::uint64_t until) {
+  if (until_.size() <= master) until_.resize(static_cast<std::size_t>(master) + 1, 0);
+  if (until > until_[master]) until_[master] = until;
+  if (until > busy_until_) busy_until_ = until;
+}
+
 std::uint64_t OutstandingWindow::admit(std::uint64_t ready) {
   if (limit_ == 0) return ready;
   // Retire everything that has completed by `ready`.

@@ -181,7 +181,22 @@ void CpuCore::rebase() {
   }
 }
 
+void CpuCore::bookDmiAccesses() {
+  // Other masters only run while this thread waits, so booking the last DMI access of each
+  // direction before every wait is what the same accesses through b_transport would have left
+  // on the channels (decision 0655).
+  if (dmi_booking_ == nullptr) return;
+  std::uint64_t c = 0;
+  std::uint32_t a = 0;
+  for (const bool write : {false, true}) {
+    if (hart_->takeLastDmiAccess(write, c, a) && c >= base_cycle_) {
+      dmi_booking_->bookDmiAccess(dmi_master_, write, a, timeOf(c));
+    }
+  }
+}
+
 void CpuCore::syncTo(std::uint64_t cycle) {
+  bookDmiAccesses();
   const std::uint64_t target = psOf(cycle);
   const std::uint64_t now = sc_core::sc_time_stamp().value();
   if (target > now) {
@@ -505,8 +520,15 @@ void CpuCore::requestDmi(std::uint32_t addr, bool write) {
   tlm::tlm_generic_payload gp;
   gp.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
   gp.set_address(addr);
+  bus::DmiBookingExtension booking;  // the router says where to book DMI accesses
+  gp.set_extension(&booking);
   tlm::tlm_dmi dmi;
   const bool granted = socket->get_direct_mem_ptr(gp, dmi);
+  gp.clear_extension(&booking);
+  if (granted && booking.booking != nullptr) {
+    dmi_booking_ = booking.booking;
+    dmi_master_ = booking.master;
+  }
   const std::uint64_t lo = std::max<std::uint64_t>(dmi.get_start_address(), region->first);
   const std::uint64_t hi =
       std::min<std::uint64_t>(dmi.get_end_address(), region->first + region->second - 1);
@@ -539,6 +561,7 @@ void CpuCore::invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end) 
 BusResult CpuCore::transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned size,
                              std::uint32_t& value, std::uint64_t cycle, unsigned lanes) {
   const bool device = !isMemory(addr, size);
+  bookDmiAccesses();  // b_transport may wait: other masters must see them first
   if (device) {
     syncTo(cycle);
     ++device_accesses_;

@@ -33,6 +33,9 @@
 //     free of other masters from the transaction's completion on, and get_direct_mem_ptr
 //     refuses while they are not (measured from the completion of the master's last
 //     transaction). Meanwhile the master uses b_transport, which is the exact model.
+//   * a DMI user books its last DMI read and write before it yields (DmiBooking, handed out
+//     with the grant in a DmiBookingExtension): other masters then wait for them as for the
+//     same transactions through b_transport.
 
 #include <tlm_utils/multi_passthrough_initiator_socket.h>
 #include <tlm_utils/multi_passthrough_target_socket.h>
@@ -82,7 +85,7 @@ struct BusStats {
   std::uint64_t burst_errors = 0;   // malformed AXI attributes
 };
 
-class AxiRouter : public sc_core::sc_module {
+class AxiRouter : public sc_core::sc_module, public DmiBooking {
  public:
   tlm_utils::multi_passthrough_target_socket<AxiRouter> target_socket;        // masters bind here
   tlm_utils::multi_passthrough_initiator_socket<AxiRouter> initiator_socket;  // to targets
@@ -129,6 +132,12 @@ class AxiRouter : public sc_core::sc_module {
   // Prints the per-master and per-target statistics as a table.
   void printStats(std::ostream& os) const;
 
+  // DmiBooking: a master's DMI access at `address` issued at `issue` occupies its channel until
+  // ready + the granted DMI latency, as the same access through b_transport would (uncontended,
+  // which it is while the master holds DMI). Not counted in the statistics.
+  void bookDmiAccess(std::uint32_t master, bool write, std::uint64_t address,
+                     const sc_core::sc_time& issue) override;
+
  private:
   struct Master {
     MasterConfig config;
@@ -143,6 +152,8 @@ class AxiRouter : public sc_core::sc_module {
     std::size_t target = 0;
     std::uint64_t lo = 0;
     std::uint64_t hi = 0;
+    std::uint64_t read_cycles = 0;  // granted DMI latencies (bus cycles, router cost included)
+    std::uint64_t write_cycles = 0;
   };
   struct Target {
     std::string name;

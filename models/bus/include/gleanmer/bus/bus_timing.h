@@ -72,6 +72,10 @@ class Channel {
   }
   // `master` occupies the channel for `cycles` from `grant`.
   void occupy(std::uint32_t master, std::uint64_t grant, std::uint64_t cycles);
+  // `master` occupied the channel until `until` without the router seeing the transactions
+  // (DMI accesses booked afterwards, decision 0655): other masters wait for it, the channel's
+  // busy cycles do not count it.
+  void occupyUntil(std::uint32_t master, std::uint64_t until);
   std::uint64_t busyCycles() const { return busy_cycles_; }
 
  private:

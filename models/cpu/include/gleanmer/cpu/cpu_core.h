@@ -18,7 +18,8 @@
 //   started (an engine's bus traffic) runs before the CPU books later bus slots: the host order
 //   of bus requests is then the simulated order, whatever the quantum. The router revokes DMI
 //   while another master shares a channel (the CPU then uses b_transport), so DMI on/off gives
-//   the same cycles on the shared bus too
+//   the same cycles on the shared bus too; the CPU books its last DMI accesses on the router
+//   before every wait, so other masters wait for them as for transactions
 //   (docs/decisions/0655-dmi-revoked-while-the-channel-is-shared.md).
 // - Stopping: on a sim-control exit (requestStop), a tohost write, max_cycles, max_seconds, a
 //   fatal CPU state or a debugger kill, the CPU syncs its local time and calls sc_stop(), so
@@ -128,6 +129,7 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   void refreshTimer();
   void refreshSyncPoint();
   void syncTo(std::uint64_t cycle);
+  void bookDmiAccesses();
   void rebase();
   std::uint64_t limitCycle();
   void updateInterruptLines();
@@ -199,7 +201,9 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   bool ebreak_stop_ = false;
 
   tlm::tlm_generic_payload gp_;
-  bus::BusWaitExtension bus_wait_;  // attached to gp_: the router's wait for other masters
+  bus::BusWaitExtension bus_wait_;          // attached to gp_: the router's wait for other masters
+  bus::DmiBooking* dmi_booking_ = nullptr;  // where DMI accesses are booked (from the grant)
+  std::uint32_t dmi_master_ = 0;
   std::uint64_t device_accesses_ = 0;
   std::uint64_t syncs_ = 0;
   mutable CpuStats stats_;

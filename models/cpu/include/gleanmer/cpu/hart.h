@@ -143,6 +143,9 @@ class Hart {
   void invalidateDmi(std::uint64_t start, std::uint64_t end);
   void clearDmi();
   std::size_t dmiRegionCount() const { return dmi_.size(); }
+  // The issue cycle and address of the last DMI read (write) since the previous call; false if
+  // there was none. The SystemC shell books it on the bus before it yields (decision 0655).
+  bool takeLastDmiAccess(bool write, std::uint64_t& cycle, std::uint32_t& addr);
   // Forgets decoded instructions overlapping [addr, addr + len) (external writes into code).
   void invalidateCode(std::uint32_t addr, std::uint64_t len);
   void flushCodeCache();
@@ -254,8 +257,13 @@ class Hart {
   std::uint64_t limit_ = 0;
   std::uint64_t user_limit_ = 0;
   std::array<std::uint64_t, kInstrClassCount> counts_{};
-  FastWindow rd_;                            // loads
-  FastWindow wr_;                            // stores
+  FastWindow rd_;  // loads
+  FastWindow wr_;  // stores
+  static constexpr std::uint64_t kNoDmiAccess = ~std::uint64_t{0};
+  std::uint64_t dmi_rd_cycle_ = kNoDmiAccess;  // last DMI read/fetch (issue cycle), see
+  std::uint64_t dmi_wr_cycle_ = kNoDmiAccess;  // takeLastDmiAccess
+  std::uint32_t dmi_rd_addr_ = 0;
+  std::uint32_t dmi_wr_addr_ = 0;
   std::uint32_t tohost_word_ = 0xFFFFFFFFu;  // never matches an aligned address when unset
   std::unique_ptr<CodePage*[], void (*)(CodePage**)> page_table_;
   std::unique_ptr<CodePage> uncached_page_;  // all kNotDecoded, never written
