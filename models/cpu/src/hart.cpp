@@ -208,8 +208,7 @@ void Hart::enterTrap(std::uint32_t cause_value, std::uint32_t tval, std::uint32_
       type t;                                                                                      \
       std::memcpy(&t, rd_.host + off, (kBytes));                                                   \
       v = static_cast<std::uint32_t>(t);                                                           \
-      dmi_rd_cycle_ = cycles;                                                                      \
-      dmi_rd_addr_ = addr;                                                                         \
+      last_dmi_read_.note(cycles, addr);                                                           \
       cycles += rd_.stall;                                                                         \
       stall_cycles_ += rd_.stall;                                                                  \
     } else {                                                                                       \
@@ -234,8 +233,7 @@ void Hart::enterTrap(std::uint32_t cause_value, std::uint32_t tval, std::uint32_
         [[likely]] {                                                                             \
       const type t = static_cast<type>(v);                                                       \
       std::memcpy(wr_.host + off, &t, (kBytes));                                                 \
-      dmi_wr_cycle_ = cycles;                                                                    \
-      dmi_wr_addr_ = addr;                                                                       \
+      last_dmi_write_.note(cycles, addr);                                                        \
       cycles += wr_.stall;                                                                       \
       stall_cycles_ += wr_.stall;                                                                \
       if (page_table_[addr >> kPageShift] != nullptr) [[unlikely]]                               \
@@ -546,8 +544,7 @@ bool Hart::fetchWord(std::uint32_t addr, std::uint64_t issue, std::uint32_t& wor
   if (const DmiRegion* r = findDmi(addr, 4, false)) {
     std::memcpy(&word, r->host + (addr - r->base), 4);
     latency = r->read_latency_cycles;
-    dmi_rd_cycle_ = issue;
-    dmi_rd_addr_ = addr;
+    last_dmi_read_.note(issue, addr);
   } else {
     word = 0;
     const BusResult b = bus_.read(addr, 4, word, AccessType::kFetch, issue);
@@ -734,8 +731,7 @@ Hart::MemStatus Hart::loadSlow(std::uint32_t addr, unsigned size, std::uint32_t&
     value = 0;
     std::memcpy(&value, r->host + (addr - r->base), size);
     stall = r->read_latency_cycles;
-    dmi_rd_cycle_ = issue;
-    dmi_rd_addr_ = addr;
+    last_dmi_read_.note(issue, addr);
   } else {
     value = 0;
     const BusResult b = bus_.read(addr, size, value, AccessType::kLoad, issue);
@@ -764,8 +760,7 @@ Hart::MemStatus Hart::storeSlow(std::uint32_t addr, unsigned size, std::uint32_t
     if (!pmp_active_) refreshFastWindow(wr_, *r, true);
     std::memcpy(r->host + (addr - r->base), &value, size);
     stall = r->write_latency_cycles;
-    dmi_wr_cycle_ = issue;
-    dmi_wr_addr_ = addr;
+    last_dmi_write_.note(issue, addr);
   } else {
     const BusResult b = bus_.write(addr, size, value, issue);
     stall = b.latency_cycles;
@@ -847,8 +842,7 @@ bool Hart::loadPiece(std::uint32_t addr, unsigned n, std::uint32_t& value, std::
   if (const DmiRegion* r = findDmi(addr, n, false)) {
     std::memcpy(&value, r->host + (addr - r->base), n);
     latency = r->read_latency_cycles;
-    dmi_rd_cycle_ = issue;
-    dmi_rd_addr_ = addr;
+    last_dmi_read_.note(issue, addr);
     return true;
   }
   const unsigned lane = addr & 3u;
@@ -872,8 +866,7 @@ bool Hart::storePiece(std::uint32_t addr, unsigned n, std::uint32_t value, std::
   if (const DmiRegion* r = findDmi(addr, n, true)) {
     std::memcpy(r->host + (addr - r->base), &value, n);
     latency = r->write_latency_cycles;
-    dmi_wr_cycle_ = issue;
-    dmi_wr_addr_ = addr;
+    last_dmi_write_.note(issue, addr);
   } else {
     const unsigned lane = addr & 3u;
     const std::uint32_t bytes = value & ((1u << (8u * n)) - 1u);
@@ -1015,11 +1008,11 @@ void Hart::invalidateDmi(std::uint64_t start, std::uint64_t end) {
 }
 
 bool Hart::takeLastDmiAccess(bool write, std::uint64_t& cycle, std::uint32_t& addr) {
-  std::uint64_t& c = write ? dmi_wr_cycle_ : dmi_rd_cycle_;
-  if (c == kNoDmiAccess) return false;
-  cycle = c;
-  addr = write ? dmi_wr_addr_ : dmi_rd_addr_;
-  c = kNoDmiAccess;
+  LastDmiAccess& last = write ? last_dmi_write_ : last_dmi_read_;
+  if (last.cycle == LastDmiAccess::kNone) return false;
+  cycle = last.cycle;
+  addr = last.addr;
+  last.cycle = LastDmiAccess::kNone;
   return true;
 }
 

@@ -247,9 +247,9 @@ template <bool kPixelRays>
     // (one vector test); otherwise each point looks its slab up, trying the last index first.
     Lanes4 len2;
     Mask4 idx;
-    const Mask4 in_last = (z <= splat4(upper[last_idx])) &
-                          (last_idx == 0 ? Mask4{-1, -1, -1, -1}
-                                         : (z > splat4(upper[last_idx > 0 ? last_idx - 1 : 0])));
+    const Mask4 in_last =
+        (z <= splat4(upper[last_idx])) &
+        (last_idx == 0 ? Mask4{-1, -1, -1, -1} : (z > splat4(upper[last_idx - 1])));
     if (allLanes(in_last)) {
       const float max_len = length[last_idx];
       len2 = splat4(max_len * max_len);

@@ -259,11 +259,18 @@ class Hart {
   std::array<std::uint64_t, kInstrClassCount> counts_{};
   FastWindow rd_;  // loads
   FastWindow wr_;  // stores
-  static constexpr std::uint64_t kNoDmiAccess = ~std::uint64_t{0};
-  std::uint64_t dmi_rd_cycle_ = kNoDmiAccess;  // last DMI read/fetch (issue cycle), see
-  std::uint64_t dmi_wr_cycle_ = kNoDmiAccess;  // takeLastDmiAccess
-  std::uint32_t dmi_rd_addr_ = 0;
-  std::uint32_t dmi_wr_addr_ = 0;
+  // The issue cycle and address of the last DMI access of one direction (takeLastDmiAccess).
+  struct LastDmiAccess {
+    static constexpr std::uint64_t kNone = ~std::uint64_t{0};
+    std::uint64_t cycle = kNone;
+    std::uint32_t addr = 0;
+    void note(std::uint64_t c, std::uint32_t a) {
+      cycle = c;
+      addr = a;
+    }
+  };
+  LastDmiAccess last_dmi_read_;              // loads and fetches
+  LastDmiAccess last_dmi_write_;             // stores
   std::uint32_t tohost_word_ = 0xFFFFFFFFu;  // never matches an aligned address when unset
   std::unique_ptr<CodePage*[], void (*)(CodePage**)> page_table_;
   std::unique_ptr<CodePage> uncached_page_;  // all kNotDecoded, never written
