@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(gleanmer_vp VERSION 0.1.0 LANGUAGES C CXX)
 
 # Gleanmer VP: a cycle-approximate SystemC/TLM-2.0 virtual prototype of the Gleanmer SoC.
-# See ../shared/DESIGN.md (copied in spirit into docs/architecture.md) for the layout.
+# See docs/architecture.md "Layout" for the layout.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -1,5 +1,4 @@
 # Third-party dependencies, all from Debian packages (installed by scripts/setup).
-# Recipes verified in ../shared/specs/toolchain.md.
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)

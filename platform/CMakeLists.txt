@@ -1,5 +1,5 @@
 # platform: the SoC top, the parameter registry / JSON config, and the gleanmer-vp CLI
-# (DESIGN.md sections 1, 3, 7).
+# (docs/architecture.md "Layout", "SoC platform" and "Entry points").
 add_library(gleanmer_platform
   src/config.cpp
   src/parameters.cpp

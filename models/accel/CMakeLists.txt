@@ -1,5 +1,5 @@
-# gleanmer_accel: the accelerator (DESIGN.md section 4): the register block at
-# GLEANMER_ACCEL_BASE (top page + one page per engine), the engine framework (Engine base with
+# gleanmer_accel: the accelerator (docs/architecture.md "Accelerator engines"): the register block
+# at GLEANMER_ACCEL_BASE (top page + one page per engine), the engine framework (Engine base with
 # its register page, clock domain and busy/stall accounting; StreamFifo between engines), the
 # engines (depth decoder, SS, SF, FGBG, fusion, Gaussian management = R-tree engine + Gaussian
 # cache over AXI, regression; docs/accelerator.md), their kernel-free cost models

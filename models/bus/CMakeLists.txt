@@ -1,4 +1,4 @@
-# models/bus (DESIGN.md section 3).
+# models/bus (docs/architecture.md "SoC platform").
 # gleanmer_bus_core (kernel-free, no SystemC): AXI burst arithmetic (beats, strobes, 4 KB and
 #   256-beat splits) and the bus timing arithmetic (cost, arbitration, busy-until, outstanding,
 #   address map), FIFO occupancy statistics. Tested without the SystemC kernel.

@@ -1,4 +1,4 @@
-# gleanmer_cache: Gaussian cache model and the simulated-memory storage policy (docs/briefs/cache.md).
+# gleanmer_cache: Gaussian cache model and the simulated-memory storage policy (docs/cache.md).
 # Kernel-free C++20 (no SystemC): GaussianCache, BackingMemory + HostBackingMemory, CachedStorage
 # (a gmmap ByteStorage policy) and the golden templates instantiated for it. docs/cache.md.
 add_library(gleanmer_cache

@@ -1,4 +1,4 @@
-# models/cpu: the RV32IMC ISS (DESIGN.md sections 1 and 3).
+# models/cpu: the RV32IMC ISS (docs/architecture.md "Layout" and "SoC platform").
 #   gleanmer_cpu_core (gleanmer::cpu_core): the instruction-set simulator core (Hart), decoder,
 #                      ELF loader, plain C++ memory and the GDB remote protocol stub; no SystemC
 #                      (kernel-free tests and benchmarks use it).

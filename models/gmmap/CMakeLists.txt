@@ -1,5 +1,5 @@
-# gleanmer_gmmap: the golden GMMap model. Plain C++20 + Eigen, no SystemC (DESIGN.md section 2).
-# docs/gmmap.md describes the model; headers are in include/gleanmer/gmmap/.
+# gleanmer_gmmap: the golden GMMap model. Plain C++20 + Eigen, no SystemC (docs/architecture.md
+# "Golden model"). docs/gmmap.md describes the model; headers are in include/gleanmer/gmmap/.
 add_library(gleanmer_gmmap
   src/params.cpp
   src/slab_table.cpp
@@ -20,7 +20,7 @@ add_library(gleanmer_gmmap
 target_include_directories(gleanmer_gmmap PUBLIC include)
 target_link_libraries(gleanmer_gmmap PUBLIC Eigen3::Eigen PRIVATE gleanmer_warnings)
 # Bit-exact float semantics for the library and for every user that instantiates its templated
-# kernels (the VP): no FMA contraction, no fast-math (docs/decisions/0201).
+# kernels (the VP): no FMA contraction, no fast-math (docs/decisions/0005).
 target_compile_options(gleanmer_gmmap PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off -fno-fast-math>)
 # errno is never read: sqrt/exp need no error path (values are the same IEEE results).
 target_compile_options(gleanmer_gmmap PRIVATE -fno-math-errno)

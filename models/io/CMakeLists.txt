@@ -1,6 +1,6 @@
-# gleanmer_io: external IO (DESIGN.md section 3): the console and sim-control pages, the stream
-# pages (depth input, pose mailbox, query input/output) with their FIFOs, and the host side
-# testbench HostLink that streams a scenarios::FrameSource into the SoC at the link bandwidth.
+# gleanmer_io: external IO (docs/architecture.md "SoC platform"): the console and sim-control pages,
+# the stream pages (depth input, pose mailbox, query input/output) with their FIFOs, and the host
+# side testbench HostLink that streams a scenarios::FrameSource into the SoC at the link bandwidth.
 # LinkTiming is kernel-free: its own library (gleanmer::io_core), so that its tests link without
 # SystemC (a SystemC library in a test without sc_main fails to link in sanitizer builds).
 add_library(gleanmer_io_core src/link_timing.cpp)

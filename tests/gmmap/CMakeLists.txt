@@ -8,7 +8,7 @@ gleanmer_add_gtest(test_gmmap_units
     map_test.cpp
     ss_golden_test.cpp
   LIBS gleanmer::gmmap)
-# The query workloads (owned by the scenario-realism work, docs/briefs/realism.md).
+# The query workloads (docs/gmmap.md section 7, decision 0024).
 gleanmer_add_gtest(test_gmmap_query_workload SOURCES query_workload_test.cpp LIBS gleanmer::gmmap)
 
 # gleanmer-ref end to end (the tool is defined before tests/ in the top-level CMakeLists.txt).

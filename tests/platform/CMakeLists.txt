@@ -74,7 +74,7 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
       GLEANMER_VP="$<TARGET_FILE:gleanmer-vp>"
       GLEANMER_GLB_STREAM_ELF="${CMAKE_CURRENT_BINARY_DIR}/glb_stream.elf")
     add_dependencies(test_platform_contention gleanmer-vp platform_test_firmware)
-    # cpu.misaligned (decision 0307): split completes misaligned accesses, trap (default) traps.
+    # cpu.misaligned (decision 0031): split completes misaligned accesses, trap (default) traps.
     set(misaligned ${CMAKE_CURRENT_BINARY_DIR}/misaligned.elf)
     gleanmer_cli_test(MisalignedSplitCompletes 0 "firmware exit code 0"
       run --set cpu.misaligned=split --elf ${misaligned})
@@ -135,7 +135,7 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
       endif()
       # DMI on/off and the quantum on the default shared bus, where the CPU's SRAM traffic and
       # the Gaussian management engine's write-back bursts share the channels (the router
-      # revokes DMI while the engine uses them, decision 0655); and with one channel pair per
+      # revokes DMI while the engine uses them, decision 0049); and with one channel pair per
       # target. SameCyclesAcrossQuanta adds a quantum of 100000 cycles (DMI on).
       add_test(NAME platform.cli.SameCyclesWithAndWithoutDmi.scenario
         COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp> "-DARGS=--scenario;room;--frames;2"
@@ -173,7 +173,7 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
 endif()
 
 # The standard RISC-V ISA tests (riscv-software-src/riscv-tests, "p" environment), run with
-# `gleanmer-vp run --memory 0x80000000:64K --elf` (decision 0404). They are not in the
+# `gleanmer-vp run --memory 0x80000000:64K --elf` (decision 0036). They are not in the
 # repository: configure with -DGLEANMER_RISCV_TESTS_DIR=<checkout with env/ populated> to build
 # rv32ui, rv32um (-march=rv32im), rv32uc (rv32imc) and rv32mi and register one ctest each
 # (label riscv-tests; the test's exit code is its failing TESTNUM, 0 = pass).
@@ -202,7 +202,7 @@ if(GLEANMER_RISCV_TESTS_DIR AND GLEANMER_RV_GCC AND TARGET gleanmer_cpu)
                 -T ${rvt}/env/p/link.ld ${src} -o ${elf}
         DEPENDS ${src} COMMENT "riscv-tests: ${suite}-p-${name}")
       list(APPEND rvt_elfs ${elf})
-      # ma_data expects misaligned accesses to complete (cpu.misaligned=split, decision 0307);
+      # ma_data expects misaligned accesses to complete (cpu.misaligned=split, decision 0031);
       # ma_addr expects them to trap (the default).
       set(extra)
       if(name STREQUAL "ma_data")

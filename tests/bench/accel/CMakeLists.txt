@@ -1,4 +1,4 @@
-# Simulation speed of the accelerator engines through the full VP (issue 6): room 640x480 frames
+# Simulation speed of the accelerator engines through the full VP: room 640x480 frames
 # per host second vs the golden model's host time per frame in the same process, and query
 # coordinates per host second. One SystemC run per process: the smoke test runs the small case.
 if(TARGET gleanmer_firmware)
