@@ -10,6 +10,11 @@ add_library(gleanmer_cpu_core
   src/flat_memory.cpp
   src/gdb_server.cpp
   src/hart.cpp
+  src/hart_csr.cpp
+  src/hart_decode_cache.cpp
+  src/hart_execute.cpp
+  src/hart_memory.cpp
+  src/hart_pmp.cpp
 )
 target_include_directories(gleanmer_cpu_core PUBLIC include)
 target_link_libraries(gleanmer_cpu_core PRIVATE gleanmer_warnings)

@@ -9,7 +9,7 @@
 // are served inline. The cache entry of an address is invalidated by every store the hart makes
 // to it (so self-modifying code works even without fence.i), by fence.i (whole cache) and by
 // invalidateCode() (debugger and other masters). Traps, CSRs, devices and decoding are out of
-// line.
+// line. The member functions are defined by concern in models/cpu/src/hart*.cpp.
 //
 // Precise traps: an instruction that traps does not retire and changes no register or memory.
 
@@ -217,7 +217,7 @@ class Hart {
   bool fetchWord(std::uint32_t addr, std::uint64_t issue, std::uint32_t& word,
                  std::uint32_t& latency, std::uint32_t& wait);
   void fillSlot(Slot& slot, const DecodedInsn& d, std::uint32_t fetch_latency) const;
-  void invalidateSlots(std::uint32_t addr, unsigned size);
+  void invalidateSlots(std::uint32_t addr, unsigned size);  // inline: src/hart_private.h
 
   MemStatus loadSplit(std::uint32_t addr, unsigned size, std::uint32_t& value,
                       std::uint32_t& stall);
