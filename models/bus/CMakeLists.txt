@@ -2,9 +2,11 @@
 # gleanmer_bus_core (kernel-free, no SystemC): AXI burst arithmetic (beats, strobes, 4 KB and
 #   256-beat splits) and the bus timing arithmetic (cost, arbitration, busy-until, outstanding,
 #   address map), FIFO occupancy statistics. Tested without the SystemC kernel.
+#   The DMI booking ledger (grants, revocation, booking; docs/dmi-booking.md) is here too.
 add_library(gleanmer_bus_core
   src/burst.cpp
   src/bus_timing.cpp
+  src/dmi_booking_ledger.cpp
   src/fifo_occupancy.cpp
 )
 target_include_directories(gleanmer_bus_core PUBLIC include)

@@ -249,7 +249,7 @@ TEST_P(CpuCoreMisalignedTohost, SelfCheckPassesOnlyWhenSplit) {
 INSTANTIATE_TEST_SUITE_P(Modes, CpuCoreMisalignedTohost,
                          ::testing::Values(MisalignedMode::kSplit, MisalignedMode::kTrap),
                          [](const auto& param_info) {
-                           return std::string(misalignedModeName(param_info.param));
+                           return param_info.param == MisalignedMode::kSplit ? "split" : "trap";
                          });
 
 TEST(CpuCore, MaxCyclesStopsAnInfiniteLoop) {

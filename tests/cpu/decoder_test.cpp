@@ -66,7 +66,7 @@ TEST(Decoder, CompressedExpandsToItsBaseEquivalent) {
     const DecodedInsn c = decode(p.compressed);
     const DecodedInsn e = decode(p.expanded);
     ASSERT_NE(e.op, Op::kIllegal);
-    EXPECT_EQ(c.op, e.op) << opName(c.op) << " vs " << opName(e.op);
+    EXPECT_EQ(c.op, e.op) << static_cast<int>(c.op) << " vs " << static_cast<int>(e.op);
     EXPECT_EQ(c.rd, e.rd);
     EXPECT_EQ(c.rs1, e.rs1);
     if (c.op != Op::kAddi && c.op != Op::kLw && c.op != Op::kLui && c.op != Op::kJal &&
@@ -106,7 +106,7 @@ TEST(Decoder, ReservedCompressedEncodingsAreIllegal) {
   };
   for (const std::uint16_t h : kIllegal) {
     const DecodedInsn d = decode(h);
-    EXPECT_EQ(d.op, Op::kIllegal) << std::hex << h << " decoded as " << opName(d.op);
+    EXPECT_EQ(d.op, Op::kIllegal) << std::hex << h << " decoded as " << static_cast<int>(d.op);
     EXPECT_EQ(d.len, 2);
     EXPECT_EQ(d.raw, h);
   }
@@ -148,7 +148,7 @@ TEST(Decoder, IllegalBaseEncodings) {
   };
   for (const std::uint32_t w : kIllegal) {
     const DecodedInsn d = decode(w);
-    EXPECT_EQ(d.op, Op::kIllegal) << std::hex << w << " decoded as " << opName(d.op);
+    EXPECT_EQ(d.op, Op::kIllegal) << std::hex << w << " decoded as " << static_cast<int>(d.op);
     EXPECT_EQ(d.len, 4);
     EXPECT_EQ(d.raw, w);
   }
@@ -181,7 +181,7 @@ TEST(Decoder, BaseEncodingsAndImmediates) {
   };
   for (const Case& c : cases) {
     const DecodedInsn d = decode(c.word);
-    EXPECT_EQ(d.op, c.op) << std::hex << c.word << " -> " << opName(d.op);
+    EXPECT_EQ(d.op, c.op) << std::hex << c.word << " -> " << static_cast<int>(d.op);
     EXPECT_EQ(d.rd, c.rd) << std::hex << c.word;
     EXPECT_EQ(d.rs1, c.rs1) << std::hex << c.word;
     if (c.op == Op::kMul || c.op == Op::kRemu) {

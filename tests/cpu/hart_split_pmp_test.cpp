@@ -472,7 +472,6 @@ TEST(PmpConfig, ValidateRejectsOutOfRange) {
   EXPECT_EQ(parseMisalignedMode("split"), MisalignedMode::kSplit);
   EXPECT_EQ(parseMisalignedMode("trap"), MisalignedMode::kTrap);
   EXPECT_THROW(parseMisalignedMode("emulate"), std::invalid_argument);
-  EXPECT_STREQ(misalignedModeName(MisalignedMode::kSplit), "split");
 }
 
 }  // namespace

@@ -26,7 +26,10 @@ AxiRouter::AxiRouter(sc_core::sc_module_name name, const Clock& clock, const Rou
       initiator_socket("initiator_socket"),
       clock_(clock),
       config_(config),
-      bursts_(config.width_bytes) {
+      bursts_(config.width_bytes),
+      dmi_ledger_([this](std::uint32_t master, std::uint64_t lo, std::uint64_t hi) {
+        target_socket[static_cast<int>(master)]->invalidate_direct_mem_ptr(lo, hi);
+      }) {
   target_socket.register_b_transport(this, &AxiRouter::b_transport);
   target_socket.register_transport_dbg(this, &AxiRouter::transport_dbg);
   target_socket.register_get_direct_mem_ptr(this, &AxiRouter::get_direct_mem_ptr);
@@ -84,19 +87,6 @@ bool AxiRouter::channelsFreeFor(std::uint32_t master, std::size_t target,
   return true;
 }
 
-void AxiRouter::revokeDmiBehind(std::size_t index, std::uint32_t master) {
-  if (dmi_grants_.empty()) return;
-  std::vector<DmiGrant> revoked;
-  std::erase_if(dmi_grants_, [&](const DmiGrant& g) {
-    if (g.master == master || channelIndex(g.target) != index) return false;
-    revoked.push_back(g);
-    return true;
-  });
-  for (const DmiGrant& g : revoked) {
-    target_socket[static_cast<int>(g.master)]->invalidate_direct_mem_ptr(g.lo, g.hi);
-  }
-}
-
 std::uint64_t AxiRouter::readChannelBusyCycles(std::size_t target) const {
   const std::size_t i = config_.topology == BusTopology::kCrossbar ? target : 0;
   return i < read_channels_.size() && read_channels_[i] ? read_channels_[i]->channel.busyCycles()
@@ -134,108 +124,132 @@ void AxiRouter::waitForTurn(ChannelState& ch, Waiter& me, std::uint64_t ready) {
     wait(ch.turn);
 }
 
+// b_transport in four steps: decode (region and AXI bursts), arbitrate (outstanding window,
+// DMI revocation, channel grant), forward (to the target at its data phase) and book (channel
+// occupancy, DMI hint, statistics).
 void AxiRouter::b_transport(int port, tlm::tlm_generic_payload& gp, sc_time& delay) {
   Master& master = masters_.at(static_cast<std::size_t>(port));
-  const auto master_id = static_cast<std::uint32_t>(port);
+  master.stats.transactions++;
+  Transaction t;
+  t.master_id = static_cast<std::uint32_t>(port);
+  if (!decode(master, gp, delay, t)) return;
+  arbitrate(master, gp, delay, t);
+  forward(master, gp, t);
+  book(master, gp, delay, t);
+}
+
+bool AxiRouter::decode(Master& master, tlm::tlm_generic_payload& gp, sc_time& delay,
+                       Transaction& t) {
+  t.address = gp.get_address();
+  t.length = gp.get_data_length();
+  t.ready0 = readyCycle(sc_time_stamp() + delay);
+  t.region = map_.decode(t.address, t.length);
+  if (t.region == nullptr) {
+    // The interconnect's default slave answers DECERR.
+    answerError(gp, delay, t, tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    master.stats.decode_errors++;
+    return false;
+  }
+  gp.get_extension(t.ext);
+  t.burst = burstOf(gp, t.ext);
+  if (!bursts_.check(t.burst).empty()) {
+    answerError(gp, delay, t, tlm::TLM_BURST_ERROR_RESPONSE);
+    master.stats.burst_errors++;
+    return false;
+  }
+  // Fast path: a transfer inside one 4 KB page and <= 256 beats is a single AXI burst.
+  t.num_bursts = 1;
+  t.beats = t.burst.beats;
+  const bool single =
+      t.burst.type != BurstType::kIncr ||
+      (t.burst.beats <= kAxiMaxBeats &&
+       t.address / kAxiPageBytes ==
+           (t.address + std::max<std::uint64_t>(t.length, 1) - 1) / kAxiPageBytes);
+  if (!single) {
+    const std::vector<Burst> parts = bursts_.split(t.burst);
+    t.num_bursts = parts.size();
+    t.beats = 0;
+    for (const Burst& b : parts)
+      t.beats += b.beats;
+  }
+  t.bus_cycles = t.num_bursts * config_.address_phase_cycles + t.beats;
+  return true;
+}
+
+void AxiRouter::answerError(tlm::tlm_generic_payload& gp, sc_time& delay, const Transaction& t,
+                            tlm::tlm_response_status status) {
+  // Errors are answered after the address phase.
+  const std::uint64_t done = t.ready0 + config_.address_phase_cycles;
+  delay = clock_.cycles(done) - sc_time_stamp();
+  gp.set_response_status(status);
+  trace(t.master_id, gp, t.address, 0, 0, t.ready0, t.ready0, config_.address_phase_cycles);
+}
+
+Burst AxiRouter::burstOf(const tlm::tlm_generic_payload& gp, const AxiExtension* ext) const {
   const std::uint64_t address = gp.get_address();
   const std::uint64_t length = gp.get_data_length();
-  master.stats.transactions++;
-
-  const std::uint64_t ready0 = readyCycle(sc_time_stamp() + delay);
-  const Region* region = map_.decode(address, length);
-  if (region == nullptr) {
-    // The interconnect's default slave answers DECERR after the address phase.
-    const std::uint64_t done = ready0 + config_.address_phase_cycles;
-    delay = clock_.cycles(done) - sc_time_stamp();
-    gp.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
-    master.stats.decode_errors++;
-    trace(master_id, gp, address, 0, 0, ready0, ready0, config_.address_phase_cycles);
-    return;
-  }
-
-  // The AXI bursts of this transaction.
-  AxiExtension* ext = nullptr;
-  gp.get_extension(ext);
   Burst burst;
-  if (ext == nullptr || ext->burst == BurstType::kIncr) {
-    const std::uint32_t size = ext != nullptr && ext->size != 0 ? ext->size : config_.width_bytes;
-    if (ext == nullptr && gp.get_streaming_width() < length) {
-      // TLM streaming (same address repeated) is an AXI FIXED burst of streaming-width beats.
-      burst.address = address;
-      burst.beat_bytes = gp.get_streaming_width();
-      burst.beats = gp.get_streaming_width() == 0
-                        ? 0
-                        : static_cast<std::uint32_t>(length / gp.get_streaming_width());
-      burst.type = BurstType::kFixed;
-    } else if (ext == nullptr) {
-      // A plain payload is one transfer of ceil(length / width) beats (decision 0401: the
-      // start alignment is not charged, so any CPU access of <= width bytes is one beat).
-      burst.address = address;
-      burst.beat_bytes = size;
-      burst.beats =
-          static_cast<std::uint32_t>((std::max<std::uint64_t>(length, 1) + size - 1) / size);
-      burst.transfer_bytes = length;
-    } else {
-      burst = bursts_.incrFor(address, length, size);
-      if (ext->length != 0 && ext->length != burst.beats) {
-        burst.beats = 0;  // inconsistent with the data length: rejected below
-      }
-    }
-  } else {
+  if (ext != nullptr && ext->burst != BurstType::kIncr) {
     burst.address = address;
     burst.beat_bytes = ext->size != 0 ? ext->size : config_.width_bytes;
     burst.beats =
         ext->length != 0 ? ext->length : static_cast<std::uint32_t>(length / burst.beat_bytes);
     burst.type = ext->burst;
     if (static_cast<std::uint64_t>(burst.beats) * burst.beat_bytes != length) burst.beats = 0;
+    return burst;
   }
-  std::string bad = bursts_.check(burst);
-  if (!bad.empty()) {
-    const std::uint64_t done = ready0 + config_.address_phase_cycles;
-    delay = clock_.cycles(done) - sc_time_stamp();
-    gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
-    master.stats.burst_errors++;
-    trace(master_id, gp, address, 0, 0, ready0, ready0, config_.address_phase_cycles);
-    return;
+  const std::uint32_t size = ext != nullptr && ext->size != 0 ? ext->size : config_.width_bytes;
+  if (ext == nullptr && gp.get_streaming_width() < length) {
+    // TLM streaming (same address repeated) is an AXI FIXED burst of streaming-width beats.
+    burst.address = address;
+    burst.beat_bytes = gp.get_streaming_width();
+    burst.beats = gp.get_streaming_width() == 0
+                      ? 0
+                      : static_cast<std::uint32_t>(length / gp.get_streaming_width());
+    burst.type = BurstType::kFixed;
+  } else if (ext == nullptr) {
+    // A plain payload is one transfer of ceil(length / width) beats (decision 0401: the start
+    // alignment is not charged, so any CPU access of <= width bytes is one beat).
+    burst.address = address;
+    burst.beat_bytes = size;
+    burst.beats =
+        static_cast<std::uint32_t>((std::max<std::uint64_t>(length, 1) + size - 1) / size);
+    burst.transfer_bytes = length;
+  } else {
+    burst = bursts_.incrFor(address, length, size);
+    if (ext->length != 0 && ext->length != burst.beats) {
+      burst.beats = 0;  // inconsistent with the data length: rejected by check()
+    }
   }
-  // Fast path: a transfer inside one 4 KB page and <= 256 beats is a single AXI burst.
-  std::size_t num_bursts = 1;
-  std::uint64_t beats = burst.beats;
-  const bool single = burst.type != BurstType::kIncr ||
-                      (burst.beats <= kAxiMaxBeats &&
-                       address / kAxiPageBytes ==
-                           (address + std::max<std::uint64_t>(length, 1) - 1) / kAxiPageBytes);
-  if (!single) {
-    const std::vector<Burst> parts = bursts_.split(burst);
-    num_bursts = parts.size();
-    beats = 0;
-    for (const Burst& b : parts)
-      beats += b.beats;
-  }
-  const std::uint64_t bus_cycles = num_bursts * config_.address_phase_cycles + beats;
+  return burst;
+}
 
+void AxiRouter::arbitrate(Master& master, tlm::tlm_generic_payload& gp, sc_time& delay,
+                          Transaction& t) {
   // Outstanding window, then the channel.
-  const std::uint64_t ready = master.window.admit(ready0);
-  const bool write = gp.is_write();
-  ChannelState& ch = channelFor(write, region->target);
+  t.ready = master.window.admit(t.ready0);
+  ChannelState& ch = channelFor(gp.is_write(), t.region->target);
   // Another master's DMI to targets behind this channel would bypass this transaction's
-  // occupancy (and its own accesses would not delay this one): revoke it (decision 0655).
-  revokeDmiBehind(channelIndex(region->target), master_id);
-  std::uint64_t grant = ready;
-  Waiter me{master_id, ext != nullptr ? ext->qos : master.config.qos};
-  const bool contended =
-      ch.channel.contended(master_id, ready) || !ch.serve.empty() || !ch.gathering.empty();
-  if (contended) {
-    waitForTurn(ch, me, ready);
-    grant = ch.channel.earliestGrant(master_id, std::max(ready, readyCycle(sc_time_stamp())));
+  // occupancy (and its own accesses would not delay this one): revoke it.
+  dmi_ledger_.channelRequested(t.master_id, channelIndex(t.region->target));
+  t.grant = t.ready;
+  t.contended = ch.channel.contended(t.master_id, t.ready) || !ch.serve.empty() ||
+                !ch.gathering.empty();
+  if (t.contended) {
+    t.waiter = Waiter{t.master_id, t.ext != nullptr ? t.ext->qos : master.config.qos};
+    waitForTurn(ch, t.waiter, t.ready);
+    t.grant =
+        ch.channel.earliestGrant(t.master_id, std::max(t.ready, readyCycle(sc_time_stamp())));
     delay = sc_core::SC_ZERO_TIME;
   } else {
-    ch.arbiter->granted(master_id);
+    ch.arbiter->granted(t.master_id);
   }
+}
 
-  // Forward to the target at the time its data phase starts, with the local address.
-  Target& target = targets_[region->target];
-  AxiExtension* stamped = ext;
+void AxiRouter::forward(Master& master, tlm::tlm_generic_payload& gp, Transaction& t) {
+  // The target sees the payload stamped with the master id, at the local address, at the time
+  // its data phase starts.
+  AxiExtension* stamped = t.ext;
   std::uint32_t saved_master = 0;
   if (stamped == nullptr) {
     stamped = &master.own_extension;
@@ -244,76 +258,77 @@ void AxiRouter::b_transport(int port, tlm::tlm_generic_payload& gp, sc_time& del
   } else {
     saved_master = stamped->master_id;
   }
-  stamped->master_id = master_id;
+  stamped->master_id = t.master_id;
   const sc_time start_time = sc_time_stamp();
-  const sc_time data_at = clock_.cycles(grant + config_.address_phase_cycles);
+  const sc_time data_at = clock_.cycles(t.grant + config_.address_phase_cycles);
   sc_time target_delay = data_at - start_time;
   const sc_time target_delay_in = target_delay;
   // A WRAP burst's data is in beat order from its start address; targets see a linear access
   // of the wrap window, so rotate the data (and byte enables) around the call.
-  const std::uint64_t wrap_shift =
-      burst.type == BurstType::kWrap ? address - bursts_.wrapBoundary(burst) : 0;
+  const bool wrap = t.burst.type == BurstType::kWrap;
+  const std::uint64_t wrap_shift = wrap ? t.address - bursts_.wrapBoundary(t.burst) : 0;
   const std::uint64_t target_address =
-      (burst.type == BurstType::kWrap ? bursts_.wrapBoundary(burst) : address) - region->base +
-      region->offset;
-  unsigned char* data = gp.get_data_ptr();
-  unsigned char* be = gp.get_byte_enable_ptr();
-  const std::size_t be_len = be != nullptr ? gp.get_byte_enable_length() : 0;
-  if (wrap_shift != 0) {
-    // Beat order -> linear: the byte at the start address moves to offset wrap_shift.
-    std::rotate(data, data + (length - wrap_shift), data + length);
-    if (be != nullptr && be_len == length) std::rotate(be, be + (length - wrap_shift), be + length);
-  }
+      (wrap ? bursts_.wrapBoundary(t.burst) : t.address) - t.region->base + t.region->offset;
+  rotateWrapData(gp, t.length - wrap_shift);  // beat order -> linear
   gp.set_address(target_address);
-  initiator_socket[static_cast<int>(region->target)]->b_transport(gp, target_delay);
-  gp.set_address(address);
-  if (wrap_shift != 0) {
-    std::rotate(data, data + wrap_shift, data + length);
-    if (be != nullptr && be_len == length) std::rotate(be, be + wrap_shift, be + length);
-  }
-  if (ext == nullptr) {
+  initiator_socket[static_cast<int>(t.region->target)]->b_transport(gp, target_delay);
+  gp.set_address(t.address);
+  rotateWrapData(gp, wrap_shift);  // linear -> beat order
+  if (t.ext == nullptr) {
     gp.clear_extension(stamped);
   } else {
     stamped->master_id = saved_master;
   }
   const sc_time latency_time = (sc_time_stamp() + target_delay) - (start_time + target_delay_in);
-  const std::uint64_t latency =
-      (latency_time.value() + clock_.period().value() - 1) / clock_.period().value();
+  t.latency = (latency_time.value() + clock_.period().value() - 1) / clock_.period().value();
+}
 
-  const std::uint64_t cost = bus_cycles + latency;
-  const std::uint64_t completion = grant + cost;
-  ch.channel.occupy(master_id, grant, cost);
+void AxiRouter::rotateWrapData(tlm::tlm_generic_payload& gp, std::uint64_t by) {
+  const std::uint64_t length = gp.get_data_length();
+  if (by == 0 || by == length) return;
+  unsigned char* data = gp.get_data_ptr();
+  std::rotate(data, data + by, data + length);
+  unsigned char* be = gp.get_byte_enable_ptr();
+  if (be != nullptr && gp.get_byte_enable_length() == length) std::rotate(be, be + by, be + length);
+}
+
+void AxiRouter::book(Master& master, tlm::tlm_generic_payload& gp, sc_time& delay,
+                     const Transaction& t) {
+  ChannelState& ch = channelFor(gp.is_write(), t.region->target);
+  const std::uint64_t cost = t.bus_cycles + t.latency;
+  const std::uint64_t completion = t.grant + cost;
+  ch.channel.occupy(t.master_id, t.grant, cost);
   master.window.issue(completion);
   master.last_completion = completion;
-  if (contended) {
+  if (t.contended) {
     ch.serve.pop_front();
     ch.turn.notify(sc_core::SC_ZERO_TIME);
   }
   BusWaitExtension* waited = nullptr;
   gp.get_extension(waited);
-  if (waited != nullptr) waited->wait = clock_.cycles(grant) - clock_.cycles(ready0);
+  if (waited != nullptr) waited->wait = clock_.cycles(t.grant) - clock_.cycles(t.ready0);
   // The DMI hint only while DMI would be exact: nobody else on the target's channels from the
   // completion on (get_direct_mem_ptr checks the same).
-  if (gp.is_dmi_allowed() && !channelsFreeFor(master_id, region->target, completion)) {
+  if (gp.is_dmi_allowed() && !channelsFreeFor(t.master_id, t.region->target, completion)) {
     gp.set_dmi_allowed(false);
   }
   delay = clock_.cycles(completion) - sc_time_stamp();
 
-  // Statistics.
+  Target& target = targets_[t.region->target];
   const bool ok = gp.get_response_status() == tlm::TLM_OK_RESPONSE;
   if (!ok) {
     master.stats.slave_errors++;
     target.stats.slave_errors++;
   }
   for (BusStats* s : {&master.stats, &target.stats}) {
-    s->bursts += num_bursts;
-    s->beats += beats;
-    s->bytes += ok ? length : 0;
+    s->bursts += t.num_bursts;
+    s->beats += t.beats;
+    s->bytes += ok ? t.length : 0;
     s->busy_cycles += cost;
-    s->wait_cycles += grant - ready0;
+    s->wait_cycles += t.grant - t.ready0;
   }
   target.stats.transactions++;
-  trace(master_id, gp, address, num_bursts, beats, ready0, grant, cost);
+  trace(t.master_id, gp, t.address, t.num_bursts, t.beats, t.ready0, t.grant, cost);
 }
 
 unsigned int AxiRouter::transport_dbg(int /*port*/, tlm::tlm_generic_payload& gp) {
@@ -339,8 +354,8 @@ bool AxiRouter::get_direct_mem_ptr(int port, tlm::tlm_generic_payload& gp, tlm::
   const auto master_id = static_cast<std::uint32_t>(port);
   if (master_id < masters_.size() &&
       !channelsFreeFor(master_id, region->target, masters_[master_id].last_completion)) {
-    // Another master occupies or waits for the channel: DMI would not be exact now (decision
-    // 0655). Refused for this address only, so that the master may ask again later.
+    // Another master occupies or waits for the channel: DMI would not be exact now. Refused for
+    // this address only, so that the master may ask again later.
     dmi.set_start_address(address);
     dmi.set_end_address(address);
     dmi.allow_none();
@@ -365,16 +380,10 @@ bool AxiRouter::get_direct_mem_ptr(int port, tlm::tlm_generic_payload& gp, tlm::
     dmi.set_write_latency(dmi.get_write_latency() + bus);
     if (master_id < masters_.size()) {
       const std::uint64_t period = clock_.period().value();
-      const DmiGrant g{master_id,
-                       region->target,
-                       dmi.get_start_address(),
-                       dmi.get_end_address(),
-                       (dmi.get_read_latency().value() + period - 1) / period,
-                       (dmi.get_write_latency().value() + period - 1) / period};
-      std::erase_if(dmi_grants_, [&](const DmiGrant& d) {
-        return d.master == g.master && d.target == g.target && d.lo == g.lo && d.hi == g.hi;
-      });
-      dmi_grants_.push_back(g);
+      dmi_ledger_.recordGrant(DmiGrant{master_id, region->target, channelIndex(region->target),
+                                       dmi.get_start_address(), dmi.get_end_address(),
+                                       (dmi.get_read_latency().value() + period - 1) / period,
+                                       (dmi.get_write_latency().value() + period - 1) / period});
       DmiBookingExtension* booking = nullptr;
       gp.get_extension(booking);
       if (booking != nullptr) {
@@ -394,14 +403,9 @@ void AxiRouter::bookDmiAccess(std::uint32_t master, bool write, std::uint64_t ad
                               const sc_time& issue) {
   const Region* region = map_.decode(address, 1);
   if (region == nullptr) return;
-  const auto grant = std::find_if(dmi_grants_.begin(), dmi_grants_.end(), [&](const DmiGrant& g) {
-    return g.master == master && g.target == region->target && address >= g.lo && address <= g.hi;
-  });
-  if (grant == dmi_grants_.end()) return;  // revoked meanwhile: nothing was done through it
-  const std::uint64_t ready = readyCycle(issue);
   ChannelState& ch = channelFor(write, region->target);
-  ch.channel.occupyUntil(master, ready + (write ? grant->write_cycles : grant->read_cycles));
-  ch.arbiter->granted(master);
+  dmi_ledger_.book(ch.channel, *ch.arbiter, master, write, region->target, address,
+                   readyCycle(issue));
 }
 
 void AxiRouter::invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::uint64 end) {
@@ -413,9 +417,7 @@ void AxiRouter::invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::
     if (end < local_lo || start > local_hi) continue;
     const std::uint64_t lo = std::max<std::uint64_t>(start, local_lo) - local_lo + r.base;
     const std::uint64_t hi = std::min<std::uint64_t>(end, local_hi) - local_lo + r.base;
-    std::erase_if(dmi_grants_, [&](const DmiGrant& g) {
-      return g.target == target && g.lo <= hi && lo <= g.hi;
-    });
+    dmi_ledger_.targetInvalidated(target, lo, hi);
     for (unsigned int m = 0; m < target_socket.size(); ++m) {
       target_socket[static_cast<int>(m)]->invalidate_direct_mem_ptr(lo, hi);
     }

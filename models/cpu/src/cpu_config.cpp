@@ -61,16 +61,6 @@ void CpuConfig::validate() const {
   }
 }
 
-const char* misalignedModeName(MisalignedMode mode) {
-  switch (mode) {
-    case MisalignedMode::kTrap:
-      return "trap";
-    case MisalignedMode::kSplit:
-      return "split";
-  }
-  return "?";
-}
-
 MisalignedMode parseMisalignedMode(const std::string& text, const std::string& key) {
   if (text == "trap") return MisalignedMode::kTrap;
   if (text == "split") return MisalignedMode::kSplit;

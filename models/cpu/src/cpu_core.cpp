@@ -156,10 +156,6 @@ void CpuCore::refreshSyncPoint() {
   next_sync_ps_ = nsp;
 }
 
-sc_core::sc_time CpuCore::localTime() const {
-  return timeOf(hart_->cycle());
-}
-
 std::uint32_t CpuCore::latencyCycles(const sc_core::sc_time& latency) const {
   const std::uint64_t c = (latency.value() + period_ps_ - 1) / period_ps_;
   return static_cast<std::uint32_t>(std::min<std::uint64_t>(c, 0xFFFFFFFFu));

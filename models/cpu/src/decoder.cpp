@@ -281,21 +281,6 @@ DecodedInsn decode(std::uint32_t raw) {
   return decode32(raw);
 }
 
-const char* opName(Op op) {
-  static constexpr const char* kNames[] = {
-      "<not decoded>", "illegal", "lui",    "auipc",       "jal",  "jalr",  "beq",   "bne",
-      "blt",           "bge",     "bltu",   "bgeu",        "lb",   "lh",    "lw",    "lbu",
-      "lhu",           "sb",      "sh",     "sw",          "addi", "slti",  "sltiu", "xori",
-      "ori",           "andi",    "slli",   "srli",        "srai", "add",   "sub",   "sll",
-      "slt",           "sltu",    "xor",    "srl",         "sra",  "or",    "and",   "mul",
-      "mulh",          "mulhsu",  "mulhu",  "div",         "divu", "rem",   "remu",  "fence",
-      "fence.i",       "ecall",   "ebreak", "mret",        "wfi",  "csrrw", "csrrs", "csrrc",
-      "csrrwi",        "csrrsi",  "csrrci", "<breakpoint>"};
-  static_assert(sizeof(kNames) / sizeof(kNames[0]) == static_cast<std::size_t>(Op::kCount));
-  const auto i = static_cast<std::size_t>(op);
-  return i < static_cast<std::size_t>(Op::kCount) ? kNames[i] : "?";
-}
-
 InstrClass opClass(Op op) {
   switch (op) {
     case Op::kJal:

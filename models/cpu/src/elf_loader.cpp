@@ -81,12 +81,6 @@ std::optional<std::uint32_t> ElfImage::symbol(const std::string& name) const {
   return it->second.value;
 }
 
-std::optional<ElfSymbol> ElfImage::symbolInfo(const std::string& name) const {
-  const auto it = symbols.find(name);
-  if (it == symbols.end()) return std::nullopt;
-  return it->second;
-}
-
 ElfImage readElf(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ElfError(path + ": cannot open: " + std::strerror(errno));

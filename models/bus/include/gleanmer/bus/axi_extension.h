@@ -33,7 +33,8 @@ class AxiExtension : public tlm::tlm_extension<AxiExtension> {
 // A response attribute (ignorable): when a payload carries it, the router stores how long the
 // transaction waited for other masters and for its outstanding window (grant - ready), as time.
 // The CPU uses it to keep contention out of the steady-state fetch cost it derives from a
-// decode-miss fetch (decision 0655): a contended miss pays the wait once, not every execution.
+// decode-miss fetch: a contended miss pays the wait once, not every execution
+// (docs/dmi-booking.md).
 class BusWaitExtension : public tlm::tlm_extension<BusWaitExtension> {
  public:
   sc_core::sc_time wait = sc_core::SC_ZERO_TIME;
@@ -41,33 +42,6 @@ class BusWaitExtension : public tlm::tlm_extension<BusWaitExtension> {
   tlm::tlm_extension_base* clone() const override { return new BusWaitExtension(*this); }
   void copy_from(const tlm::tlm_extension_base& other) override {
     *this = static_cast<const BusWaitExtension&>(other);
-  }
-};
-
-// DMI accesses do not pass the interconnect; a DMI user books them afterwards so that other
-// masters wait for them exactly as for the same accesses through b_transport (decision 0655).
-// The last access of each direction before the initiator yields is enough: a channel remembers
-// until when each master occupies it, and the initiator's accesses are in time order.
-class DmiBooking {
- public:
-  // `master`'s DMI access (a read or a write at global `address`) issued at `issue`.
-  virtual void bookDmiAccess(std::uint32_t master, bool write, std::uint64_t address,
-                             const sc_core::sc_time& issue) = 0;
-
- protected:
-  ~DmiBooking() = default;
-};
-
-// Attached by an initiator to its get_direct_mem_ptr payload; a router that grants DMI fills it
-// with the interface to book the accesses on and the initiator's master id.
-class DmiBookingExtension : public tlm::tlm_extension<DmiBookingExtension> {
- public:
-  DmiBooking* booking = nullptr;
-  std::uint32_t master = kUnknownMaster;
-
-  tlm::tlm_extension_base* clone() const override { return new DmiBookingExtension(*this); }
-  void copy_from(const tlm::tlm_extension_base& other) override {
-    *this = static_cast<const DmiBookingExtension&>(other);
   }
 };
 

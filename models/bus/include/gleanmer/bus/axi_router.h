@@ -25,17 +25,11 @@
 //   initiator charging the DMI latencies charges exactly what a one-beat b_transport would.
 //   DMI accesses bypass the router (not counted in its statistics), so DMI is only handed out
 //   while it is exact: a master holds DMI to a target only while no *other* master occupies or
-//   waits for that target's channels
-//   (docs/decisions/0655-dmi-revoked-while-the-channel-is-shared.md):
-//   * the request of another master for a channel revokes (invalidate_direct_mem_ptr on the
-//     backward path) the DMI grants of every other master to the targets behind that channel;
-//   * a b_transport response carries the target's DMI hint only if the target's channels are
-//     free of other masters from the transaction's completion on, and get_direct_mem_ptr
-//     refuses while they are not (measured from the completion of the master's last
-//     transaction). Meanwhile the master uses b_transport, which is the exact model.
-//   * a DMI user books its last DMI read and write before it yields (DmiBooking, handed out
-//     with the grant in a DmiBookingExtension): other masters then wait for them as for the
-//     same transactions through b_transport.
+//   waits for that target's channels. The DmiBookingLedger records the grants, revokes them when
+//   another master requests their channel and books the DMI user's accesses (DmiBooking, handed
+//   out with the grant in a DmiBookingExtension); a b_transport response carries the target's
+//   DMI hint, and get_direct_mem_ptr grants, only while the channels are free of other masters.
+//   The protocol and its invariant: docs/dmi-booking.md.
 
 #include <tlm_utils/multi_passthrough_initiator_socket.h>
 #include <tlm_utils/multi_passthrough_target_socket.h>
@@ -53,6 +47,8 @@
 #include "gleanmer/bus/burst.h"
 #include "gleanmer/bus/bus_timing.h"
 #include "gleanmer/bus/clock.h"
+#include "gleanmer/bus/dmi_booking.h"
+#include "gleanmer/bus/dmi_booking_ledger.h"
 
 namespace gleanmer::bus {
 
@@ -116,8 +112,6 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   const RouterConfig& config() const { return config_; }
   std::size_t numMasters() const { return masters_.size(); }
   std::size_t numTargets() const { return targets_.size(); }
-  const std::string& masterName(std::size_t m) const { return masters_.at(m).config.name; }
-  const std::string& targetName(std::size_t t) const { return targets_.at(t).name; }
   const BusStats& masterStats(std::size_t m) const { return masters_.at(m).stats; }
   const BusStats& targetStats(std::size_t t) const { return targets_.at(t).stats; }
   // Busy cycles of each channel (read/write per shared bus or per target port).
@@ -146,15 +140,6 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
     AxiExtension own_extension;         // attached when a payload arrives without one
     std::uint64_t last_completion = 0;  // cycle its last transaction completed
   };
-  // A DMI grant handed to a master: [lo, hi] in global addresses, behind `target`.
-  struct DmiGrant {
-    std::uint32_t master = 0;
-    std::size_t target = 0;
-    std::uint64_t lo = 0;
-    std::uint64_t hi = 0;
-    std::uint64_t read_cycles = 0;  // granted DMI latencies (bus cycles, router cost included)
-    std::uint64_t write_cycles = 0;
-  };
   struct Target {
     std::string name;
     BusStats stats;
@@ -179,6 +164,40 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   bool get_direct_mem_ptr(int port, tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi);
   void invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::uint64 end);
 
+  // One b_transport as it passes the steps decode, arbitrate, forward and book.
+  struct Transaction {
+    std::uint32_t master_id = 0;
+    std::uint64_t address = 0;  // global
+    std::uint64_t length = 0;
+    std::uint64_t ready0 = 0;  // first bus edge at or after the master's local time
+    const Region* region = nullptr;
+    AxiExtension* ext = nullptr;  // the payload's own, if any
+    Burst burst;
+    std::size_t num_bursts = 1;  // AXI bursts after 4 KB / 256-beat splitting
+    std::uint64_t beats = 0;
+    std::uint64_t bus_cycles = 0;  // address phases + beats
+    std::uint64_t ready = 0;       // after the outstanding window
+    std::uint64_t grant = 0;       // the channel's grant
+    bool contended = false;        // waited for its turn (served from the channel's queue)
+    Waiter waiter;
+    std::uint64_t latency = 0;  // the target's, in bus cycles
+  };
+  // Region and bursts; false if it was answered with an error (DECERR, burst error).
+  bool decode(Master& master, tlm::tlm_generic_payload& gp, sc_core::sc_time& delay,
+              Transaction& t);
+  Burst burstOf(const tlm::tlm_generic_payload& gp, const AxiExtension* ext) const;
+  void answerError(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay, const Transaction& t,
+                   tlm::tlm_response_status status);
+  // Outstanding window, revocation of other masters' DMI behind the channel, grant.
+  void arbitrate(Master& master, tlm::tlm_generic_payload& gp, sc_core::sc_time& delay,
+                 Transaction& t);
+  // To the target at its data phase (local address, master id stamped, WRAP data linear).
+  void forward(Master& master, tlm::tlm_generic_payload& gp, Transaction& t);
+  static void rotateWrapData(tlm::tlm_generic_payload& gp, std::uint64_t by);
+  // Channel occupancy, outstanding window, DMI hint, returned delay, statistics, trace.
+  void book(Master& master, tlm::tlm_generic_payload& gp, sc_core::sc_time& delay,
+            const Transaction& t);
+
   ChannelState& channelFor(bool write, std::size_t target);
   std::size_t channelIndex(std::size_t target) const {
     return config_.topology == BusTopology::kCrossbar ? target : 0;
@@ -186,8 +205,6 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   // Whether the read and write channels of `target` are free of masters other than `master`
   // from `cycle` on (nobody else occupies them later, nobody waits for them).
   bool channelsFreeFor(std::uint32_t master, std::size_t target, std::uint64_t cycle) const;
-  // Revokes the DMI grants of masters other than `master` behind channel `index`.
-  void revokeDmiBehind(std::size_t index, std::uint32_t master);
   std::uint64_t readyCycle(const sc_core::sc_time& t) const;
   void waitForTurn(ChannelState& ch, Waiter& me, std::uint64_t ready);
   void trace(std::uint32_t master, const tlm::tlm_generic_payload& gp, std::uint64_t address,
@@ -202,7 +219,7 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   std::vector<Target> targets_;
   std::vector<std::unique_ptr<ChannelState>> read_channels_;
   std::vector<std::unique_ptr<ChannelState>> write_channels_;
-  std::vector<DmiGrant> dmi_grants_;
+  DmiBookingLedger dmi_ledger_;
   std::ostream* trace_ = nullptr;
 };
 

@@ -43,7 +43,6 @@ enum class MisalignedMode : std::uint8_t {
   kTrap,   // precise load/store address-misaligned exception (mcause 4/6, mtval = address)
   kSplit,  // done as word-aligned pieces, one bus access each (as Ibex does in hardware)
 };
-const char* misalignedModeName(MisalignedMode mode);  // "trap" | "split"
 // Parses "trap" | "split"; throws std::invalid_argument naming `key` otherwise.
 MisalignedMode parseMisalignedMode(const std::string& text,
                                    const std::string& key = "cpu.misaligned");

@@ -19,8 +19,7 @@
 //   of bus requests is then the simulated order, whatever the quantum. The router revokes DMI
 //   while another master shares a channel (the CPU then uses b_transport), so DMI on/off gives
 //   the same cycles on the shared bus too; the CPU books its last DMI accesses on the router
-//   before every wait, so other masters wait for them as for transactions
-//   (docs/decisions/0655-dmi-revoked-while-the-channel-is-shared.md).
+//   before every wait, so other masters wait for them as for transactions (docs/dmi-booking.md).
 // - Stopping: on a sim-control exit (requestStop), a tohost write, max_cycles, max_seconds, a
 //   fatal CPU state or a debugger kill, the CPU syncs its local time and calls sc_stop(), so
 //   sc_time_stamp() is the exact simulated end time. If the firmware sleeps in WFI with nothing
@@ -47,6 +46,7 @@
 
 #include "gleanmer/bus/axi_extension.h"
 #include "gleanmer/bus/clock.h"
+#include "gleanmer/bus/dmi_booking.h"
 #include "gleanmer/cpu/cpu_config.h"
 #include "gleanmer/cpu/elf_loader.h"
 #include "gleanmer/cpu/gdb_server.h"
@@ -97,8 +97,6 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   const bus::Clock& clock() const { return clock_; }
   Hart& hart() { return *hart_; }
   const Hart& hart() const { return *hart_; }
-  // Simulated time of the CPU (sc_time_stamp() plus its local offset).
-  sc_core::sc_time localTime() const;
 
  private:
   class QuantumKeeper : public tlm_utils::tlm_quantumkeeper {

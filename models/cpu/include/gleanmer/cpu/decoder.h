@@ -74,7 +74,6 @@ enum class Op : std::uint8_t {
   kCount
 };
 
-const char* opName(Op op);
 InstrClass opClass(Op op);  // the class whose cost the op pays (branches: kBranchNotTaken)
 
 struct DecodedInsn {

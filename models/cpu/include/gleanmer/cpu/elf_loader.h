@@ -41,7 +41,6 @@ struct ElfImage {
   std::map<std::string, ElfSymbol> symbols;  // from .symtab (global preferred over local)
 
   std::optional<std::uint32_t> symbol(const std::string& name) const;
-  std::optional<ElfSymbol> symbolInfo(const std::string& name) const;
 };
 
 // A memory an image may be loaded into: [base, base + size) in the CPU's address space.

@@ -113,7 +113,6 @@ class Hart {
   // that faults raises the access fault with mtval = the access's address; the other piece is
   // still performed (a store that faults half-way leaves the other piece's bytes written).
   void setMisalignedMode(MisalignedMode mode) { misaligned_ = mode; }
-  MisalignedMode misalignedMode() const { return misaligned_; }
   // PMP: `entries` (0..16) implemented entries with granularity 2^(granularity+2) bytes; resets
   // all PMP registers to zero (docs/decisions/0308-pmp.md). Throws std::invalid_argument.
   void configurePmp(std::uint32_t entries, std::uint32_t granularity);
@@ -129,8 +128,6 @@ class Hart {
 
   // --- Interrupt inputs (level-sensitive mip bits, any of irq::kAll) ---
   void setInterruptLines(std::uint32_t level_bits);
-  std::uint32_t mip() const { return mip_; }
-  std::uint32_t mie() const { return mie_; }
   // True if an interrupt is pending and enabled in mie (wakes wfi, whatever mstatus.MIE says).
   bool wakeupPending() const { return (mip_ & mie_) != 0; }
 
@@ -142,7 +139,6 @@ class Hart {
   // Drops DMI windows overlapping [start, end] (inclusive, as in TLM invalidation).
   void invalidateDmi(std::uint64_t start, std::uint64_t end);
   void clearDmi();
-  std::size_t dmiRegionCount() const { return dmi_.size(); }
   // The issue cycle and address of the last DMI read (write) since the previous call; false if
   // there was none. The SystemC shell books it on the bus before it yields (decision 0655).
   bool takeLastDmiAccess(bool write, std::uint64_t& cycle, std::uint32_t& addr);
@@ -160,7 +156,6 @@ class Hart {
   void addBreakpoint(std::uint32_t addr);
   void removeBreakpoint(std::uint32_t addr);
   void clearBreakpoints();
-  bool hasBreakpoint(std::uint32_t addr) const { return breakpoints_.count(addr) != 0; }
   // Resume from a breakpoint or debugger ebreak: the instruction at pc() executes once.
   void resumeOverBreakpoint() { bp_skip_pc_ = pc_; }
   // ebreak stops the hart (HartExit::kEbreak) instead of trapping, as with dcsr.ebreakm = 1.
@@ -169,8 +164,6 @@ class Hart {
 
   CpuStats stats() const;
   std::uint64_t instret() const;
-  const CpuTiming& timing() const { return timing_; }
-  std::uint32_t hartId() const { return hart_id_; }
 
  private:
   static constexpr unsigned kPageShift = 12;
