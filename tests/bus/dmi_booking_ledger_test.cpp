@@ -106,8 +106,8 @@ TEST(DmiBookingLedger, NothingIsBookedThroughARevokedGrant) {
 TEST(DmiBookingLedger, NothingIsBookedOutsideTheMastersGrant) {
   Fixture f;
   f.ledger.recordGrant(sramGrant());
-  EXPECT_FALSE(f.ledger.book(f.channel, f.arbiter, kCpu, false, 0, 0x2000, 10));   // past hi
-  EXPECT_FALSE(f.ledger.book(f.channel, f.arbiter, kCpu, false, 1, 0x1004, 10));   // other target
+  EXPECT_FALSE(f.ledger.book(f.channel, f.arbiter, kCpu, false, 0, 0x2000, 10));     // past hi
+  EXPECT_FALSE(f.ledger.book(f.channel, f.arbiter, kCpu, false, 1, 0x1004, 10));     // other target
   EXPECT_FALSE(f.ledger.book(f.channel, f.arbiter, kEngine, false, 0, 0x1004, 10));  // not its
   EXPECT_EQ(f.channel.busyUntil(), 0u);
 }

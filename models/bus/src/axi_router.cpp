@@ -160,11 +160,10 @@ bool AxiRouter::decode(Master& master, tlm::tlm_generic_payload& gp, sc_time& de
   // Fast path: a transfer inside one 4 KB page and <= 256 beats is a single AXI burst.
   t.num_bursts = 1;
   t.beats = t.burst.beats;
-  const bool single =
-      t.burst.type != BurstType::kIncr ||
-      (t.burst.beats <= kAxiMaxBeats &&
-       t.address / kAxiPageBytes ==
-           (t.address + std::max<std::uint64_t>(t.length, 1) - 1) / kAxiPageBytes);
+  const bool single = t.burst.type != BurstType::kIncr ||
+                      (t.burst.beats <= kAxiMaxBeats &&
+                       t.address / kAxiPageBytes ==
+                           (t.address + std::max<std::uint64_t>(t.length, 1) - 1) / kAxiPageBytes);
   if (!single) {
     const std::vector<Burst> parts = bursts_.split(t.burst);
     t.num_bursts = parts.size();
@@ -233,13 +232,12 @@ void AxiRouter::arbitrate(Master& master, tlm::tlm_generic_payload& gp, sc_time&
   // occupancy (and its own accesses would not delay this one): revoke it.
   dmi_ledger_.channelRequested(t.master_id, channelIndex(t.region->target));
   t.grant = t.ready;
-  t.contended = ch.channel.contended(t.master_id, t.ready) || !ch.serve.empty() ||
-                !ch.gathering.empty();
+  t.contended =
+      ch.channel.contended(t.master_id, t.ready) || !ch.serve.empty() || !ch.gathering.empty();
   if (t.contended) {
     t.waiter = Waiter{t.master_id, t.ext != nullptr ? t.ext->qos : master.config.qos};
     waitForTurn(ch, t.waiter, t.ready);
-    t.grant =
-        ch.channel.earliestGrant(t.master_id, std::max(t.ready, readyCycle(sc_time_stamp())));
+    t.grant = ch.channel.earliestGrant(t.master_id, std::max(t.ready, readyCycle(sc_time_stamp())));
     delay = sc_core::SC_ZERO_TIME;
   } else {
     ch.arbiter->granted(t.master_id);
