@@ -158,13 +158,6 @@ void Hart::invalidateCode(std::uint32_t addr, std::uint64_t len) {
   }
 }
 
-void Hart::flushCodeCache() {
-  for (auto& p : pages_) {
-    for (auto& slot : p->slots)
-      slot.op = Op::kNotDecoded;
-  }
-}
-
 void Hart::addMemoryRegion(std::uint32_t base, std::uint64_t size) {
   memory_regions_.emplace_back(base, size);
   cur_page_ = nullptr;  // the uncached page may now be cacheable

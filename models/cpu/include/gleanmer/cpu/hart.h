@@ -144,7 +144,14 @@ class Hart {
   bool takeLastDmiAccess(bool write, std::uint64_t& cycle, std::uint32_t& addr);
   // Forgets decoded instructions overlapping [addr, addr + len) (external writes into code).
   void invalidateCode(std::uint32_t addr, std::uint64_t len);
-  void flushCodeCache();
+  // Inline: the interpreter's fence.i calls it, and the interpreter's code layout (and speed)
+  // depends on seeing its body.
+  void flushCodeCache() {
+    for (auto& p : pages_) {
+      for (auto& slot : p->slots)
+        slot.op = Op::kNotDecoded;
+    }
+  }
 
   // --- Run control and debug ---
   void requestBreak() {
