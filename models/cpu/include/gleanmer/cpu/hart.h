@@ -9,7 +9,7 @@
 // are served inline. The cache entry of an address is invalidated by every store the hart makes
 // to it (so self-modifying code works even without fence.i), by fence.i (whole cache) and by
 // invalidateCode() (debugger and other masters). Traps, CSRs, devices and decoding are out of
-// line.
+// line. The member functions are defined by concern in models/cpu/src/hart*.cpp.
 //
 // Precise traps: an instruction that traps does not retire and changes no register or memory.
 
@@ -113,7 +113,6 @@ class Hart {
   // that faults raises the access fault with mtval = the access's address; the other piece is
   // still performed (a store that faults half-way leaves the other piece's bytes written).
   void setMisalignedMode(MisalignedMode mode) { misaligned_ = mode; }
-  MisalignedMode misalignedMode() const { return misaligned_; }
   // PMP: `entries` (0..16) implemented entries with granularity 2^(granularity+2) bytes; resets
   // all PMP registers to zero (docs/decisions/0308-pmp.md). Throws std::invalid_argument.
   void configurePmp(std::uint32_t entries, std::uint32_t granularity);
@@ -129,8 +128,6 @@ class Hart {
 
   // --- Interrupt inputs (level-sensitive mip bits, any of irq::kAll) ---
   void setInterruptLines(std::uint32_t level_bits);
-  std::uint32_t mip() const { return mip_; }
-  std::uint32_t mie() const { return mie_; }
   // True if an interrupt is pending and enabled in mie (wakes wfi, whatever mstatus.MIE says).
   bool wakeupPending() const { return (mip_ & mie_) != 0; }
 
@@ -142,13 +139,19 @@ class Hart {
   // Drops DMI windows overlapping [start, end] (inclusive, as in TLM invalidation).
   void invalidateDmi(std::uint64_t start, std::uint64_t end);
   void clearDmi();
-  std::size_t dmiRegionCount() const { return dmi_.size(); }
   // The issue cycle and address of the last DMI read (write) since the previous call; false if
   // there was none. The SystemC shell books it on the bus before it yields (decision 0655).
   bool takeLastDmiAccess(bool write, std::uint64_t& cycle, std::uint32_t& addr);
   // Forgets decoded instructions overlapping [addr, addr + len) (external writes into code).
   void invalidateCode(std::uint32_t addr, std::uint64_t len);
-  void flushCodeCache();
+  // Inline: the interpreter's fence.i calls it, and the interpreter's code layout (and speed)
+  // depends on seeing its body.
+  void flushCodeCache() {
+    for (auto& p : pages_) {
+      for (auto& slot : p->slots)
+        slot.op = Op::kNotDecoded;
+    }
+  }
 
   // --- Run control and debug ---
   void requestBreak() {
@@ -160,7 +163,6 @@ class Hart {
   void addBreakpoint(std::uint32_t addr);
   void removeBreakpoint(std::uint32_t addr);
   void clearBreakpoints();
-  bool hasBreakpoint(std::uint32_t addr) const { return breakpoints_.count(addr) != 0; }
   // Resume from a breakpoint or debugger ebreak: the instruction at pc() executes once.
   void resumeOverBreakpoint() { bp_skip_pc_ = pc_; }
   // ebreak stops the hart (HartExit::kEbreak) instead of trapping, as with dcsr.ebreakm = 1.
@@ -169,8 +171,6 @@ class Hart {
 
   CpuStats stats() const;
   std::uint64_t instret() const;
-  const CpuTiming& timing() const { return timing_; }
-  std::uint32_t hartId() const { return hart_id_; }
 
  private:
   static constexpr unsigned kPageShift = 12;
@@ -217,7 +217,7 @@ class Hart {
   bool fetchWord(std::uint32_t addr, std::uint64_t issue, std::uint32_t& word,
                  std::uint32_t& latency, std::uint32_t& wait);
   void fillSlot(Slot& slot, const DecodedInsn& d, std::uint32_t fetch_latency) const;
-  void invalidateSlots(std::uint32_t addr, unsigned size);
+  void invalidateSlots(std::uint32_t addr, unsigned size);  // inline: src/hart_private.h
 
   MemStatus loadSplit(std::uint32_t addr, unsigned size, std::uint32_t& value,
                       std::uint32_t& stall);
