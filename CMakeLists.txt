@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(gleanmer_vp VERSION 0.1.0 LANGUAGES C CXX)
 
 # Gleanmer VP: a cycle-approximate SystemC/TLM-2.0 virtual prototype of the Gleanmer SoC.
-# See ../shared/DESIGN.md (copied in spirit into docs/architecture.md) for the layout.
+# docs/architecture.md describes the layout and the dependency graph.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -12,27 +12,34 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Executables (tools, tests) land in build/<preset>/bin.
+# Executables (apps, tests) land in build/<preset>/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GleanmerOptions)
 include(GleanmerDependencies)
+include(GleanmerLibrary)
 include(GleanmerTesting)
 
 # Libraries, in dependency order (everything points toward models/gmmap).
 add_subdirectory(models/gmmap)
-add_subdirectory(scenarios)
 add_subdirectory(sw-driver)
+add_subdirectory(report)
+add_subdirectory(models/core)
+add_subdirectory(models/io)
+add_subdirectory(scenarios)
 add_subdirectory(models/cache)
 add_subdirectory(models/bus)
 add_subdirectory(models/cpu)
-add_subdirectory(models/io)
 add_subdirectory(models/accel)
 add_subdirectory(power)
+add_subdirectory(sweep)
 add_subdirectory(platform)
 add_subdirectory(firmware)
-add_subdirectory(tools)
+# Executables.
+add_subdirectory(apps)
+# `cmake --install`: the GleanmerVP package (libraries, headers, apps, firmware).
+include(GleanmerInstall)
 
 if(GLEANMER_BUILD_TESTS)
   enable_testing()

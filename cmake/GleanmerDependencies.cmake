@@ -1,5 +1,5 @@
 # Third-party dependencies, all from Debian packages (installed by scripts/setup).
-# Recipes verified in ../shared/specs/toolchain.md.
+# cmake/GleanmerVPConfig.cmake.in finds the same ones for users of the installed package.
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
@@ -16,6 +16,7 @@ set(GLEANMER_SYSTEMC_CPLUSPLUS 201703L CACHE STRING "C++ standard libsystemc was
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SystemC REQUIRED IMPORTED_TARGET systemc>=2.3.4)
 add_library(gleanmer_systemc INTERFACE)
+set_target_properties(gleanmer_systemc PROPERTIES EXPORT_NAME systemc)
 target_link_libraries(gleanmer_systemc INTERFACE PkgConfig::SystemC)
 target_compile_definitions(gleanmer_systemc INTERFACE SC_CPLUSPLUS=${GLEANMER_SYSTEMC_CPLUSPLUS}
   SC_INCLUDE_DYNAMIC_PROCESSES)

@@ -26,9 +26,3 @@ if(GLEANMER_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_C_COMPILER_LAUNCHER ${GLEANMER_CCACHE})
   set(CMAKE_CXX_COMPILER_LAUNCHER ${GLEANMER_CCACHE})
 endif()
-
-# Helper: gleanmer_library(NAME <target> [SYSTEMC]) defines conventions for one library per
-# folder: public headers in include/, sources in src/.
-function(gleanmer_target_defaults target)
-  target_link_libraries(${target} PRIVATE gleanmer_warnings)
-endfunction()

@@ -24,7 +24,7 @@ function(gleanmer_add_gtest name)
     target_link_libraries(${name} PRIVATE gleanmer_test_main)
   endif()
   # Only one variable: gtest_discover_tests flattens list-valued properties. Sanitizer options
-  # are compiled into the test mains instead (tests/harness/sanitizer_defaults.cpp).
+  # are compiled into the test mains instead (apps/common/src/sanitizer_defaults.cpp).
   set(props TIMEOUT ${T_TIMEOUT} ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
   if(T_LABELS)
     list(APPEND props LABELS "${T_LABELS}")

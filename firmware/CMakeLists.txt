@@ -51,3 +51,9 @@ ExternalProject_Add(gleanmer_firmware
   USES_TERMINAL_BUILD OFF)
 set_property(GLOBAL PROPERTY GLEANMER_FIRMWARE_DIR ${GLEANMER_FIRMWARE_DIR})
 set_property(GLOBAL PROPERTY GLEANMER_FIRMWARE_PROGRAMS "${GLEANMER_FIRMWARE_PROGRAMS}")
+
+# Installed: the ELFs, the linker script and the runtime (library + headers) to build more
+# programs against the same memory map; the driver headers install with gleanmer::memory_map.
+install(FILES ${_byproducts} ${GLEANMER_FIRMWARE_DIR}/gleanmer.ld
+  ${GLEANMER_FIRMWARE_DIR}/libgleanmer_fw_rt.a DESTINATION ${GLEANMER_INSTALL_FIRMWAREDIR})
+install(DIRECTORY rv32/rt/include/ DESTINATION ${GLEANMER_INSTALL_FIRMWAREDIR}/include)

@@ -1,4 +1,3 @@
-# gleanmer_sw_driver_headers: the register map, shared by firmware (C) and the C++ models.
-add_library(gleanmer_sw_driver_headers INTERFACE)
-target_include_directories(gleanmer_sw_driver_headers INTERFACE include)
-add_library(gleanmer::memory_map ALIAS gleanmer_sw_driver_headers)
+# gleanmer::memory_map: the register map and the C driver headers, shared by the firmware (C)
+# and the C++ models. Installed with the package (include/gleanmer/*.h, include/gleanmer/driver/).
+gleanmer_library(memory_map INTERFACE)

@@ -1,27 +1,25 @@
-# gleanmer_gmmap: the golden GMMap model. Plain C++20 + Eigen, no SystemC (DESIGN.md section 2).
+# gleanmer::gmmap: the golden GMMap model. Plain C++20 + Eigen, no SystemC.
 # docs/gmmap.md describes the model; headers are in include/gleanmer/gmmap/.
-add_library(gleanmer_gmmap
-  src/params.cpp
-  src/slab_table.cpp
-  src/depth_decoder.cpp
-  src/scanline_segmenter.cpp
-  src/segment_fusion.cpp
-  src/gaussian.cpp
-  src/hellinger.cpp
-  src/free_space.cpp
-  src/frame_processor.cpp
-  src/record_codec.cpp
-  src/fusion_decision.cpp
-  src/map_builder.cpp
-  src/map_file.cpp
-  src/query_workload.cpp
-  src/roc_auc.cpp
-)
-target_include_directories(gleanmer_gmmap PUBLIC include)
-target_link_libraries(gleanmer_gmmap PUBLIC Eigen3::Eigen PRIVATE gleanmer_warnings)
+gleanmer_library(gmmap
+  SOURCES
+    src/params.cpp
+    src/slab_table.cpp
+    src/depth_decoder.cpp
+    src/scanline_segmenter.cpp
+    src/segment_fusion.cpp
+    src/gaussian.cpp
+    src/hellinger.cpp
+    src/free_space.cpp
+    src/frame_processor.cpp
+    src/record_codec.cpp
+    src/fusion_decision.cpp
+    src/map_builder.cpp
+    src/map_file.cpp
+    src/query_workload.cpp
+    src/roc_auc.cpp
+  PUBLIC Eigen3::Eigen)
 # Bit-exact float semantics for the library and for every user that instantiates its templated
 # kernels (the VP): no FMA contraction, no fast-math (docs/decisions/0201).
 target_compile_options(gleanmer_gmmap PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off -fno-fast-math>)
 # errno is never read: sqrt/exp need no error path (values are the same IEEE results).
 target_compile_options(gleanmer_gmmap PRIVATE -fno-math-errno)
-add_library(gleanmer::gmmap ALIAS gleanmer_gmmap)

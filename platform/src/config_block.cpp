@@ -6,7 +6,7 @@
 
 namespace gleanmer::platform {
 
-gleanmer_config_block configBlockFor(const scenarios::FrameSource& source, float depth_scale,
+gleanmer_config_block configBlockFor(const io::FrameSource& source, float depth_scale,
                                      std::uint32_t report_every, std::uint32_t query_coordinates,
                                      std::uint32_t query_batch) {
   gleanmer_config_block b{};

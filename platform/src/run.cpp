@@ -23,7 +23,7 @@
 #include "gleanmer/platform/vcd.h"
 #include "gleanmer/power/architecture.h"
 #include "gleanmer/power/gmmap_activity.h"
-#include "gleanmer/power/progress.h"
+#include "gleanmer/report/progress_bar.h"
 #include "gleanmer/scenarios/explored_waypoints.h"
 #include "gleanmer/scenarios/prefetch_source.h"
 
@@ -495,10 +495,10 @@ int run(const Config& config, const RunOptions& options, RunSummary* summary_out
   // Progress on a terminal (issue 7): redrawn when the accelerator completes a frame (no polling
   // process, so no extra events); silent when stderr is not a terminal.
   std::chrono::steady_clock::time_point run_start = std::chrono::steady_clock::now();
-  std::unique_ptr<power::ProgressBar> progress;
+  std::unique_ptr<report::ProgressBar> progress;
   std::uint64_t progress_frames = 0;
-  if (source && power::ProgressBar::stderrIsTerminal()) {
-    progress = std::make_unique<power::ProgressBar>(
+  if (source && report::ProgressBar::stderrIsTerminal()) {
+    progress = std::make_unique<report::ProgressBar>(
         std::cerr, true, static_cast<std::uint64_t>(std::max(source->frameCount(), 0)));
     soc.accelerator().setRecordObserver([&](const accel::AccelFrameRecord& r) {
       if (r.kind != accel::AccelFrameRecord::Kind::kFrame || r.error != 0) return;

@@ -26,7 +26,7 @@
 #include "gleanmer/power/energy_model.h"
 #include "gleanmer/power/energy_table.h"
 #include "gleanmer/power/report_writer.h"
-#include "gleanmer/power/svg.h"
+#include "gleanmer/report/svg.h"
 #include "gleanmer/power/vocabulary.h"
 #include "gleanmer/scenarios/ray_labels.h"
 #include "gleanmer/scenarios/source_options.h"
@@ -182,7 +182,7 @@ MapInspection inspectMap(Soc& soc, const RunSummary& summary, const MapInspectio
     const float wx = bounds.hi.x - bounds.lo.x, wy = bounds.hi.y - bounds.lo.y;
     const float cell = std::max(wx, wy) / static_cast<float>(std::max(1, o.cross_cells));
     if (cell > 0) {
-      power::OccupancyGrid g;
+      report::OccupancyGrid g;
       g.columns = std::max(1, static_cast<int>(std::ceil(wx / cell)));
       g.rows = std::max(1, static_cast<int>(std::ceil(wy / cell)));
       g.x_min = bounds.lo.x;
@@ -279,7 +279,7 @@ void writeRunReport(const std::filesystem::path& dir, const RunSummary& summary,
     }
     std::filesystem::create_directories(dir);
     if (m.cross_section) {
-      power::writeTextFile(dir / "cross_section.svg", power::occupancyGridSvg(*m.cross_section));
+      power::writeTextFile(dir / "cross_section.svg", report::occupancyGridSvg(*m.cross_section));
       r.cross_section_png = "cross_section.svg";
     }
     power::writeReport(r, dir);

@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-#include "gleanmer/power/svg.h"
+#include "gleanmer/report/svg.h"
 
 namespace gleanmer::power {
 
@@ -224,7 +224,7 @@ std::string reportJsonText(const RunReport& r) {
 }
 
 std::string powerPerEngineSvg(const RunReport& r) {
-  BarChart c;
+  report::BarChart c;
   c.title = "Power per engine (" + (r.scenario.empty() ? std::string("run") : r.scenario) + ")";
   c.y_label = "mW";
   c.value_digits = 3;
@@ -237,7 +237,7 @@ std::string powerPerEngineSvg(const RunReport& r) {
         c.categories.push_back(e.component);
       }
   for (const PhaseReport* p : phases) {
-    BarSeries s;
+    report::BarSeries s;
     s.name = p->corner + " (" + f("%.3f", p->total_mw) + " mW)";
     for (const std::string& name : c.categories) {
       const EngineLine* e = engine(*p, name);
@@ -245,32 +245,32 @@ std::string powerPerEngineSvg(const RunReport& r) {
     }
     c.series.push_back(s);
   }
-  return barChartSvg(c);
+  return report::barChartSvg(c);
 }
 
 std::string frameTimeSvg(const RunReport& r) {
-  LineChart c;
+  report::LineChart c;
   c.title = "Construction time per frame";
   c.x_label = "frame";
   c.y_label = "ms";
-  LineSeries s;
+  report::LineSeries s;
   s.name = f("%.0f MHz", r.frame_clock_hz / 1e6);
   for (std::size_t i = 0; i < r.frame_cycles.size(); ++i) {
     s.x.push_back(static_cast<double>(i));
     s.y.push_back(static_cast<double>(r.frame_cycles[i]) / r.frame_clock_hz * 1e3);
   }
   c.series.push_back(s);
-  return lineChartSvg(c);
+  return report::lineChartSvg(c);
 }
 
 std::string cacheHitRateSvg(const RunReport& r) {
-  BarChart c;
+  report::BarChart c;
   c.title = "Gaussian cache hit rate";
   c.y_label = "hit rate (%)";
   c.value_digits = 3;
   c.categories = {"reads", "writes", "all"};
   for (const CacheReport& cr : r.caches) {
-    BarSeries s;
+    report::BarSeries s;
     s.name = cr.phase;
     auto v = [](const std::optional<double>& x) {
       return x ? 100 * *x : std::numeric_limits<double>::quiet_NaN();
@@ -278,7 +278,7 @@ std::string cacheHitRateSvg(const RunReport& r) {
     s.values = {v(cr.readHitRate()), v(cr.writeHitRate()), v(cr.hitRate())};
     c.series.push_back(s);
   }
-  return barChartSvg(c);
+  return report::barChartSvg(c);
 }
 
 void writeTextFile(const std::filesystem::path& path, const std::string& text) {

@@ -56,9 +56,9 @@ struct Bench {
   std::unique_ptr<io::HostLink> host;
   std::unique_ptr<accel::Accelerator> acc;
   ReactiveMaster fw{"fw", clock};
-  const scenarios::FrameSource& source;
+  const io::FrameSource& source;
 
-  Bench(const scenarios::FrameSource& src, const Options& o) : source(src) {
+  Bench(const io::FrameSource& src, const Options& o) : source(src) {
     io::HostLinkConfig hc;
     hc.bytes_per_second = o.link_bytes_per_second;
     hc.watchdog_cycles = o.watchdog;

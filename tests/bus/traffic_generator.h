@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "gleanmer/bus/axi_extension.h"
-#include "gleanmer/bus/clock.h"
+#include "gleanmer/core/clock.h"
 
 namespace gleanmer::testing {
 

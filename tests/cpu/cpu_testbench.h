@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "gleanmer/bus/axi_router.h"
-#include "gleanmer/bus/clock.h"
-#include "gleanmer/bus/register_device.h"
+#include "gleanmer/core/clock.h"
+#include "gleanmer/core/register_device.h"
 #include "gleanmer/bus/sram.h"
 #include "gleanmer/cpu/clint.h"
 #include "gleanmer/cpu/cpu_core.h"

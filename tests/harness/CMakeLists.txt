@@ -1,11 +1,12 @@
 # Test mains shared by all suites (see cmake/GleanmerTesting.cmake).
 # OBJECT libraries: their objects are linked into every test, so sc_main (referenced only by
 # libsystemc.so's main) is never dropped by the static-archive rule.
-add_library(gleanmer_test_main OBJECT test_main.cpp run_all_tests.cpp sanitizer_defaults.cpp)
+set(sanitizer_defaults ${PROJECT_SOURCE_DIR}/apps/common/src/sanitizer_defaults.cpp)
+add_library(gleanmer_test_main OBJECT test_main.cpp run_all_tests.cpp ${sanitizer_defaults})
 target_link_libraries(gleanmer_test_main PUBLIC GTest::gtest PRIVATE gleanmer_warnings)
 target_include_directories(gleanmer_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
-add_library(gleanmer_sc_test_main OBJECT sc_test_main.cpp run_all_tests.cpp sanitizer_defaults.cpp)
+add_library(gleanmer_sc_test_main OBJECT sc_test_main.cpp run_all_tests.cpp ${sanitizer_defaults})
 target_link_libraries(gleanmer_sc_test_main PUBLIC GTest::gtest gleanmer::systemc
   PRIVATE gleanmer_warnings)
 target_include_directories(gleanmer_sc_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

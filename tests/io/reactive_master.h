@@ -10,7 +10,7 @@
 #include <systemc>
 #include <tlm>
 
-#include "gleanmer/bus/clock.h"
+#include "gleanmer/core/clock.h"
 
 namespace gleanmer::testing {
 

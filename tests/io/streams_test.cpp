@@ -145,7 +145,7 @@ TEST(HostLink, StreamsFramesRowByRowAtTheLinkBandwidth) {
     const int f = static_cast<int>(i / 8), v = static_cast<int>(i % 8);
     EXPECT_EQ(b.rows[i].frame_index, static_cast<std::uint32_t>(f));
     EXPECT_EQ(b.rows[i].v, static_cast<std::uint32_t>(v));
-    const scenarios::Frame ref = b.source.frame(f);
+    const io::Frame ref = b.source.frame(f);
     const std::vector<std::uint16_t> expect(ref.depth.units.begin() + v * 16,
                                             ref.depth.units.begin() + (v + 1) * 16);
     EXPECT_EQ(b.rows[i].units, expect) << "frame " << f << " row " << v;

@@ -4,11 +4,11 @@
 // moves along x. No rendering: the tests control every pixel.
 #include <string>
 
-#include "gleanmer/scenarios/frame_source.h"
+#include "gleanmer/io/frame_source.h"
 
 namespace gleanmer::testing {
 
-class SyntheticSource : public scenarios::FrameSource {
+class SyntheticSource : public io::FrameSource {
  public:
   SyntheticSource(int width, int height, int frames, float scale = 5000.0f)
       : frames_(frames), scale_(scale) {
@@ -24,8 +24,8 @@ class SyntheticSource : public scenarios::FrameSource {
   const gmmap::CameraIntrinsics& intrinsics() const override { return k_; }
   const gmmap::GmmapParams& params() const override { return params_; }
   int frameCount() const override { return frames_; }
-  scenarios::Frame frame(int index) const override {
-    scenarios::Frame f;
+  io::Frame frame(int index) const override {
+    io::Frame f;
     f.index = index;
     f.depth.width = k_.width;
     f.depth.height = k_.height;

@@ -5,14 +5,16 @@ endif()
 gleanmer_add_gtest(test_power_energy SOURCES energy_model_test.cpp LIBS gleanmer::power TIMEOUT 30)
 gleanmer_add_gtest(test_power_tables SOURCES tables_test.cpp LIBS gleanmer::power TIMEOUT 30)
 gleanmer_add_gtest(test_power_area SOURCES area_test.cpp LIBS gleanmer::power TIMEOUT 30)
-gleanmer_add_gtest(test_power_report SOURCES report_test.cpp LIBS gleanmer::power TIMEOUT 30)
+gleanmer_add_gtest(test_power_report SOURCES report_test.cpp LIBS gleanmer::power gleanmer::report
+  TIMEOUT 30)
 target_compile_definitions(test_power_report PRIVATE
   GLEANMER_POWER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # The fake runner stands in for `gleanmer-vp run` in the sweep tests.
 add_executable(power_fake_runner fake_runner.cpp)
 target_link_libraries(power_fake_runner PRIVATE gleanmer::power gleanmer_warnings)
-gleanmer_add_gtest(test_power_sweep SOURCES sweep_test.cpp LIBS gleanmer::power TIMEOUT 60)
+gleanmer_add_gtest(test_power_sweep SOURCES sweep_test.cpp
+  LIBS gleanmer::power gleanmer::sweep gleanmer::apps_common CLI11::CLI11 TIMEOUT 60)
 add_dependencies(test_power_sweep power_fake_runner)
 target_compile_definitions(test_power_sweep PRIVATE
   GLEANMER_FAKE_RUNNER="$<TARGET_FILE:power_fake_runner>"
@@ -22,7 +24,8 @@ gleanmer_add_gtest(test_power_gmmap_activity SOURCES gmmap_activity_test.cpp
 
 # The Slurm backend against fake sbatch/squeue/scancel (fake_slurm/); the test on a real one-node
 # cluster is tests/slurm/sweep_slurm_test.sh (docs/sweeps.md).
-gleanmer_add_gtest(test_power_sweep_slurm SOURCES sweep_slurm_test.cpp LIBS gleanmer::power TIMEOUT 60)
+gleanmer_add_gtest(test_power_sweep_slurm SOURCES sweep_slurm_test.cpp
+  LIBS gleanmer::power gleanmer::sweep gleanmer::apps_common TIMEOUT 60)
 add_dependencies(test_power_sweep_slurm power_fake_runner)
 target_compile_definitions(test_power_sweep_slurm PRIVATE
   GLEANMER_FAKE_RUNNER="$<TARGET_FILE:power_fake_runner>"

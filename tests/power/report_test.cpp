@@ -7,13 +7,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "gleanmer/power/progress.h"
+#include "gleanmer/report/progress_bar.h"
 #include "gleanmer/power/report_writer.h"
-#include "gleanmer/power/svg.h"
+#include "gleanmer/report/svg.h"
 #include "test_util.h"
 
 namespace gleanmer::power {
 namespace {
+
+using namespace gleanmer::report;
 
 const std::filesystem::path kGolden = GLEANMER_POWER_GOLDEN_DIR;
 
@@ -242,6 +244,8 @@ TEST(Svg, OccupancyGridColoursAndRuns) {
 
 namespace gleanmer::power {
 namespace {
+
+using namespace gleanmer::report;
 
 TEST(ProgressBar, DrawsOnATerminalOnly) {
   std::ostringstream tty, pipe;

@@ -2,19 +2,22 @@
 // (tests/power/fake_slurm/: task states in files, the tasks run one after the other in the
 // background through the real task.sh), so the driver is tested on machines without Slurm; the
 // real one-node cluster is tests/slurm/sweep_slurm_test.sh. Points run the fake runner.
-#include "gleanmer/power/sweep_slurm.h"
+#include "gleanmer/sweep/sweep_slurm.h"
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
 #include <sstream>
 
-#include "gleanmer/power/cli.h"
-#include "gleanmer/power/comparison.h"
+#include "gleanmer/apps/sweep_commands.h"
+#include "gleanmer/sweep/comparison.h"
 #include "test_util.h"
 
 namespace gleanmer::power {
 namespace {
+
+using namespace gleanmer::sweep;
+using namespace gleanmer::apps;
 
 const std::string kFake = GLEANMER_FAKE_RUNNER;
 const std::string kFakeSlurm = GLEANMER_FAKE_SLURM_DIR;

@@ -1,20 +1,23 @@
 // Sweep plan (cross-product order, names, bad --set syntax), sweep files, the process runner with
 // the fake runner (4 points in parallel), comparisons, and the CLI11 hooks.
-#include "gleanmer/power/sweep.h"
+#include "gleanmer/sweep/sweep.h"
 
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
 #include <sstream>
 
-#include "gleanmer/power/cli.h"
-#include "gleanmer/power/comparison.h"
+#include "gleanmer/apps/sweep_commands.h"
+#include "gleanmer/sweep/comparison.h"
 #include "gleanmer/power/energy_table.h"
 #include "gleanmer/power/table_error.h"
 #include "test_util.h"
 
 namespace gleanmer::power {
 namespace {
+
+using namespace gleanmer::sweep;
+using namespace gleanmer::apps;
 
 const std::string kFake = GLEANMER_FAKE_RUNNER;
 const std::filesystem::path kSweeps = GLEANMER_POWER_SWEEPS_DIR;

@@ -7,7 +7,7 @@ gleanmer_add_gtest(test_scenarios_sensor SOURCES sensor_realism_test.cpp LIBS gl
 gleanmer_add_gtest(test_scenarios_waypoints SOURCES explored_waypoints_test.cpp
   LIBS gleanmer::scenarios)
 gleanmer_add_gtest(test_scenarios_options SOURCES source_options_test.cpp
-  LIBS gleanmer::scenarios CLI11::CLI11)
+  LIBS gleanmer::scenarios gleanmer::apps_common CLI11::CLI11)
 
 # The command-line tool: outputs of `render`, and one-line errors with a non-zero exit.
 set(scene_tool $<TARGET_FILE:gleanmer-scene>)

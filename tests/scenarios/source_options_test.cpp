@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/scenarios/builtin_scenarios.h"
 #include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/prefetch_source.h"
@@ -24,7 +25,7 @@ namespace {
 gs::SourceOptions parse(std::vector<std::string> args) {
   CLI::App app{"test"};
   gs::SourceOptions opts;
-  gs::addSourceOptions(app, opts);
+  gleanmer::apps::addSourceOptions(app, opts);
   args.insert(args.begin(), "test");
   std::vector<const char*> argv;
   for (const auto& a : args)

@@ -131,7 +131,7 @@ bool HostLink::waitFrameTaken(int index) {
   return true;
 }
 
-bool HostLink::sendFrame(const scenarios::Frame& frame, int index) {
+bool HostLink::sendFrame(const Frame& frame, int index) {
   const HostFault& fault = config_.fault;
   const bool hit = fault.kind != HostFaultKind::kNone && fault.frame == index;
   const auto width = static_cast<std::uint32_t>(frame.depth.width);
@@ -193,7 +193,7 @@ void HostLink::framesThread() {
   if (source_ == nullptr) return;
   const int n = source_->frameCount();
   for (int i = 0; i < n; ++i) {
-    scenarios::Frame frame;
+    Frame frame;
     try {
       frame = source_->frame(i);  // host work: no simulated time
     } catch (const std::exception& e) {

@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "gleanmer/accel_regs.h"
-#include "gleanmer/scenarios/frame_source.h"
+#include "gleanmer/io/frame_source.h"
 
 namespace gleanmer::platform {
 
@@ -14,7 +14,7 @@ namespace gleanmer::platform {
 // registers) from the source, the depth scale of its first frame (`depth_scale`, units per
 // metre), the source's frame count, `report_every`, and the query phase (coordinates after the
 // frames, 0 = none; regression batch, 0 = the accelerator's reset value).
-gleanmer_config_block configBlockFor(const scenarios::FrameSource& source, float depth_scale,
+gleanmer_config_block configBlockFor(const io::FrameSource& source, float depth_scale,
                                      std::uint32_t report_every,
                                      std::uint32_t query_coordinates = 0,
                                      std::uint32_t query_batch = 0);

@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <systemc>
 
-#include "gleanmer/bus/register_device.h"
+#include "gleanmer/core/register_device.h"
 #include "gleanmer/intc_regs.h"
 
 namespace gleanmer::platform {

@@ -18,7 +18,7 @@
 #include "gleanmer/platform/run_summary.h"
 #include "gleanmer/power/activity.h"
 #include "gleanmer/power/run_report.h"
-#include "gleanmer/power/svg.h"
+#include "gleanmer/report/svg.h"
 
 namespace gleanmer::platform {
 
@@ -53,7 +53,7 @@ struct MapInspectionOptions {
   int cross_cells = 120;   // cells along the longer side of the map's bounds
 };
 struct MapInspection {
-  std::optional<power::OccupancyGrid> cross_section;  // at the middle height of the map's bounds
+  std::optional<report::OccupancyGrid> cross_section;  // at the middle height of the map's bounds
   double cross_z_m = 0;
   power::AccuracyReport accuracy;  // ray labels only (exact labels: gleanmer-ref)
   int auc_frames = 0;

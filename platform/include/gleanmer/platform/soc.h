@@ -25,7 +25,7 @@
 
 #include "gleanmer/accel/accelerator.h"
 #include "gleanmer/bus/axi_router.h"
-#include "gleanmer/bus/clock.h"
+#include "gleanmer/core/clock.h"
 #include "gleanmer/bus/global_buffer.h"
 #include "gleanmer/bus/sram.h"
 #include "gleanmer/cpu/clint.h"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "gleanmer/gmmap/types.h"
-#include "gleanmer/scenarios/frame.h"
+#include "gleanmer/scenarios/frame_source.h"
 
 namespace gleanmer::scenarios {
 

@@ -1,5 +1,6 @@
 #pragma once
-// The frame-source options every tool shares (gleanmer-scene, gleanmer-ref, gleanmer-vp):
+// The frame-source options every tool shares (gleanmer-scene, gleanmer-ref, gleanmer-vp; the
+// command-line side is apps/common, gleanmer/apps/source_options_cli.h):
 //   --scenario NAME|FILE.json   a built-in scenario or a scenario file (default: room)
 //   --tum DIR                   a TUM RGB-D sequence
 //   --tartanair DIR             a TartanAir sequence
@@ -11,10 +12,6 @@
 #include <string>
 
 #include "gleanmer/scenarios/frame_source.h"
-
-namespace CLI {
-class App;
-}
 
 namespace gleanmer::scenarios {
 
@@ -28,8 +25,6 @@ struct SourceOptions {
                                // (tum: "tum", tartanair: "soulcity")
 };
 
-// --scenario, --tum and --tartanair exclude each other.
-void addSourceOptions(CLI::App& app, SourceOptions& opts);
 // Opens the selected source and applies the --frames limit. InputError on bad options or data.
 std::unique_ptr<FrameSource> openSource(const SourceOptions& opts);
 // "scenario room", "tum DIR", "tartanair DIR": what openSource opens, for messages.

@@ -39,8 +39,8 @@
 #include "gleanmer/accel/regression_engine.h"
 #include "gleanmer/accel/sf_engine.h"
 #include "gleanmer/accel/ss_engine.h"
-#include "gleanmer/bus/clock.h"
-#include "gleanmer/bus/interrupt_line.h"
+#include "gleanmer/core/clock.h"
+#include "gleanmer/core/interrupt_line.h"
 #include "gleanmer/io/streams.h"
 
 namespace gleanmer::accel {

@@ -22,7 +22,7 @@
 #include <tlm>
 
 #include "gleanmer/bus/axi_extension.h"
-#include "gleanmer/bus/clock.h"
+#include "gleanmer/core/clock.h"
 #include "gleanmer/cache/backing_memory.h"
 
 namespace gleanmer::accel {

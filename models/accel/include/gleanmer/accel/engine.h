@@ -21,8 +21,8 @@
 
 #include "gleanmer/accel/engine_residency.h"
 #include "gleanmer/accel/register_block.h"
-#include "gleanmer/bus/clock.h"
-#include "gleanmer/bus/stream_fifo.h"
+#include "gleanmer/core/clock.h"
+#include "gleanmer/core/stream_fifo.h"
 
 namespace gleanmer::accel {
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "gleanmer/accel/frame_config.h"
-#include "gleanmer/bus/stream_fifo.h"
+#include "gleanmer/core/stream_fifo.h"
 #include "gleanmer/gmmap/counters.h"
 #include "gleanmer/gmmap/free_space.h"
 #include "gleanmer/gmmap/frame_processor.h"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "gleanmer/accel_regs.h"
-#include "gleanmer/bus/stream_fifo.h"
+#include "gleanmer/core/stream_fifo.h"
 #include "gleanmer/gmmap/depth_decoder.h"
 #include "gleanmer/gmmap/params.h"
 #include "gleanmer/gmmap/types.h"

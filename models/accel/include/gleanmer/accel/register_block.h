@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <functional>
 
-#include "gleanmer/bus/register_device.h"
+#include "gleanmer/core/register_device.h"
 
 namespace gleanmer::accel {
 

@@ -52,7 +52,7 @@
 #include "gleanmer/bus/axi_extension.h"
 #include "gleanmer/bus/burst.h"
 #include "gleanmer/bus/bus_timing.h"
-#include "gleanmer/bus/clock.h"
+#include "gleanmer/core/clock.h"
 
 namespace gleanmer::bus {
 

@@ -14,7 +14,7 @@
 #include <tlm>
 #include <vector>
 
-#include "gleanmer/bus/clock.h"
+#include "gleanmer/core/clock.h"
 
 namespace gleanmer::bus {
 

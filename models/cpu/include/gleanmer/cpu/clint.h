@@ -22,7 +22,7 @@
 #include <systemc>
 #include <tlm>
 
-#include "gleanmer/bus/clock.h"
+#include "gleanmer/core/clock.h"
 #include "gleanmer/clint_regs.h"
 #include "gleanmer/memory_map.h"
 

@@ -46,7 +46,7 @@
 #include <vector>
 
 #include "gleanmer/bus/axi_extension.h"
-#include "gleanmer/bus/clock.h"
+#include "gleanmer/core/clock.h"
 #include "gleanmer/cpu/cpu_config.h"
 #include "gleanmer/cpu/elf_loader.h"
 #include "gleanmer/cpu/gdb_server.h"

@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "gleanmer/bus/register_device.h"
+#include "gleanmer/core/register_device.h"
 
 namespace gleanmer::io {
 

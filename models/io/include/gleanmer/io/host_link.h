@@ -1,7 +1,7 @@
 #pragma once
 // HostLink: the testbench that plays the host on the SoC's external link (DESIGN.md section 3).
 //
-// Frames (from a scenarios::FrameSource: a scenario, a TUM or a TartanAir sequence), one after
+// Frames (from a FrameSource: a scenario, a TUM or a TartanAir sequence), one after
 // the other, each as:
 //   1. the 16-byte frame header (index, width, height, payload bytes) -> DepthInput;
 //   2. the camera pose (12 float32 words + the frame index) -> PoseMailbox;
@@ -26,13 +26,13 @@
 #include <systemc>
 #include <vector>
 
-#include "gleanmer/bus/clock.h"
+#include "gleanmer/core/clock.h"
 #include "gleanmer/io/depth_input.h"
 #include "gleanmer/io/link_timing.h"
 #include "gleanmer/io/pose_mailbox.h"
 #include "gleanmer/io/query_streams.h"
 #include "gleanmer/io/streams.h"
-#include "gleanmer/scenarios/frame_source.h"
+#include "gleanmer/io/frame_source.h"
 
 namespace gleanmer::io {
 
@@ -68,7 +68,7 @@ class HostLink : public sc_core::sc_module {
            DepthInput& depth, PoseMailbox& pose, QueryInput& query_in, QueryOutput& query_out);
 
   // Before sc_start. The source must outlive the simulation.
-  void setFrameSource(const scenarios::FrameSource* source) { source_ = source; }
+  void setFrameSource(const FrameSource* source) { source_ = source; }
   // Called once on a host-side failure (watchdog, unreadable frame); default: sc_stop().
   void setFatalHandler(std::function<void(const std::string&)> handler) {
     on_fatal_ = std::move(handler);
@@ -97,7 +97,7 @@ class HostLink : public sc_core::sc_module {
   void waitCycle(std::uint64_t cycle);
   sc_core::sc_time watchdog() const;
   bool waitFrameTaken(int index);
-  bool sendFrame(const scenarios::Frame& frame, int index);
+  bool sendFrame(const Frame& frame, int index);
   void fatal(const std::string& message);
 
   const bus::Clock& clock_;
@@ -108,7 +108,7 @@ class HostLink : public sc_core::sc_module {
   QueryOutput& query_out_;
   LinkTiming in_link_;
   LinkTiming out_link_;
-  const scenarios::FrameSource* source_ = nullptr;
+  const FrameSource* source_ = nullptr;
   std::function<void(const std::string&)> on_fatal_;
   std::vector<QueryBatch> queries_;
   std::function<std::vector<QueryBatch>()> query_generator_;

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <systemc>
 
-#include "gleanmer/bus/interrupt_line.h"
-#include "gleanmer/bus/register_device.h"
+#include "gleanmer/core/interrupt_line.h"
+#include "gleanmer/core/register_device.h"
 #include "gleanmer/io/streams.h"
 
 namespace gleanmer::io {

@@ -8,7 +8,7 @@
 #include <functional>
 #include <optional>
 
-#include "gleanmer/bus/register_device.h"
+#include "gleanmer/core/register_device.h"
 
 namespace gleanmer::io {
 

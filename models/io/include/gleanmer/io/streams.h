@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "gleanmer/bus/stream_fifo.h"
+#include "gleanmer/core/stream_fifo.h"
 
 namespace gleanmer::io {
 

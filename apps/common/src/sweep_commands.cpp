@@ -1,0 +1,394 @@
+#include "gleanmer/apps/sweep_commands.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "gleanmer/power/report_writer.h"
+#include "gleanmer/power/table_error.h"
+#include "gleanmer/sweep/comparison.h"
+#include "gleanmer/sweep/sweep.h"
+
+namespace gleanmer::apps {
+
+using namespace gleanmer::sweep;  // the commands drive the sweep and comparison library
+
+std::vector<std::string> defaultRunnerCommand() {
+  std::string self = "gleanmer-vp";
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) self = exe.string();
+  return {self, "run", "--scenario", "{scenario}", "--out", "{out}"};
+}
+
+namespace {
+
+std::vector<std::string> splitWords(const std::string& s) {
+  std::istringstream is(s);
+  std::vector<std::string> out;
+  for (std::string w; is >> w;)
+    out.push_back(w);
+  return out;
+}
+
+bool allDigits(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// `slurm` is null for a local sweep without --resume: then the file is exactly as before the
+// Slurm backend existed.
+nlohmann::ordered_json sweepJson(const std::string& scenario,
+                                 const std::vector<PointResult>& results, std::size_t baseline,
+                                 const SlurmSweepOutcome* slurm, bool extended) {
+  nlohmann::ordered_json j;
+  j["sweep_format"] = "gleanmer-sweep-result/1";
+  j["scenario"] = scenario;
+  j["baseline"] = baseline;
+  if (slurm) {
+    j["backend"] = "slurm";
+    j["job_id"] = slurm->job_id;
+    j["array"] = slurm->array;
+    j["complete"] = slurm->complete();
+    j["incomplete"] = slurm->incomplete;
+  }
+  nlohmann::ordered_json points = nlohmann::ordered_json::array();
+  for (const PointResult& r : results) {
+    nlohmann::ordered_json settings = nlohmann::ordered_json::object();
+    for (const Setting& s : r.point.settings)
+      settings[s.key] = s.value;
+    nlohmann::ordered_json p = {{"index", r.point.index}, {"name", r.point.name},
+                                {"settings", settings},   {"dir", r.dir.string()},
+                                {"argv", r.argv},         {"exit_code", r.exit_code},
+                                {"ok", r.ok()},           {"error", r.error}};
+    if (extended) {
+      p["skipped"] = r.skipped;
+      p["not_run"] = r.not_run;
+      p["log_tail"] = r.log_tail;
+    }
+    points.push_back(p);
+  }
+  j["points"] = points;
+  return j;
+}
+
+void printTail(std::ostream& out, const std::string& tail) {
+  std::istringstream is(tail);
+  for (std::string line; std::getline(is, line);)
+    out << "    | " << line << '\n';
+}
+
+}  // namespace
+
+int runSweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) {
+  try {
+    SweepPlan plan;
+    std::string scenario = o.scenario;
+    std::vector<Setting> baseline_sel;
+    std::vector<std::string> metric_keys = o.metrics;
+    std::string title = "Sweep";
+    std::string claim;
+    if (!o.file.empty()) {
+      SweepFile f = SweepFile::load(o.file);
+      plan = f.plan;
+      if (scenario.empty()) scenario = f.scenario;
+      baseline_sel = f.baseline;
+      if (metric_keys.empty()) metric_keys = f.metrics;
+      title = "Sweep " + f.name;
+      if (f.paper.is_object() && f.paper.contains("claim") && f.paper["claim"].is_string()) {
+        claim = f.paper["claim"].get<std::string>();
+      }
+    }
+    for (const std::string& s : o.sets)
+      plan.addSetOption(s);
+    if (plan.axes().empty()) throw SweepError("nothing to sweep: give --set key=v1,v2 or --file");
+    const std::vector<Metric> metrics = selectMetrics(metric_keys);
+    const std::vector<SweepPoint> points = plan.points();
+    std::size_t baseline = 0;
+    if (!o.baseline.empty()) {
+      if (allDigits(o.baseline)) {
+        baseline = std::stoul(o.baseline);
+        if (baseline >= points.size()) {
+          throw SweepError("--baseline " + o.baseline + " is out of range (" +
+                           std::to_string(points.size()) + " points)");
+        }
+      } else {
+        baseline = findPoint(points, parseSelector(o.baseline));
+      }
+    } else if (!baseline_sel.empty()) {
+      baseline = findPoint(points, baseline_sel);
+    }
+    RunnerOptions ro;
+    ro.command = o.runner.empty() ? defaultRunnerCommand() : splitWords(o.runner);
+    if (ro.command.empty()) throw SweepError("empty --runner");
+    for (const std::string& c : o.configs) {
+      ro.command.push_back("--config");
+      ro.command.push_back(std::filesystem::absolute(c).string());
+    }
+    if (o.frames >= 0) {
+      ro.command.push_back("--frames");
+      ro.command.push_back(std::to_string(o.frames));
+    }
+    const bool needs_scenario =
+        std::any_of(ro.command.begin(), ro.command.end(),
+                    [](const auto& a) { return a.find("{scenario}") != std::string::npos; });
+    if (needs_scenario && scenario.empty()) {
+      throw SweepError("no scenario: give --scenario or a sweep file with one");
+    }
+    ro.scenario = scenario;
+    ro.out_dir = o.out;
+    ro.jobs = o.jobs;
+    if (o.dry_run) {
+      if (o.backend == "slurm") {
+        std::vector<std::size_t> all;
+        for (const SweepPoint& p : points)
+          all.push_back(p.index);
+        const auto sdir = std::filesystem::absolute(o.out).lexically_normal() / "slurm";
+        const auto a = sbatchCommand(o.slurm, arraySpec(all, o.slurm.array_max), sdir,
+                                     std::filesystem::current_path());
+        for (const std::string& w : a)
+          out << w << ' ';
+        out << (sdir / "task.sh").string() << ' ' << (sdir / "plan.tsv").string()
+            << "    # one array task per point:\n";
+      }
+      for (const SweepPoint& p : points) {
+        const auto argv = pointCommand(ro, p);
+        for (std::size_t i = 0; i < argv.size(); ++i)
+          out << (i ? " " : "") << argv[i];
+        out << (p.index == baseline ? "    # baseline" : "") << '\n';
+      }
+      return kCommandOk;
+    }
+    const bool slurm = o.backend == "slurm";
+    if (!slurm && o.backend != "local") {
+      throw SweepError("unknown --backend '" + o.backend + "' (local or slurm)");
+    }
+    std::vector<std::size_t> run;
+    for (const SweepPoint& p : points) {
+      if (!o.resume || !pointComplete(ro, p)) run.push_back(p.index);
+    }
+    if (o.resume) {
+      out << "resume: " << points.size() - run.size() << " of " << points.size()
+          << " points complete, " << run.size() << " to run\n";
+    }
+    std::size_t done = 0;
+    auto progress = [&](const PointResult& r) {
+      ++done;
+      if (!o.quiet) {
+        out << "[" << done << "/" << points.size() << "] " << r.point.name << ": "
+            << (r.skipped ? "complete, skipped"
+                : r.ok()  ? "ok"
+                          : r.error)
+            << '\n';
+      }
+      if (slurm && !r.ok()) printTail(out, r.log_tail);
+    };
+    std::vector<PointResult> results;
+    std::optional<SlurmSweepOutcome> outcome;
+    if (slurm) {
+      outcome = runSlurmSweep(points, run, ro, o.slurm, progress, out);
+      results = outcome->results;
+    } else {
+      std::vector<SweepPoint> subset;
+      for (std::size_t i : run)
+        subset.push_back(points[i]);
+      std::vector<PointResult> ran = runSweep(subset, ro, progress);
+      results.resize(points.size());
+      std::vector<bool> have(points.size(), false);
+      for (PointResult& r : ran) {
+        const std::size_t i = r.point.index;
+        have[i] = true;
+        results[i] = std::move(r);
+      }
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (have[i]) continue;
+        results[i] = collectPoint(ro, points[i]);
+        results[i].skipped = true;
+        progress(results[i]);
+      }
+    }
+    const bool extended = slurm || o.resume;
+    power::writeTextFile(
+        o.out / "sweep.json",
+        sweepJson(scenario, results, baseline, outcome ? &*outcome : nullptr, extended).dump(2) +
+            "\n");
+    std::size_t failed = 0, not_run = 0;
+    std::string still;
+    for (const PointResult& r : results) {
+      failed += r.ok() ? 0 : 1;
+      not_run += r.not_run ? 1 : 0;
+      if (!r.ok()) still += "  " + std::to_string(r.point.index) + " " + r.point.name + "\n";
+    }
+    Comparison c = compareSweep(title + (scenario.empty() ? "" : " on " + scenario), results,
+                                baseline, metrics);
+    c.paper_claim = claim;
+    const bool incomplete = outcome && !outcome->incomplete.empty();
+    if (incomplete) {
+      c.partial = std::to_string(points.size() - failed) + " of " + std::to_string(points.size()) +
+                  " points ok; " + std::to_string(not_run) + " were not run (" +
+                  outcome->incomplete + "); rerun with --resume to complete the sweep";
+    }
+    writeComparison(c, o.out);
+    out << "comparison: " << (o.out / "comparison.md").string() << " (" << points.size() - failed
+        << " of " << points.size() << " points ok" << (incomplete ? ", PARTIAL" : "") << ")\n";
+    if (incomplete) {
+      err << "sweep: incomplete: " << outcome->incomplete << "\n"
+          << "sweep: " << failed << " of " << points.size()
+          << " points still to run (the same command with --resume runs only these):\n"
+          << still;
+      return kCommandIncomplete;
+    }
+    if (failed) {
+      err << "sweep: " << failed << " of " << points.size() << " points failed\n";
+      if (slurm) err << "sweep: still to run (--resume runs only these):\n" << still;
+      return kCommandPointFailed;
+    }
+    return kCommandOk;
+  } catch (const std::exception& e) {
+    err << "sweep: " << e.what() << '\n';
+    return kCommandBadInput;
+  }
+}
+
+int runCompareCommand(const CompareCommandOptions& o, std::ostream& out, std::ostream& err) {
+  try {
+    if (o.reports.size() < 2) throw SweepError("compare needs two or more reports");
+    std::vector<std::string> names, errors;
+    std::vector<std::optional<nlohmann::json>> reports;
+    for (const std::string& r : o.reports) {
+      std::filesystem::path p = r;
+      if (std::filesystem::is_directory(p)) p /= "report.json";
+      std::ifstream in(p);
+      if (!in) throw SweepError("cannot read report " + p.string());
+      std::stringstream ss;
+      ss << in.rdbuf();
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(ss.str());
+      } catch (const nlohmann::json::parse_error& e) {
+        throw SweepError(p.string() + ": " + e.what());
+      }
+      if (!j.is_object() || j.value("report_format", "") != "gleanmer-run-report/1") {
+        throw SweepError(p.string() + ": not a gleanmer-run-report/1 file");
+      }
+      std::string name = p.filename() == "report.json" && p.has_parent_path()
+                             ? p.parent_path().filename().string()
+                             : p.stem().string();
+      if (name.empty() || name == ".") name = p.string();
+      names.push_back(name);
+      errors.emplace_back();
+      reports.push_back(j);
+    }
+    const Comparison c =
+        compareReports(o.title, names, reports, errors, o.baseline, selectMetrics(o.metrics));
+    if (o.out.empty()) {
+      out << comparisonMarkdown(c);
+    } else {
+      writeComparison(c, o.out);
+      out << "comparison: " << (std::filesystem::path(o.out) / "comparison.md").string() << '\n';
+    }
+    return kCommandOk;
+  } catch (const std::exception& e) {
+    err << "compare: " << e.what() << '\n';
+    return kCommandBadInput;
+  }
+}
+
+namespace {
+[[noreturn]] void finish(int rc) {
+  if (rc == 0) throw CLI::Success();
+  throw CLI::RuntimeError(rc);
+}
+}  // namespace
+
+void addSweepCommand(CLI::App& app) {
+  auto o = std::make_shared<SweepCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "sweep",
+      "run the cross product of --set key=v1,v2 options, each point its own process (N in "
+      "parallel), and compare the points' reports");
+  sub->add_option("--scenario", o->scenario, "scenario of every run (overrides the sweep file's)");
+  sub->add_option("--file", o->file, "sweep file (power/sweeps/*.json)")->check(CLI::ExistingFile);
+  sub->add_option("--set", o->sets,
+                  "axis key=value1,value2,... (repeatable; first varies slowest)");
+  sub->add_option("--out", o->out, "output folder: one folder per point + comparison.*")
+      ->capture_default_str();
+  sub->add_option("--jobs,-j", o->jobs, "processes at once (default: number of cores)");
+  sub->add_option("--baseline", o->baseline, "baseline point: index or key=value[,key=value]");
+  sub->add_option("--config", o->configs, "configuration file passed to every run (repeatable)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--frames", o->frames,
+                  "--frames N passed to every run (e.g. a few frames for a quick sweep)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--metric", o->metrics,
+                  "metric key to compare (repeatable; default: the sweep file's, else all but "
+                  "the host's wall_seconds)");
+  sub->add_option("--runner", o->runner,
+                  "command template instead of '<this program> run --scenario {scenario} --out "
+                  "{out}'; --set pairs go at {sets} or at the end");
+  sub->add_flag("--dry-run", o->dry_run, "print the command of every point and stop");
+  sub->add_flag("--quiet,-q", o->quiet, "no progress line per point");
+  sub->add_flag("--resume", o->resume,
+                "run only the points without a complete result of the same command (exit code "
+                "0 and a report.json); the others are collected as they are");
+  sub->add_option("--backend", o->backend,
+                  "where the points run: local (processes on this machine) or slurm (one job "
+                  "array; --out must be on a file system the cluster's nodes share)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  auto* sl = o.get();
+  const std::string g = "Slurm (--backend slurm)";
+  sub->add_option("--partition", sl->slurm.partition, "Slurm partition (default: the cluster's)")
+      ->group(g);
+  sub->add_option("--time", sl->slurm.time_limit,
+                  "time limit per task, Slurm syntax (minutes, MM:SS, HH:MM:SS, D-HH)")
+      ->group(g);
+  sub->add_option("--cpus-per-task", sl->slurm.cpus_per_task, "CPUs per task")
+      ->check(CLI::Range(1u, 4096u))
+      ->capture_default_str()
+      ->group(g);
+  sub->add_option("--mem", sl->slurm.mem, "memory per task (sbatch --mem, e.g. 2G)")->group(g);
+  sub->add_option("--array-max", sl->slurm.array_max,
+                  "at most N tasks at once (--array=...%N; default: no limit)")
+      ->group(g);
+  sub->add_option("--sbatch-args", sl->slurm.extra,
+                  "more sbatch arguments, split on whitespace (write --sbatch-args=\"--qos=low\")")
+      ->group(g);
+  sub->add_option("--poll", sl->slurm.poll_seconds, "seconds between squeue polls")
+      ->check(CLI::Range(0.05, 3600.0))
+      ->capture_default_str()
+      ->group(g);
+  sub->add_option("--wait-timeout", sl->slurm.timeout_seconds,
+                  "give up waiting after S seconds: scancel the job, list the points still to run")
+      ->check(CLI::Range(1.0, 1e9))
+      ->capture_default_str()
+      ->group(g);
+  sub->callback([o] {
+    // --sbatch-args values are whitespace-separated argument lists.
+    std::vector<std::string> words;
+    for (const std::string& v : o->slurm.extra)
+      for (const std::string& w : splitWords(v))
+        words.push_back(w);
+    o->slurm.extra = words;
+    finish(runSweepCommand(*o, std::cout, std::cerr));
+  });
+}
+
+void addCompareCommand(CLI::App& app) {
+  auto o = std::make_shared<CompareCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "compare", "put two or more run reports side by side with ratios to a baseline");
+  sub->add_option("reports", o->reports, "report.json files or run folders")->required();
+  sub->add_option("--baseline", o->baseline, "index of the baseline report (default 0)");
+  sub->add_option("--out", o->out, "write comparison.md/json/svg here instead of printing");
+  sub->add_option("--metric", o->metrics,
+                  "metric key to compare (repeatable; default: all but the host's wall_seconds)");
+  sub->add_option("--title", o->title, "title of the comparison");
+  sub->callback([o] { finish(runCompareCommand(*o, std::cout, std::cerr)); });
+}
+
+}  // namespace gleanmer::apps

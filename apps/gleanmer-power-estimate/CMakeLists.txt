@@ -1,0 +1,3 @@
+# gleanmer-power-estimate: energy of the golden model's work under the tables.
+gleanmer_app(gleanmer-power-estimate SOURCES src/main.cpp
+  LIBS gleanmer::power gleanmer::scenarios gleanmer::apps_common CLI11::CLI11)

@@ -1,0 +1,2 @@
+# gleanmer-power-table: inspect the resolved energy tables.
+gleanmer_app(gleanmer-power-table SOURCES src/main.cpp LIBS gleanmer::power CLI11::CLI11)

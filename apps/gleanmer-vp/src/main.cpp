@@ -1,0 +1,163 @@
+// gleanmer-vp: the Gleanmer virtual prototype's command line (DESIGN.md section 7).
+//   gleanmer-vp [--config F] [--set k=v]... --print-config
+//   gleanmer-vp run (--elf FILE | --scenario NAME|FILE | --tum DIR | --tartanair DIR) [--frames N]
+//                   [--elf FILE] [--config F] [--set k=v]... [--memory BASE:SIZE]...
+//                   [--max-cycles N] [--max-seconds S] [--gdb PORT] [--quantum-cycles N]
+//                   [--no-dmi] [--trace-bus FILE] [--vcd FILE] [--out DIR] [--fault KIND[@N]]
+//                   [--log-level L]
+//   gleanmer-vp sweep ...    (docs/sweeps.md: runs `gleanmer-vp run` per configuration point,
+//                             locally or as a Slurm job array, then compares their reports)
+//   gleanmer-vp compare REPORT... (docs/power.md: a comparison table of report.json files)
+// With a frame source, run streams its frames into the SoC and runs the built-in frame-loop
+// firmware (firmware/app/frame_loop.c) unless --elf names another one.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <iostream>
+#include <systemc>
+
+#include "gleanmer/apps/source_options_cli.h"
+#include "gleanmer/apps/sweep_commands.h"
+#include "gleanmer/platform/config.h"
+#include "gleanmer/platform/exit_codes.h"
+#include "gleanmer/platform/run_options.h"
+#include "gleanmer/scenarios/source_options.h"
+
+namespace {
+
+using namespace gleanmer::platform;
+
+void applyConfig(Config& config, const std::vector<std::string>& files,
+                 const std::vector<std::string>& sets) {
+  for (const std::string& f : files)
+    config.loadFile(f);
+  for (const std::string& s : sets)
+    config.set(s);
+}
+
+}  // namespace
+
+int sc_main(int argc, char* argv[]) {
+  CLI::App app{"Gleanmer VP: SystemC/TLM-2.0 virtual prototype of the Gleanmer SoC"};
+  app.set_version_flag("--version", "gleanmer-vp 0.1.0");
+  std::vector<std::string> config_files;
+  std::vector<std::string> sets;
+  bool print_config = false;
+  bool print_config_json = false;
+  std::string log_level = "warn";
+  app.add_option("--config", config_files, "JSON configuration file (repeatable, applied in order)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--set", sets, "override one parameter: key=value (after --config files)");
+  app.add_flag("--print-config", print_config,
+               "print the effective configuration (value, unit, range, source) and exit");
+  app.add_flag("--print-config-json", print_config_json,
+               "print the effective configuration as JSON (a loadable --config file) and exit");
+
+  CLI::App* run = app.add_subcommand(
+      "run", "run firmware, or a frame source with the frame-loop firmware, on the SoC");
+  RunOptions options;
+  std::vector<std::string> memories;
+  std::uint64_t max_cycles = 0;
+  double max_seconds = 0;
+  int gdb_port = 0;
+  std::uint64_t quantum = 0;
+  bool no_dmi = false;
+  run->add_option("--elf", options.elf,
+                  "RV32IMC ELF executable to run (with a frame source: instead of the built-in "
+                  "frame-loop firmware)")
+      ->check(CLI::ExistingFile);
+  gleanmer::scenarios::SourceOptions source;
+  gleanmer::apps::addSourceOptions(*run, source);
+  run->add_option("--vcd", options.vcd,
+                  "write a VCD waveform (CPU sleeping, interrupt lines, engine busy, FIFO levels)");
+  run->add_option("--out", options.out_dir,
+                  "write summary.json, activity_construction.json and activity_query.json into DIR");
+  run->add_option("--save-map", options.save_map,
+                  "save the map the accelerator built in the golden model's map file format");
+  run->add_option("--fault", options.fault,
+                  "inject a host link fault: short-payload, oversize-payload, double-pose or "
+                  "stop-mid-frame, optionally @FRAME (default frame 0)");
+  run->add_option("--config", config_files, "JSON configuration file (repeatable)")
+      ->check(CLI::ExistingFile);
+  run->add_option("--set", sets, "override one parameter: key=value");
+  run->add_option("--memory", memories,
+                  "add a plain memory region BASE:SIZE (e.g. 0x80000000:64K for riscv-tests)");
+  auto* max_cycles_opt =
+      run->add_option("--max-cycles", max_cycles, "end the run after N SoC cycles (exit 121)");
+  auto* max_seconds_opt =
+      run->add_option("--max-seconds", max_seconds, "end the run after S host seconds (exit 122)");
+  auto* gdb_opt = run->add_option("--gdb", gdb_port, "wait for gdb on this TCP port")
+                      ->check(CLI::Range(1, 65535));
+  auto* quantum_opt = run->add_option("--quantum-cycles", quantum,
+                                      "temporal decoupling quantum (cpu.quantum_cycles)")
+                          ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
+  run->add_flag("--no-dmi", no_dmi, "do not use DMI (cpu.dmi=false); same simulated cycles");
+  run->add_option("--trace-bus", options.trace_bus, "write one line per bus transaction to FILE");
+  run->add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+
+  // sweep and compare run from their CLI11 callbacks during parse() and end it with CLI::Success
+  // or CLI::RuntimeError(code): 1 = a point failed, 2 = incomplete (--resume), 120 = bad input.
+  gleanmer::apps::addSweepCommand(app);
+  gleanmer::apps::addCompareCommand(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return app.exit(e);  // a sweep/compare result code, passed through unchanged
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  try {
+    Config config;
+    applyConfig(config, config_files, sets);
+    if (quantum_opt->count() > 0)
+      config.setValue("cpu.quantum_cycles", quantum, "--quantum-cycles");
+    if (no_dmi) config.setValue("cpu.dmi", false, "--no-dmi");
+    if (max_cycles_opt->count() > 0) config.setValue("sim.max_cycles", max_cycles, "--max-cycles");
+    if (max_seconds_opt->count() > 0) {
+      config.setValue("sim.max_seconds", max_seconds, "--max-seconds");
+    }
+    if (print_config) {
+      config.print(std::cout);
+      return 0;
+    }
+    if (print_config_json) {
+      std::cout << config.toJson().dump(2) << '\n';
+      return 0;
+    }
+    if (!*run) {
+      std::cerr << app.help();
+      return kExitBadInput;
+    }
+    for (const std::string& m : memories)
+      options.memories.push_back(parseExtraMemory(m));
+    if (gdb_opt->count() > 0) options.gdb_port = gdb_port;
+    if (!source.scenario.empty() || !source.tum_dir.empty() || !source.tartanair_dir.empty()) {
+      options.source = source;
+    } else if (options.elf.empty()) {
+      std::cerr << "gleanmer-vp run: give --elf FILE or a frame source (--scenario, --tum, "
+                   "--tartanair)\n";
+      return kExitBadInput;
+    }
+    if (!options.fault.empty() && !options.source) {
+      std::cerr << "gleanmer-vp run: --fault needs a frame source\n";
+      return kExitBadInput;
+    }
+    return gleanmer::platform::run(config, options);
+  } catch (const std::exception& e) {
+    std::cerr << "gleanmer-vp: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+}
+
+// Our own main: silence the SystemC banner (it would mix with --print-config output), then let
+// SystemC elaborate and call sc_main.
+int main(int argc, char* argv[]) {
+  setenv("SC_COPYRIGHT_MESSAGE", "DISABLE", /*overwrite=*/0);
+  return sc_core::sc_elab_and_sim(argc, argv);
+}

@@ -1,0 +1,249 @@
+#include "gleanmer/sweep/comparison.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "gleanmer/power/report_writer.h"
+#include "gleanmer/report/svg.h"
+
+namespace gleanmer::sweep {
+
+const std::vector<Metric>& headlineMetrics() {
+  static const std::vector<Metric> m = {
+      {"fps", "construction throughput", "fps", "/throughput/fps", 1, true},
+      {"construction_mw", "construction power", "mW", "/power/construction/average_mw", 1, false},
+      {"energy_per_frame_uj", "construction energy per frame", "µJ",
+       "/throughput/energy_per_frame_uj", 1, false},
+      {"cps", "query throughput", "cps", "/throughput/cps", 1, true},
+      {"query_mw", "query power", "mW", "/power/query/average_mw", 1, false},
+      {"energy_per_query_nj", "query energy per coordinate", "nJ",
+       "/throughput/energy_per_query_nj", 1, false},
+      {"cache_hit_rate_construction", "cache hit rate, construction", "%",
+       "/caches/construction/hit_rate", 100, true},
+      {"cache_hit_rate_query", "cache hit rate, query", "%", "/caches/query/hit_rate", 100, true},
+      {"bus_utilisation_construction", "bus utilisation, construction", "%",
+       "/bus/construction/utilisation", 100, false},
+      {"map_kb", "map size in the buffer", "KB", "/map/buffer_bytes", 1.0 / 1024, false},
+      {"map_metric_kb", "map size, 88 B + 40 B metric", "KB", "/map/metric_bytes", 1.0 / 1024,
+       false},
+      {"gaussians_occupied", "occupied Gaussians", "", "/map/gaussians_occupied", 1, false},
+      {"gaussians_free", "free Gaussians", "", "/map/gaussians_free", 1, false},
+      {"auc", "ROC-AUC (ray labels)", "", "/accuracy/auc_ray", 1, true},
+      {"accelerator_mm2", "accelerator area", "mm²", "/area/accelerator_mm2", 1, false},
+      {"area_mm2", "chip area estimate", "mm²", "/area/total_mm2", 1, false},
+      {"wall_seconds", "host wall time", "s", "/host/wall_seconds", 1, false, true},
+  };
+  return m;
+}
+
+std::vector<Metric> selectMetrics(const std::vector<std::string>& keys) {
+  if (keys.empty()) {
+    std::vector<Metric> model;
+    for (const Metric& m : headlineMetrics())
+      if (!m.host) model.push_back(m);
+    return model;
+  }
+  std::vector<Metric> out;
+  for (const std::string& k : keys) {
+    const auto& all = headlineMetrics();
+    auto it = std::find_if(all.begin(), all.end(), [&](const Metric& m) { return m.key == k; });
+    if (it == all.end()) {
+      std::string known;
+      for (const Metric& m : all)
+        known += (known.empty() ? "" : ", ") + m.key;
+      throw SweepError("unknown metric '" + k + "' (known: " + known + ")");
+    }
+    out.push_back(*it);
+  }
+  return out;
+}
+
+std::optional<double> metricValue(const nlohmann::json& report, const Metric& m) {
+  const nlohmann::json::json_pointer ptr(m.pointer);
+  if (!report.contains(ptr)) return std::nullopt;
+  const auto& v = report.at(ptr);
+  if (!v.is_number()) return std::nullopt;
+  return m.scale * v.get<double>();
+}
+
+std::optional<double> Comparison::ratio(std::size_t m, std::size_t c) const {
+  const auto& v = values.at(m);
+  if (!v.at(c) || !v.at(baseline) || *v.at(baseline) == 0) return std::nullopt;
+  return *v.at(c) / *v.at(baseline);
+}
+
+Comparison compareReports(const std::string& title, const std::vector<std::string>& names,
+                          const std::vector<std::optional<nlohmann::json>>& reports,
+                          const std::vector<std::string>& errors, std::size_t baseline,
+                          const std::vector<Metric>& metrics) {
+  if (reports.empty()) throw SweepError("nothing to compare");
+  if (names.size() != reports.size() || errors.size() != reports.size()) {
+    throw SweepError("compareReports: names, reports and errors differ in length");
+  }
+  if (baseline >= reports.size()) {
+    throw SweepError("baseline " + std::to_string(baseline) + " is out of range (" +
+                     std::to_string(reports.size()) + " reports)");
+  }
+  Comparison c;
+  c.title = title;
+  c.names = names;
+  c.errors = errors;
+  c.settings.resize(names.size());
+  c.baseline = baseline;
+  c.metrics = metrics;
+  for (const Metric& m : metrics) {
+    std::vector<std::optional<double>> row;
+    for (const auto& r : reports)
+      row.push_back(r ? metricValue(*r, m) : std::nullopt);
+    c.values.push_back(row);
+  }
+  return c;
+}
+
+Comparison compareSweep(const std::string& title, const std::vector<PointResult>& results,
+                        std::size_t baseline, const std::vector<Metric>& metrics) {
+  std::vector<std::string> names, errors;
+  std::vector<std::optional<nlohmann::json>> reports;
+  for (const PointResult& r : results) {
+    names.push_back(r.point.name);
+    errors.push_back(r.error);
+    reports.push_back(r.report);
+  }
+  Comparison c = compareReports(title, names, reports, errors, baseline, metrics);
+  for (std::size_t i = 0; i < results.size(); ++i)
+    c.settings[i] = results[i].point.settings;
+  return c;
+}
+
+namespace {
+
+std::string g(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string settingsText(const std::vector<Setting>& s) {
+  std::string t;
+  for (const Setting& x : s)
+    t += (t.empty() ? "" : ", ") + x.key + "=" + x.value;
+  return t;
+}
+
+}  // namespace
+
+std::string comparisonMarkdown(const Comparison& c) {
+  std::ostringstream md;
+  md << "# " << c.title << (c.partial.empty() ? "" : " (PARTIAL)") << "\n\n";
+  if (!c.partial.empty()) md << "**Partial result:** " << c.partial << ".\n\n";
+  if (!c.paper_claim.empty()) md << "Paper: " << c.paper_claim << ".\n\n";
+  md << "Baseline: **" << c.names[c.baseline] << "**. Cells: value (ratio to the baseline).\n\n";
+  md << "| # | run | settings | status |\n|---|---|---|---|\n";
+  for (std::size_t i = 0; i < c.names.size(); ++i) {
+    md << "| " << i << " | " << c.names[i] << (i == c.baseline ? " (baseline)" : "") << " | "
+       << settingsText(c.settings[i]) << " | " << (c.errors[i].empty() ? "ok" : c.errors[i])
+       << " |\n";
+  }
+  md << "\n| metric |";
+  for (std::size_t i = 0; i < c.names.size(); ++i)
+    md << " " << i << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < c.names.size(); ++i)
+    md << "---|";
+  md << "\n";
+  for (std::size_t m = 0; m < c.metrics.size(); ++m) {
+    const Metric& me = c.metrics[m];
+    md << "| " << me.label << (me.unit.empty() ? "" : " (" + me.unit + ")") << " |";
+    for (std::size_t i = 0; i < c.names.size(); ++i) {
+      const auto& v = c.values[m][i];
+      md << " " << (v ? g(*v) : "-");
+      if (i != c.baseline) {
+        const auto r = c.ratio(m, i);
+        if (r) md << " (" << g(*r) << "x)";
+      }
+      md << " |";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+nlohmann::ordered_json comparisonJson(const Comparison& c) {
+  nlohmann::ordered_json j;
+  j["comparison_format"] = "gleanmer-comparison/1";
+  j["title"] = c.title;
+  j["paper_claim"] = c.paper_claim;
+  j["baseline"] = c.baseline;
+  if (!c.partial.empty()) j["partial"] = c.partial;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < c.names.size(); ++i) {
+    nlohmann::ordered_json settings = nlohmann::ordered_json::object();
+    for (const Setting& s : c.settings[i])
+      settings[s.key] = s.value;
+    runs.push_back({{"name", c.names[i]},
+                    {"settings", settings},
+                    {"ok", c.errors[i].empty()},
+                    {"error", c.errors[i]}});
+  }
+  j["runs"] = runs;
+  nlohmann::ordered_json metrics = nlohmann::ordered_json::array();
+  for (std::size_t m = 0; m < c.metrics.size(); ++m) {
+    nlohmann::ordered_json values = nlohmann::ordered_json::array();
+    nlohmann::ordered_json ratios = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < c.names.size(); ++i) {
+      const auto& v = c.values[m][i];
+      values.push_back(v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr));
+      const auto r = c.ratio(m, i);
+      ratios.push_back(r ? nlohmann::ordered_json(*r) : nlohmann::ordered_json(nullptr));
+    }
+    metrics.push_back({{"key", c.metrics[m].key},
+                       {"label", c.metrics[m].label},
+                       {"unit", c.metrics[m].unit},
+                       {"values", values},
+                       {"ratios", ratios}});
+  }
+  j["metrics"] = metrics;
+  return j;
+}
+
+std::string comparisonSvg(const Comparison& c) {
+  report::BarChart chart;
+  chart.title =
+      c.title + (c.partial.empty() ? "" : " (PARTIAL)") + ": ratio to " + c.names[c.baseline];
+  chart.y_label = "ratio to baseline";
+  chart.reference_line = 1;
+  std::vector<std::size_t> shown;
+  for (std::size_t m = 0; m < c.metrics.size(); ++m) {
+    bool any = false;
+    for (std::size_t i = 0; i < c.names.size(); ++i)
+      any = any || c.ratio(m, i).has_value();
+    if (any) shown.push_back(m);
+  }
+  for (std::size_t m : shown)
+    chart.categories.push_back(c.metrics[m].key);
+  for (std::size_t i = 0; i < c.names.size(); ++i) {
+    report::BarSeries s;
+    s.name = std::to_string(i);
+    for (std::size_t m : shown) {
+      const auto r = c.ratio(m, i);
+      s.values.push_back(r ? *r : std::numeric_limits<double>::quiet_NaN());
+    }
+    chart.series.push_back(s);
+  }
+  return report::barChartSvg(chart);
+}
+
+std::vector<std::filesystem::path> writeComparison(const Comparison& c,
+                                                   const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+  power::writeTextFile(dir / "comparison.md", comparisonMarkdown(c));
+  power::writeTextFile(dir / "comparison.json", comparisonJson(c).dump(2) + "\n");
+  power::writeTextFile(dir / "comparison.svg", comparisonSvg(c));
+  return {dir / "comparison.md", dir / "comparison.json", dir / "comparison.svg"};
+}
+
+}  // namespace gleanmer::sweep

@@ -1,0 +1,69 @@
+# Installs the build into a scratch prefix, then configures, builds and runs the out-of-tree
+# consumer (consumer/) against it. Arguments: -DBUILD_DIR -DPREFIX -DSOURCE -DWORK -DGENERATOR
+# [-DLAUNCHER (compiler launcher, e.g. ccache)] [-DCXX -DC (compilers)] [-DFIRMWARE=ON (the build
+# has the RISC-V firmware)] [-DSANITIZE=ON (build the consumer with ASan + UBSan as the package)].
+foreach(v BUILD_DIR PREFIX SOURCE WORK GENERATOR)
+  if(NOT ${v})
+    message(FATAL_ERROR "install_consumer.cmake: -D${v} missing")
+  endif()
+endforeach()
+
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}")
+  endif()
+  set(run_output "${out}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE ${PREFIX} ${WORK})
+run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX})
+
+# What the package promises besides the libraries.
+foreach(f lib/cmake/GleanmerVP/GleanmerVPConfig.cmake lib/cmake/GleanmerVP/GleanmerVPConfigVersion.cmake
+          lib/cmake/GleanmerVP/GleanmerVPTargets.cmake bin/gleanmer-vp bin/gleanmer-ref
+          include/gleanmer/memory_map.h include/gleanmer/driver/gleanmer_driver.h
+          include/gleanmer/core/clock.h include/gleanmer/platform/soc.h
+          share/gleanmer-vp/power/tables)
+  if(NOT EXISTS ${PREFIX}/${f})
+    message(FATAL_ERROR "not installed: ${PREFIX}/${f}")
+  endif()
+endforeach()
+if(FIRMWARE)
+  foreach(f frame_loop.elf gleanmer.ld libgleanmer_fw_rt.a include/gleanmer_fw/runtime.h)
+    if(NOT EXISTS ${PREFIX}/firmware/${f})
+      message(FATAL_ERROR "not installed: ${PREFIX}/firmware/${f}")
+    endif()
+  endforeach()
+endif()
+# The app-side library and the test harness stay out of the package.
+file(GLOB leaked ${PREFIX}/lib/libgleanmer_apps_common* ${PREFIX}/lib/*test* ${PREFIX}/include/gleanmer/apps)
+if(leaked)
+  message(FATAL_ERROR "installed but not part of the package: ${leaked}")
+endif()
+
+set(args -S ${SOURCE} -B ${WORK} -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_PREFIX_PATH=${PREFIX})
+if(LAUNCHER)
+  list(APPEND args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER} -DCMAKE_C_COMPILER_LAUNCHER=${LAUNCHER})
+endif()
+if(CXX)
+  list(APPEND args -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_C_COMPILER=${C})
+endif()
+if(SANITIZE)
+  list(APPEND args "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -fno-omit-frame-pointer"
+       "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+endif()
+run("consumer configure" ${CMAKE_COMMAND} ${args})
+run("consumer build" ${CMAKE_COMMAND} --build ${WORK})
+
+run("golden_map" ${WORK}/golden_map 3)
+message(STATUS "${run_output}")
+if(NOT run_output MATCHES "room 3 frames: [1-9][0-9]* occupied, [1-9][0-9]* free")
+  message(FATAL_ERROR "golden_map: unexpected output: ${run_output}")
+endif()
+run("fifo_pipe" ${WORK}/fifo_pipe)
+message(STATUS "${run_output}")
+if(NOT run_output MATCHES "fifo pipe: sum 55, done at cycle 31")
+  message(FATAL_ERROR "fifo_pipe: unexpected output: ${run_output}")
+endif()
