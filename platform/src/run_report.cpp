@@ -26,8 +26,8 @@
 #include "gleanmer/power/energy_model.h"
 #include "gleanmer/power/energy_table.h"
 #include "gleanmer/power/report_writer.h"
-#include "gleanmer/report/svg.h"
 #include "gleanmer/power/vocabulary.h"
+#include "gleanmer/report/svg.h"
 #include "gleanmer/scenarios/ray_labels.h"
 #include "gleanmer/scenarios/source_options.h"
 

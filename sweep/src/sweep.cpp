@@ -201,7 +201,8 @@ SweepFile SweepFile::load(const std::filesystem::path& path) {
   }
   if (j.contains("baseline")) {
     const auto& b = j.at("baseline");
-    if (!b.is_object()) throw power::TableError(file, "baseline", "expected an object {key: value}");
+    if (!b.is_object())
+      throw power::TableError(file, "baseline", "expected an object {key: value}");
     for (const auto& [k, v] : b.items())
       s.baseline.push_back({k, v.is_string() ? v.get<std::string>() : v.dump()});
   }

@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "gleanmer/bus/axi_router.h"
+#include "gleanmer/bus/sram.h"
 #include "gleanmer/core/clock.h"
 #include "gleanmer/core/register_device.h"
-#include "gleanmer/bus/sram.h"
 #include "gleanmer/cpu/clint.h"
 #include "gleanmer/cpu/cpu_core.h"
 #include "gleanmer/cpu/elf_loader.h"

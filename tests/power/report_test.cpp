@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "gleanmer/report/progress_bar.h"
 #include "gleanmer/power/report_writer.h"
+#include "gleanmer/report/progress_bar.h"
 #include "gleanmer/report/svg.h"
 #include "test_util.h"
 

@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "gleanmer/apps/sweep_commands.h"
-#include "gleanmer/sweep/comparison.h"
 #include "gleanmer/power/energy_table.h"
 #include "gleanmer/power/table_error.h"
+#include "gleanmer/sweep/comparison.h"
 #include "test_util.h"
 
 namespace gleanmer::power {

@@ -25,9 +25,9 @@
 
 #include "gleanmer/accel/accelerator.h"
 #include "gleanmer/bus/axi_router.h"
-#include "gleanmer/core/clock.h"
 #include "gleanmer/bus/global_buffer.h"
 #include "gleanmer/bus/sram.h"
+#include "gleanmer/core/clock.h"
 #include "gleanmer/cpu/clint.h"
 #include "gleanmer/cpu/cpu_config.h"
 #include "gleanmer/cpu/cpu_core.h"

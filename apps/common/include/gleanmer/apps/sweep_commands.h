@@ -50,7 +50,7 @@ struct SweepCommandOptions {
   bool quiet = false;                // no per-point progress lines
   bool resume = false;               // skip points with a complete result of the same command
   std::string backend = "local";     // "local" (runSweep) or "slurm" (runSlurmSweep)
-  sweep::SlurmOptions slurm;                // --backend slurm only
+  sweep::SlurmOptions slurm;         // --backend slurm only
 };
 
 struct CompareCommandOptions {

@@ -22,8 +22,8 @@
 #include <tlm>
 
 #include "gleanmer/bus/axi_extension.h"
-#include "gleanmer/core/clock.h"
 #include "gleanmer/cache/backing_memory.h"
+#include "gleanmer/core/clock.h"
 
 namespace gleanmer::accel {
 

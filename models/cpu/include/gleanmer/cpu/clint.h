@@ -22,8 +22,8 @@
 #include <systemc>
 #include <tlm>
 
-#include "gleanmer/core/clock.h"
 #include "gleanmer/clint_regs.h"
+#include "gleanmer/core/clock.h"
 #include "gleanmer/memory_map.h"
 
 namespace gleanmer::cpu {

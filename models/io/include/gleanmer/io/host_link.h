@@ -28,11 +28,11 @@
 
 #include "gleanmer/core/clock.h"
 #include "gleanmer/io/depth_input.h"
+#include "gleanmer/io/frame_source.h"
 #include "gleanmer/io/link_timing.h"
 #include "gleanmer/io/pose_mailbox.h"
 #include "gleanmer/io/query_streams.h"
 #include "gleanmer/io/streams.h"
-#include "gleanmer/io/frame_source.h"
 
 namespace gleanmer::io {
 
