@@ -46,9 +46,9 @@
 #include "gleanmer/bus/axi_extension.h"
 #include "gleanmer/bus/burst.h"
 #include "gleanmer/bus/bus_timing.h"
-#include "gleanmer/bus/clock.h"
 #include "gleanmer/bus/dmi_booking.h"
 #include "gleanmer/bus/dmi_booking_ledger.h"
+#include "gleanmer/core/clock.h"
 
 namespace gleanmer::bus {
 
