@@ -141,370 +141,443 @@ void applyOptions(const Options& o, gm::GmmapParams& p) {
   gm::validateParams(p);
 }
 
-int run(const Options& o) {
-  std::unique_ptr<gs::FrameSource> src;
-  const bool explored_queries = o.query_mode == "explored" && o.queries > 0;
-  const bool need_source = o.load_map.empty() || !o.no_accuracy || explored_queries;
-  if (need_source) src = gs::openSource(o.source);
+// One run of the tool as named steps, in the order their results enter the report (its key
+// order is the output format): set up (source, storage), construct (build or load the map),
+// measure (map size, accuracy, speed, counters), report (files, then the table or the JSON).
+class RefRun {
+ public:
+  explicit RefRun(const Options& o)
+      : o_(o),
+        explored_queries_(o.query_mode == "explored" && o.queries > 0),
+        need_source_(o.load_map.empty() || !o.no_accuracy || explored_queries_),
+        storage_(o.capacity_kb * 1024u) {}
 
-  gm::HostByteStorage storage(o.capacity_kb * 1024u);
-  std::unique_ptr<gm::HostMap> map;
-  json report;
-  report["tool"] = "gleanmer-ref";
-  report["source"] = need_source ? gs::describeSource(o.source) : std::string("(none)");
+  int run() {
+    setUp();
+    construct();
+    describeMap();
+    measureAccuracy();
+    measureSpeed();
+    addCounters();
+    writeOutputs();
+    if (o_.json_stdout) {
+      std::cout << report_.dump(2) << "\n";
+      return 0;
+    }
+    printTable();
+    return 0;
+  }
 
-  // --- Construction (or load) ---
-  int frames_done = 0, frames_skipped = 0;
-  double build_s = 0.0;
-  std::map<std::string, double> stage_s;
-  gm::FrameCounters totals;
-  if (!o.load_map.empty()) {
-    map = gm::loadMap(o.load_map, storage);
-    spdlog::info("loaded {} ({} occupied, {} free Gaussians)", o.load_map, map->occupiedCount(),
-                 map->freeCount());
-    report["loaded_map"] = o.load_map;
-  } else {
-    gm::GmmapParams p = src->params();
-    applyOptions(o, p);
-    map = std::make_unique<gm::HostMap>(storage, src->intrinsics(), p);
-    gm::HostMapBuilder builder(*map);
+ private:
+  // Untimed classification of the query coordinates: which ones no Gaussian covers (the
+  // unexplored prior alone), the planner's classes (occupancy < 0.2 free, > 0.8 occupied; spec
+  // section 7), evaluations per coordinate by class and how many coordinates see more than 4
+  // Gaussians: where the work is.
+  struct QueryClasses {
+    std::size_t unexplored = 0, free_n = 0, occupied_n = 0, over4 = 0;
+    double evals_free = 0.0, evals_occupied = 0.0, evals_uncertain = 0.0;
+  };
+
+  void setUp() {
+    if (need_source_) src_ = gs::openSource(o_.source);
+    report_["tool"] = "gleanmer-ref";
+    report_["source"] = need_source_ ? gs::describeSource(o_.source) : std::string("(none)");
+  }
+
+  void construct() {
+    if (!o_.load_map.empty()) {
+      map_ = gm::loadMap(o_.load_map, storage_);
+      spdlog::info("loaded {} ({} occupied, {} free Gaussians)", o_.load_map, map_->occupiedCount(),
+                   map_->freeCount());
+      report_["loaded_map"] = o_.load_map;
+    } else {
+      buildMap();
+    }
+  }
+
+  void buildMap() {
+    gm::GmmapParams p = src_->params();
+    applyOptions(o_, p);
+    map_ = std::make_unique<gm::HostMap>(storage_, src_->intrinsics(), p);
+    gm::HostMapBuilder builder(*map_);
     Clock::time_point stage_start;
     gm::ConstructionStage current = gm::ConstructionStage::kDone;
     builder.setStageHook([&](gm::ConstructionStage s) {
       const Clock::time_point now = Clock::now();
       if (current != gm::ConstructionStage::kDone)
-        stage_s[gm::toString(current)] += seconds(now - stage_start);
+        stage_s_[gm::toString(current)] += seconds(now - stage_start);
       current = s;
       stage_start = now;
     });
-    const int n = src->frameCount();
+    const int n = src_->frameCount();
     spdlog::info("building {} frames of {} (free bases {}{}, {} slope, {})", n,
-                 report["source"].get<std::string>(), gm::toString(p.free_bases),
+                 report_["source"].get<std::string>(), gm::toString(p.free_bases),
                  p.free_bases == gm::FreeBasesMethod::kOccupiedGaussians
                      ? " K=" + std::to_string(p.free_bases_rays)
                      : "",
                  gm::toString(p.slope), gm::toString(p.number_format));
     for (int i = 0; i < n; ++i) {
-      const gs::Frame f = src->frame(i);  // rendering / loading is not timed
-      const Clock::time_point t0 = Clock::now();
-      try {
-        builder.integrate(f.depth, f.pose);
-      } catch (const gm::InputError& e) {
+      if (!integrateFrame(builder, i)) {
         current = gm::ConstructionStage::kDone;
-        if (!o.skip_bad_frames)
-          throw gm::InputError("frame " + std::to_string(i) + ": " + e.what());
-        spdlog::warn("frame {} skipped: {}", i, e.what());
-        ++frames_skipped;
         continue;
-      } catch (const gm::BufferFullError& e) {
-        throw gm::BufferFullError("frame " + std::to_string(i) + ": " + e.what(),
-                                  e.requestedBytes(), e.capacityBytes());
       }
-      build_s += seconds(Clock::now() - t0);
-      ++frames_done;
       if ((i + 1) % 100 == 0)
-        spdlog::debug("frame {}/{}: {} occupied, {} free", i + 1, n, map->occupiedCount(),
-                      map->freeCount());
+        spdlog::debug("frame {}/{}: {} occupied, {} free", i + 1, n, map_->occupiedCount(),
+                      map_->freeCount());
     }
-    totals = builder.totals();
+    totals_ = builder.totals();
   }
 
-  // --- Map size ---
-  const gm::MapSize ms = map->size();
-  const gm::GmmapParams& p = map->params();
-  report["frames"] = frames_done;
-  report["frames_skipped"] = frames_skipped;
-  report["camera"] = {{"width", map->intrinsics().width}, {"height", map->intrinsics().height},
-                      {"fx", map->intrinsics().fx},       {"fy", map->intrinsics().fy},
-                      {"cx", map->intrinsics().cx},       {"cy", map->intrinsics().cy}};
-  report["params"] = paramsJson(p);
-  report["map"] = {
-      {"occupied_gaussians", ms.occupied},
-      {"free_gaussians", ms.free},
-      {"rtree_nodes", ms.rtree_nodes},
-      {"rtree_entries", ms.rtree_entries},
-      {"rtree_height", ms.rtree_height},
-      {"metric",
-       {{"gaussian_bytes", ms.metric_gaussian_bytes},
-        {"rtree_bytes", ms.metric_rtree_bytes},
-        {"total_bytes", ms.metricBytes()},
-        {"total_kb", static_cast<double>(ms.metricBytes()) / 1024.0},
-        {"definition", "88 B per Gaussian + 40 B per R-tree branch entry (reference code)"}}},
-      {"arena",
-       {{"number_format", gm::toString(p.number_format)},
-        {"live_bytes", ms.arena_live_bytes},
-        {"high_water_bytes", ms.arena_high_water},
-        {"capacity_bytes", storage.capacity()}}},
-      {"records",
-       {{"float32", recordsJson(gm::NumberFormat::kFloat32)},
-        {"float19", recordsJson(gm::NumberFormat::kFloat19)},
-        {"float19_gaussian_reduction",
-         1.0 - static_cast<double>(gm::gaussianRecordBytes(gm::NumberFormat::kFloat19)) /
-                   gm::gaussianRecordBytes(gm::NumberFormat::kFloat32)}}},
-      {"live_record_bytes",
-       {{"float32", arenaBytesIn(ms, gm::NumberFormat::kFloat32)},
-        {"float19", arenaBytesIn(ms, gm::NumberFormat::kFloat19)}}}};
+  // Integrates frame i (rendering / loading is not timed); false if it was skipped as bad input.
+  bool integrateFrame(gm::HostMapBuilder& builder, int i) {
+    const gs::Frame f = src_->frame(i);
+    const Clock::time_point t0 = Clock::now();
+    try {
+      builder.integrate(f.depth, f.pose);
+    } catch (const gm::InputError& e) {
+      if (!o_.skip_bad_frames) throw gm::InputError("frame " + std::to_string(i) + ": " + e.what());
+      spdlog::warn("frame {} skipped: {}", i, e.what());
+      ++frames_skipped_;
+      return false;
+    } catch (const gm::BufferFullError& e) {
+      throw gm::BufferFullError("frame " + std::to_string(i) + ": " + e.what(), e.requestedBytes(),
+                                e.capacityBytes());
+    }
+    build_s_ += seconds(Clock::now() - t0);
+    ++frames_done_;
+    return true;
+  }
+
+  void describeMap() {
+    ms_ = map_->size();
+    const gm::MapSize& ms = ms_;
+    const gm::GmmapParams& p = map_->params();
+    const auto& cam = map_->intrinsics();
+    report_["frames"] = frames_done_;
+    report_["frames_skipped"] = frames_skipped_;
+    report_["camera"] = {{"width", cam.width}, {"height", cam.height}, {"fx", cam.fx},
+                         {"fy", cam.fy},       {"cx", cam.cx},         {"cy", cam.cy}};
+    report_["params"] = paramsJson(p);
+    report_["map"] = {
+        {"occupied_gaussians", ms.occupied},
+        {"free_gaussians", ms.free},
+        {"rtree_nodes", ms.rtree_nodes},
+        {"rtree_entries", ms.rtree_entries},
+        {"rtree_height", ms.rtree_height},
+        {"metric",
+         {{"gaussian_bytes", ms.metric_gaussian_bytes},
+          {"rtree_bytes", ms.metric_rtree_bytes},
+          {"total_bytes", ms.metricBytes()},
+          {"total_kb", static_cast<double>(ms.metricBytes()) / 1024.0},
+          {"definition", "88 B per Gaussian + 40 B per R-tree branch entry (reference code)"}}},
+        {"arena",
+         {{"number_format", gm::toString(p.number_format)},
+          {"live_bytes", ms.arena_live_bytes},
+          {"high_water_bytes", ms.arena_high_water},
+          {"capacity_bytes", storage_.capacity()}}},
+        {"records",
+         {{"float32", recordsJson(gm::NumberFormat::kFloat32)},
+          {"float19", recordsJson(gm::NumberFormat::kFloat19)},
+          {"float19_gaussian_reduction",
+           1.0 - static_cast<double>(gm::gaussianRecordBytes(gm::NumberFormat::kFloat19)) /
+                     gm::gaussianRecordBytes(gm::NumberFormat::kFloat32)}}},
+        {"live_record_bytes",
+         {{"float32", arenaBytesIn(ms, gm::NumberFormat::kFloat32)},
+          {"float19", arenaBytesIn(ms, gm::NumberFormat::kFloat19)}}}};
+    addBoxOverlap();
+  }
+
   // Box overlap: the summed volume of the stored boxes of each kind over the volume of the map's
   // bounds, i.e. how many Gaussians a point drawn uniformly in the bounds lies in on average (the
   // evaluations a query there makes). Inspection only (peek, not counted).
-  {
+  void addBoxOverlap() {
     gm::Box3 b;
-    if (map->bounds(b)) {
-      const auto vol = [](const gm::Box3& x) {
-        return static_cast<double>(x.hi.x - x.lo.x) * static_cast<double>(x.hi.y - x.lo.y) *
-               static_cast<double>(x.hi.z - x.lo.z);
-      };
-      double v_occ = 0.0, v_free = 0.0;
-      map->forEachGaussian([&](gm::Handle, const gm::Box3& box, const gm::Gaussian& g) {
-        (g.is_free ? v_free : v_occ) += vol(box);
-      });
-      const double vb = vol(b);
-      report["map"]["box_overlap"] = {{"bounds_m3", vb},
-                                      {"occupied_box_m3", v_occ},
-                                      {"free_box_m3", v_free},
-                                      {"occupied_per_point", vb > 0.0 ? v_occ / vb : 0.0},
-                                      {"free_per_point", vb > 0.0 ? v_free / vb : 0.0}};
-    }
+    if (!map_->bounds(b)) return;
+    const auto vol = [](const gm::Box3& x) {
+      return static_cast<double>(x.hi.x - x.lo.x) * static_cast<double>(x.hi.y - x.lo.y) *
+             static_cast<double>(x.hi.z - x.lo.z);
+    };
+    double v_occ = 0.0, v_free = 0.0;
+    map_->forEachGaussian([&](gm::Handle, const gm::Box3& box, const gm::Gaussian& g) {
+      (g.is_free ? v_free : v_occ) += vol(box);
+    });
+    const double vb = vol(b);
+    report_["map"]["box_overlap"] = {{"bounds_m3", vb},
+                                     {"occupied_box_m3", v_occ},
+                                     {"free_box_m3", v_free},
+                                     {"occupied_per_point", vb > 0.0 ? v_occ / vb : 0.0},
+                                     {"free_per_point", vb > 0.0 ? v_free / vb : 0.0}};
   }
 
-  // --- Accuracy ---
-  if (!o.no_accuracy && src) {
-    const std::vector<int> ev = gr::evaluationFrames(src->frameCount(), o.accuracy.frames);
-    const gr::LabelSet ray = gr::rayLabels(*src, ev, o.accuracy);
-    const gr::AucResult ra = gr::evaluateAuc(*map, ray, p.query_batch);
-    json acc = {
-        {"frames", ev},
-        {"pixel_stride", o.accuracy.pixel_stride},
-        {"spacing_m", o.accuracy.spacing_m},
-        {"ray_labels", {{"auc", num(ra.auc)}, {"labels", ra.labels}, {"occupied", ra.positives}}}};
-    const gr::LabelSet exact = gr::exactLabels(*src, ev, o.accuracy);
-    if (!exact.points.empty()) {
-      const gr::AucResult ea = gr::evaluateAuc(*map, exact, p.query_batch);
-      acc["exact_labels"] = {
-          {"auc", num(ea.auc)}, {"labels", ea.labels}, {"occupied", ea.positives}};
-    } else {
-      acc["exact_labels"] = nullptr;
-    }
-    report["accuracy"] = acc;
+  static json aucJson(const gr::AucResult& r) {
+    return {{"auc", num(r.auc)}, {"labels", r.labels}, {"occupied", r.positives}};
   }
 
-  // --- Speed ---
-  json speed;
-  if (frames_done > 0) {
-    speed["construction_fps"] = frames_done / build_s;
-    speed["construction_s"] = build_s;
-    json st = json::object();
-    for (const auto& [name, s] : stage_s)
-      st[name] = 1000.0 * s / frames_done;
-    speed["stage_ms_per_frame"] = st;
+  void measureAccuracy() {
+    if (o_.no_accuracy || !src_) return;
+    const int batch = map_->params().query_batch;
+    const std::vector<int> ev = gr::evaluationFrames(src_->frameCount(), o_.accuracy.frames);
+    const gr::LabelSet ray = gr::rayLabels(*src_, ev, o_.accuracy);
+    json acc = {{"frames", ev},
+                {"pixel_stride", o_.accuracy.pixel_stride},
+                {"spacing_m", o_.accuracy.spacing_m},
+                {"ray_labels", aucJson(gr::evaluateAuc(*map_, ray, batch))}};
+    const gr::LabelSet exact = gr::exactLabels(*src_, ev, o_.accuracy);
+    acc["exact_labels"] =
+        exact.points.empty() ? json(nullptr) : aucJson(gr::evaluateAuc(*map_, exact, batch));
+    report_["accuracy"] = acc;
   }
-  gm::Box3 bounds;
-  const bool has_bounds = map->bounds(bounds);
-  if (has_bounds && o.queries > 0) {
-    const gm::TrajectoryQueryParams qp{o.query_seed, o.query_step, o.query_max_leg,
-                                       o.query_nearest};
-    std::vector<gm::Vec3> qs;
-    json workload;
-    if (explored_queries) {
-      // Navigation-like: paths between points on observed rays (decision 0106).
-      gs::WaypointSampling ws;
-      ws.frames = o.query_waypoint_frames;
-      ws.volume_uniform = o.query_fraction == "volume";
-      ws.max_depth = p.max_depth;
-      const std::vector<gm::Vec3> waypoints =
-          gs::sampleExploredWaypoints(*src, o.query_waypoints, o.query_seed, ws);
-      qs = gm::trajectoryQueries(waypoints, o.queries, qp);
-      workload = {{"mode", "explored"},
-                  {"waypoints", waypoints.size()},
-                  {"waypoint_frames", o.query_waypoint_frames},
-                  {"max_leg_m", o.query_max_leg},
-                  {"nearest", o.query_nearest},
-                  {"nearest_k", o.query_nearest == 0 ? gm::prmStarNeighbours(waypoints.size())
-                                                     : o.query_nearest},
-                  {"fraction", o.query_fraction}};
-    } else {
-      qs = gm::trajectoryQueries(bounds, o.queries, qp);
+
+  void measureSpeed() {
+    if (frames_done_ > 0) {
+      speed_["construction_fps"] = frames_done_ / build_s_;
+      speed_["construction_s"] = build_s_;
+      json st = json::object();
+      for (const auto& [name, s] : stage_s_)
+        st[name] = 1000.0 * s / frames_done_;
+      speed_["stage_ms_per_frame"] = st;
+    }
+    has_bounds_ = map_->bounds(bounds_);
+    if (has_bounds_ && o_.queries > 0) measureQueries();
+    report_["speed"] = speed_;
+  }
+
+  // The query coordinates and the description of their workload.
+  std::vector<gm::Vec3> queryWorkload(json& workload) const {
+    const gm::TrajectoryQueryParams qp{o_.query_seed, o_.query_step, o_.query_max_leg,
+                                       o_.query_nearest};
+    if (!explored_queries_) {
       workload = {{"mode", "box"}};
+      return gm::trajectoryQueries(bounds_, o_.queries, qp);
     }
-    std::vector<gm::Occupancy> out(qs.size());
-    gm::HostRegressor rb(*map), r1(*map);
-    const Clock::time_point t0 = Clock::now();
-    rb.queryAll(qs, p.query_batch, out);
-    const double tb = seconds(Clock::now() - t0);
-    const Clock::time_point t1 = Clock::now();
-    r1.queryAll(qs, 1, out);
-    const double ts = seconds(Clock::now() - t1);
-    // Untimed: which coordinates no Gaussian covers (the unexplored prior alone), and the
-    // planner's classes (occupancy < 0.2 free, > 0.8 occupied; spec section 7).
-    // Evaluations per coordinate by the planner's class (free < 0.2 <= uncertain <= 0.8 <
-    // occupied), and how many coordinates see more than 4 Gaussians: where the work is.
-    gm::HostRegressor rc(*map);
-    std::size_t unexplored = 0, free_n = 0, occupied_n = 0, over4 = 0;
-    double evals_free = 0.0, evals_occupied = 0.0, evals_uncertain = 0.0;
+    // Navigation-like: paths between points on observed rays (decision 0106).
+    gs::WaypointSampling ws;
+    ws.frames = o_.query_waypoint_frames;
+    ws.volume_uniform = o_.query_fraction == "volume";
+    ws.max_depth = map_->params().max_depth;
+    const std::vector<gm::Vec3> waypoints =
+        gs::sampleExploredWaypoints(*src_, o_.query_waypoints, o_.query_seed, ws);
+    workload = {{"mode", "explored"},
+                {"waypoints", waypoints.size()},
+                {"waypoint_frames", o_.query_waypoint_frames},
+                {"max_leg_m", o_.query_max_leg},
+                {"nearest", o_.query_nearest},
+                {"nearest_k", o_.query_nearest == 0 ? gm::prmStarNeighbours(waypoints.size())
+                                                    : o_.query_nearest},
+                {"fraction", o_.query_fraction}};
+    return gm::trajectoryQueries(waypoints, o_.queries, qp);
+  }
+
+  QueryClasses classifyQueries(const std::vector<gm::Vec3>& qs) const {
+    gm::HostRegressor rc(*map_);
+    QueryClasses c;
     for (const gm::Vec3& x : qs) {
       const gm::Count before = rc.counters().evaluations;
       const gm::Occupancy occ = rc.query(x);
       const auto e = static_cast<double>(rc.counters().evaluations - before);
-      if (e == 0.0) ++unexplored;
-      if (e > 4.0) ++over4;
+      if (e == 0.0) ++c.unexplored;
+      if (e > 4.0) ++c.over4;
       if (occ.occupancy < 0.2f) {
-        ++free_n;
-        evals_free += e;
+        ++c.free_n;
+        c.evals_free += e;
       } else if (occ.occupancy > 0.8f) {
-        ++occupied_n;
-        evals_occupied += e;
+        ++c.occupied_n;
+        c.evals_occupied += e;
       } else {
-        evals_uncertain += e;
+        c.evals_uncertain += e;
       }
     }
+    return c;
+  }
+
+  void measureQueries() {
+    const int batch = map_->params().query_batch;
+    json workload;
+    const std::vector<gm::Vec3> qs = queryWorkload(workload);
+    std::vector<gm::Occupancy> out(qs.size());
+    gm::HostRegressor rb(*map_), r1(*map_);
+    const Clock::time_point t0 = Clock::now();
+    rb.queryAll(qs, batch, out);
+    const double tb = seconds(Clock::now() - t0);
+    const Clock::time_point t1 = Clock::now();
+    r1.queryAll(qs, 1, out);
+    const double ts = seconds(Clock::now() - t1);
+    const QueryClasses c = classifyQueries(qs);
     const double n = static_cast<double>(qs.size());
     const auto per = [](double sum, std::size_t k) {
       return k > 0 ? sum / static_cast<double>(k) : 0.0;
     };
-    const std::size_t batches = (qs.size() + static_cast<std::size_t>(p.query_batch) - 1) /
-                                static_cast<std::size_t>(p.query_batch);
-    speed["query"] = {
+    const auto share = [n](std::size_t k) { return static_cast<double>(k) / n; };
+    const auto perCoordinate = [n](gm::Count k) { return static_cast<double>(k) / n; };
+    const std::size_t batches =
+        (qs.size() + static_cast<std::size_t>(batch) - 1) / static_cast<std::size_t>(batch);
+    speed_["query"] = {
         {"workload", workload},
         {"coordinates", qs.size()},
-        {"step_m", o.query_step},
-        {"seed", o.query_seed},
-        {"batch", p.query_batch},
+        {"step_m", o_.query_step},
+        {"seed", o_.query_seed},
+        {"batch", batch},
         {"cps_batch", n / tb},
         {"cps_single", n / ts},
-        {"evaluations_per_coordinate", static_cast<double>(rb.counters().evaluations) / n},
-        {"gaussians_fetched_per_coordinate_batch",
-         static_cast<double>(rb.counters().gaussians_fetched) / n},
-        {"gaussians_fetched_per_coordinate_single",
-         static_cast<double>(r1.counters().gaussians_fetched) / n},
-        {"node_visits_per_coordinate_batch",
-         static_cast<double>(rb.rtreeCounters().search_node_visits) / n},
-        {"node_visits_per_coordinate_single",
-         static_cast<double>(r1.rtreeCounters().search_node_visits) / n},
+        {"evaluations_per_coordinate", perCoordinate(rb.counters().evaluations)},
+        {"gaussians_fetched_per_coordinate_batch", perCoordinate(rb.counters().gaussians_fetched)},
+        {"gaussians_fetched_per_coordinate_single", perCoordinate(r1.counters().gaussians_fetched)},
+        {"node_visits_per_coordinate_batch", perCoordinate(rb.rtreeCounters().search_node_visits)},
+        {"node_visits_per_coordinate_single", perCoordinate(r1.rtreeCounters().search_node_visits)},
         {"gaussians_fetched_per_batch",
          static_cast<double>(rb.counters().gaussians_fetched) / static_cast<double>(batches)},
         {"evaluations_per_coordinate_by_class",
-         {{"free", per(evals_free, free_n)},
-          {"occupied", per(evals_occupied, occupied_n)},
-          {"uncertain", per(evals_uncertain, qs.size() - free_n - occupied_n)}}},
-        {"share_over_4_evaluations", static_cast<double>(over4) / n},
-        {"unexplored_share", static_cast<double>(unexplored) / n},
-        {"free_share", static_cast<double>(free_n) / n},
-        {"occupied_share", static_cast<double>(occupied_n) / n}};
+         {{"free", per(c.evals_free, c.free_n)},
+          {"occupied", per(c.evals_occupied, c.occupied_n)},
+          {"uncertain", per(c.evals_uncertain, qs.size() - c.free_n - c.occupied_n)}}},
+        {"share_over_4_evaluations", share(c.over4)},
+        {"unexplored_share", share(c.unexplored)},
+        {"free_share", share(c.free_n)},
+        {"occupied_share", share(c.occupied_n)}};
   }
-  report["speed"] = speed;
 
-  // --- Counters ---
-  if (frames_done > 0) {
+  void addCounters() {
+    if (frames_done_ == 0) return;
     json cj = json::object();
-    totals.forEachGroup(
+    totals_.forEachGroup(
         [&](const char* name, const auto& group) { cj[name] = countersJson(group); });
-    report["counters"] = cj;
+    report_["counters"] = cj;
   }
 
-  // --- Outputs ---
-  json outputs = json::object();
-  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
-  if (has_bounds && !o.out_dir.empty()) {
-    const float z = o.cross_z ? *o.cross_z : 0.5f * (bounds.lo.z + bounds.hi.z);
-    const std::string png = (std::filesystem::path(o.out_dir) / "cross_section.png").string();
-    const float longer = std::max(bounds.hi.x - bounds.lo.x, bounds.hi.y - bounds.lo.y);
-    const float res =
-        o.cross_resolution > 0.0f ? o.cross_resolution : std::max(0.005f, longer / 800.0f);
-    const gr::CrossSection cs = gr::renderCrossSection(*map, bounds, z, res, p.query_batch);
-    gs::writePngRgb8(png, cs.width, cs.height, cs.rgb);
-    outputs["cross_section"] = {{"png", png},
-                                {"z_m", z},
-                                {"resolution_m", cs.resolution_m},
-                                {"width", cs.width},
-                                {"height", cs.height},
-                                {"x_range", {bounds.lo.x, bounds.hi.x}},
-                                {"y_range", {bounds.lo.y, bounds.hi.y}},
-                                {"pixels_occupied", cs.occupied_pixels},
-                                {"pixels_free", cs.free_pixels},
-                                {"pixels_unexplored", cs.unexplored_pixels}};
-  }
-  if (!o.save_map.empty()) {
-    gm::saveMap(*map, o.save_map);
-    outputs["map_file"] = o.save_map;
-  }
-  report["outputs"] = outputs;
-  if (!o.out_dir.empty()) {
-    const std::string path = (std::filesystem::path(o.out_dir) / "report.json").string();
+  void writeOutputs() {
+    if (!o_.out_dir.empty()) std::filesystem::create_directories(o_.out_dir);
+    if (has_bounds_ && !o_.out_dir.empty()) writeCrossSection();
+    if (!o_.save_map.empty()) {
+      gm::saveMap(*map_, o_.save_map);
+      outputs_["map_file"] = o_.save_map;
+    }
+    report_["outputs"] = outputs_;
+    if (o_.out_dir.empty()) return;
+    const std::string path = (std::filesystem::path(o_.out_dir) / "report.json").string();
     std::ofstream f(path);
-    f << report.dump(2) << "\n";
+    f << report_.dump(2) << "\n";
     if (!f) throw gm::InputError(path + ": cannot write the report");
   }
 
-  // --- Print ---
-  if (o.json_stdout) {
-    std::cout << report.dump(2) << "\n";
-    return 0;
+  void writeCrossSection() {
+    const gm::Box3& b = bounds_;
+    const float z = o_.cross_z ? *o_.cross_z : 0.5f * (b.lo.z + b.hi.z);
+    const std::string png = (std::filesystem::path(o_.out_dir) / "cross_section.png").string();
+    const float longer = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+    const float res =
+        o_.cross_resolution > 0.0f ? o_.cross_resolution : std::max(0.005f, longer / 800.0f);
+    const gr::CrossSection cs =
+        gr::renderCrossSection(*map_, b, z, res, map_->params().query_batch);
+    gs::writePngRgb8(png, cs.width, cs.height, cs.rgb);
+    outputs_["cross_section"] = {{"png", png},
+                                 {"z_m", z},
+                                 {"resolution_m", cs.resolution_m},
+                                 {"width", cs.width},
+                                 {"height", cs.height},
+                                 {"x_range", {b.lo.x, b.hi.x}},
+                                 {"y_range", {b.lo.y, b.hi.y}},
+                                 {"pixels_occupied", cs.occupied_pixels},
+                                 {"pixels_free", cs.free_pixels},
+                                 {"pixels_unexplored", cs.unexplored_pixels}};
   }
-  auto kb = [](std::uint64_t b) { return static_cast<double>(b) / 1024.0; };
-  std::printf("gleanmer-ref  %s  (%s, %s, %s slope, %s)\n",
-              report["source"].get<std::string>().c_str(), gm::toString(p.free_bases),
-              gm::toString(p.number_format), gm::toString(p.slope),
-              ("batch " + std::to_string(p.query_batch)).c_str());
-  std::printf("  frames            %d (%d skipped)\n", frames_done, frames_skipped);
-  std::printf(
-      "  Gaussians         %llu occupied, %llu free; R-tree %llu entries, %llu nodes, height %d\n",
-      static_cast<unsigned long long>(ms.occupied), static_cast<unsigned long long>(ms.free),
-      static_cast<unsigned long long>(ms.rtree_entries),
-      static_cast<unsigned long long>(ms.rtree_nodes), ms.rtree_height);
-  std::printf(
-      "  map size          %.2f KB (88 B/Gaussian + 40 B/entry); records of this map: "
-      "%.2f KB float32, %.2f KB float19 (arena %s, high-water %.2f KB)\n",
-      kb(ms.metricBytes()), kb(arenaBytesIn(ms, gm::NumberFormat::kFloat32)),
-      kb(arenaBytesIn(ms, gm::NumberFormat::kFloat19)), gm::toString(p.number_format),
-      kb(ms.arena_high_water));
-  std::printf("  records           Gaussian %u B float32 / %u B float19; node %u B / %u B\n",
-              gm::gaussianRecordBytes(gm::NumberFormat::kFloat32),
-              gm::gaussianRecordBytes(gm::NumberFormat::kFloat19),
-              gm::nodeRecordBytes(gm::NumberFormat::kFloat32),
-              gm::nodeRecordBytes(gm::NumberFormat::kFloat19));
-  if (report.contains("accuracy")) {
-    const json& a = report["accuracy"];
+
+  void printTable() const {
+    printMap();
+    if (report_.contains("accuracy")) printAccuracy(report_["accuracy"]);
+    printSpeed();
+    if (outputs_.contains("cross_section")) {
+      std::printf("  cross-section     %s (z = %.2f m)\n",
+                  outputs_["cross_section"]["png"].get<std::string>().c_str(),
+                  outputs_["cross_section"]["z_m"].get<double>());
+    }
+    if (outputs_.contains("map_file")) std::printf("  map file          %s\n", o_.save_map.c_str());
+  }
+
+  void printMap() const {
+    const gm::MapSize& ms = ms_;
+    const gm::GmmapParams& p = map_->params();
+    auto kb = [](std::uint64_t b) { return static_cast<double>(b) / 1024.0; };
+    std::printf("gleanmer-ref  %s  (%s, %s, %s slope, %s)\n",
+                report_["source"].get<std::string>().c_str(), gm::toString(p.free_bases),
+                gm::toString(p.number_format), gm::toString(p.slope),
+                ("batch " + std::to_string(p.query_batch)).c_str());
+    std::printf("  frames            %d (%d skipped)\n", frames_done_, frames_skipped_);
     std::printf(
-        "  ROC-AUC           %.4f ray labels (%zu)",
-        a["ray_labels"]["auc"].is_null() ? std::nan("") : a["ray_labels"]["auc"].get<double>(),
-        a["ray_labels"]["labels"].get<std::size_t>());
+        "  Gaussians         %llu occupied, %llu free; R-tree %llu entries, %llu nodes, height "
+        "%d\n",
+        static_cast<unsigned long long>(ms.occupied), static_cast<unsigned long long>(ms.free),
+        static_cast<unsigned long long>(ms.rtree_entries),
+        static_cast<unsigned long long>(ms.rtree_nodes), ms.rtree_height);
+    std::printf(
+        "  map size          %.2f KB (88 B/Gaussian + 40 B/entry); records of this map: "
+        "%.2f KB float32, %.2f KB float19 (arena %s, high-water %.2f KB)\n",
+        kb(ms.metricBytes()), kb(arenaBytesIn(ms, gm::NumberFormat::kFloat32)),
+        kb(arenaBytesIn(ms, gm::NumberFormat::kFloat19)), gm::toString(p.number_format),
+        kb(ms.arena_high_water));
+    std::printf("  records           Gaussian %u B float32 / %u B float19; node %u B / %u B\n",
+                gm::gaussianRecordBytes(gm::NumberFormat::kFloat32),
+                gm::gaussianRecordBytes(gm::NumberFormat::kFloat19),
+                gm::nodeRecordBytes(gm::NumberFormat::kFloat32),
+                gm::nodeRecordBytes(gm::NumberFormat::kFloat19));
+  }
+
+  static void printAccuracy(const json& a) {
+    const auto auc = [](const json& labels) {
+      return labels["auc"].is_null() ? std::nan("") : labels["auc"].get<double>();
+    };
+    std::printf("  ROC-AUC           %.4f ray labels (%zu)", auc(a["ray_labels"]),
+                a["ray_labels"]["labels"].get<std::size_t>());
     if (!a["exact_labels"].is_null()) {
-      std::printf(", %.4f exact labels (%zu)",
-                  a["exact_labels"]["auc"].is_null() ? std::nan("")
-                                                     : a["exact_labels"]["auc"].get<double>(),
+      std::printf(", %.4f exact labels (%zu)", auc(a["exact_labels"]),
                   a["exact_labels"]["labels"].get<std::size_t>());
     }
     std::printf("\n");
   }
-  if (speed.contains("construction_fps")) {
-    std::printf("  construction      %.1f fps (", speed["construction_fps"].get<double>());
-    bool first = true;
-    for (const auto& [name, v] : speed["stage_ms_per_frame"].items()) {
-      std::printf("%s%s %.3f", first ? "" : ", ", name.c_str(), v.get<double>());
-      first = false;
+
+  void printSpeed() const {
+    if (speed_.contains("construction_fps")) {
+      std::printf("  construction      %.1f fps (", speed_["construction_fps"].get<double>());
+      bool first = true;
+      for (const auto& [name, v] : speed_["stage_ms_per_frame"].items()) {
+        std::printf("%s%s %.3f", first ? "" : ", ", name.c_str(), v.get<double>());
+        first = false;
+      }
+      std::printf(" ms/frame)\n");
     }
-    std::printf(" ms/frame)\n");
-  }
-  if (speed.contains("query")) {
-    const json& q = speed["query"];
+    if (!speed_.contains("query")) return;
+    const json& q = speed_["query"];
     std::printf(
         "  query             %s workload: %.0f cps batch %d, %.0f cps single; %.2f "
         "evaluations/coordinate, node visits/coordinate %.2f batch %.2f single, %.1f %% "
         "unexplored\n",
         q["workload"]["mode"].get<std::string>().c_str(), q["cps_batch"].get<double>(),
-        p.query_batch, q["cps_single"].get<double>(), q["evaluations_per_coordinate"].get<double>(),
+        map_->params().query_batch, q["cps_single"].get<double>(),
+        q["evaluations_per_coordinate"].get<double>(),
         q["node_visits_per_coordinate_batch"].get<double>(),
         q["node_visits_per_coordinate_single"].get<double>(),
         100.0 * q["unexplored_share"].get<double>());
   }
-  if (outputs.contains("cross_section")) {
-    std::printf("  cross-section     %s (z = %.2f m)\n",
-                outputs["cross_section"]["png"].get<std::string>().c_str(),
-                outputs["cross_section"]["z_m"].get<double>());
-  }
-  if (outputs.contains("map_file")) std::printf("  map file          %s\n", o.save_map.c_str());
-  return 0;
-}
+
+  const Options& o_;
+  const bool explored_queries_;
+  const bool need_source_;
+  std::unique_ptr<gs::FrameSource> src_;
+  gm::HostByteStorage storage_;
+  std::unique_ptr<gm::HostMap> map_;
+  gm::MapSize ms_;
+  json report_;
+  json speed_;
+  json outputs_ = json::object();
+  // Construction.
+  int frames_done_ = 0;
+  int frames_skipped_ = 0;
+  double build_s_ = 0.0;
+  std::map<std::string, double> stage_s_;
+  gm::FrameCounters totals_;
+  // The map's bounds (queries, cross-section).
+  gm::Box3 bounds_;
+  bool has_bounds_ = false;
+};
 
 }  // namespace
 
@@ -606,7 +679,7 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("gleanmer-ref: %l: %v");
   if (o.json_stdout && o.log_level == "info") spdlog::set_level(spdlog::level::warn);
   try {
-    return run(o);
+    return RefRun(o).run();
   } catch (const gm::BufferFullError& e) {
     std::fprintf(stderr, "gleanmer-ref: error: %s\n", e.what());
     return kExitBufferFull;
