@@ -119,7 +119,7 @@ void fillSummary(RunSummary& s, Soc& soc, const scenarios::FrameSource* source) 
     FrameSummary f;
     f.index = r.frame_index;
     for (const io::HostFrameRecord& h : host.frames()) {
-      if (static_cast<std::uint32_t>(h.index) == r.frame_index) f.ready_cycle = h.ready_cycle;
+      if (static_cast<std::uint32_t>(h.index) == r.frame_index) f.ready_soc_cycle = h.ready_cycle;
     }
     f.start_cycle = r.start_cycle;
     f.end_cycle = r.end_cycle;
@@ -241,7 +241,7 @@ void addResidency(power::Activity& a, const accel::Accelerator& acc, accel::Acce
   a.setElapsedCycles(acc.phaseCycles(phase));
 }
 
-void fillAccelSummary(AccelSummary& x, Soc& soc, const Config& config) {
+void fillAccelSummary(AccelSummary& x, Soc& soc) {
   accel::Accelerator& acc = soc.accelerator();
   const accel::AcceleratorConfig& ac = acc.config();
   x.options =
@@ -299,11 +299,12 @@ void fillAccelSummary(AccelSummary& x, Soc& soc, const Config& config) {
       EngineSummary es;
       es.name = engines[e].first;
       es.phase = accel::accelPhaseName(phase);
-      es.busy = acc.phaseResidency(phase, e, accel::EngineState::kBusy);
-      es.stall_in = acc.phaseResidency(phase, e, accel::EngineState::kStallIn);
-      es.stall_out = acc.phaseResidency(phase, e, accel::EngineState::kStallOut);
-      es.idle = acc.phaseResidency(phase, e, accel::EngineState::kIdle);
-      es.utilisation = total > 0 ? static_cast<double>(es.busy) / static_cast<double>(total) : 0.0;
+      es.busy_cycles = acc.phaseResidency(phase, e, accel::EngineState::kBusy);
+      es.stall_in_cycles = acc.phaseResidency(phase, e, accel::EngineState::kStallIn);
+      es.stall_out_cycles = acc.phaseResidency(phase, e, accel::EngineState::kStallOut);
+      es.idle_cycles = acc.phaseResidency(phase, e, accel::EngineState::kIdle);
+      es.utilisation =
+          total > 0 ? static_cast<double>(es.busy_cycles) / static_cast<double>(total) : 0.0;
       x.engines.push_back(es);
     }
   }
@@ -311,21 +312,10 @@ void fillAccelSummary(AccelSummary& x, Soc& soc, const Config& config) {
   for (cache::RequesterId id = 0; id < gc.requesterCount(); ++id) {
     const cache::CacheCounters& c = gc.counters(id);
     if (c.accesses() == 0 && c.write_backs == 0) continue;
-    CacheSummary cs;
-    cs.requester = requesterName(id);
-    cs.accesses = c.accesses();
-    cs.hits = c.hits();
-    cs.misses = c.misses();
-    cs.evictions = c.evictions;
-    cs.fills = c.fills;
-    cs.write_backs = c.write_backs;
-    cs.bytes_from_memory = c.bytes_from_memory;
-    cs.bytes_to_memory = c.bytes_to_memory;
-    cs.cycles = c.cycles;
-    cs.hit_rate = c.hitRate();
-    x.cache.push_back(cs);
+    x.cache.push_back(CacheSummary{requesterName(id), c.accesses(), c.hits(), c.misses(),
+                                   c.evictions, c.fills, c.write_backs, c.bytes_from_memory,
+                                   c.bytes_to_memory, c.cycles, c.hitRate()});
   }
-  (void)config;
 }
 
 // The power vocabulary's activity of each phase (construction, query) from the engines' counters.
@@ -382,217 +372,309 @@ std::string builtinFirmware() {
                     "); build the firmware or pass --elf");
 }
 
-int run(const Config& config, const RunOptions& options, RunSummary* summary_out) {
-  // The frame source first: bad source options are bad input before anything is built.
-  std::unique_ptr<scenarios::FrameSource> owned_source;
-  const scenarios::FrameSource* source = options.source_object;
-  std::string source_name = source != nullptr ? source->name() : "";
-  if (options.source && source == nullptr) {
-    owned_source = scenarios::openSource(*options.source);
-    source_name = scenarios::describeSource(*options.source);
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+double secondsBetween(SteadyClock::time_point a, SteadyClock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// The host's query stream (config query.*): trajectory coordinates through the region the map
+// covers, sent in host batches when the firmware asks for them (after the frames).
+struct QueryStream {
+  std::uint32_t coordinates = 0;
+  std::size_t host_batch = 1;
+  gmmap::TrajectoryQueryParams trajectory;
+  bool explored = true;
+  std::size_t waypoints = 0;
+  scenarios::WaypointSampling sampling;
+
+  static QueryStream fromConfig(const Config& config) {
+    QueryStream q;
+    q.coordinates = static_cast<std::uint32_t>(config.getUint("query.coordinates"));
+    q.host_batch = config.getUint("query.host_batch");
+    q.trajectory.seed = config.getUint("query.seed");
+    q.trajectory.step_m = static_cast<float>(config.getDouble("query.step_m"));
+    q.trajectory.max_leg_m = static_cast<float>(config.getDouble("query.max_leg_m"));
+    q.trajectory.nearest = static_cast<std::uint32_t>(config.getUint("query.nearest"));
+    q.explored = config.getString("query.mode") == "explored";
+    q.waypoints = config.getUint("query.waypoints");
+    q.sampling.frames = static_cast<int>(config.getUint("query.waypoint_frames"));
+    return q;
+  }
+};
+
+// One `gleanmer-vp run` as named steps: set up (frame source, firmware, SoC, host streams),
+// observe (bus trace, VCD, progress), simulate (sc_start), report (stderr, files).
+class PlatformRun {
+ public:
+  PlatformRun(const Config& config, const RunOptions& options)
+      : config_(config), options_(options) {}
+
+  int run(RunSummary* summary_out) {
+    setUp();
+    observe();
+    simulate();
+    report();
+    if (options_.after_end) options_.after_end(*soc_);
+    const int code = summary_.exit_code;
+    if (summary_out != nullptr) *summary_out = std::move(summary_);
+    return code;
+  }
+
+ private:
+  void setUp() {
+    openSource();  // bad source options are bad input before anything is built
+    loadFirmware();
+    buildSoc();
+    if (source_) connectSource();
+  }
+
+  void openSource() {
+    source_ = options_.source_object;
+    source_name_ = source_ != nullptr ? source_->name() : "";
+    if (!options_.source || source_ != nullptr) return;
+    owned_source_ = scenarios::openSource(*options_.source);
+    source_name_ = scenarios::describeSource(*options_.source);
     // Frames are rendered/read on a second host thread ahead of the simulation (same bytes).
-    owned_source = std::make_unique<scenarios::PrefetchSource>(std::move(owned_source));
-    source = owned_source.get();
+    owned_source_ = std::make_unique<scenarios::PrefetchSource>(std::move(owned_source_));
+    source_ = owned_source_.get();
   }
-  std::string elf = options.elf;
-  if (elf.empty()) {
-    if (!source) throw ConfigError("run: give --elf FILE or a frame source (--scenario ...)");
-    elf = builtinFirmware();
-  }
-  SocConfig soc_config = SocConfig::fromConfig(config);
-  if (!options.fault.empty()) soc_config.host.fault = io::parseHostFault(options.fault);
-  // The ELF's entry point is the reset PC.
-  const cpu::ElfImage image = cpu::readElf(elf);
-  soc_config.cpu.reset_pc = image.entry;
 
-  std::chrono::steady_clock::time_point query_host_start{};  // the generator was called
-  std::chrono::steady_clock::time_point query_host_ready{};  // the coordinates were ready
-  SocOptions soc_options;
-  soc_options.extra_memories = options.memories;
-  soc_options.with_cpu = true;
-  Soc soc("soc", soc_config, soc_options);
-
-  std::vector<cpu::LoadTarget> targets;
-  for (const Soc::MemoryView& m : soc.programMemories()) {
-    bus::Sram* mem = m.memory;
-    const std::uint64_t base = m.base;
-    targets.push_back(
-        cpu::LoadTarget{m.name, base, mem->size(),
-                        [mem, base](std::uint64_t addr, const std::uint8_t* data, std::size_t len) {
-                          mem->load(addr - base, data, len);
-                        }});
+  void loadFirmware() {
+    elf_ = options_.elf;
+    if (elf_.empty()) {
+      if (!source_) throw ConfigError("run: give --elf FILE or a frame source (--scenario ...)");
+      elf_ = builtinFirmware();
+    }
+    soc_config_ = SocConfig::fromConfig(config_);
+    if (!options_.fault.empty()) soc_config_.host.fault = io::parseHostFault(options_.fault);
+    // The ELF's entry point is the reset PC.
+    image_ = cpu::readElf(elf_);
+    soc_config_.cpu.reset_pc = image_.entry;
   }
-  cpu::placeElf(image, targets);
-  if (auto tohost = image.symbol("tohost")) soc.cpu().setTohostAddress(*tohost);
-  soc.cpu().setResetPc(image.entry);
-  if (options.gdb_port) soc.cpu().enableGdb(*options.gdb_port);
-  if (source) {
-    const float scale = source->frameCount() > 0 ? source->frame(0).depth.scale : 1.0f;
-    const auto query_count = static_cast<std::uint32_t>(config.getUint("query.coordinates"));
+
+  void buildSoc() {
+    SocOptions soc_options;
+    soc_options.extra_memories = options_.memories;
+    soc_options.with_cpu = true;
+    soc_ = std::make_unique<Soc>("soc", soc_config_, soc_options);
+    std::vector<cpu::LoadTarget> targets;
+    for (const Soc::MemoryView& m : soc_->programMemories()) {
+      bus::Sram* mem = m.memory;
+      const std::uint64_t base = m.base;
+      targets.push_back(
+          cpu::LoadTarget{m.name, base, mem->size(),
+                          [mem, base](std::uint64_t addr, const std::uint8_t* data,
+                                      std::size_t len) { mem->load(addr - base, data, len); }});
+    }
+    cpu::placeElf(image_, targets);
+    if (auto tohost = image_.symbol("tohost")) soc_->cpu().setTohostAddress(*tohost);
+    soc_->cpu().setResetPc(image_.entry);
+    if (options_.gdb_port) soc_->cpu().enableGdb(*options_.gdb_port);
+  }
+
+  // The firmware's config block, the frames and the query stream.
+  void connectSource() {
+    const float scale = source_->frameCount() > 0 ? source_->frame(0).depth.scale : 1.0f;
+    queries_ = QueryStream::fromConfig(config_);
     fillConfigBlock(
-        soc, image, elf,
-        configBlockFor(*source, scale,
-                       static_cast<std::uint32_t>(config.getUint("firmware.report_every")),
-                       query_count));
-    soc.hostLink().setFrameSource(source);
-    // The query stream: trajectory coordinates through the region the map covers when the
-    // firmware asks for them (after the frames), in host batches.
-    const std::size_t host_batch = config.getUint("query.host_batch");
-    gmmap::TrajectoryQueryParams qp;
-    qp.seed = config.getUint("query.seed");
-    qp.step_m = static_cast<float>(config.getDouble("query.step_m"));
-    qp.max_leg_m = static_cast<float>(config.getDouble("query.max_leg_m"));
-    qp.nearest = static_cast<std::uint32_t>(config.getUint("query.nearest"));
-    const bool explored = config.getString("query.mode") == "explored";
-    const std::size_t waypoints = config.getUint("query.waypoints");
-    scenarios::WaypointSampling ws;
-    ws.frames = static_cast<int>(config.getUint("query.waypoint_frames"));
-    soc.hostLink().setQueryGenerator([&soc, &query_host_start, &query_host_ready, source,
-                                      query_count, host_batch, qp, explored, waypoints, ws] {
-      query_host_start = std::chrono::steady_clock::now();
-      std::vector<io::QueryBatch> batches;
-      accel::GaussianManagementEngine& gm = soc.accelerator().gm();
-      gmmap::Box3 region;
-      if (query_count == 0 || !gm.hasMap() || !gm.map().bounds(region)) return batches;
-      // The navigation-like workload (decision 0106, the same as gleanmer-ref's default): paths
-      // between waypoints on rays the source observed, i.e. through explored free space near
-      // the surfaces; box mode: uniform waypoints in the map's bounding box.
-      const std::vector<gmmap::Vec3> xs =
-          explored ? gmmap::trajectoryQueries(
-                         scenarios::sampleExploredWaypoints(*source, waypoints, qp.seed, ws),
-                         query_count, qp)
-                   : gmmap::trajectoryQueries(region, query_count, qp);
-      for (std::size_t i = 0; i < xs.size(); i += host_batch) {
-        io::QueryBatch b;
-        b.index = static_cast<std::uint32_t>(batches.size());
-        for (std::size_t j = i; j < std::min(xs.size(), i + host_batch); ++j)
-          b.coordinates.push_back({xs[j].x, xs[j].y, xs[j].z});
-        batches.push_back(std::move(b));
-      }
-      query_host_ready = std::chrono::steady_clock::now();
-      return batches;
-    });
+        *soc_, image_, elf_,
+        configBlockFor(*source_, scale,
+                       static_cast<std::uint32_t>(config_.getUint("firmware.report_every")),
+                       queries_.coordinates));
+    soc_->hostLink().setFrameSource(source_);
+    soc_->hostLink().setQueryGenerator([this] { return queryBatches(); });
   }
 
-  std::ofstream trace;
-  if (!options.trace_bus.empty()) {
-    trace.open(options.trace_bus);
-    if (!trace) throw ConfigError(options.trace_bus + ": cannot open the bus trace file");
-    soc.router().setTrace(&trace);
-  }
-  std::unique_ptr<VcdTracer> vcd;
-  if (!options.vcd.empty()) {
-    vcd = std::make_unique<VcdTracer>(options.vcd);
-    addProbes(*vcd, soc);
-    vcd->start();
-  }
-  if (!options.out_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(options.out_dir, ec);
-    if (ec) throw ConfigError(options.out_dir + ": cannot create the output folder");
+  std::vector<io::QueryBatch> queryBatches() {
+    query_host_start_ = SteadyClock::now();
+    std::vector<io::QueryBatch> batches;
+    accel::GaussianManagementEngine& gm = soc_->accelerator().gm();
+    gmmap::Box3 region;
+    if (queries_.coordinates == 0 || !gm.hasMap() || !gm.map().bounds(region)) return batches;
+    // The navigation-like workload (decision 0106, the same as gleanmer-ref's default): paths
+    // between waypoints on rays the source observed, i.e. through explored free space near
+    // the surfaces; box mode: uniform waypoints in the map's bounding box.
+    const QueryStream& q = queries_;
+    const std::vector<gmmap::Vec3> xs =
+        q.explored
+            ? gmmap::trajectoryQueries(scenarios::sampleExploredWaypoints(
+                                           *source_, q.waypoints, q.trajectory.seed, q.sampling),
+                                       q.coordinates, q.trajectory)
+            : gmmap::trajectoryQueries(region, q.coordinates, q.trajectory);
+    for (std::size_t i = 0; i < xs.size(); i += q.host_batch) {
+      io::QueryBatch b;
+      b.index = static_cast<std::uint32_t>(batches.size());
+      for (std::size_t j = i; j < std::min(xs.size(), i + q.host_batch); ++j)
+        b.coordinates.push_back({xs[j].x, xs[j].y, xs[j].z});
+      batches.push_back(std::move(b));
+    }
+    query_host_ready_ = SteadyClock::now();
+    return batches;
   }
 
-  // Progress on a terminal (issue 7): redrawn when the accelerator completes a frame (no polling
-  // process, so no extra events); silent when stderr is not a terminal.
-  std::chrono::steady_clock::time_point run_start = std::chrono::steady_clock::now();
-  std::unique_ptr<power::ProgressBar> progress;
-  std::uint64_t progress_frames = 0;
-  if (source && power::ProgressBar::stderrIsTerminal()) {
-    progress = std::make_unique<power::ProgressBar>(
-        std::cerr, true, static_cast<std::uint64_t>(std::max(source->frameCount(), 0)));
-    soc.accelerator().setRecordObserver([&](const accel::AccelFrameRecord& r) {
+  void observe() {
+    if (!options_.trace_bus.empty()) {
+      trace_.open(options_.trace_bus);
+      if (!trace_) throw ConfigError(options_.trace_bus + ": cannot open the bus trace file");
+      soc_->router().setTrace(&trace_);
+    }
+    if (!options_.vcd.empty()) {
+      vcd_ = std::make_unique<VcdTracer>(options_.vcd);
+      addProbes(*vcd_, *soc_);
+      vcd_->start();
+    }
+    if (!options_.out_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(options_.out_dir, ec);
+      if (ec) throw ConfigError(options_.out_dir + ": cannot create the output folder");
+    }
+    run_start_ = SteadyClock::now();
+    if (source_ && power::ProgressBar::stderrIsTerminal()) showProgress();
+  }
+
+  // Progress on a terminal: redrawn when the accelerator completes a frame (no polling process,
+  // so no extra events); silent when stderr is not a terminal.
+  void showProgress() {
+    progress_ = std::make_unique<power::ProgressBar>(
+        std::cerr, true, static_cast<std::uint64_t>(std::max(source_->frameCount(), 0)));
+    soc_->accelerator().setRecordObserver([this](const accel::AccelFrameRecord& r) {
       if (r.kind != accel::AccelFrameRecord::Kind::kFrame || r.error != 0) return;
-      progress->update(
-          ++progress_frames, sc_core::sc_time_stamp().to_seconds(),
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count());
+      progress_->update(++progress_frames_, sc_core::sc_time_stamp().to_seconds(),
+                        secondsBetween(run_start_, SteadyClock::now()));
       // The last frame: end the line before the firmware's final console lines.
-      if (static_cast<int>(progress_frames) == source->frameCount()) progress->finish();
+      if (static_cast<int>(progress_frames_) == source_->frameCount()) progress_->finish();
     });
   }
-  if (options.before_start) options.before_start(soc);
-  // The end of the run is reported by the summary, not by SystemC's info message.
-  sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO,
-                                          sc_core::SC_DO_NOTHING);
-  const auto start = std::chrono::steady_clock::now();
-  run_start = start;
-  sc_core::sc_start();
-  const auto end = std::chrono::steady_clock::now();
-  if (progress) progress->finish();
-  const double wall = std::chrono::duration<double>(end - start).count();
-  soc.console().flush();
-  if (vcd) vcd->close();
 
-  const cpu::CpuStats& stats = soc.cpu().stats();
-  const cpu::StopReason reason = soc.cpu().stopReason();
-  int code = exitCodeFor(reason, soc.cpu().exitCode());
-  RunSummary summary;
-  summary.firmware = elf;
-  summary.source = source_name;
-  summary.stop_reason = cpu::stopReasonName(reason);
-  summary.firmware_exit_code = soc.cpu().exitCode();
-  summary.host_seconds = wall;
-  if (!soc.hostFault().empty()) {
-    code = kExitHostLink;
-    summary.stop_reason = "host-link";
-    summary.message = soc.hostFault();
-  } else if (reason == cpu::StopReason::kFatal) {
-    summary.message = soc.cpu().fatalMessage();
-  } else if (reason == cpu::StopReason::kNone) {
-    summary.message =
-        std::string("the simulation ended without an exit") +
-        (soc.cpu().asleep() ? " (the CPU sleeps in WFI and nothing can wake it)" : "");
+  void simulate() {
+    if (options_.before_start) options_.before_start(*soc_);
+    // The end of the run is reported by the summary, not by SystemC's info message.
+    sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO,
+                                            sc_core::SC_DO_NOTHING);
+    start_ = SteadyClock::now();
+    run_start_ = start_;
+    sc_core::sc_start();
+    end_ = SteadyClock::now();
+    if (progress_) progress_->finish();
+    wall_ = secondsBetween(start_, end_);
+    soc_->console().flush();
+    if (vcd_) vcd_->close();
   }
-  summary.exit_code = code;
-  fillSummary(summary, soc, source);
-  fillAccelSummary(summary.accel, soc, config);
-  if (query_host_start != std::chrono::steady_clock::time_point{}) {
-    summary.accel.host_seconds_construction =
-        std::chrono::duration<double>(query_host_start - start).count();
-    summary.accel.host_seconds_query =
-        std::chrono::duration<double>(end - query_host_start).count();
-    if (query_host_ready != std::chrono::steady_clock::time_point{}) {
-      summary.accel.host_seconds_query_workload =
-          std::chrono::duration<double>(query_host_ready - query_host_start).count();
+
+  void report() {
+    summarize();
+    printEnd();
+    if (!options_.out_dir.empty()) writeFiles();
+    if (!options_.save_map.empty()) {
+      if (!soc_->accelerator().gm().hasMap()) {
+        throw ConfigError("--save-map " + options_.save_map + ": the accelerator built no map");
+      }
+      gmmap::saveMap(soc_->accelerator().gm().map(), options_.save_map);
     }
-  } else {
-    summary.accel.host_seconds_construction = wall;
   }
 
-  const double mips = wall > 0 ? static_cast<double>(stats.instructions) / wall / 1e6 : 0.0;
-  std::cerr << std::fixed << std::setprecision(3) << "gleanmer-vp: " << summary.stop_reason
-            << ", firmware exit code " << soc.cpu().exitCode() << " (process exit " << code << ")\n"
-            << "  instructions " << stats.instructions << ", cycles " << stats.cycles << " (sleep "
-            << stats.sleep_cycles << ", bus stalls " << stats.stall_cycles << "), traps "
-            << stats.traps << ", interrupts " << stats.interrupts << ", simulated time "
-            << sc_core::sc_time_stamp().to_seconds() * 1e3 << " ms at "
-            << soc.socClock().frequencyHz() / 1e6 << " MHz\n"
-            << "  host " << wall << " s, " << std::setprecision(1) << mips << " MIPS\n";
-  if (!summary.message.empty()) {
-    std::cerr << (code == kExitHostLink ? "  " : "  fatal: ") << summary.message << '\n';
+  void summarize() {
+    cpu::CpuCore& cpu = soc_->cpu();
+    const cpu::StopReason reason = cpu.stopReason();
+    RunSummary& s = summary_;
+    s.firmware = elf_;
+    s.source = source_name_;
+    s.stop_reason = cpu::stopReasonName(reason);
+    s.firmware_exit_code = cpu.exitCode();
+    s.host_seconds = wall_;
+    s.exit_code = exitCodeFor(reason, cpu.exitCode());
+    if (!soc_->hostFault().empty()) {
+      s.exit_code = kExitHostLink;
+      s.stop_reason = "host-link";
+      s.message = soc_->hostFault();
+    } else if (reason == cpu::StopReason::kFatal) {
+      s.message = cpu.fatalMessage();
+    } else if (reason == cpu::StopReason::kNone) {
+      s.message = std::string("the simulation ended without an exit") +
+                  (cpu.asleep() ? " (the CPU sleeps in WFI and nothing can wake it)" : "");
+    }
+    fillSummary(s, *soc_, source_);
+    fillAccelSummary(s.accel, *soc_);
+    addHostSeconds(s.accel);
   }
-  if (source) summary.print(std::cerr);
-  if (spdlog::get_level() <= spdlog::level::info) soc.printStats(std::cerr);
-  if (!options.out_dir.empty()) {
-    const std::filesystem::path p = std::filesystem::path(options.out_dir) / "summary.json";
+
+  // Host time of the phases: the query phase starts when the host link asks for the stream.
+  void addHostSeconds(AccelSummary& a) const {
+    if (query_host_start_ == SteadyClock::time_point{}) {
+      a.host_seconds_construction = wall_;
+      return;
+    }
+    a.host_seconds_construction = secondsBetween(start_, query_host_start_);
+    a.host_seconds_query = secondsBetween(query_host_start_, end_);
+    if (query_host_ready_ != SteadyClock::time_point{})
+      a.host_seconds_query_workload = secondsBetween(query_host_start_, query_host_ready_);
+  }
+
+  void printEnd() const {
+    const cpu::CpuStats& stats = soc_->cpu().stats();
+    const int code = summary_.exit_code;
+    const double mips = wall_ > 0 ? static_cast<double>(stats.instructions) / wall_ / 1e6 : 0.0;
+    std::cerr << std::fixed << std::setprecision(3) << "gleanmer-vp: " << summary_.stop_reason
+              << ", firmware exit code " << soc_->cpu().exitCode() << " (process exit " << code
+              << ")\n"
+              << "  instructions " << stats.instructions << ", cycles " << stats.cycles
+              << " (sleep " << stats.sleep_cycles << ", bus stalls " << stats.stall_cycles
+              << "), traps " << stats.traps << ", interrupts " << stats.interrupts
+              << ", simulated time " << sc_core::sc_time_stamp().to_seconds() * 1e3 << " ms at "
+              << soc_->socClock().frequencyHz() / 1e6 << " MHz\n"
+              << "  host " << wall_ << " s, " << std::setprecision(1) << mips << " MIPS\n";
+    if (!summary_.message.empty()) {
+      std::cerr << (code == kExitHostLink ? "  " : "  fatal: ") << summary_.message << '\n';
+    }
+    if (source_) summary_.print(std::cerr);
+    if (spdlog::get_level() <= spdlog::level::info) soc_->printStats(std::cerr);
+  }
+
+  // summary.json, the activity files, report.json, report.md and the plots (power's energy model
+  // over the activities).
+  void writeFiles() const {
+    const std::filesystem::path p = std::filesystem::path(options_.out_dir) / "summary.json";
     std::ofstream out(p);
-    out << summary.toJson().dump(2) << '\n';
+    out << summary_.toJson().dump(2) << '\n';
     if (!out) throw ConfigError(p.string() + ": cannot write the run summary");
+    const PhaseActivities acts = phaseActivities(*soc_, config_);
+    writeActivity(options_.out_dir, acts);
+    writeRunReport(options_.out_dir, summary_, acts, config_, *soc_);
   }
-  if (!options.out_dir.empty()) {
-    const PhaseActivities acts = phaseActivities(soc, config);
-    writeActivity(options.out_dir, acts);
-    // report.json, report.md and the plots (power's energy model over the activities).
-    writeRunReport(options.out_dir, summary, acts, config, soc);
-  }
-  if (!options.save_map.empty()) {
-    if (!soc.accelerator().gm().hasMap()) {
-      throw ConfigError("--save-map " + options.save_map + ": the accelerator built no map");
-    }
-    gmmap::saveMap(soc.accelerator().gm().map(), options.save_map);
-  }
-  if (options.after_end) options.after_end(soc);
-  if (summary_out != nullptr) *summary_out = std::move(summary);
-  return code;
+
+  const Config& config_;
+  const RunOptions& options_;
+  // Declared before the SoC, which streams from it: destroyed after it.
+  std::unique_ptr<scenarios::FrameSource> owned_source_;
+  const scenarios::FrameSource* source_ = nullptr;
+  std::string source_name_;
+  std::string elf_;
+  SocConfig soc_config_;
+  cpu::ElfImage image_;
+  std::unique_ptr<Soc> soc_;
+  QueryStream queries_;
+  // Observers (destroyed before the SoC, as they were taken after it).
+  std::ofstream trace_;
+  std::unique_ptr<VcdTracer> vcd_;
+  std::unique_ptr<power::ProgressBar> progress_;
+  std::uint64_t progress_frames_ = 0;
+  // Host time.
+  SteadyClock::time_point run_start_{};
+  SteadyClock::time_point start_{};
+  SteadyClock::time_point end_{};
+  SteadyClock::time_point query_host_start_{};  // the query generator was called
+  SteadyClock::time_point query_host_ready_{};  // the coordinates were ready
+  double wall_ = 0.0;
+  RunSummary summary_;
+};
+
+}  // namespace
+
+int run(const Config& config, const RunOptions& options, RunSummary* summary_out) {
+  return PlatformRun(config, options).run(summary_out);
 }
 
 }  // namespace gleanmer::platform

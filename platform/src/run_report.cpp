@@ -118,8 +118,8 @@ power::RunReport makeRunReport(const RunSummary& s, const PhaseActivities& acts,
   r.buses.push_back(soc_bus);
 
   for (const EngineSummary& e : a.engines) {
-    r.utilisation.push_back(
-        {e.name, e.phase, e.busy, e.stall_in, e.stall_out, e.idle, e.utilisation});
+    r.utilisation.push_back({e.name, e.phase, e.busy_cycles, e.stall_in_cycles, e.stall_out_cycles,
+                             e.idle_cycles, e.utilisation});
   }
 
   if (a.occupied + a.free > 0 || a.map_high_water_bytes > 0) {

@@ -56,47 +56,11 @@ double RunSummary::hostMsPerFrame() const {
 }
 
 nlohmann::json RunSummary::toJson() const {
-  nlohmann::json frames_json = nlohmann::json::array();
-  for (const FrameSummary& f : frames) {
-    frames_json.push_back({{"index", f.index},
-                           {"ready_soc_cycle", f.ready_cycle},
-                           {"start_cycle", f.start_cycle},
-                           {"end_cycle", f.end_cycle},
-                           {"cycles", f.cycles},
-                           {"pixels", f.pixels},
-                           {"valid_pixels", f.valid_pixels},
-                           {"stall_in_cycles", f.stall_in_cycles},
-                           {"stall_out_cycles", f.stall_out_cycles},
-                           {"error", f.error}});
-  }
+  const nlohmann::json frames_json = frames;
   nlohmann::json act = nlohmann::json::array();
   for (const auto& [c, a, n] : activity)
     act.push_back({{"component", c}, {"action", a}, {"count", n}});
   const AccelSummary& x = accel;
-  nlohmann::json engines_json = nlohmann::json::array();
-  for (const EngineSummary& e : x.engines) {
-    engines_json.push_back({{"name", e.name},
-                            {"phase", e.phase},
-                            {"busy_cycles", e.busy},
-                            {"stall_in_cycles", e.stall_in},
-                            {"stall_out_cycles", e.stall_out},
-                            {"idle_cycles", e.idle},
-                            {"utilisation", e.utilisation}});
-  }
-  nlohmann::json cache_json = nlohmann::json::array();
-  for (const CacheSummary& c : x.cache) {
-    cache_json.push_back({{"requester", c.requester},
-                          {"accesses", c.accesses},
-                          {"hits", c.hits},
-                          {"misses", c.misses},
-                          {"evictions", c.evictions},
-                          {"fills", c.fills},
-                          {"write_backs", c.write_backs},
-                          {"bytes_from_memory", c.bytes_from_memory},
-                          {"bytes_to_memory", c.bytes_to_memory},
-                          {"cycles", c.cycles},
-                          {"hit_rate", c.hit_rate}});
-  }
   const nlohmann::json accel_json = {
       {"options", x.options},
       {"construction_hz", x.construction_hz},
@@ -124,8 +88,8 @@ nlohmann::json RunSummary::toJson() const {
         {"live_bytes", x.map_live_bytes},
         {"metric_bytes", x.map_metric_bytes},
         {"glb_capacity_bytes", x.glb_capacity_bytes}}},
-      {"engines", engines_json},
-      {"cache", cache_json},
+      {"engines", x.engines},
+      {"cache", x.cache},
       {"gm_memory_cycles",
        {{"construction", x.gm_memory_cycles_construction}, {"query", x.gm_memory_cycles_query}}},
       {"host",
@@ -246,10 +210,11 @@ void RunSummary::print(std::ostream& os) const {
                         static_cast<double>(a.glb_capacity_bytes))
        << "% of " << a.glb_capacity_bytes << "); 88/40 metric " << a.map_metric_bytes << " bytes\n";
     for (const EngineSummary& e : a.engines) {
-      if (e.busy + e.stall_in + e.stall_out == 0) continue;
+      if (e.busy_cycles + e.stall_in_cycles + e.stall_out_cycles == 0) continue;
       os << "    " << std::left << std::setw(14) << e.name << std::setw(13) << e.phase << std::right
-         << " busy " << std::setw(11) << e.busy << " (" << std::setw(5) << 100.0 * e.utilisation
-         << "%), stall in " << e.stall_in << ", stall out " << e.stall_out << "\n";
+         << " busy " << std::setw(11) << e.busy_cycles << " (" << std::setw(5)
+         << 100.0 * e.utilisation << "%), stall in " << e.stall_in_cycles << ", stall out "
+         << e.stall_out_cycles << "\n";
     }
     for (const CacheSummary& c : a.cache) {
       if (c.accesses == 0) continue;

@@ -14,10 +14,10 @@ namespace gleanmer::platform {
 
 struct FrameSummary {
   std::uint32_t index = 0;
-  std::uint64_t ready_cycle = 0;  // SoC cycles: frame announced by the host
-  std::uint64_t start_cycle = 0;  // construction cycles: START_FRAME ...
-  std::uint64_t end_cycle = 0;    // ... DONE or ERROR
-  std::uint64_t cycles = 0;       // end - start (FRAME_CYCLES)
+  std::uint64_t ready_soc_cycle = 0;  // SoC cycles: frame announced by the host
+  std::uint64_t start_cycle = 0;      // construction cycles: START_FRAME ...
+  std::uint64_t end_cycle = 0;        // ... DONE or ERROR
+  std::uint64_t cycles = 0;           // end - start (FRAME_CYCLES)
   std::uint64_t pixels = 0;
   std::uint64_t valid_pixels = 0;
   std::uint64_t stall_in_cycles = 0;
@@ -30,7 +30,7 @@ struct EngineSummary {
   std::string name;   // power vocabulary component: depth_decoder, ss, sf, fgbg, fusion, rtree,
                       // regression
   std::string phase;  // construction | query
-  std::uint64_t busy = 0, stall_in = 0, stall_out = 0, idle = 0;
+  std::uint64_t busy_cycles = 0, stall_in_cycles = 0, stall_out_cycles = 0, idle_cycles = 0;
   double utilisation = 0;  // busy / phase cycles
 };
 
@@ -41,6 +41,16 @@ struct CacheSummary {
   std::uint64_t bytes_from_memory = 0, bytes_to_memory = 0, cycles = 0;
   double hit_rate = 0;
 };
+
+// summary.json's rows (nlohmann::json: keys sorted, so the field order here is free).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FrameSummary, index, ready_soc_cycle, start_cycle, end_cycle,
+                                   cycles, pixels, valid_pixels, stall_in_cycles, stall_out_cycles,
+                                   error)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EngineSummary, name, phase, busy_cycles, stall_in_cycles,
+                                   stall_out_cycles, idle_cycles, utilisation)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CacheSummary, requester, accesses, hits, misses, evictions,
+                                   fills, write_backs, bytes_from_memory, bytes_to_memory, cycles,
+                                   hit_rate)
 
 // What the accelerator did: construction and query throughput in simulated time, the map.
 struct AccelSummary {
