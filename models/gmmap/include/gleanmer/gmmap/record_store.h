@@ -32,12 +32,39 @@ namespace gleanmer::gmmap {
 
 inline constexpr std::uint32_t kArenaHeaderBytes = 16;
 
+// The two kinds of arena records, for RecordStore's one pool template: the record type, its codec,
+// how many bytes a slot takes and a load reads, and its counters.
+struct GaussianRecords {
+  using Record = Gaussian;
+  static constexpr const char* kWhat = "Gaussian record";
+  static constexpr Count StorageCounters::*kAllocs = &StorageCounters::gaussian_allocs;
+  static constexpr Count StorageCounters::*kFrees = &StorageCounters::gaussian_frees;
+  static constexpr Count StorageCounters::*kLoads = &StorageCounters::gaussian_loads;
+  static constexpr Count StorageCounters::*kStores = &StorageCounters::gaussian_stores;
+  static std::uint32_t slotBytes(NumberFormat f) { return gaussianSlotBytes(f); }
+  // A load reads the record without the slot's padding.
+  static std::uint32_t loadBytes(NumberFormat f) { return gaussianRecordBytes(f); }
+  static Record decode(const std::uint8_t* b, NumberFormat f) { return decodeGaussian(b, f); }
+  static void encode(const Record& r, NumberFormat f, std::uint8_t* b) { encodeGaussian(r, f, b); }
+};
+struct NodeRecords {
+  using Record = Node;
+  static constexpr const char* kWhat = "R-tree node";
+  static constexpr Count StorageCounters::*kAllocs = &StorageCounters::node_allocs;
+  static constexpr Count StorageCounters::*kFrees = &StorageCounters::node_frees;
+  static constexpr Count StorageCounters::*kLoads = &StorageCounters::node_loads;
+  static constexpr Count StorageCounters::*kStores = &StorageCounters::node_stores;
+  static std::uint32_t slotBytes(NumberFormat f) { return nodeRecordBytes(f); }
+  static std::uint32_t loadBytes(NumberFormat f) { return nodeRecordBytes(f); }
+  static Record decode(const std::uint8_t* b, NumberFormat f) { return decodeNode(b, f); }
+  static void encode(const Record& r, NumberFormat f, std::uint8_t* b) { encodeNode(r, f, b); }
+};
+
 template <ByteStorage S>
 class RecordStore {
  public:
   // A new, empty arena (writes the header).
   RecordStore(S& storage, NumberFormat fmt) : s_(&storage), fmt_(fmt) {
-    setSizes();
     if (s_->capacity() < kArenaHeaderBytes) {
       throw BufferFullError("storage capacity " + std::to_string(s_->capacity()) +
                                 " B is smaller than the 16-byte arena header",
@@ -50,29 +77,28 @@ class RecordStore {
   // An arena that already holds a map (after loading a map file with poke()). Reads the header
   // through peek(); the caller validates the content.
   RecordStore(S& storage, NumberFormat fmt, Attach) : s_(&storage), fmt_(fmt) {
-    setSizes();
     std::uint32_t h[4];
     s_->peek(0, h, sizeof(h));
     high_water_ = h[0];
-    free_gauss_ = h[1];
-    free_node_ = h[2];
+    gauss_.free_head = h[1];
+    node_.free_head = h[2];
     root_ = h[3];
   }
 
   NumberFormat format() const { return fmt_; }
-  std::uint32_t gaussianSlot() const { return gauss_slot_; }
-  std::uint32_t nodeSlot() const { return node_slot_; }
+  std::uint32_t gaussianSlot() const { return gauss_.slot_bytes; }
+  std::uint32_t nodeSlot() const { return node_.slot_bytes; }
   std::uint32_t capacity() const { return s_->capacity(); }
   std::uint32_t highWaterBytes() const { return high_water_; }
-  std::uint64_t liveGaussians() const { return live_gauss_; }
-  std::uint64_t liveNodes() const { return live_node_; }
+  std::uint64_t liveGaussians() const { return gauss_.live; }
+  std::uint64_t liveNodes() const { return node_.live; }
   // Bytes of live records + header (free-list records excluded).
   std::uint64_t liveBytes() const {
-    return kArenaHeaderBytes + live_gauss_ * gauss_slot_ + live_node_ * node_slot_;
+    return kArenaHeaderBytes + gauss_.live * gauss_.slot_bytes + node_.live * node_.slot_bytes;
   }
   void setLiveCounts(std::uint64_t gaussians, std::uint64_t nodes) {
-    live_gauss_ = gaussians;
-    live_node_ = nodes;
+    gauss_.live = gaussians;
+    node_.live = nodes;
   }
   S& storage() { return *s_; }
   const S& storage() const { return *s_; }
@@ -81,78 +107,30 @@ class RecordStore {
 
   Handle globalRoot() const { return root_; }
   void setGlobalRoot(Handle h) { root_ = h; }
-  Handle gaussianFreeHead() const { return free_gauss_; }
-  Handle nodeFreeHead() const { return free_node_; }
+  Handle gaussianFreeHead() const { return gauss_.free_head; }
+  Handle nodeFreeHead() const { return node_.free_head; }
 
   // --- Gaussians ---
-  Handle allocGaussian() {
-    const Handle h = alloc(free_gauss_, gauss_slot_, "Gaussian record");
-    counters_.gaussian_allocs += 1;
-    ++live_gauss_;
-    return h;
-  }
-  void freeGaussian(Handle h) {
-    counters_.gaussian_frees += 1;
-    --live_gauss_;
-    release(free_gauss_, h);
-  }
-  Gaussian loadGaussian(Handle h) {
-    std::uint8_t buf[kMaxRecordBytes];
-    s_->read(h, buf, gauss_bytes_);
-    counters_.gaussian_loads += 1;
-    counters_.bytes_read += gauss_bytes_;
-    return decodeGaussian(buf, fmt_);
-  }
-  void storeGaussian(Handle h, const Gaussian& g) {
-    std::uint8_t buf[kMaxRecordBytes];
-    encodeGaussian(g, fmt_, buf);
-    write(h, buf, gauss_slot_);
-    counters_.gaussian_stores += 1;
-  }
+  Handle allocGaussian() { return allocIn(gauss_); }
+  void freeGaussian(Handle h) { freeIn(gauss_, h); }
+  Gaussian loadGaussian(Handle h) { return loadFrom(gauss_, h); }
+  void storeGaussian(Handle h, const Gaussian& g) { storeIn(gauss_, h, g); }
 
   // Inspection (reports, validation, map files): backdoor reads, neither counted nor timed.
-  Gaussian peekGaussian(Handle h) const {
-    std::uint8_t buf[kMaxRecordBytes];
-    s_->peek(h, buf, gauss_bytes_);
-    return decodeGaussian(buf, fmt_);
-  }
-  Node peekNode(Handle h) const {
-    std::uint8_t buf[kMaxRecordBytes];
-    s_->peek(h, buf, node_slot_);
-    return decodeNode(buf, fmt_);
-  }
+  Gaussian peekGaussian(Handle h) const { return peekFrom(gauss_, h); }
+  Node peekNode(Handle h) const { return peekFrom(node_, h); }
 
   // --- R-tree nodes ---
-  Handle allocNode() {
-    const Handle h = alloc(free_node_, node_slot_, "R-tree node");
-    counters_.node_allocs += 1;
-    ++live_node_;
-    return h;
-  }
-  void freeNode(Handle h) {
-    counters_.node_frees += 1;
-    --live_node_;
-    release(free_node_, h);
-  }
-  Node loadNode(Handle h) {
-    std::uint8_t buf[kMaxRecordBytes];
-    s_->read(h, buf, node_slot_);
-    counters_.node_loads += 1;
-    counters_.bytes_read += node_slot_;
-    return decodeNode(buf, fmt_);
-  }
-  void storeNode(Handle h, const Node& n) {
-    std::uint8_t buf[kMaxRecordBytes];
-    encodeNode(n, fmt_, buf);
-    write(h, buf, node_slot_);
-    counters_.node_stores += 1;
-  }
+  Handle allocNode() { return allocIn(node_); }
+  void freeNode(Handle h) { freeIn(node_, h); }
+  Node loadNode(Handle h) { return loadFrom(node_, h); }
+  void storeNode(Handle h, const Node& n) { storeIn(node_, h, n); }
 
   // --- Transactions ---
   void begin() {
     in_tx_ = true;
     tx_high_water_ = high_water_;
-    tx_regs_ = {high_water_, free_gauss_, free_node_, root_, live_gauss_, live_node_};
+    tx_regs_ = {high_water_, gauss_.free_head, node_.free_head, root_, gauss_.live, node_.live};
     journal_.clear();
     journal_bytes_.clear();
   }
@@ -169,20 +147,19 @@ class RecordStore {
       s_->poke(e.offset, journal_bytes_.data() + e.data, e.length);
     }
     high_water_ = tx_regs_.high_water;
-    free_gauss_ = tx_regs_.free_gauss;
-    free_node_ = tx_regs_.free_node;
+    gauss_.free_head = tx_regs_.free_gauss;
+    node_.free_head = tx_regs_.free_node;
     root_ = tx_regs_.root;
-    live_gauss_ = tx_regs_.live_gauss;
-    live_node_ = tx_regs_.live_node;
+    gauss_.live = tx_regs_.live_gauss;
+    node_.live = tx_regs_.live_node;
     in_tx_ = false;
     journal_.clear();
     journal_bytes_.clear();
   }
-  bool inTransaction() const { return in_tx_; }
 
   // Writes the allocator registers to the arena header (also done by commit()).
   void writeHeader() {
-    const std::uint32_t h[4] = {high_water_, free_gauss_, free_node_, root_};
+    const std::uint32_t h[4] = {high_water_, gauss_.free_head, node_.free_head, root_};
     write(0, h, sizeof(h));
     counters_.header_writes += 1;
   }
@@ -198,10 +175,50 @@ class RecordStore {
     std::uint64_t live_gauss, live_node;
   };
 
-  void setSizes() {
-    gauss_bytes_ = gaussianRecordBytes(fmt_);
-    gauss_slot_ = gaussianSlotBytes(fmt_);
-    node_slot_ = nodeRecordBytes(fmt_);
+  // One kind's records: its free list (LIFO), live count and sizes in the store's number format.
+  template <class Kind>
+  struct Pool {
+    explicit Pool(NumberFormat f)
+        : slot_bytes(Kind::slotBytes(f)), load_bytes(Kind::loadBytes(f)) {}
+    std::uint32_t slot_bytes;
+    std::uint32_t load_bytes;
+    Handle free_head = kNullHandle;
+    std::uint64_t live = 0;
+  };
+
+  template <class Kind>
+  Handle allocIn(Pool<Kind>& p) {
+    const Handle h = alloc(p.free_head, p.slot_bytes, Kind::kWhat);
+    counters_.*Kind::kAllocs += 1;
+    ++p.live;
+    return h;
+  }
+  template <class Kind>
+  void freeIn(Pool<Kind>& p, Handle h) {
+    counters_.*Kind::kFrees += 1;
+    --p.live;
+    release(p.free_head, h);
+  }
+  template <class Kind>
+  typename Kind::Record loadFrom(const Pool<Kind>& p, Handle h) {
+    std::uint8_t buf[kMaxRecordBytes];
+    s_->read(h, buf, p.load_bytes);
+    counters_.*Kind::kLoads += 1;
+    counters_.bytes_read += p.load_bytes;
+    return Kind::decode(buf, fmt_);
+  }
+  template <class Kind>
+  void storeIn(const Pool<Kind>& p, Handle h, const typename Kind::Record& r) {
+    std::uint8_t buf[kMaxRecordBytes];
+    Kind::encode(r, fmt_, buf);
+    write(h, buf, p.slot_bytes);
+    counters_.*Kind::kStores += 1;
+  }
+  template <class Kind>
+  typename Kind::Record peekFrom(const Pool<Kind>& p, Handle h) const {
+    std::uint8_t buf[kMaxRecordBytes];
+    s_->peek(h, buf, p.load_bytes);
+    return Kind::decode(buf, fmt_);
   }
 
   void write(std::uint32_t off, const void* src, std::uint32_t n) {
@@ -230,8 +247,8 @@ class RecordStore {
     if (end > s_->capacity()) {
       std::ostringstream os;
       os << "map buffer full: a " << slot << "-byte " << what << " at offset " << high_water_
-         << " needs " << end << " bytes, capacity " << s_->capacity() << " (" << live_gauss_
-         << " Gaussian records, " << live_node_ << " R-tree nodes live)";
+         << " needs " << end << " bytes, capacity " << s_->capacity() << " (" << gauss_.live
+         << " Gaussian records, " << node_.live << " R-tree nodes live)";
       throw BufferFullError(os.str(),
                             static_cast<std::uint32_t>(end > 0xffffffffu ? 0xffffffffu : end),
                             s_->capacity());
@@ -250,15 +267,10 @@ class RecordStore {
 
   S* s_;
   NumberFormat fmt_;
-  std::uint32_t gauss_bytes_ = 0;
-  std::uint32_t gauss_slot_ = 0;
-  std::uint32_t node_slot_ = 0;
+  Pool<GaussianRecords> gauss_{fmt_};
+  Pool<NodeRecords> node_{fmt_};
   std::uint32_t high_water_ = kArenaHeaderBytes;
-  Handle free_gauss_ = kNullHandle;
-  Handle free_node_ = kNullHandle;
   Handle root_ = kNullHandle;
-  std::uint64_t live_gauss_ = 0;
-  std::uint64_t live_node_ = 0;
   StorageCounters counters_;
 
   bool in_tx_ = false;
