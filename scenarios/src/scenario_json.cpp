@@ -13,142 +13,19 @@
 #include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/scenario.h"
 #include "json_reader.h"
+#include "scenario_fields.h"
+#include "value_noise.h"
 
 namespace gleanmer::scenarios {
 namespace {
 
-using detail::JsonObject;
+using namespace detail;
 using nlohmann::json;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kCoord = 1e6;     // m, limit on any coordinate
-constexpr double kMaxSize = 1e5;   // m, limit on any size
-constexpr double kMinSize = 1e-4;  // m, smallest primitive dimension
 constexpr int kMaxTemplateDepth = 8;
 constexpr std::size_t kMaxPrimitives = 2000000;
 constexpr long long kMaxCount = 100000;  // items per row / scatter
 constexpr long long kMaxFrames = 1000000;
-
-float deg(double d) {
-  return static_cast<float>(d * kPi / 180.0);
-}
-
-Eigen::Matrix3f yawPitchRoll(float yaw, float pitch, float roll) {
-  return (Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()) *
-          Eigen::AngleAxisf(pitch, Eigen::Vector3f::UnitY()) *
-          Eigen::AngleAxisf(roll, Eigen::Vector3f::UnitX()))
-      .toRotationMatrix();
-}
-
-// A unit quaternion [qx, qy, qz, qw]; norms off by more than 1e-3 are an error.
-Eigen::Quaternionf unitQuaternion(const JsonObject& o, const std::string& key) {
-  const auto q = o.numbers(key, 4, 4);
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (std::fabs(n - 1.0) > 1e-3) {
-    o.fail(key, "quaternion [qx, qy, qz, qw] must have norm 1, got " + std::to_string(n));
-  }
-  return Eigen::Quaterniond(q[3] / n, q[0] / n, q[1] / n, q[2] / n).cast<float>();
-}
-
-// Optional orientation of a primitive: yaw/pitch/roll in degrees or a quaternion.
-Eigen::Matrix3f parseRotation(const JsonObject& o) {
-  const bool euler = o.has("yaw_deg") || o.has("pitch_deg") || o.has("roll_deg");
-  if (o.has("quaternion")) {
-    if (euler) o.fail("quaternion", "give either a quaternion or yaw/pitch/roll, not both");
-    return unitQuaternion(o, "quaternion").toRotationMatrix();
-  }
-  if (!euler) return Eigen::Matrix3f::Identity();
-  return yawPitchRoll(deg(o.number("yaw_deg", -3600, 3600, 0.0)),
-                      deg(o.number("pitch_deg", -3600, 3600, 0.0)),
-                      deg(o.number("roll_deg", -3600, 3600, 0.0)));
-}
-
-Eigen::Vector3f point(const JsonObject& o, const std::string& key) {
-  const Eigen::Vector3f p = o.vec3(key);
-  if (static_cast<double>(p.cwiseAbs().maxCoeff()) > kCoord) o.fail(key, "coordinate beyond 1e6 m");
-  return p;
-}
-
-float size(const JsonObject& o, const std::string& key) {
-  return static_cast<float>(o.number(key, kMinSize, kMaxSize));
-}
-
-Eigen::Vector3f sizes(const JsonObject& o, const std::string& key) {
-  const Eigen::Vector3f s = o.vec3(key);
-  if (static_cast<double>(s.minCoeff()) < kMinSize ||
-      static_cast<double>(s.maxCoeff()) > kMaxSize) {
-    o.fail(key, "every size must be in [1e-4, 1e5] m");
-  }
-  return s;
-}
-
-// Similarity transform p -> t + s R p applied to template content.
-struct Placement {
-  Eigen::Matrix3f rot = Eigen::Matrix3f::Identity();
-  Eigen::Vector3f t = Eigen::Vector3f::Zero();
-  float scale = 1.0f;
-
-  Placement then(const Placement& inner) const {
-    Placement p;
-    p.rot = rot * inner.rot;
-    p.t = t + scale * (rot * inner.t);
-    p.scale = scale * inner.scale;
-    return p;
-  }
-  Eigen::Vector3f apply(const Eigen::Vector3f& x) const { return t + scale * (rot * x); }
-};
-
-// Deterministic uniform draws for procedural content.
-struct Draws {
-  std::uint64_t key;
-  std::uint64_t n = 0;
-  explicit Draws(std::uint64_t seed) : key(frameKey(seed, 0x53434154ull)) {}
-  float uniform() { return unitFloat(static_cast<std::uint32_t>(itemHash(key, n++) >> 32)); }
-  float uniform(float lo, float hi) { return lo + (hi - lo) * uniform(); }
-};
-
-// Value noise in [-1, 1] on an integer lattice, smoothly interpolated; fBm of `octaves`.
-float latticeValue(std::uint64_t seed, int i, int j) {
-  const std::uint64_t h =
-      hashKey(seed, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-  return 2.0f * unitFloat(static_cast<std::uint32_t>(h >> 32)) - 1.0f;
-}
-float valueNoise(std::uint64_t seed, float x, float y) {
-  const float fx = std::floor(x);
-  const float fy = std::floor(y);
-  const int i = static_cast<int>(fx);
-  const int j = static_cast<int>(fy);
-  const float u = x - fx;
-  const float v = y - fy;
-  const float su = u * u * (3.0f - 2.0f * u);
-  const float sv = v * v * (3.0f - 2.0f * v);
-  const float a = latticeValue(seed, i, j);
-  const float b = latticeValue(seed, i + 1, j);
-  const float c = latticeValue(seed, i, j + 1);
-  const float d = latticeValue(seed, i + 1, j + 1);
-  return (a + (b - a) * su) * (1.0f - sv) + (c + (d - c) * su) * sv;
-}
-float fbm(std::uint64_t seed, float x, float y, int octaves) {
-  float sum = 0.0f;
-  float norm = 0.0f;
-  float amp = 1.0f;
-  float freq = 1.0f;
-  for (int o = 0; o < octaves; ++o) {
-    sum += amp * valueNoise(seed + static_cast<std::uint64_t>(o), x * freq, y * freq);
-    norm += amp;
-    amp *= 0.5f;
-    freq *= 2.0f;
-  }
-  return sum / norm;
-}
-
-// {"comment": "..."} alone documents a list of objects and adds nothing.
-bool isCommentOnly(const JsonObject& o) {
-  if (o.has("type") || !o.has("comment")) return false;
-  o.string("comment");
-  o.finish();  // any other key is an error
-  return true;
-}
 
 class ScenarioParser {
  public:
