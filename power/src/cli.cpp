@@ -82,170 +82,224 @@ void printTail(std::ostream& out, const std::string& tail) {
 
 }  // namespace
 
-int runSweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) {
-  try {
-    SweepPlan plan;
-    std::string scenario = o.scenario;
-    std::vector<Setting> baseline_sel;
-    std::vector<std::string> metric_keys = o.metrics;
-    std::string title = "Sweep";
-    std::string claim;
-    if (!o.file.empty()) {
-      SweepFile f = SweepFile::load(o.file);
-      plan = f.plan;
-      if (scenario.empty()) scenario = f.scenario;
-      baseline_sel = f.baseline;
-      if (metric_keys.empty()) metric_keys = f.metrics;
-      title = "Sweep " + f.name;
-      if (f.paper.is_object() && f.paper.contains("claim") && f.paper["claim"].is_string()) {
-        claim = f.paper["claim"].get<std::string>();
-      }
-    }
-    for (const std::string& s : o.sets)
-      plan.addSetOption(s);
-    if (plan.axes().empty()) throw SweepError("nothing to sweep: give --set key=v1,v2 or --file");
-    const std::vector<Metric> metrics = selectMetrics(metric_keys);
-    const std::vector<SweepPoint> points = plan.points();
-    std::size_t baseline = 0;
-    if (!o.baseline.empty()) {
-      if (allDigits(o.baseline)) {
-        baseline = std::stoul(o.baseline);
-        if (baseline >= points.size()) {
-          throw SweepError("--baseline " + o.baseline + " is out of range (" +
-                           std::to_string(points.size()) + " points)");
-        }
-      } else {
-        baseline = findPoint(points, parseSelector(o.baseline));
-      }
-    } else if (!baseline_sel.empty()) {
-      baseline = findPoint(points, baseline_sel);
-    }
-    RunnerOptions ro;
-    ro.command = o.runner.empty() ? defaultRunnerCommand() : splitWords(o.runner);
-    if (ro.command.empty()) throw SweepError("empty --runner");
-    for (const std::string& c : o.configs) {
-      ro.command.push_back("--config");
-      ro.command.push_back(std::filesystem::absolute(c).string());
-    }
-    if (o.frames >= 0) {
-      ro.command.push_back("--frames");
-      ro.command.push_back(std::to_string(o.frames));
-    }
-    const bool needs_scenario =
-        std::any_of(ro.command.begin(), ro.command.end(),
-                    [](const auto& a) { return a.find("{scenario}") != std::string::npos; });
-    if (needs_scenario && scenario.empty()) {
-      throw SweepError("no scenario: give --scenario or a sweep file with one");
-    }
-    ro.scenario = scenario;
-    ro.out_dir = o.out;
-    ro.jobs = o.jobs;
-    if (o.dry_run) {
-      if (o.backend == "slurm") {
-        std::vector<std::size_t> all;
-        for (const SweepPoint& p : points)
-          all.push_back(p.index);
-        const auto sdir = std::filesystem::absolute(o.out).lexically_normal() / "slurm";
-        const auto a = sbatchCommand(o.slurm, arraySpec(all, o.slurm.array_max), sdir,
-                                     std::filesystem::current_path());
-        for (const std::string& w : a)
-          out << w << ' ';
-        out << (sdir / "task.sh").string() << ' ' << (sdir / "plan.tsv").string()
-            << "    # one array task per point:\n";
-      }
-      for (const SweepPoint& p : points) {
-        const auto argv = pointCommand(ro, p);
-        for (std::size_t i = 0; i < argv.size(); ++i)
-          out << (i ? " " : "") << argv[i];
-        out << (p.index == baseline ? "    # baseline" : "") << '\n';
-      }
+namespace {
+
+// `gleanmer-vp sweep` as named steps: plan (points, baseline, metrics), set up the runner, run
+// the points (locally or as a Slurm job array; --dry-run prints the commands instead), report
+// (sweep.json, the comparison, the exit code).
+class SweepCommand {
+ public:
+  SweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& err)
+      : o_(o), out_(out), err_(err), slurm_(o.backend == "slurm") {}
+
+  int run() {
+    plan();
+    setUpRunner();
+    if (o_.dry_run) {
+      printDryRun();
       return kCommandOk;
     }
-    const bool slurm = o.backend == "slurm";
-    if (!slurm && o.backend != "local") {
-      throw SweepError("unknown --backend '" + o.backend + "' (local or slurm)");
+    if (!slurm_ && o_.backend != "local") {
+      throw SweepError("unknown --backend '" + o_.backend + "' (local or slurm)");
     }
+    runPoints();
+    return report();
+  }
+
+ private:
+  void plan() {
+    scenario_ = o_.scenario;
+    std::vector<Setting> baseline_sel;
+    std::vector<std::string> metric_keys = o_.metrics;
+    if (!o_.file.empty()) {
+      SweepFile f = SweepFile::load(o_.file);
+      plan_ = f.plan;
+      if (scenario_.empty()) scenario_ = f.scenario;
+      baseline_sel = f.baseline;
+      if (metric_keys.empty()) metric_keys = f.metrics;
+      title_ = "Sweep " + f.name;
+      if (f.paper.is_object() && f.paper.contains("claim") && f.paper["claim"].is_string()) {
+        claim_ = f.paper["claim"].get<std::string>();
+      }
+    }
+    for (const std::string& s : o_.sets)
+      plan_.addSetOption(s);
+    if (plan_.axes().empty()) throw SweepError("nothing to sweep: give --set key=v1,v2 or --file");
+    metrics_ = selectMetrics(metric_keys);
+    points_ = plan_.points();
+    baseline_ = baselineIndex(baseline_sel);
+  }
+
+  // --baseline (an index or a selector), else the sweep file's, else the first point.
+  std::size_t baselineIndex(const std::vector<Setting>& from_file) const {
+    if (o_.baseline.empty()) return from_file.empty() ? 0 : findPoint(points_, from_file);
+    if (!allDigits(o_.baseline)) return findPoint(points_, parseSelector(o_.baseline));
+    const std::size_t b = std::stoul(o_.baseline);
+    if (b >= points_.size()) {
+      throw SweepError("--baseline " + o_.baseline + " is out of range (" +
+                       std::to_string(points_.size()) + " points)");
+    }
+    return b;
+  }
+
+  void setUpRunner() {
+    ro_.command = o_.runner.empty() ? defaultRunnerCommand() : splitWords(o_.runner);
+    if (ro_.command.empty()) throw SweepError("empty --runner");
+    for (const std::string& c : o_.configs) {
+      ro_.command.push_back("--config");
+      ro_.command.push_back(std::filesystem::absolute(c).string());
+    }
+    if (o_.frames >= 0) {
+      ro_.command.push_back("--frames");
+      ro_.command.push_back(std::to_string(o_.frames));
+    }
+    const bool needs_scenario =
+        std::any_of(ro_.command.begin(), ro_.command.end(),
+                    [](const auto& a) { return a.find("{scenario}") != std::string::npos; });
+    if (needs_scenario && scenario_.empty()) {
+      throw SweepError("no scenario: give --scenario or a sweep file with one");
+    }
+    ro_.scenario = scenario_;
+    ro_.out_dir = o_.out;
+    ro_.jobs = o_.jobs;
+  }
+
+  void printDryRun() const {
+    if (slurm_) {
+      std::vector<std::size_t> all;
+      for (const SweepPoint& p : points_)
+        all.push_back(p.index);
+      const auto sdir = std::filesystem::absolute(o_.out).lexically_normal() / "slurm";
+      const auto a = sbatchCommand(o_.slurm, arraySpec(all, o_.slurm.array_max), sdir,
+                                   std::filesystem::current_path());
+      for (const std::string& w : a)
+        out_ << w << ' ';
+      out_ << (sdir / "task.sh").string() << ' ' << (sdir / "plan.tsv").string()
+           << "    # one array task per point:\n";
+    }
+    for (const SweepPoint& p : points_) {
+      const auto argv = pointCommand(ro_, p);
+      for (std::size_t i = 0; i < argv.size(); ++i)
+        out_ << (i ? " " : "") << argv[i];
+      out_ << (p.index == baseline_ ? "    # baseline" : "") << '\n';
+    }
+  }
+
+  void runPoints() {
     std::vector<std::size_t> run;
-    for (const SweepPoint& p : points) {
-      if (!o.resume || !pointComplete(ro, p)) run.push_back(p.index);
+    for (const SweepPoint& p : points_) {
+      if (!o_.resume || !pointComplete(ro_, p)) run.push_back(p.index);
     }
-    if (o.resume) {
-      out << "resume: " << points.size() - run.size() << " of " << points.size()
-          << " points complete, " << run.size() << " to run\n";
+    if (o_.resume) {
+      out_ << "resume: " << points_.size() - run.size() << " of " << points_.size()
+           << " points complete, " << run.size() << " to run\n";
     }
-    std::size_t done = 0;
-    auto progress = [&](const PointResult& r) {
-      ++done;
-      if (!o.quiet) {
-        out << "[" << done << "/" << points.size() << "] " << r.point.name << ": "
-            << (r.skipped ? "complete, skipped"
-                : r.ok()  ? "ok"
-                          : r.error)
-            << '\n';
-      }
-      if (slurm && !r.ok()) printTail(out, r.log_tail);
-    };
-    std::vector<PointResult> results;
-    std::optional<SlurmSweepOutcome> outcome;
-    if (slurm) {
-      outcome = runSlurmSweep(points, run, ro, o.slurm, progress, out);
-      results = outcome->results;
+    const auto progress = [this](const PointResult& r) { showProgress(r); };
+    if (slurm_) {
+      outcome_ = runSlurmSweep(points_, run, ro_, o_.slurm, progress, out_);
+      results_ = outcome_->results;
     } else {
-      std::vector<SweepPoint> subset;
-      for (std::size_t i : run)
-        subset.push_back(points[i]);
-      std::vector<PointResult> ran = runSweep(subset, ro, progress);
-      results.resize(points.size());
-      std::vector<bool> have(points.size(), false);
-      for (PointResult& r : ran) {
-        const std::size_t i = r.point.index;
-        have[i] = true;
-        results[i] = std::move(r);
-      }
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        if (have[i]) continue;
-        results[i] = collectPoint(ro, points[i]);
-        results[i].skipped = true;
-        progress(results[i]);
-      }
+      runLocal(run);
     }
-    const bool extended = slurm || o.resume;
-    writeTextFile(
-        o.out / "sweep.json",
-        sweepJson(scenario, results, baseline, outcome ? &*outcome : nullptr, extended).dump(2) +
-            "\n");
+  }
+
+  // The points in `run` on this host; the others were complete (--resume): collected, skipped.
+  void runLocal(const std::vector<std::size_t>& run) {
+    std::vector<SweepPoint> subset;
+    for (std::size_t i : run)
+      subset.push_back(points_[i]);
+    std::vector<PointResult> ran =
+        runSweep(subset, ro_, [this](const PointResult& r) { showProgress(r); });
+    results_.resize(points_.size());
+    std::vector<bool> have(points_.size(), false);
+    for (PointResult& r : ran) {
+      const std::size_t i = r.point.index;
+      have[i] = true;
+      results_[i] = std::move(r);
+    }
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (have[i]) continue;
+      results_[i] = collectPoint(ro_, points_[i]);
+      results_[i].skipped = true;
+      showProgress(results_[i]);
+    }
+  }
+
+  void showProgress(const PointResult& r) {
+    ++done_;
+    if (!o_.quiet) {
+      out_ << "[" << done_ << "/" << points_.size() << "] " << r.point.name << ": "
+           << (r.skipped ? "complete, skipped"
+               : r.ok()  ? "ok"
+                         : r.error)
+           << '\n';
+    }
+    if (slurm_ && !r.ok()) printTail(out_, r.log_tail);
+  }
+
+  int report() {
+    const bool extended = slurm_ || o_.resume;
+    writeTextFile(o_.out / "sweep.json", sweepJson(scenario_, results_, baseline_,
+                                                   outcome_ ? &*outcome_ : nullptr, extended)
+                                                 .dump(2) +
+                                             "\n");
     std::size_t failed = 0, not_run = 0;
     std::string still;
-    for (const PointResult& r : results) {
+    for (const PointResult& r : results_) {
       failed += r.ok() ? 0 : 1;
       not_run += r.not_run ? 1 : 0;
       if (!r.ok()) still += "  " + std::to_string(r.point.index) + " " + r.point.name + "\n";
     }
-    Comparison c = compareSweep(title + (scenario.empty() ? "" : " on " + scenario), results,
-                                baseline, metrics);
-    c.paper_claim = claim;
-    const bool incomplete = outcome && !outcome->incomplete.empty();
+    const std::size_t n = points_.size();
+    Comparison c = compareSweep(title_ + (scenario_.empty() ? "" : " on " + scenario_), results_,
+                                baseline_, metrics_);
+    c.paper_claim = claim_;
+    const bool incomplete = outcome_ && !outcome_->incomplete.empty();
     if (incomplete) {
-      c.partial = std::to_string(points.size() - failed) + " of " + std::to_string(points.size()) +
-                  " points ok; " + std::to_string(not_run) + " were not run (" +
-                  outcome->incomplete + "); rerun with --resume to complete the sweep";
+      c.partial = std::to_string(n - failed) + " of " + std::to_string(n) + " points ok; " +
+                  std::to_string(not_run) + " were not run (" + outcome_->incomplete +
+                  "); rerun with --resume to complete the sweep";
     }
-    writeComparison(c, o.out);
-    out << "comparison: " << (o.out / "comparison.md").string() << " (" << points.size() - failed
-        << " of " << points.size() << " points ok" << (incomplete ? ", PARTIAL" : "") << ")\n";
+    writeComparison(c, o_.out);
+    out_ << "comparison: " << (o_.out / "comparison.md").string() << " (" << n - failed << " of "
+         << n << " points ok" << (incomplete ? ", PARTIAL" : "") << ")\n";
     if (incomplete) {
-      err << "sweep: incomplete: " << outcome->incomplete << "\n"
-          << "sweep: " << failed << " of " << points.size()
-          << " points still to run (the same command with --resume runs only these):\n"
-          << still;
+      err_ << "sweep: incomplete: " << outcome_->incomplete << "\n"
+           << "sweep: " << failed << " of " << n
+           << " points still to run (the same command with --resume runs only these):\n"
+           << still;
       return kCommandIncomplete;
     }
     if (failed) {
-      err << "sweep: " << failed << " of " << points.size() << " points failed\n";
-      if (slurm) err << "sweep: still to run (--resume runs only these):\n" << still;
+      err_ << "sweep: " << failed << " of " << n << " points failed\n";
+      if (slurm_) err_ << "sweep: still to run (--resume runs only these):\n" << still;
       return kCommandPointFailed;
     }
     return kCommandOk;
+  }
+
+  const SweepCommandOptions& o_;
+  std::ostream& out_;
+  std::ostream& err_;
+  const bool slurm_;
+  SweepPlan plan_;
+  std::string scenario_;
+  std::string title_ = "Sweep";
+  std::string claim_;
+  std::vector<Metric> metrics_;
+  std::vector<SweepPoint> points_;
+  std::size_t baseline_ = 0;
+  RunnerOptions ro_;
+  std::size_t done_ = 0;
+  std::vector<PointResult> results_;
+  std::optional<SlurmSweepOutcome> outcome_;
+};
+
+}  // namespace
+
+int runSweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) {
+  try {
+    return SweepCommand(o, out, err).run();
   } catch (const std::exception& e) {
     err << "sweep: " << e.what() << '\n';
     return kCommandBadInput;

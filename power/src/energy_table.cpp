@@ -87,19 +87,7 @@ std::vector<double> polynomial(const json& obj, const std::string& name, const s
   return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
 }
 
-}  // namespace
-
-EnergyTable loadEnergyTable(const std::filesystem::path& path, const Architecture& arch) {
-  const std::string file = path.string();
-  const json j = parseFile(path);
-  if (text(j, "format", file, "") != "gleanmer-power-corner/1") {
-    throw TableError(file, "format", "expected \"gleanmer-power-corner/1\"");
-  }
-  EnergyTable t;
-  t.source = file;
-  t.architecture = arch;
-  t.files[file] = fileHash(path);
-
+void readCorner(const json& j, const std::string& file, EnergyTable& t) {
   const json& c = member(j, "corner", file, "");
   t.corner.name = text(c, "name", file, "corner");
   if (!isValidName(t.corner.name)) throw TableError(file, "corner.name", "malformed name");
@@ -109,16 +97,11 @@ EnergyTable loadEnergyTable(const std::filesystem::path& path, const Architectur
   t.corner.provenance = text(c, "provenance", file, "corner");
   if (t.corner.vdd_v <= 0) throw TableError(file, "corner.vdd_v", "must be > 0");
   if (t.corner.freq_hz <= 0) throw TableError(file, "corner.freq_hz", "must be > 0");
+}
 
-  const std::filesystem::path dir = path.parent_path();
-  const std::filesystem::path actions_file = dir / text(j, "actions_file", file, "");
-  const std::filesystem::path area_file = dir / text(j, "area_file", file, "");
-  const DatapathLibrary lib = DatapathLibrary::load(actions_file);
-  const AreaModel area_model = AreaModel::load(area_file);
-  t.files[actions_file.string()] = fileHash(actions_file);
-  t.files[area_file.string()] = fileHash(area_file);
-  const AreaBreakdown area = area_model.evaluate(arch);
-
+// The node and wire factors from the reference node of the actions file to the corner.
+void readScaling(const json& j, const std::string& file, const DatapathLibrary& lib,
+                 EnergyTable& t) {
   const json& sc = member(j, "scaling", file, "");
   if (text(sc, "rule", file, "scaling") != "stillmaker_baas_2017") {
     throw TableError(file, "scaling.rule", "only \"stillmaker_baas_2017\" is implemented");
@@ -139,24 +122,27 @@ EnergyTable loadEnergyTable(const std::filesystem::path& path, const Architectur
   t.node_factor = tgt_e / ref_e;
   t.wire_factor = (t.corner.vdd_v / lib.referenceVdd()) * (t.corner.vdd_v / lib.referenceVdd());
   t.scaling_provenance = text(sc, "provenance", file, "scaling");
+}
 
-  const json& pi = member(j, "peripheral_idle", file, "");
-  t.peripheral_idle_mw = number(pi, "mw", file, "peripheral_idle");
-  t.peripheral_provenance = text(pi, "provenance", file, "peripheral_idle");
+// Leakage and clock densities per mm2 (for the states given as "area").
+struct AreaDensities {
+  double logic_leak = 0;
+  double sram_leak = 0;
+  double clock = 0;
+};
 
-  const json& lk = member(j, "leakage", file, "");
-  const double logic_leak = number(lk, "logic_mw_per_mm2", file, "leakage");
-  const double sram_leak = number(lk, "sram_mw_per_mm2", file, "leakage");
-  t.leakage_provenance = text(lk, "provenance", file, "leakage");
-  const json& ck = member(j, "clock", file, "");
-  const double clock_density = number(ck, "pj_per_cycle_per_logic_mm2", file, "clock");
-  t.clock_provenance = text(ck, "provenance", file, "clock");
+// One action's energy at the corner, with its derivation.
+class ActionDerivation {
+ public:
+  ActionDerivation(const DatapathLibrary& lib, const Architecture& arch, const EnergyTable& t,
+                   const std::filesystem::path& actions_file)
+      : lib_(lib), arch_(arch), t_(t), actions_file_(actions_file) {
+    scale_text_ = "x " + fmtNum(t.node_factor) + " (Stillmaker-Baas " +
+                  fmtNum(lib.referenceNodeNm()) + " nm/" + fmtNum(lib.referenceVdd()) + " V -> " +
+                  fmtNum(t.corner.node_nm) + " nm/" + fmtNum(t.corner.vdd_v) + " V)";
+  }
 
-  const std::string scale_text = "x " + fmtNum(t.node_factor) + " (Stillmaker-Baas " +
-                                 fmtNum(lib.referenceNodeNm()) + " nm/" +
-                                 fmtNum(lib.referenceVdd()) + " V -> " + fmtNum(t.corner.node_nm) +
-                                 " nm/" + fmtNum(t.corner.vdd_v) + " V)";
-  for (const ActionRecipe& r : lib.actions()) {
+  ActionEnergy operator()(const ActionRecipe& r) const {
     ActionEnergy e;
     e.component = r.component;
     e.action = r.action;
@@ -169,109 +155,119 @@ EnergyTable loadEnergyTable(const std::filesystem::path& path, const Architectur
       d << "literal " << fmtNum(*r.pj) << " pJ";
       e.provenance = r.provenance;
     } else {
-      const OpCounts ops = lib.expandAction(r, arch);
-      const char* sep = "";
-      for (const auto& [op, n] : ops) {
-        if (n == 0) continue;
-        d << sep << fmtNum(n) << " " << op << " x " << fmtNum(lib.primitives().at(op).pj);
-        sep = " + ";
-        scaled_part += n * lib.primitives().at(op).pj;
-      }
-      for (const SramAccess& s : r.sram) {
-        const double kb = arch.bufferKb(s.buffer);
-        const double bits = s.bits.resolve(arch);
-        const double n = s.count.resolve(arch);
-        const double each = lib.sramPj(kb, bits);
-        d << sep << fmtNum(n) << " x " << fmtNum(bits) << "b " << s.buffer << " (" << fmtNum(kb)
-          << " KB) x " << fmtNum(each);
-        sep = " + ";
-        scaled_part += n * each;
-      }
-      if (r.wire) {
-        const double bits = r.wire->bits.resolve(arch);
-        const double mm = r.wire->mm.resolve(arch);
-        wire_part = lib.wirePj(bits, mm);
-        d << sep << "wire " << fmtNum(bits) << " bits x " << fmtNum(mm)
-          << " mm = " << fmtNum(wire_part);
-      }
-      d << " = " << fmtNum(scaled_part + wire_part) << " pJ @ " << fmtNum(lib.referenceNodeNm())
-        << " nm; logic/SRAM " << scale_text;
-      if (r.wire) d << ", wire x " << fmtNum(t.wire_factor) << " (Vdd^2)";
-      e.provenance = "derived: recipe in " + actions_file.filename().string() + " (" + r.note +
+      derive(r, d, scaled_part, wire_part);
+      e.provenance = "derived: recipe in " + actions_file_.filename().string() + " (" + r.note +
                      "); primitives and SRAM/wire rules as cited there (Horowitz ISSCC 2014, "
                      "45 nm), scaled to the corner by Stillmaker & Baas 2017";
     }
     e.pj_reference = scaled_part + wire_part;
-    e.pj = scaled_part * t.node_factor + wire_part * t.wire_factor;
+    e.pj = scaled_part * t_.node_factor + wire_part * t_.wire_factor;
     d << " = " << fmtNum(e.pj) << " pJ";
     e.derivation = d.str();
+    return e;
+  }
+
+ private:
+  // A recipe's reference energy: primitives, SRAM accesses, then the wire.
+  void derive(const ActionRecipe& r, std::ostringstream& d, double& scaled_part,
+              double& wire_part) const {
+    const OpCounts ops = lib_.expandAction(r, arch_);
+    const char* sep = "";
+    for (const auto& [op, n] : ops) {
+      if (n == 0) continue;
+      d << sep << fmtNum(n) << " " << op << " x " << fmtNum(lib_.primitives().at(op).pj);
+      sep = " + ";
+      scaled_part += n * lib_.primitives().at(op).pj;
+    }
+    for (const SramAccess& s : r.sram) {
+      const double kb = arch_.bufferKb(s.buffer);
+      const double bits = s.bits.resolve(arch_);
+      const double n = s.count.resolve(arch_);
+      const double each = lib_.sramPj(kb, bits);
+      d << sep << fmtNum(n) << " x " << fmtNum(bits) << "b " << s.buffer << " (" << fmtNum(kb)
+        << " KB) x " << fmtNum(each);
+      sep = " + ";
+      scaled_part += n * each;
+    }
+    if (r.wire) {
+      const double bits = r.wire->bits.resolve(arch_);
+      const double mm = r.wire->mm.resolve(arch_);
+      wire_part = lib_.wirePj(bits, mm);
+      d << sep << "wire " << fmtNum(bits) << " bits x " << fmtNum(mm)
+        << " mm = " << fmtNum(wire_part);
+    }
+    d << " = " << fmtNum(scaled_part + wire_part) << " pJ @ " << fmtNum(lib_.referenceNodeNm())
+      << " nm; logic/SRAM " << scale_text_;
+    if (r.wire) d << ", wire x " << fmtNum(t_.wire_factor) << " (Vdd^2)";
+  }
+
+  const DatapathLibrary& lib_;
+  const Architecture& arch_;
+  const EnergyTable& t_;
+  const std::filesystem::path& actions_file_;
+  std::string scale_text_;
+};
+
+void applyOverrides(const json& j, const std::string& file, EnergyTable& t) {
+  if (!j.contains("overrides")) return;
+  const json& ov = j.at("overrides");
+  if (!ov.is_array()) throw TableError(file, "overrides", "expected an array");
+  for (std::size_t i = 0; i < ov.size(); ++i) {
+    const std::string key = "overrides[" + std::to_string(i) + "]";
+    const std::string comp = text(ov[i], "component", file, key);
+    const std::string act = text(ov[i], "action", file, key);
+    const ActionEnergy* old = t.findAction(comp, act);
+    if (!old) {
+      throw TableError(file, key, "no action " + comp + "." + act + " in the actions file");
+    }
+    ActionEnergy e = *old;
+    e.pj = number(ov[i], "pj", file, key);
+    e.pj_reference = 0;
+    e.provenance = text(ov[i], "provenance", file, key);
+    e.derivation = "override in " + file + " (recipe would give " + fmtNum(old->pj) + " pJ)";
     t.setAction(std::move(e));
   }
+}
 
-  if (j.contains("overrides")) {
-    const json& ov = j.at("overrides");
-    if (!ov.is_array()) throw TableError(file, "overrides", "expected an array");
-    for (std::size_t i = 0; i < ov.size(); ++i) {
-      const std::string key = "overrides[" + std::to_string(i) + "]";
-      const std::string comp = text(ov[i], "component", file, key);
-      const std::string act = text(ov[i], "action", file, key);
-      const ActionEnergy* old = t.findAction(comp, act);
-      if (!old) {
-        throw TableError(file, key, "no action " + comp + "." + act + " in the actions file");
-      }
-      ActionEnergy e = *old;
-      e.pj = number(ov[i], "pj", file, key);
-      e.pj_reference = 0;
-      e.provenance = text(ov[i], "provenance", file, key);
-      e.derivation = "override in " + file + " (recipe would give " + fmtNum(old->pj) + " pJ)";
-      t.setAction(std::move(e));
-    }
+// One row of "states": leakage and clock energy, literal or from the component's area.
+StateEnergy readState(const json& s, const std::string& key, const std::string& file,
+                      const EnergyTable& t, const AreaBreakdown& area,
+                      const std::filesystem::path& area_file, const AreaDensities& density) {
+  StateEnergy e;
+  e.component = text(s, "component", file, key);
+  const std::string state = text(s, "state", file, key);
+  try {
+    e.state = parsePowerState(state);
+  } catch (const std::invalid_argument& ex) {
+    throw TableError(file, key + ".state", ex.what());
   }
+  const std::string skey = "states." + e.component + "." + state;
+  if (t.findState(e.component, e.state)) throw TableError(file, skey, "duplicate");
+  const ComponentArea* ca = area.find(e.component);
+  auto resolve = [&](const char* name, double per_mm2, bool logic_only) -> double {
+    const json& v = member(s, name, file, skey);
+    if (v.is_number()) return v.get<double>();
+    if (v.is_string() && v.get<std::string>() == "area") {
+      if (!ca) {
+        throw TableError(file, skey + "." + name,
+                         "\"area\" but " + area_file.string() + " has no component " + e.component);
+      }
+      return logic_only ? ca->logic_mm2 * per_mm2
+                        : ca->logic_mm2 * per_mm2 + ca->sram_mm2 * density.sram_leak;
+    }
+    throw TableError(file, skey + "." + name, "expected a number or \"area\"");
+  };
+  e.leak_mw = resolve("leak_mw", density.logic_leak, false);
+  e.clock_pj_per_cycle = resolve("clock_pj_per_cycle", density.clock, true);
+  e.provenance = optionalText(s, "provenance", file, skey);
+  if (e.provenance.empty()) {
+    e.provenance = "leakage: " + t.leakage_provenance + "; clock: " + t.clock_provenance;
+  }
+  return e;
+}
 
-  const json& states = member(j, "states", file, "");
-  if (!states.is_array()) throw TableError(file, "states", "expected an array");
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    const json& s = states[i];
-    const std::string key = "states[" + std::to_string(i) + "]";
-    StateEnergy e;
-    e.component = text(s, "component", file, key);
-    const std::string state = text(s, "state", file, key);
-    try {
-      e.state = parsePowerState(state);
-    } catch (const std::invalid_argument& ex) {
-      throw TableError(file, key + ".state", ex.what());
-    }
-    const std::string skey = "states." + e.component + "." + state;
-    if (t.findState(e.component, e.state)) throw TableError(file, skey, "duplicate");
-    const ComponentArea* ca = area.find(e.component);
-    std::vector<std::string> prov;
-    auto resolve = [&](const char* name, double density, double logic_only) -> double {
-      const json& v = member(s, name, file, skey);
-      if (v.is_number()) {
-        prov.push_back(std::string(name) + " literal");
-        return v.get<double>();
-      }
-      if (v.is_string() && v.get<std::string>() == "area") {
-        if (!ca) {
-          throw TableError(
-              file, skey + "." + name,
-              "\"area\" but " + area_file.string() + " has no component " + e.component);
-        }
-        prov.push_back(std::string(name) + " from area");
-        return logic_only >= 0 ? ca->logic_mm2 * density
-                               : ca->logic_mm2 * density + ca->sram_mm2 * sram_leak;
-      }
-      throw TableError(file, skey + "." + name, "expected a number or \"area\"");
-    };
-    e.leak_mw = resolve("leak_mw", logic_leak, -1);
-    e.clock_pj_per_cycle = resolve("clock_pj_per_cycle", clock_density, 0);
-    e.provenance = optionalText(s, "provenance", file, skey);
-    if (e.provenance.empty()) {
-      e.provenance = "leakage: " + t.leakage_provenance + "; clock: " + t.clock_provenance;
-    }
-    t.setState(std::move(e));
-  }
-  // Every component with actions needs both power states, so leakage is never silently 0.
+// Every component with actions needs both power states, so leakage is never silently 0.
+void checkStatesComplete(const EnergyTable& t, const std::string& file) {
   for (const std::string& comp : t.components()) {
     for (PowerState st : {PowerState::kActive, PowerState::kIdle}) {
       if (!t.findState(comp, st)) {
@@ -279,6 +275,56 @@ EnergyTable loadEnergyTable(const std::filesystem::path& path, const Architectur
       }
     }
   }
+}
+
+}  // namespace
+
+EnergyTable loadEnergyTable(const std::filesystem::path& path, const Architecture& arch) {
+  const std::string file = path.string();
+  const json j = parseFile(path);
+  if (text(j, "format", file, "") != "gleanmer-power-corner/1") {
+    throw TableError(file, "format", "expected \"gleanmer-power-corner/1\"");
+  }
+  EnergyTable t;
+  t.source = file;
+  t.architecture = arch;
+  t.files[file] = fileHash(path);
+  readCorner(j, file, t);
+
+  const std::filesystem::path dir = path.parent_path();
+  const std::filesystem::path actions_file = dir / text(j, "actions_file", file, "");
+  const std::filesystem::path area_file = dir / text(j, "area_file", file, "");
+  const DatapathLibrary lib = DatapathLibrary::load(actions_file);
+  const AreaModel area_model = AreaModel::load(area_file);
+  t.files[actions_file.string()] = fileHash(actions_file);
+  t.files[area_file.string()] = fileHash(area_file);
+  const AreaBreakdown area = area_model.evaluate(arch);
+  readScaling(j, file, lib, t);
+
+  const json& pi = member(j, "peripheral_idle", file, "");
+  t.peripheral_idle_mw = number(pi, "mw", file, "peripheral_idle");
+  t.peripheral_provenance = text(pi, "provenance", file, "peripheral_idle");
+  AreaDensities density;
+  const json& lk = member(j, "leakage", file, "");
+  density.logic_leak = number(lk, "logic_mw_per_mm2", file, "leakage");
+  density.sram_leak = number(lk, "sram_mw_per_mm2", file, "leakage");
+  t.leakage_provenance = text(lk, "provenance", file, "leakage");
+  const json& ck = member(j, "clock", file, "");
+  density.clock = number(ck, "pj_per_cycle_per_logic_mm2", file, "clock");
+  t.clock_provenance = text(ck, "provenance", file, "clock");
+
+  const ActionDerivation derive(lib, arch, t, actions_file);
+  for (const ActionRecipe& r : lib.actions())
+    t.setAction(derive(r));
+  applyOverrides(j, file, t);
+
+  const json& states = member(j, "states", file, "");
+  if (!states.is_array()) throw TableError(file, "states", "expected an array");
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const std::string key = "states[" + std::to_string(i) + "]";
+    t.setState(readState(states[i], key, file, t, area, area_file, density));
+  }
+  checkStatesComplete(t, file);
   return t;
 }
 

@@ -262,228 +262,296 @@ exit "$rc"
 )SH";
 }
 
-SlurmSweepOutcome runSlurmSweep(const std::vector<SweepPoint>& points,
-                                const std::vector<std::size_t>& run, const RunnerOptions& ro,
-                                const SlurmOptions& so,
-                                const std::function<void(const PointResult&)>& on_done,
-                                std::ostream& log) {
-  SlurmSweepOutcome out;
-  out.results.resize(points.size());
-  std::vector<bool> submitted(points.size(), false);
-  for (std::size_t i : run) {
-    if (i >= points.size()) throw SweepError("runSlurmSweep: point index out of range");
-    submitted[i] = true;
+namespace {
+
+// One Slurm sweep as named steps: select the points (the complete ones are collected, not run),
+// prepare the folder (plan, argv files, task script), submit the job array, wait for its tasks,
+// then account for the tasks that ended without a result.
+class SlurmSweep {
+ public:
+  SlurmSweep(const std::vector<SweepPoint>& points, const RunnerOptions& ro, const SlurmOptions& so,
+             const std::function<void(const PointResult&)>& on_done, std::ostream& log)
+      : points_(points), ro_(ro), so_(so), on_done_(on_done), log_(log) {}
+
+  SlurmSweepOutcome run(const std::vector<std::size_t>& run) {
+    selectPoints(run);
+    prepareFolder();
+    refuseConcurrentSubmission();
+    writePlan();
+    if (todo_.empty()) return std::move(out_);
+    submit();
+    waitForTasks();
+    if (out_.incomplete.empty()) waitForLateExitCodes();
+    accountForUnfinished();
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (!out_.results[i].ok()) out_.to_run.push_back(i);
+    }
+    return std::move(out_);
   }
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (submitted[i]) {
-      todo.push_back(i);
-    } else {
-      out.results[i] = collectPoint(ro, points[i]);
-      out.results[i].skipped = true;
+
+ private:
+  void selectPoints(const std::vector<std::size_t>& run) {
+    out_.results.resize(points_.size());
+    std::vector<bool> submitted(points_.size(), false);
+    for (std::size_t i : run) {
+      if (i >= points_.size()) throw SweepError("runSlurmSweep: point index out of range");
+      submitted[i] = true;
+    }
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (submitted[i]) {
+        todo_.push_back(i);
+      } else {
+        out_.results[i] = collectPoint(ro_, points_[i]);
+        out_.results[i].skipped = true;
+      }
+    }
+    if (on_done_) {
+      for (const PointResult& r : out_.results)
+        if (r.skipped) on_done_(r);
     }
   }
-  if (on_done) {
-    for (const PointResult& r : out.results)
-      if (r.skipped) on_done(r);
+
+  void prepareFolder() {
+    workdir_ = std::filesystem::current_path();
+    out_abs_ = std::filesystem::absolute(ro_.out_dir).lexically_normal();
+    slurm_dir_ = out_abs_ / "slurm";
+    if (!validPathText(out_abs_.string()) || !validPathText(workdir_.string())) {
+      throw SweepError("the output folder " + out_abs_.string() +
+                       " contains a tab or newline, which the plan file cannot hold");
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(slurm_dir_, ec);
+    if (ec) throw SweepError("cannot create " + slurm_dir_.string() + ": " + ec.message());
   }
-  const std::filesystem::path workdir = std::filesystem::current_path();
-  const std::filesystem::path out_abs = std::filesystem::absolute(ro.out_dir).lexically_normal();
-  const std::filesystem::path slurm_dir = out_abs / "slurm";
-  if (!validPathText(out_abs.string()) || !validPathText(workdir.string())) {
-    throw SweepError("the output folder " + out_abs.string() +
-                     " contains a tab or newline, which the plan file cannot hold");
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(slurm_dir, ec);
-  if (ec) throw SweepError("cannot create " + slurm_dir.string() + ": " + ec.message());
 
   // Never run two submissions of the same sweep at once: their tasks would share folders.
-  const auto job_file = slurm_dir / "job_id";
-  if (std::ifstream in{job_file}) {
+  void refuseConcurrentSubmission() const {
+    std::ifstream in{jobFile()};
+    if (!in) return;
     std::string old;
     in >> old;
-    if (!old.empty()) {
-      const Captured q =
-          capture({"squeue", "-h", "-j", old, "-o", "%T"}, so.command_timeout_seconds);
-      if (q.ok() && !q.output.empty()) {
-        throw SweepError("job " + old + " of an earlier submission of this sweep is still queued " +
-                         "or running: wait for it to end or scancel " + old);
-      }
-      if (!q.ok() && q.output.find("Invalid job id") == std::string::npos) {
-        throw SweepError("cannot ask Slurm about job " + old +
-                         " of an earlier submission: " + q.lastLine());
-      }
+    if (old.empty()) return;
+    const Captured q =
+        capture({"squeue", "-h", "-j", old, "-o", "%T"}, so_.command_timeout_seconds);
+    if (q.ok() && !q.output.empty()) {
+      throw SweepError("job " + old + " of an earlier submission of this sweep is still queued " +
+                       "or running: wait for it to end or scancel " + old);
+    }
+    if (!q.ok() && q.output.find("Invalid job id") == std::string::npos) {
+      throw SweepError("cannot ask Slurm about job " + old +
+                       " of an earlier submission: " + q.lastLine());
     }
   }
 
   // The plan: every point (line i = array task i), then the files of the points to run.
-  std::string plan;
-  for (const SweepPoint& p : points) {
-    const auto dir = out_abs / p.name;
-    plan +=
-        std::to_string(p.index) + "\t" + (dir / kPointFile).string() + "\t" + dir.string() + "\n";
-  }
-  const auto plan_file = slurm_dir / "plan.tsv";
-  writeFile(plan_file, plan);
-  for (std::size_t i : todo) {
-    preparePoint(ro, points[i]);
-    std::string argv;
-    for (const std::string& a : pointCommand(ro, points[i])) {
-      argv += a;
-      argv.push_back('\0');
+  void writePlan() {
+    std::string plan;
+    for (const SweepPoint& p : points_) {
+      const auto dir = out_abs_ / p.name;
+      plan +=
+          std::to_string(p.index) + "\t" + (dir / kPointFile).string() + "\t" + dir.string() + "\n";
     }
-    writeFile(out_abs / points[i].name / "argv", argv);
-  }
-  const auto script = slurm_dir / "task.sh";
-  writeFile(script, taskScript(plan_file));
-  std::filesystem::permissions(
-      script, std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
-                  std::filesystem::perms::group_exec | std::filesystem::perms::others_read |
-                  std::filesystem::perms::others_exec);
-  if (todo.empty()) return out;
-
-  out.array = arraySpec(todo, so.array_max);
-  std::vector<std::string> sbatch = sbatchCommand(so, out.array, slurm_dir, workdir);
-  sbatch.push_back(script.string());
-  sbatch.push_back(plan_file.string());
-  const Captured sub = capture(sbatch, so.command_timeout_seconds);
-  std::string id;
-  if (sub.ok()) {
-    std::istringstream is(sub.output);
-    std::string line;
-    while (std::getline(is, line)) {  // the last line: "<id>" or "<id>;<cluster>"
-      if (!line.empty()) id = line.substr(0, line.find(';'));
+    plan_file_ = slurm_dir_ / "plan.tsv";
+    writeFile(plan_file_, plan);
+    for (std::size_t i : todo_) {
+      preparePoint(ro_, points_[i]);
+      std::string argv;
+      for (const std::string& a : pointCommand(ro_, points_[i])) {
+        argv += a;
+        argv.push_back('\0');
+      }
+      writeFile(out_abs_ / points_[i].name / "argv", argv);
     }
+    script_ = slurm_dir_ / "task.sh";
+    writeFile(script_, taskScript(plan_file_));
+    std::filesystem::permissions(
+        script_, std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
+                     std::filesystem::perms::group_exec | std::filesystem::perms::others_read |
+                     std::filesystem::perms::others_exec);
   }
-  if (!sub.ok() || id.empty() ||
-      !std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    throw SweepError("sbatch did not accept the job array (" + joinWords(sbatch) +
-                     "): " + sub.lastLine());
-  }
-  out.job_id = id;
-  writeFile(job_file, id + "\n");
-  log << "slurm: submitted job " << id << " (" << todo.size() << " tasks, --array=" << out.array
-      << ")\n";
 
-  // Wait: newly finished points (exit_code written by task.sh) are reported as they appear;
-  // squeue says when every task has ended.
-  const auto t0 = Clock::now();
-  bool failing = false;  // squeue has been failing since failing_since
-  Clock::time_point failing_since = t0;
-  std::string last_error;
-  std::map<std::size_t, TaskState> states;
-  std::vector<bool> reported(points.size(), false);
-  std::size_t left = todo.size();
-  auto report = [&](std::size_t i, PointResult r) {
-    if (!r.ok() && r.log_tail.empty()) {
-      r.log_tail = lastLines(r.dir / "run.log", so.log_lines);
-      if (r.log_tail.empty()) {
-        r.log_tail = lastLines(slurm_dir / (id + "_" + std::to_string(i) + ".log"), so.log_lines);
+  void submit() {
+    out_.array = arraySpec(todo_, so_.array_max);
+    std::vector<std::string> sbatch = sbatchCommand(so_, out_.array, slurm_dir_, workdir_);
+    sbatch.push_back(script_.string());
+    sbatch.push_back(plan_file_.string());
+    const Captured sub = capture(sbatch, so_.command_timeout_seconds);
+    if (sub.ok()) {
+      std::istringstream is(sub.output);
+      std::string line;
+      while (std::getline(is, line)) {  // the last line: "<id>" or "<id>;<cluster>"
+        if (!line.empty()) id_ = line.substr(0, line.find(';'));
       }
     }
-    out.results[i] = std::move(r);
-    reported[i] = true;
-    --left;
-    if (on_done) on_done(out.results[i]);
-  };
-  auto harvest = [&] {
-    for (std::size_t i : todo) {
-      if (!reported[i] && std::filesystem::exists(out_abs / points[i].name / kExitCodeFile)) {
-        report(i, collectPoint(ro, points[i]));
-      }
+    if (!sub.ok() || id_.empty() ||
+        !std::all_of(id_.begin(), id_.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      throw SweepError("sbatch did not accept the job array (" + joinWords(sbatch) +
+                       "): " + sub.lastLine());
     }
-  };
-  const auto poll = std::chrono::duration<double>(std::max(0.05, so.poll_seconds));
-  while (true) {
-    harvest();
-    if (left == 0) break;
-    const Captured q = capture({"squeue", "-h", "-r", "-t", "all", "-j", id, "-o", "%K|%T|%r"},
-                               so.command_timeout_seconds);
-    if (q.ok()) {
-      failing = false;
-      states = parseSqueue(q.output);
-      const bool active = std::any_of(states.begin(), states.end(),
-                                      [](const auto& s) { return !terminalState(s.second.state); });
-      if (!active) break;
-    } else if (q.output.find("Invalid job id") != std::string::npos) {
-      break;  // the job ended long enough ago that Slurm forgot it
-    } else {
-      if (!failing) failing_since = Clock::now();
-      failing = true;
-      last_error = q.lastLine();
-      if (secondsSince(failing_since) >= so.lost_after_seconds) {
-        std::ostringstream why;
-        why << "lost contact with the Slurm controller for " << std::lround(so.lost_after_seconds)
-            << " s (squeue: " << last_error << "); job " << id << " is in an unknown state";
-        out.incomplete = why.str();
+    out_.job_id = id_;
+    writeFile(jobFile(), id_ + "\n");
+    log_ << "slurm: submitted job " << id_ << " (" << todo_.size()
+         << " tasks, --array=" << out_.array << ")\n";
+    reported_.assign(points_.size(), false);
+    left_ = todo_.size();
+  }
+
+  // Newly finished points (exit_code written by task.sh) are reported as they appear; squeue
+  // says when every task has ended.
+  void waitForTasks() {
+    const auto t0 = Clock::now();
+    bool failing = false;  // squeue has been failing since failing_since
+    Clock::time_point failing_since = t0;
+    const auto poll = std::chrono::duration<double>(std::max(0.05, so_.poll_seconds));
+    while (true) {
+      harvest();
+      if (left_ == 0) break;
+      const Captured q = capture({"squeue", "-h", "-r", "-t", "all", "-j", id_, "-o", "%K|%T|%r"},
+                                 so_.command_timeout_seconds);
+      if (q.ok()) {
+        failing = false;
+        states_ = parseSqueue(q.output);
+        const bool active = std::any_of(states_.begin(), states_.end(), [](const auto& s) {
+          return !terminalState(s.second.state);
+        });
+        if (!active) break;
+      } else if (q.output.find("Invalid job id") != std::string::npos) {
+        break;  // the job ended long enough ago that Slurm forgot it
+      } else {
+        if (!failing) failing_since = Clock::now();
+        failing = true;
+        if (secondsSince(failing_since) >= so_.lost_after_seconds) {
+          std::ostringstream why;
+          why << "lost contact with the Slurm controller for "
+              << std::lround(so_.lost_after_seconds) << " s (squeue: " << q.lastLine() << "); job "
+              << id_ << " is in an unknown state";
+          out_.incomplete = why.str();
+          break;
+        }
+      }
+      if (secondsSince(t0) >= so_.timeout_seconds) {
+        cancelAfterTimeout();
         break;
       }
+      std::this_thread::sleep_for(poll);
     }
-    if (secondsSince(t0) >= so.timeout_seconds) {
-      const Captured c = capture({"scancel", id}, so.command_timeout_seconds);
-      std::ostringstream why;
-      why << "gave up waiting after " << std::lround(so.timeout_seconds) << " s (--wait-timeout); "
-          << (c.ok() ? "cancelled job " + id : "scancel " + id + " failed: " + c.lastLine());
-      out.incomplete = why.str();
-      break;
-    }
-    std::this_thread::sleep_for(poll);
   }
+
+  void cancelAfterTimeout() {
+    const Captured c = capture({"scancel", id_}, so_.command_timeout_seconds);
+    std::ostringstream why;
+    why << "gave up waiting after " << std::lround(so_.timeout_seconds) << " s (--wait-timeout); "
+        << (c.ok() ? "cancelled job " + id_ : "scancel " + id_ + " failed: " + c.lastLine());
+    out_.incomplete = why.str();
+  }
+
   // A task that squeue says has ended wrote its exit_code first; on a network file system the
   // file may show up a moment later.
-  if (out.incomplete.empty()) {
+  void waitForLateExitCodes() {
     const auto grace = Clock::now();
-    while (left > 0 && secondsSince(grace) < 5) {
+    while (left_ > 0 && secondsSince(grace) < 5) {
       bool waiting = false;
-      for (std::size_t i : todo) {
-        const auto it = states.find(i);
-        const std::string s = it == states.end() ? "" : it->second.state;
-        waiting = waiting || (!reported[i] && (s == "COMPLETED" || s == "FAILED"));
+      for (std::size_t i : todo_) {
+        const auto it = states_.find(i);
+        const std::string s = it == states_.end() ? "" : it->second.state;
+        waiting = waiting || (!reported_[i] && (s == "COMPLETED" || s == "FAILED"));
       }
       if (!waiting) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       harvest();
     }
   }
-  std::size_t not_run = 0;
-  std::map<std::string, std::size_t> ended;  // Slurm state -> tasks that ended in it unfinished
-  for (std::size_t i : todo) {
-    if (reported[i]) continue;
-    PointResult r = collectPoint(ro, points[i]);
-    if (r.not_run) {
-      const auto it = states.find(i);
-      // An array element cancelled while still pending inside the array's meta job leaves no
-      // record at all (squeue -t all no longer lists it); so does a job Slurm has purged.
-      ++ended[it == states.end() ? "no longer queued" : it->second.state];
-      if (it != states.end()) {
-        r.error = "not run: Slurm task " + id + "_" + std::to_string(i) + " " + it->second.state;
-        if (!it->second.reason.empty() && it->second.reason != "None") {
-          r.error += " (" + it->second.reason + ")";
-        }
-      } else {
-        r.error = "not run: " + (out.incomplete.empty()
-                                     ? "Slurm task " + id + "_" + std::to_string(i) +
-                                           " is no longer in the queue (cancelled while pending?)"
-                                     : std::string("the wait ended early"));
+
+  // The submitted points without a result: collected as they are; the ones not run get the
+  // Slurm state and both logs, and make the sweep incomplete.
+  void accountForUnfinished() {
+    std::size_t not_run = 0;
+    std::map<std::string, std::size_t> ended;  // Slurm state -> tasks that ended in it unfinished
+    for (std::size_t i : todo_) {
+      if (reported_[i]) continue;
+      PointResult r = collectPoint(ro_, points_[i]);
+      if (r.not_run) {
+        const auto it = states_.find(i);
+        // An array element cancelled while still pending inside the array's meta job leaves no
+        // record at all (squeue -t all no longer lists it); so does a job Slurm has purged.
+        ++ended[it == states_.end() ? "no longer queued" : it->second.state];
+        r.error = notRunReason(i);
+        ++not_run;
+        r.log_tail =
+            lastLines(r.dir / "run.log", so_.log_lines) + lastLines(taskLog(i), so_.log_lines);
       }
-      ++not_run;
-      r.log_tail = lastLines(r.dir / "run.log", so.log_lines) +
-                   lastLines(slurm_dir / (id + "_" + std::to_string(i) + ".log"), so.log_lines);
+      report(i, std::move(r));
     }
-    report(i, std::move(r));
+    if (out_.incomplete.empty() && not_run > 0) {
+      std::string how;
+      for (const auto& [state, n] : ended)
+        how += (how.empty() ? "" : ", ") + std::to_string(n) + " " + state;
+      out_.incomplete = std::to_string(not_run) + " of " + std::to_string(todo_.size()) +
+                        " tasks of job " + id_ + " ended before their point finished (" + how + ")";
+    }
   }
-  if (out.incomplete.empty() && not_run > 0) {
-    std::string how;
-    for (const auto& [state, n] : ended)
-      how += (how.empty() ? "" : ", ") + std::to_string(n) + " " + state;
-    out.incomplete = std::to_string(not_run) + " of " + std::to_string(todo.size()) +
-                     " tasks of job " + id + " ended before their point finished (" + how + ")";
+
+  std::string notRunReason(std::size_t i) const {
+    const std::string task = "Slurm task " + id_ + "_" + std::to_string(i);
+    const auto it = states_.find(i);
+    if (it == states_.end()) {
+      return "not run: " + (out_.incomplete.empty()
+                                ? task + " is no longer in the queue (cancelled while pending?)"
+                                : std::string("the wait ended early"));
+    }
+    std::string error = "not run: " + task + " " + it->second.state;
+    if (!it->second.reason.empty() && it->second.reason != "None") {
+      error += " (" + it->second.reason + ")";
+    }
+    return error;
   }
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!out.results[i].ok()) out.to_run.push_back(i);
+
+  void harvest() {
+    for (std::size_t i : todo_) {
+      if (!reported_[i] && std::filesystem::exists(out_abs_ / points_[i].name / kExitCodeFile)) {
+        report(i, collectPoint(ro_, points_[i]));
+      }
+    }
   }
-  return out;
+
+  void report(std::size_t i, PointResult r) {
+    if (!r.ok() && r.log_tail.empty()) {
+      r.log_tail = lastLines(r.dir / "run.log", so_.log_lines);
+      if (r.log_tail.empty()) r.log_tail = lastLines(taskLog(i), so_.log_lines);
+    }
+    out_.results[i] = std::move(r);
+    reported_[i] = true;
+    --left_;
+    if (on_done_) on_done_(out_.results[i]);
+  }
+
+  std::filesystem::path jobFile() const { return slurm_dir_ / "job_id"; }
+  std::filesystem::path taskLog(std::size_t i) const {
+    return slurm_dir_ / (id_ + "_" + std::to_string(i) + ".log");
+  }
+
+  const std::vector<SweepPoint>& points_;
+  const RunnerOptions& ro_;
+  const SlurmOptions& so_;
+  const std::function<void(const PointResult&)>& on_done_;
+  std::ostream& log_;
+  SlurmSweepOutcome out_;
+  std::vector<std::size_t> todo_;
+  std::filesystem::path workdir_, out_abs_, slurm_dir_, plan_file_, script_;
+  std::string id_;
+  std::map<std::size_t, TaskState> states_;
+  std::vector<bool> reported_;
+  std::size_t left_ = 0;
+};
+
+}  // namespace
+
+SlurmSweepOutcome runSlurmSweep(const std::vector<SweepPoint>& points,
+                                const std::vector<std::size_t>& run, const RunnerOptions& ro,
+                                const SlurmOptions& so,
+                                const std::function<void(const PointResult&)>& on_done,
+                                std::ostream& log) {
+  return SlurmSweep(points, ro, so, on_done, log).run(run);
 }
 
 }  // namespace gleanmer::power

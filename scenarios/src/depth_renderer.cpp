@@ -181,6 +181,96 @@ float DepthRenderer::weakReturnNoise(int u, int v, int frame_index) const {
   return top + (bottom - top) * fv;
 }
 
+// Step 4: weak returns (range, material, grazing angle) lost where the frame's smooth noise
+// field is not below the return strength.
+void DepthRenderer::markWeakReturns(const std::vector<float>& z,
+                                    const std::vector<std::uint16_t>* material, int frame_index,
+                                    std::vector<std::uint8_t>& lost) const {
+  const int w = sensor_.intrinsics.width;
+  const int h = sensor_.intrinsics.height;
+  const bool use_materials = material != nullptr;
+  const std::uint16_t* mat = use_materials ? material->data() : nullptr;
+  const bool grazing = sensor_.grazing_end_deg > 0.0f;
+  constexpr float kDeg = 3.14159265358979f / 180.0f;
+  const float cos_start = std::cos(sensor_.grazing_start_deg * kDeg);
+  const float cos_end = std::cos(sensor_.grazing_end_deg * kDeg);
+  const float cos_span = cos_start - cos_end;
+  const float cos2_start = cos_start * cos_start;
+  const float cos2_end = cos_end * cos_end;
+  const std::vector<Material>& materials = scene_.materials();
+  // The noise field's lattice for this frame (weakReturnNoise computes the same values).
+  const int cell = std::max(1, sensor_.weak_blob_px);
+  const int lw = w / cell + 2;
+  const int lh = h / cell + 2;
+  thread_local std::vector<float> lattice;
+  lattice.resize(static_cast<std::size_t>(lw) * lh);
+  for (int j = 0; j < lh; ++j)
+    for (int i = 0; i < lw; ++i)
+      lattice[static_cast<std::size_t>(j) * lw + i] = weakLattice(i, j, frame_index);
+  const float inv_cell = 1.0f / static_cast<float>(cell);
+  for (int v = 0; v < h; ++v) {
+    const float* row = z.data() + static_cast<std::size_t>(v) * w;
+    const float* up = v > 0 ? row - w : nullptr;
+    const float* down = v + 1 < h ? row + w : nullptr;
+    const float b = ray_y_[static_cast<std::size_t>(v)];
+    const int j = v / cell;
+    const float fv = static_cast<float>(v - j * cell) * inv_cell;
+    const float* l0 = lattice.data() + static_cast<std::size_t>(j) * lw;
+    const float* l1 = l0 + lw;
+    for (int u = 0; u < w; ++u) {
+      const std::size_t p = static_cast<std::size_t>(v) * w + u;
+      const float d = row[u];
+      if (d == 0.0f || lost[p]) continue;
+      float s = sensor_.farFactor(d);
+      if (use_materials) s *= materials[mat[p]].return_probability;
+      if (grazing && s > 0.0f) {
+        // Surface normal from the back-projected neighbours (the one with the smaller depth
+        // change on each axis, so a silhouette does not bend the normal).
+        const float a = ray_x_[static_cast<std::size_t>(u)];
+        const float zl = u > 0 ? row[u - 1] : 0.0f;
+        const float zr = u + 1 < w ? row[u + 1] : 0.0f;
+        const float zt = up ? up[u] : 0.0f;
+        const float zb = down ? down[u] : 0.0f;
+        const int du = pickNeighbour(d, zl, zr);
+        const int dv = pickNeighbour(d, zt, zb);
+        if (du != 0 && dv != 0) {
+          const int un = u + du;
+          const float zu = du < 0 ? zl : zr;
+          const float zv = dv < 0 ? zt : zb;
+          const float au = ray_x_[static_cast<std::size_t>(un)];
+          const float bv = ray_y_[static_cast<std::size_t>(v + dv)];
+          // tu = P(u + du) - P(u), tv = P(v + dv) - P(v), P = z (a, b, 1); n = tu x tv.
+          const float tux = au * zu - a * d, tuy = b * (zu - d), tuz = zu - d;
+          const float tvx = a * (zv - d), tvy = bv * zv - b * d, tvz = zv - d;
+          const float nx = tuy * tvz - tuz * tvy;
+          const float ny = tuz * tvx - tux * tvz;
+          const float nz = tux * tvy - tuy * tvx;
+          const float nn = nx * nx + ny * ny + nz * nz;
+          const float dot = (nx * a + ny * b + nz) * d;
+          const float pp = (a * a + b * b + 1.0f) * d * d;
+          const float dot2 = dot * dot;
+          // cos^2 = dot^2 / (nn pp), compared without dividing; the ramp needs the cosine.
+          if (nn > 0.0f && dot2 < cos2_start * nn * pp) {
+            if (dot2 <= cos2_end * nn * pp) {
+              s = 0.0f;
+            } else {
+              const float c = std::sqrt(dot2 / (nn * pp));
+              s *= (c - cos_end) / cos_span;
+            }
+          }
+        }
+      }
+      if (s < 1.0f) {
+        const int i = u / cell;
+        const float fu = static_cast<float>(u - i * cell) * inv_cell;
+        const float top = l0[i] + (l0[i + 1] - l0[i]) * fu;
+        const float bottom = l1[i] + (l1[i + 1] - l1[i]) * fu;
+        if (!(top + (bottom - top) * fv < s)) lost[p] = 1;
+      }
+    }
+  }
+}
+
 gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_index) const {
   const int w = sensor_.intrinsics.width;
   const int h = sensor_.intrinsics.height;
@@ -197,87 +287,7 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   lost.assign(z.size(), 0);
   if (shadow)
     markProjectorShadow(z, w, h, sensor_.intrinsics.fx, sensor_.projector_baseline_m, lost);
-  if (weak) {
-    const bool grazing = sensor_.grazing_end_deg > 0.0f;
-    constexpr float kDeg = 3.14159265358979f / 180.0f;
-    const float cos_start = std::cos(sensor_.grazing_start_deg * kDeg);
-    const float cos_end = std::cos(sensor_.grazing_end_deg * kDeg);
-    const float cos_span = cos_start - cos_end;
-    const float cos2_start = cos_start * cos_start;
-    const float cos2_end = cos_end * cos_end;
-    const std::vector<Material>& materials = scene_.materials();
-    // The noise field's lattice for this frame (weakReturnNoise computes the same values).
-    const int cell = std::max(1, sensor_.weak_blob_px);
-    const int lw = w / cell + 2;
-    const int lh = h / cell + 2;
-    thread_local std::vector<float> lattice;
-    lattice.resize(static_cast<std::size_t>(lw) * lh);
-    for (int j = 0; j < lh; ++j)
-      for (int i = 0; i < lw; ++i)
-        lattice[static_cast<std::size_t>(j) * lw + i] = weakLattice(i, j, frame_index);
-    const float inv_cell = 1.0f / static_cast<float>(cell);
-    for (int v = 0; v < h; ++v) {
-      const float* row = z.data() + static_cast<std::size_t>(v) * w;
-      const float* up = v > 0 ? row - w : nullptr;
-      const float* down = v + 1 < h ? row + w : nullptr;
-      const float b = ray_y_[static_cast<std::size_t>(v)];
-      const int j = v / cell;
-      const float fv = static_cast<float>(v - j * cell) * inv_cell;
-      const float* l0 = lattice.data() + static_cast<std::size_t>(j) * lw;
-      const float* l1 = l0 + lw;
-      for (int u = 0; u < w; ++u) {
-        const std::size_t p = static_cast<std::size_t>(v) * w + u;
-        const float d = row[u];
-        if (d == 0.0f || lost[p]) continue;
-        float s = sensor_.farFactor(d);
-        if (use_materials) s *= materials[mat[p]].return_probability;
-        if (grazing && s > 0.0f) {
-          // Surface normal from the back-projected neighbours (the one with the smaller depth
-          // change on each axis, so a silhouette does not bend the normal).
-          const float a = ray_x_[static_cast<std::size_t>(u)];
-          const float zl = u > 0 ? row[u - 1] : 0.0f;
-          const float zr = u + 1 < w ? row[u + 1] : 0.0f;
-          const float zt = up ? up[u] : 0.0f;
-          const float zb = down ? down[u] : 0.0f;
-          const int du = pickNeighbour(d, zl, zr);
-          const int dv = pickNeighbour(d, zt, zb);
-          if (du != 0 && dv != 0) {
-            const int un = u + du;
-            const float zu = du < 0 ? zl : zr;
-            const float zv = dv < 0 ? zt : zb;
-            const float au = ray_x_[static_cast<std::size_t>(un)];
-            const float bv = ray_y_[static_cast<std::size_t>(v + dv)];
-            // tu = P(u + du) - P(u), tv = P(v + dv) - P(v), P = z (a, b, 1); n = tu x tv.
-            const float tux = au * zu - a * d, tuy = b * (zu - d), tuz = zu - d;
-            const float tvx = a * (zv - d), tvy = bv * zv - b * d, tvz = zv - d;
-            const float nx = tuy * tvz - tuz * tvy;
-            const float ny = tuz * tvx - tux * tvz;
-            const float nz = tux * tvy - tuy * tvx;
-            const float nn = nx * nx + ny * ny + nz * nz;
-            const float dot = (nx * a + ny * b + nz) * d;
-            const float pp = (a * a + b * b + 1.0f) * d * d;
-            const float dot2 = dot * dot;
-            // cos^2 = dot^2 / (nn pp), compared without dividing; the ramp needs the cosine.
-            if (nn > 0.0f && dot2 < cos2_start * nn * pp) {
-              if (dot2 <= cos2_end * nn * pp) {
-                s = 0.0f;
-              } else {
-                const float c = std::sqrt(dot2 / (nn * pp));
-                s *= (c - cos_end) / cos_span;
-              }
-            }
-          }
-        }
-        if (s < 1.0f) {
-          const int i = u / cell;
-          const float fu = static_cast<float>(u - i * cell) * inv_cell;
-          const float top = l0[i] + (l0[i + 1] - l0[i]) * fu;
-          const float bottom = l1[i] + (l1[i + 1] - l1[i]) * fu;
-          if (!(top + (bottom - top) * fv < s)) lost[p] = 1;
-        }
-      }
-    }
-  }
+  if (weak) markWeakReturns(z, use_materials ? &mat : nullptr, frame_index, lost);
 
   gmmap::RawDepthImage img;
   img.width = w;

@@ -26,22 +26,6 @@ ScanlineSegmenter::ScanlineSegmenter(const CameraIntrinsics& k, const GmmapParam
   slot_instance_.resize(slots);
 }
 
-namespace {
-// min(max(t, lo), hi) for finite t (std::fmin/fmax are library calls under strict IEEE).
-inline float clampThreshold(float t, float lo, float hi) {
-  const float m = t > lo ? t : lo;
-  return m < hi ? m : hi;
-}
-}  // namespace
-
-float ScanlineSegmenter::lineThreshold(float z) const {
-  return clampThreshold(s_over_f_ * (z * z), p_.noise_floor, p_.line_t);
-}
-
-float ScanlineSegmenter::depthThreshold(float z) const {
-  return clampThreshold(6.0f * (s_over_f_ * (z * z)), p_.noise_floor, p_.noise_thresh);
-}
-
 [[gnu::always_inline]] inline void ScanlineSegmenter::addPoint(const Lanes4& p, int u,
                                                                int depth_idx, SlotState& seg) {
   if (seg.n == 0 || depth_idx < seg.depth_idx) seg.depth_idx = depth_idx;
@@ -312,6 +296,51 @@ template <bool kPixelRays>
   }
 }
 
+// Extends `hot` from point i; true if a point rejected it, false at the end of the row.
+template <bool kApproximate>
+[[gnu::always_inline]] inline bool ScanlineSegmenter::extendStage2(
+    SlotState& hot, SlopeHistory* hist, const Lanes4* lanes, const PointTests* tests,
+    const RowPoint* pts, std::size_t np, int occ_x_t, int lag, std::size_t& i, Count& n_stage2) {
+  // Stage 2 (N > ncheck_t, for good): the same test and update with N, the stage-2
+  // counter and the last point kept out of the loop (N only grows, so every test that gets
+  // past the gap and width checks is a stage-2 test).
+  const std::size_t begin2 = i;
+  Count stage2_rejects = 0;
+  bool rejected = false;
+  Lanes4 last = hot.right_point;
+  const float left_x = hot.left_point[0], left_z = hot.left_point[2];
+  while (i < np) {
+    const Lanes4 q = lanes[i];
+    const int v = pts[i].u;
+    const PointTests& tq = tests[i];
+    if (v - hot.right_pixel > occ_x_t || !(hot.plane_width < tq.max_len2)) {
+      rejected = true;
+      break;
+    }
+    const float slope = kApproximate ? hist->asOf(v - lag).slope : hot.slope;
+    const float z_est = left_z + slope * (q[0] - left_x);
+    if (!(std::abs(z_est - q[2]) < tq.t_z)) {
+      rejected = true;
+      stage2_rejects = 1;
+      break;
+    }
+    if (tq.depth_idx < hot.depth_idx) hot.depth_idx = tq.depth_idx;
+    const Lanes4 dp = q - hot.left_point;
+    hot.line_vec += dp;
+    hot.slope = hot.line_vec[2] / hot.line_vec[0];
+    hot.right_pixel = v;
+    last = q;
+    const Lanes4 dd = dp * dp;
+    hot.plane_width = (dd[0] + dd[1]) + dd[2];
+    if constexpr (kApproximate) hist->push(v, hot.slope, lag);
+    ++i;
+  }
+  hot.n += static_cast<std::uint32_t>(i - begin2);
+  hot.right_point = last;
+  n_stage2 += (i - begin2) + stage2_rejects;
+  return rejected;
+}
+
 template <bool kApproximate>
 [[gnu::always_inline]] inline void ScanlineSegmenter::segmentRow(
     const std::vector<RowPoint>& points, std::vector<Segment>& out, SegmentationCounters& c) {
@@ -426,42 +455,8 @@ template <bool kApproximate>
       ++i;
     }
     if (!rejected && i < np) {
-      // Stage 2 (N > ncheck_t, for good): the same test and update with N, the stage-2
-      // counter and the last point kept out of the loop (N only grows, so every test that gets
-      // past the gap and width checks is a stage-2 test).
-      const std::size_t begin2 = i;
-      Count stage2_rejects = 0;
-      Lanes4 last = hot.right_point;
-      const float left_x = hot.left_point[0], left_z = hot.left_point[2];
-      while (i < np) {
-        const Lanes4 q = lanes[i];
-        const int v = pts[i].u;
-        const PointTests& tq = tests[i];
-        if (v - hot.right_pixel > occ_x_t || !(hot.plane_width < tq.max_len2)) {
-          rejected = true;
-          break;
-        }
-        const float slope = kApproximate ? hist->asOf(v - lag).slope : hot.slope;
-        const float z_est = left_z + slope * (q[0] - left_x);
-        if (!(std::abs(z_est - q[2]) < tq.t_z)) {
-          rejected = true;
-          stage2_rejects = 1;
-          break;
-        }
-        if (tq.depth_idx < hot.depth_idx) hot.depth_idx = tq.depth_idx;
-        const Lanes4 dp = q - hot.left_point;
-        hot.line_vec += dp;
-        hot.slope = hot.line_vec[2] / hot.line_vec[0];
-        hot.right_pixel = v;
-        last = q;
-        const Lanes4 dd = dp * dp;
-        hot.plane_width = (dd[0] + dd[1]) + dd[2];
-        if constexpr (kApproximate) hist->push(v, hot.slope, lag);
-        ++i;
-      }
-      hot.n += static_cast<std::uint32_t>(i - begin2);
-      hot.right_point = last;
-      n_stage2 += (i - begin2) + stage2_rejects;
+      rejected =
+          extendStage2<kApproximate>(hot, hist, lanes, tests, pts, np, occ_x_t, lag, i, n_stage2);
     }
     if (rejected) {
       first_candidate = 1;

@@ -41,6 +41,11 @@ class DepthRenderer {
   float weakLattice(int i, int j, int frame_index) const;
 
  private:
+  // Step 4: marks the weak returns lost in `lost` (`material`: per-pixel material indices, or
+  // nullptr when materials do not matter).
+  void markWeakReturns(const std::vector<float>& z, const std::vector<std::uint16_t>* material,
+                       int frame_index, std::vector<std::uint8_t>& lost) const;
+
   static constexpr int kTile = 32;    // pixels per side of a ray bundle (BVH walk)
   static constexpr int kSubTile = 8;  // pixels per side of a sub-bundle (filtered list)
 

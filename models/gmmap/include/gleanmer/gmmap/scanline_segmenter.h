@@ -22,10 +22,6 @@ class ScanlineSegmenter {
   void processRow(const std::vector<RowPoint>& points, std::vector<Segment>& out,
                   SegmentationCounters& c);
 
-  // Adaptive thresholds (ICRA Eq. 3): t_x = (s / f) z^2, t_z = 6 t_x, clamped.
-  float depthThreshold(float z) const;
-  float lineThreshold(float z) const;
-
  private:
   // A maximal run of consecutive row points [begin, end) accepted by one segment instance.
   struct PointRun {
@@ -65,6 +61,11 @@ class ScanlineSegmenter {
   template <bool kApproximate>
   [[gnu::always_inline]] inline void segmentRow(const std::vector<RowPoint>& points,
                                                 std::vector<Segment>& out, SegmentationCounters& c);
+  // segmentRow's fast path once the newest segment is past stage 1.
+  template <bool kApproximate>
+  [[gnu::always_inline]] static inline bool extendStage2(
+      SlotState& hot, SlopeHistory* hist, const Lanes4* lanes, const PointTests* tests,
+      const RowPoint* pts, std::size_t np, int occ_x_t, int lag, std::size_t& i, Count& n_stage2);
   // The sums pass: the sums of every emitted segment, its points in the order they were added.
   template <bool kPixelRays>
   [[gnu::always_inline]] inline void accumulateSums(std::vector<Segment>& out) const;
