@@ -161,12 +161,6 @@ AreaModel AreaModel::load(const std::filesystem::path& path) {
   return m;
 }
 
-double AreaModel::unitUm2(const std::string& primitive) const {
-  auto it = unit_um2_.find(primitive);
-  if (it == unit_um2_.end()) throw std::out_of_range("no unit area for " + primitive);
-  return it->second;
-}
-
 std::vector<std::string> AreaModel::components() const {
   std::vector<std::string> out;
   for (const ComponentDef& d : components_)

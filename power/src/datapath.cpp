@@ -322,11 +322,4 @@ OpCounts DatapathLibrary::expandAction(const ActionRecipe& r, const Architecture
                 "actions." + r.component + "." + r.action + ".ops");
 }
 
-double DatapathLibrary::opsPj(const OpCounts& counts) const {
-  double pj = 0;
-  for (const auto& [op, n] : counts)
-    pj += n * primitives_.at(op).pj;
-  return pj;
-}
-
 }  // namespace gleanmer::power

@@ -68,7 +68,8 @@ struct Bench {
     accel::AcceleratorConfig ac;
     ac.decoder.input_timeout_cycles = o.input_timeout;
     ac.ss = o.ss;
-    acc = std::make_unique<accel::Accelerator>("accel", clock, clock, ac, depth.fifo());
+    ac.construction_hz = clock.frequencyHz();
+    acc = std::make_unique<accel::Accelerator>("accel", clock, ac, depth.fifo());
     acc->ss().setRecord(true);
     router.connectMaster(acc->gm().memory().socket, bus::MasterConfig{"gm", 0, 0});
     router.connectMaster(fw.socket, bus::MasterConfig{"fw", 0, 0});

@@ -36,18 +36,6 @@ Accelerator::Accelerator(sc_core::sc_module_name name, const bus::Clock& bus_clo
   build(depth_input, query_in, query_out);
 }
 
-namespace {
-AcceleratorConfig withConstructionHz(AcceleratorConfig c, const bus::Clock& clock) {
-  c.construction_hz = clock.frequencyHz();
-  return c;
-}
-}  // namespace
-
-Accelerator::Accelerator(sc_core::sc_module_name name, const bus::Clock& bus_clock,
-                         const bus::Clock& construction_clock, const AcceleratorConfig& config,
-                         io::DepthFifo& depth_input)
-    : Accelerator(name, bus_clock, withConstructionHz(config, construction_clock), depth_input) {}
-
 void Accelerator::build(io::DepthFifo& depth_input, io::QueryFifo* query_in,
                         io::ResultFifo* query_out) {
   const AcceleratorConfig& config = config_;
@@ -437,16 +425,6 @@ void Accelerator::forEachActivity(
   const gmmap::DecodeCounters& t = decoder_->totals();
   f("depth_decoder", "pixel_decoded", t.pixels);
   f("depth_decoder", "point_backprojected", t.valid_pixels);
-}
-
-void Accelerator::forEachResidency(
-    const std::function<void(const char*, const char*, std::uint64_t)>& f) const {
-  for (const auto& [component, engine] : engines()) {
-    for (EngineState s :
-         {EngineState::kBusy, EngineState::kStallIn, EngineState::kStallOut, EngineState::kIdle}) {
-      f(component, engineStateName(s), engine->cycles(s));
-    }
-  }
 }
 
 }  // namespace gleanmer::accel

@@ -38,7 +38,6 @@ void SsEngine::processGroup() {
   }
   work(ssGroupCycles(config_.cost, static_cast<std::uint32_t>(group_.size()), group_[0].pixels,
                      segments));
-  groups_++;
   enter(EngineState::kStallOut);
   for (SegmentRow& s : out)
     output_.push(std::move(s));
@@ -56,7 +55,6 @@ void SsEngine::run() {
     }
     if (record_) recorded_.push_back(row);
     group_.push_back(std::move(row));
-    if (group_.size() > max_buffered_) max_buffered_ = group_.size();
     if (group_.size() >= config_.cost.interleave_rows) processGroup();
   }
 }

@@ -318,10 +318,6 @@ std::uint32_t GaussianCache::dirtyLineCount() const {
   return static_cast<std::uint32_t>(std::count(dirty_.begin(), dirty_.end(), std::uint8_t{1}));
 }
 
-std::uint32_t GaussianCache::setOf(std::uint32_t off) const {
-  return geo_.sets == 0 ? 0 : (off >> geo_.line_shift) % geo_.sets;
-}
-
 const CacheCounters& GaussianCache::counters(RequesterId who) const {
   static const CacheCounters kZero{};
   return who < counters_.size() ? counters_[who] : kZero;

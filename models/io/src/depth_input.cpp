@@ -121,7 +121,6 @@ DepthInput::PushResult DepthInput::pushRow(DepthRow& row, const sc_core::sc_time
   next_row_++;
   received_ += bytes;
   words_in_ += bytes / 2;
-  rows_accepted_++;
   if (received_ == header_.payload_bytes) streaming_ = false;
   changed_.notify(sc_core::SC_ZERO_TIME);
   return PushResult::kAccepted;

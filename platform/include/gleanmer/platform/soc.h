@@ -111,7 +111,6 @@ class Soc : public sc_core::sc_module {
   io::HostLink& hostLink() { return *host_; }
   // The host link's fatal message (watchdog, unreadable frame), empty if none.
   const std::string& hostFault() const { return host_->fatalMessage(); }
-  const std::vector<std::unique_ptr<bus::Sram>>& extraMemories() const { return extra_; }
   // The MEIP line driven by the interrupt controller.
   sc_core::sc_signal<bool>& externalIrq() { return irq_external_; }
 

@@ -59,7 +59,6 @@ class Activity {
   const std::string& domain() const { return domain_; }
   Count elapsedCycles() const { return elapsed_cycles_; }
   void setElapsedCycles(Count cycles) { elapsed_cycles_ = cycles; }
-  void addElapsedCycles(Count cycles) { elapsed_cycles_ += cycles; }
 
   // Adds n occurrences of an action. Throws ActivityError on a malformed name.
   void add(const std::string& component, const std::string& action, Count n = 1);

@@ -66,10 +66,6 @@ class AreaModel {
 
   const DatapathLibrary& library() const { return library_; }
   const std::string& source() const { return source_; }
-  double logicFactor() const { return logic_factor_; }
-  double logicOverhead() const { return logic_overhead_; }
-  double sramMm2PerKb() const { return sram_mm2_per_kb_; }
-  double unitUm2(const std::string& primitive) const;  // reference node; throws if absent
   std::vector<std::string> components() const;
   // Provenance texts for the report: "logic_scaling", "sram", "logic_overhead", "unit:<name>",
   // "component:<name>".

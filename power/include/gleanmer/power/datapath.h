@@ -77,17 +77,13 @@ class DatapathLibrary {
 
   // SRAM energy per access at the reference node: pj_64b_8kb * (bits/64) * (kb/8)^exponent.
   double sramPj(double kb, double bits) const;
-  const std::string& sramProvenance() const { return sram_provenance_; }
   // Wire energy at the reference voltage: bits * activity * C[fF/um] * 1000 um/mm * mm * V^2.
   double wirePj(double bits, double mm) const;
-  const std::string& wireProvenance() const { return wire_provenance_; }
 
   // Expands an ops object (primitives, generic fp_* ops, macros) into primitive counts.
   OpCounts expand(const nlohmann::json& ops, gmmap::NumberFormat format,
                   const std::string& where) const;
   OpCounts expandAction(const ActionRecipe& r, const Architecture& arch) const;
-  // Sum of primitive energies (reference node) for the counts.
-  double opsPj(const OpCounts& counts) const;
 
  private:
   void expandInto(const nlohmann::json& ops, gmmap::NumberFormat format, double scale,

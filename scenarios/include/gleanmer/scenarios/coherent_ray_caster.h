@@ -34,7 +34,6 @@ class CoherentRayCaster {
   static constexpr std::uint32_t kNoPrimitive = 0xFFFFFFFFu;
   std::optional<float> cast(const Eigen::Vector3f& dir, float max_range, std::uint32_t& hint,
                             std::uint32_t* hit_primitive = nullptr) const;
-  std::size_t candidateCount() const { return candidates_.size(); }
 
  private:
   struct Candidate {

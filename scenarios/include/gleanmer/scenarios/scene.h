@@ -90,7 +90,6 @@ class SceneBuilder {
   void addTerrain(HeightField field, int tile_cells = 4);
   // Adds a material and returns its index for Primitive::material (0 is the default material).
   std::uint16_t addMaterial(const Material& m);
-  std::size_t materialCount() const { return materials_.size(); }
   std::size_t size() const { return prims_.size(); }
   Scene build() &&;
 

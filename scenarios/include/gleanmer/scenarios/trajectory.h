@@ -41,7 +41,6 @@ class Trajectory {
   gmmap::Pose framePose(int i) const { return poseAt(frameTime(i)); }
   const std::vector<Keyframe>& keyframes() const { return keys_; }
   const CameraShake& shake() const { return shake_; }
-  double startTime() const { return start_time_s_; }
 
  private:
   std::vector<Keyframe> keys_;

@@ -92,10 +92,6 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
   Accelerator(sc_core::sc_module_name name, const bus::Clock& bus_clock,
               const AcceleratorConfig& config, io::DepthFifo& depth_input,
               io::QueryFifo* query_in = nullptr, io::ResultFifo* query_out = nullptr);
-  // Compatibility: the construction frequency from `construction_clock`.
-  Accelerator(sc_core::sc_module_name name, const bus::Clock& bus_clock,
-              const bus::Clock& construction_clock, const AcceleratorConfig& config,
-              io::DepthFifo& depth_input);
   ~Accelerator() override;
 
   AccelRegisterBlock& registers() { return *regs_; }  // bind registers().socket to the bus
@@ -125,7 +121,6 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
 
   std::uint32_t status() const;
   bool busy() const { return busy_; }
-  std::uint32_t irqStatus() const { return irq_status_; }
 
   // Every engine (for residency and reports): (component name in the power vocabulary, engine).
   std::vector<std::pair<const char*, const Engine*>> engines() const;
@@ -137,8 +132,6 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
   // Activity for the energy model (power vocabulary: component, action, count) of the depth
   // decoder, and residency per engine state over the whole run (component, state, cycles).
   void forEachActivity(const std::function<void(const char*, const char*, std::uint64_t)>& f) const;
-  void forEachResidency(
-      const std::function<void(const char*, const char*, std::uint64_t)>& f) const;
 
  private:
   void build(io::DepthFifo& depth_input, io::QueryFifo* query_in, io::ResultFifo* query_out);

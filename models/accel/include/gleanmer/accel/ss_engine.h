@@ -34,8 +34,6 @@ class SsEngine : public Engine {
 
   const gmmap::SegmentationCounters& totals() const { return totals_; }
   const SsEngineConfig& config() const { return config_; }
-  std::uint64_t groups() const { return groups_; }
-  std::size_t maxBufferedRows() const { return max_buffered_; }
   void reset() { group_.clear(); }
   // Keeps a copy of every input row (tests compare them with the golden back-projection).
   void setRecord(bool record) { record_ = record; }
@@ -51,8 +49,6 @@ class SsEngine : public Engine {
   EpochKernel<gmmap::ScanlineSegmenter> kernel_;
   std::vector<PointRow> group_;
   gmmap::SegmentationCounters totals_;
-  std::uint64_t groups_ = 0;
-  std::size_t max_buffered_ = 0;
   bool record_ = false;
   std::vector<PointRow> recorded_;
 };

@@ -45,8 +45,6 @@ class BurstHelper {
   // bus_width_bytes: a power of two, 1..64 (the strobe is a 64-bit mask).
   explicit BurstHelper(std::uint32_t bus_width_bytes);
 
-  std::uint32_t busWidth() const { return bus_width_; }
-
   // Empty when `burst` is a legal AXI-4 burst on this bus (before splitting), else the reason.
   // INCR bursts longer than 256 beats or crossing 4 KB are legal input here: split() cuts them.
   std::string check(const Burst& burst) const;

@@ -113,8 +113,6 @@ class StreamFifo {
   std::uint64_t producerStallCycles() const { return producer_stall_; }
   std::uint64_t consumerStallCycles() const { return consumer_stall_; }
   // Notified (next delta) when an entry was added / removed.
-  const sc_core::sc_event& writtenEvent() const { return written_event_; }
-  const sc_core::sc_event& readEvent() const { return read_event_; }
 
  private:
   std::uint64_t now() const { return clock_.now(); }

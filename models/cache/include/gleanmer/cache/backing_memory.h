@@ -89,7 +89,6 @@ class HostBackingMemory final : public BackingMemory {
   Cycles burstCycles(std::uint32_t off, std::uint32_t n, bool write) const;
   const HostMemoryTiming& timing() const { return timing_; }
   const HostMemoryStats& stats() const { return stats_; }
-  void resetStats() { stats_ = HostMemoryStats{}; }
 
   // The bytes committed so far (every byte ever written is inside; the rest read as 0).
   const std::vector<std::uint8_t>& bytes() const { return bytes_; }

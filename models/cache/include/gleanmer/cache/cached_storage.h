@@ -57,7 +57,6 @@ class CachedStorage {
 
   // The accumulator the cycles go to (nullptr: the internal one, whose value is kept).
   void setCycleAccumulator(Cycles* accumulator) { acc_ = accumulator ? accumulator : &own_; }
-  Cycles* cycleAccumulator() const { return acc_; }
   Cycles cycles() const { return *acc_; }
 
   Cycles flush() {

@@ -132,7 +132,6 @@ class GaussianCache {
   std::vector<std::uint32_t> residentLines() const;  // line offsets, ascending
   std::uint32_t residentLineCount() const;
   std::uint32_t dirtyLineCount() const;
-  std::uint32_t setOf(std::uint32_t off) const;  // set index of the line holding `off`
 
   // Counters of one requester (all zero for an id never used), and their sum.
   const CacheCounters& counters(RequesterId who) const;

@@ -57,8 +57,6 @@ class FreeSpaceBuilder {
   void finish(std::vector<Gaussian>& out, FreeSpaceCounters& c, HellingerCounters& h,
               GaussianCounters& g);
 
-  int nextSlab() const { return next_slab_; }
-
  private:
   struct Work {
     FreeBasis basis;

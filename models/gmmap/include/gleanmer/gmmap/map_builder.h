@@ -61,14 +61,12 @@ class MapBuilder {
   // Counters of the last integrate() call, and of all calls so far.
   const FrameCounters& lastFrame() const { return last_; }
   const FrameCounters& totals() const { return totals_; }
-  void resetTotals() { totals_ = FrameCounters{}; }
 
   void setStageHook(std::function<void(ConstructionStage)> hook) { hook_ = std::move(hook); }
 
   FrameProcessor& processor() { return processor_; }
   MapFusion<S>& fusion() { return fusion_; }
   GaussianMap<S>& map() { return *map_; }
-  std::uint64_t framesIntegrated() const { return frames_; }
 
  private:
   void stage(ConstructionStage s) {

@@ -79,11 +79,6 @@ struct GmmapParams {
   }
   // max_bbox_len of the reference: side of a "large Gaussian" box.
   float maxBoxLength() const { return min_gau_len * fusion_max_scale; }
-
-  float occupiedThreshold() const {
-    const float t = hell_thresh_squard_free * hell_thresh_squard_obs_scale;
-    return t < hell_thresh_squard_occ_cap ? t : hell_thresh_squard_occ_cap;
-  }
 };
 
 // Checks every parameter's range; throws InputError naming the first bad key

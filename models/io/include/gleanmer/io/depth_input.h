@@ -53,16 +53,13 @@ class DepthInput : public bus::RegisterDevice {
   std::uint32_t status() const;
   bool frameValid() const { return frame_valid_; }
   bool streaming() const { return streaming_; }
-  bool endOfStreamSeen() const { return end_of_stream_; }
   std::uint32_t errorCode() const { return error_code_; }
   std::uint32_t errorFrame() const { return error_frame_; }
   std::uint32_t errorInfo() const { return error_info_; }
   const FrameHeader& header() const { return header_; }
-  std::uint64_t receivedBytes() const { return received_; }
 
   // --- Counters (activity: io.depth_word_in = wordsIn()) ---
   std::uint64_t headers() const { return headers_; }
-  std::uint64_t rowsAccepted() const { return rows_accepted_; }
   std::uint64_t rowsDropped() const { return rows_dropped_; }
   std::uint64_t wordsIn() const { return words_in_; }
 
@@ -86,7 +83,6 @@ class DepthInput : public bus::RegisterDevice {
   std::uint32_t error_frame_ = 0;
   std::uint32_t error_info_ = 0;
   std::uint64_t headers_ = 0;
-  std::uint64_t rows_accepted_ = 0;
   std::uint64_t rows_dropped_ = 0;
   std::uint64_t words_in_ = 0;
 };

@@ -18,8 +18,6 @@ class LinkTiming {
   // Cycles `bytes` take on an idle link (rounded up).
   std::uint64_t cyclesFor(std::uint64_t bytes) const;
 
-  std::uint64_t bytesPerSecond() const { return bytes_per_second_; }
-  std::uint64_t clockHz() const { return clock_hz_; }
   std::uint64_t bytes() const { return bytes_; }
   std::uint64_t transfers() const { return transfers_; }
   // Cycles the link was busy (sum of transfer times, rounded up once at the end).

@@ -26,7 +26,6 @@ class PoseMailbox : public bus::RegisterDevice {
   bool full() const { return full_; }
   std::uint32_t status() const;
   std::uint32_t errorCode() const { return error_code_; }
-  std::uint32_t frameIndex() const { return frame_index_; }
   const PoseWords& pose() const { return pose_; }
   std::uint64_t posesIn() const { return poses_; }  // activity: io.pose_in
 

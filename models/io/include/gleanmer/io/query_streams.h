@@ -31,7 +31,6 @@ class QueryInput : public bus::RegisterDevice {
 
   std::uint32_t status() const;
   std::uint32_t errorCode() const { return error_code_; }
-  std::uint64_t batchesIn() const { return batches_; }
   std::uint64_t coordinatesIn() const { return coordinates_; }  // activity: io.query_coordinate_in
   // CONTROL.REQUEST writes so far (firmware asks the host for the query stream), and the event
   // notified at each.
@@ -58,7 +57,6 @@ class QueryOutput : public bus::RegisterDevice {
   // Host side: counts a batch the link took out of the FIFO.
   void delivered(const ResultBatch& batch);
 
-  std::uint64_t batchesOut() const { return batches_; }
   std::uint64_t resultsOut() const { return results_; }  // activity: io.result_out
 
  private:
