@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "gleanmer/power/json_fields.h"
 #include "gleanmer/power/vocabulary.h"
 
 namespace gleanmer::power {
@@ -160,6 +161,13 @@ void addTableVersions(RunReport& r, const EnergyTable& t) {
 
 // ---------------------------------------------------------------- JSON
 
+GLEANMER_ORDERED_JSON_FIELDS(EngineLine, component, energy_uj, mw, percent, dynamic_uj, clock_uj,
+                             leakage_uj)
+GLEANMER_ORDERED_JSON_FIELDS(ActionLine, component, action, count, pj_each, energy_uj, percent)
+GLEANMER_ORDERED_JSON_FIELDS(UtilisationLine, component, phase, busy, stall_in, stall_out, idle,
+                             utilisation)
+GLEANMER_ORDERED_JSON_FIELDS(AreaLine, component, accelerator, logic_mm2, sram_kb, sram_mm2)
+
 namespace {
 
 template <class T>
@@ -187,27 +195,8 @@ ojson phaseJson(const PhaseReport& p) {
   j["calibration"] = {{"status", p.calibration_status},
                       {"factor", p.calibration_factor},
                       {"source", p.calibration_source}};
-  ojson engines = ojson::array();
-  for (const EngineLine& e : p.engines) {
-    engines.push_back({{"component", e.component},
-                       {"energy_uj", e.energy_uj},
-                       {"mw", e.mw},
-                       {"percent", e.percent},
-                       {"dynamic_uj", e.dynamic_uj},
-                       {"clock_uj", e.clock_uj},
-                       {"leakage_uj", e.leakage_uj}});
-  }
-  j["engines"] = engines;
-  ojson actions = ojson::array();
-  for (const ActionLine& a : p.actions) {
-    actions.push_back({{"component", a.component},
-                       {"action", a.action},
-                       {"count", a.count},
-                       {"pj_each", a.pj_each},
-                       {"energy_uj", a.energy_uj},
-                       {"percent", a.percent}});
-  }
-  j["actions"] = actions;
+  j["engines"] = p.engines;
+  j["actions"] = p.actions;
   return j;
 }
 
@@ -329,19 +318,7 @@ ojson toJson(const RunReport& r) {
                       {"utilisation", opt(b.utilisation())}};
   }
   j["bus"] = buses;
-  if (!r.utilisation.empty()) {
-    ojson u = ojson::array();
-    for (const UtilisationLine& l : r.utilisation) {
-      u.push_back({{"component", l.component},
-                   {"phase", l.phase},
-                   {"busy", l.busy},
-                   {"stall_in", l.stall_in},
-                   {"stall_out", l.stall_out},
-                   {"idle", l.idle},
-                   {"utilisation", l.utilisation}});
-    }
-    j["utilisation"] = u;
-  }
+  if (!r.utilisation.empty()) j["utilisation"] = r.utilisation;
   if (r.map) {
     j["map"] = {{"buffer_bytes", r.map->buffer_bytes},
                 {"metric_bytes", r.map->metricBytes()},
@@ -356,18 +333,10 @@ ojson toJson(const RunReport& r) {
                    {"ray_labels", r.accuracy.ray_labels},
                    {"exact_labels", r.accuracy.exact_labels}};
   if (r.area) {
-    ojson comps = ojson::array();
-    for (const AreaLine& a : r.area->components) {
-      comps.push_back({{"component", a.component},
-                       {"accelerator", a.accelerator},
-                       {"logic_mm2", a.logic_mm2},
-                       {"sram_kb", a.sram_kb},
-                       {"sram_mm2", a.sram_mm2}});
-    }
     j["area"] = {{"total_mm2", r.area->total_mm2},
                  {"accelerator_mm2", r.area->accelerator_mm2},
                  {"sram_kb", r.area->sram_kb},
-                 {"components", comps}};
+                 {"components", r.area->components}};
   } else {
     j["area"] = nullptr;
   }
