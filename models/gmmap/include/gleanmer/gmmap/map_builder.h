@@ -53,7 +53,6 @@ class MapBuilder {
     const StorageCounters before = map_->store().counters();
     FrameResult res = fuseStage(local, pose, before);
     last_.frames = 1;
-    ++frames_;
     finishCounters(before);
     return res;
   }
@@ -127,7 +126,6 @@ class MapBuilder {
       throw;
     }
     last_.frames = 1;
-    ++frames_;
     finishCounters(storage_before);
     return res;
   }
@@ -160,7 +158,6 @@ class MapBuilder {
   FrameGaussians world_;
   FrameCounters last_;
   FrameCounters totals_;
-  std::uint64_t frames_ = 0;
   std::function<void(ConstructionStage)> hook_;
 };
 
