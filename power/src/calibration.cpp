@@ -6,12 +6,17 @@
 
 #include "gleanmer/power/datapath.h"
 #include "gleanmer/power/energy_model.h"
+#include "gleanmer/power/json_fields.h"
 #include "gleanmer/power/table_error.h"
 
 namespace gleanmer::power {
 
 using json = nlohmann::json;
 using namespace table_json;
+
+// The corner's name is its key in "corners".
+GLEANMER_ORDERED_JSON_FIELDS(CalibrationEntry, factor, status, fitted_on, target_mw, target_source,
+                             model_mw_before, provenance)
 
 Calibration Calibration::load(const std::filesystem::path& path) {
   const std::string file = path.string();
@@ -53,15 +58,7 @@ void Calibration::save(const std::filesystem::path& path) const {
   j["format"] = "gleanmer-power-calibration/1";
   j["corners"] = nlohmann::ordered_json::object();
   for (const auto& [name, e] : corners) {
-    nlohmann::ordered_json c;
-    c["factor"] = e.factor;
-    c["status"] = e.status;
-    c["fitted_on"] = e.fitted_on;
-    c["target_mw"] = e.target_mw;
-    c["target_source"] = e.target_source;
-    c["model_mw_before"] = e.model_mw_before;
-    c["provenance"] = e.provenance;
-    j["corners"][name] = c;
+    j["corners"][name] = e;
   }
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path.string());

@@ -46,24 +46,14 @@ class Reader {
                          " needs bytes up to " + std::to_string(pos_ + n) + ")");
     }
   }
-  std::uint32_t u32(const char* what) {
-    std::uint32_t v;
-    get(&v, 4, what);
-    return v;
-  }
-  std::int32_t i32(const char* what) {
-    std::int32_t v;
-    get(&v, 4, what);
-    return v;
-  }
-  float f32(const char* what) {
-    float v;
-    get(&v, 4, what);
-    return v;
-  }
-  std::uint64_t u64(const char* what) {
-    std::uint64_t v;
-    get(&v, 8, what);
+  std::uint32_t u32(const char* what) { return value<std::uint32_t>(what); }
+  std::int32_t i32(const char* what) { return value<std::int32_t>(what); }
+  float f32(const char* what) { return value<float>(what); }
+  std::uint64_t u64(const char* what) { return value<std::uint64_t>(what); }
+  template <class T>
+  T value(const char* what) {
+    T v;
+    get(&v, sizeof v, what);
     return v;
   }
   void get(void* dst, std::size_t n, const char* what) {
