@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "primitive_math.h"
 #include "scene_hit.h"
 
 namespace gleanmer::scenarios {
@@ -266,15 +267,10 @@ bool Scene::hitTerrainTile(const Primitive& tile, const Eigen::Vector3f& o,
   // Clip the ray to the tile's xy rectangle and to z >= bottom.
   float t0 = 0.0f;
   float t1 = kInf;
-  auto clip = [&](float oc, float ic, float lo, float hi) {
-    float a = (lo - oc) * ic;
-    float b = (hi - oc) * ic;
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    return t0 <= t1;
-  };
-  if (!clip(o.x(), inv.x(), x0, x1) || !clip(o.y(), inv.y(), y0, y1)) return false;
+  if (!detail::slab(o.x(), inv.x(), x0, x1, t0, t1) ||
+      !detail::slab(o.y(), inv.y(), y0, y1, t0, t1)) {
+    return false;
+  }
   // ... and to the slab between the bottom and the tile's highest vertex (no surface above it).
   const float top = tile.size.z();
   if (d.z() < 0.0f) {
