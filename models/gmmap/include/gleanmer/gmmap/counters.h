@@ -3,13 +3,32 @@
 // turns into cycles and energy. Counting never changes results: no kernel reads a counter.
 //
 // Every struct has operator+= so per-frame counters can be accumulated into run totals, and a
-// forEach(visitor) that lists every field as (name, value) for reports.
+// forEach(visitor) that lists every field as (name, value) for reports, both from its fields().
 
 #include <cstdint>
 
 namespace gleanmer::gmmap {
 
 using Count = std::uint64_t;
+
+// Field-wise operations over a counters struct's field list (C::fields(f) calls f(name, &C::x)
+// for every field): the list is written once, for reports, sums and differences alike.
+template <class C, class F>
+void forEachCount(const C& c, F&& f) {
+  C::fields([&](const char* name, Count C::*m) { f(name, c.*m); });
+}
+template <class C>
+C& addCounts(C& a, const C& b) {
+  C::fields([&](const char*, Count C::*m) { a.*m += b.*m; });
+  return a;
+}
+// now - before, field by field (the counts of what happened in between).
+template <class C>
+C countsSince(const C& now, const C& before) {
+  C d;
+  C::fields([&](const char*, Count C::*m) { d.*m = now.*m - before.*m; });
+  return d;
+}
 
 // Depth decoder + back-projection (per pixel).
 struct DecodeCounters {
@@ -20,15 +39,17 @@ struct DecodeCounters {
   Count invalid_nan = 0;   // NaN (float input only)
   Count invalid_far = 0;   // beyond max_depth
   template <class F>
+  static void fields(F&& f) {
+    using C = DecodeCounters;
+    f("rows", &C::rows), f("pixels", &C::pixels), f("valid_pixels", &C::valid_pixels);
+    f("invalid_zero", &C::invalid_zero), f("invalid_nan", &C::invalid_nan);
+    f("invalid_far", &C::invalid_far);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("rows", rows), f("pixels", pixels), f("valid_pixels", valid_pixels);
-    f("invalid_zero", invalid_zero), f("invalid_nan", invalid_nan), f("invalid_far", invalid_far);
+    forEachCount(*this, f);
   }
-  DecodeCounters& operator+=(const DecodeCounters& o) {
-    rows += o.rows, pixels += o.pixels, valid_pixels += o.valid_pixels;
-    invalid_zero += o.invalid_zero, invalid_nan += o.invalid_nan, invalid_far += o.invalid_far;
-    return *this;
-  }
+  DecodeCounters& operator+=(const DecodeCounters& o) { return addCounts(*this, o); }
 };
 
 // Scanline segmentation (per valid pixel, per queued segment).
@@ -45,21 +66,19 @@ struct SegmentationCounters {
   Count segments_discarded = 0;  // N <= sparse_t
   Count basis_updates = 0;       // per-pixel free-basis accumulations (pixel-rays method)
   template <class F>
+  static void fields(F&& f) {
+    using C = SegmentationCounters;
+    f("rows", &C::rows), f("points", &C::points), f("candidate_checks", &C::candidate_checks);
+    f("stage1_tests", &C::stage1_tests), f("stage2_tests", &C::stage2_tests);
+    f("accepts", &C::accepts), f("segments_created", &C::segments_created);
+    f("segments_evicted", &C::segments_evicted), f("segments_emitted", &C::segments_emitted);
+    f("segments_discarded", &C::segments_discarded), f("basis_updates", &C::basis_updates);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("rows", rows), f("points", points), f("candidate_checks", candidate_checks);
-    f("stage1_tests", stage1_tests), f("stage2_tests", stage2_tests), f("accepts", accepts);
-    f("segments_created", segments_created), f("segments_evicted", segments_evicted);
-    f("segments_emitted", segments_emitted), f("segments_discarded", segments_discarded);
-    f("basis_updates", basis_updates);
+    forEachCount(*this, f);
   }
-  SegmentationCounters& operator+=(const SegmentationCounters& o) {
-    rows += o.rows, points += o.points, candidate_checks += o.candidate_checks;
-    stage1_tests += o.stage1_tests, stage2_tests += o.stage2_tests, accepts += o.accepts;
-    segments_created += o.segments_created, segments_evicted += o.segments_evicted;
-    segments_emitted += o.segments_emitted, segments_discarded += o.segments_discarded;
-    basis_updates += o.basis_updates;
-    return *this;
-  }
+  SegmentationCounters& operator+=(const SegmentationCounters& o) { return addCounts(*this, o); }
 };
 
 // Segment fusion (per row, per segment, per incomplete cluster compared).
@@ -77,20 +96,23 @@ struct SegmentFusionCounters {
   Count clusters_pruned = 0;
   Count max_incomplete = 0;  // largest incomplete list seen (a maximum, not a sum)
   template <class F>
+  static void fields(F&& f) {
+    using C = SegmentFusionCounters;
+    f("rows", &C::rows), f("segments_in", &C::segments_in), f("overlap_tests", &C::overlap_tests);
+    f("merge_tests", &C::merge_tests), f("onplane_single", &C::onplane_single);
+    f("onplane_plane", &C::onplane_plane), f("merges", &C::merges);
+    f("new_clusters", &C::new_clusters), f("clusters_completed", &C::clusters_completed);
+    f("clusters_kept", &C::clusters_kept), f("clusters_pruned", &C::clusters_pruned);
+    f("max_incomplete", &C::max_incomplete);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("rows", rows), f("segments_in", segments_in), f("overlap_tests", overlap_tests);
-    f("merge_tests", merge_tests), f("onplane_single", onplane_single);
-    f("onplane_plane", onplane_plane), f("merges", merges), f("new_clusters", new_clusters);
-    f("clusters_completed", clusters_completed), f("clusters_kept", clusters_kept);
-    f("clusters_pruned", clusters_pruned), f("max_incomplete", max_incomplete);
+    forEachCount(*this, f);
   }
   SegmentFusionCounters& operator+=(const SegmentFusionCounters& o) {
-    rows += o.rows, segments_in += o.segments_in, overlap_tests += o.overlap_tests;
-    merge_tests += o.merge_tests, onplane_single += o.onplane_single;
-    onplane_plane += o.onplane_plane, merges += o.merges, new_clusters += o.new_clusters;
-    clusters_completed += o.clusters_completed, clusters_kept += o.clusters_kept;
-    clusters_pruned += o.clusters_pruned;
-    if (o.max_incomplete > max_incomplete) max_incomplete = o.max_incomplete;
+    const Count most = max_incomplete > o.max_incomplete ? max_incomplete : o.max_incomplete;
+    addCounts(*this, o);
+    max_incomplete = most;  // a maximum, not a sum
     return *this;
   }
 };
@@ -106,21 +128,19 @@ struct GaussianCounters {
   Count dropped_degenerate = 0;    // Gaussians dropped: no factorisation after all retries
   Count transformed = 0;           // camera -> world transforms
   template <class F>
+  static void fields(F&& f) {
+    using C = GaussianCounters;
+    f("occupied_created", &C::occupied_created), f("free_created", &C::free_created);
+    f("free_pruned_weight", &C::free_pruned_weight), f("cholesky", &C::cholesky);
+    f("cholesky_regularized", &C::cholesky_regularized);
+    f("regularization_steps", &C::regularization_steps);
+    f("dropped_degenerate", &C::dropped_degenerate), f("transformed", &C::transformed);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("occupied_created", occupied_created), f("free_created", free_created);
-    f("free_pruned_weight", free_pruned_weight), f("cholesky", cholesky);
-    f("cholesky_regularized", cholesky_regularized);
-    f("regularization_steps", regularization_steps);
-    f("dropped_degenerate", dropped_degenerate), f("transformed", transformed);
+    forEachCount(*this, f);
   }
-  GaussianCounters& operator+=(const GaussianCounters& o) {
-    occupied_created += o.occupied_created, free_created += o.free_created;
-    free_pruned_weight += o.free_pruned_weight, cholesky += o.cholesky;
-    cholesky_regularized += o.cholesky_regularized;
-    regularization_steps += o.regularization_steps;
-    dropped_degenerate += o.dropped_degenerate, transformed += o.transformed;
-    return *this;
-  }
+  GaussianCounters& operator+=(const GaussianCounters& o) { return addCounts(*this, o); }
 };
 
 // Free Gaussian bases and slab free-space Gaussians.
@@ -139,23 +159,21 @@ struct FreeSpaceCounters {
   Count merges = 0;                // merges after a passed test
   Count free_gaussians = 0;        // final merged bases that give a slab Gaussian (before pruning)
   template <class F>
+  static void fields(F&& f) {
+    using C = FreeSpaceCounters;
+    f("bases", &C::bases), f("rays_sampled", &C::rays_sampled);
+    f("rays_discarded", &C::rays_discarded), f("slabs_processed", &C::slabs_processed);
+    f("slab_moments", &C::slab_moments), f("seed_passes", &C::seed_passes);
+    f("box_tests", &C::box_tests), f("candidates", &C::candidates);
+    f("candidates_oversized", &C::candidates_oversized);
+    f("unconditional_merges", &C::unconditional_merges), f("hellinger_tests", &C::hellinger_tests);
+    f("merges", &C::merges), f("free_gaussians", &C::free_gaussians);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("bases", bases), f("rays_sampled", rays_sampled), f("rays_discarded", rays_discarded);
-    f("slabs_processed", slabs_processed), f("slab_moments", slab_moments);
-    f("seed_passes", seed_passes), f("box_tests", box_tests), f("candidates", candidates);
-    f("candidates_oversized", candidates_oversized);
-    f("unconditional_merges", unconditional_merges), f("hellinger_tests", hellinger_tests);
-    f("merges", merges), f("free_gaussians", free_gaussians);
+    forEachCount(*this, f);
   }
-  FreeSpaceCounters& operator+=(const FreeSpaceCounters& o) {
-    bases += o.bases, rays_sampled += o.rays_sampled, rays_discarded += o.rays_discarded;
-    slabs_processed += o.slabs_processed, slab_moments += o.slab_moments;
-    seed_passes += o.seed_passes, box_tests += o.box_tests, candidates += o.candidates;
-    candidates_oversized += o.candidates_oversized;
-    unconditional_merges += o.unconditional_merges, hellinger_tests += o.hellinger_tests;
-    merges += o.merges, free_gaussians += o.free_gaussians;
-    return *this;
-  }
+  FreeSpaceCounters& operator+=(const FreeSpaceCounters& o) { return addCounts(*this, o); }
 };
 
 // Hellinger arithmetic (shared by free-space merging and map fusion).
@@ -166,17 +184,17 @@ struct HellingerCounters {
   Count closed_form_tests = 0;
   Count eigen_decompositions = 0;
   template <class F>
+  static void fields(F&& f) {
+    using C = HellingerCounters;
+    f("unscented_tests", &C::unscented_tests), f("sigma_points", &C::sigma_points);
+    f("point_evaluations", &C::point_evaluations), f("closed_form_tests", &C::closed_form_tests);
+    f("eigen_decompositions", &C::eigen_decompositions);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("unscented_tests", unscented_tests), f("sigma_points", sigma_points);
-    f("point_evaluations", point_evaluations), f("closed_form_tests", closed_form_tests);
-    f("eigen_decompositions", eigen_decompositions);
+    forEachCount(*this, f);
   }
-  HellingerCounters& operator+=(const HellingerCounters& o) {
-    unscented_tests += o.unscented_tests, sigma_points += o.sigma_points;
-    point_evaluations += o.point_evaluations, closed_form_tests += o.closed_form_tests;
-    eigen_decompositions += o.eigen_decompositions;
-    return *this;
-  }
+  HellingerCounters& operator+=(const HellingerCounters& o) { return addCounts(*this, o); }
 };
 
 // Fusion of the frame's local Gaussians into the global map (one pass: free or occupied).
@@ -193,21 +211,19 @@ struct FusionCounters {
   Count existing_removed = 0;  // existing Gaussians replaced by a fused one
   Count inserted = 0;          // local Gaussians inserted into the global map
   template <class F>
+  static void fields(F&& f) {
+    using C = FusionCounters;
+    f("existing", &C::existing), f("local", &C::local), f("local_searches", &C::local_searches);
+    f("candidates", &C::candidates), f("moment_matches", &C::moment_matches);
+    f("large_tests", &C::large_tests), f("unscented_tests", &C::unscented_tests);
+    f("fallback_tests", &C::fallback_tests), f("accepted", &C::accepted);
+    f("existing_removed", &C::existing_removed), f("inserted", &C::inserted);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("existing", existing), f("local", local), f("local_searches", local_searches);
-    f("candidates", candidates), f("moment_matches", moment_matches);
-    f("large_tests", large_tests), f("unscented_tests", unscented_tests);
-    f("fallback_tests", fallback_tests), f("accepted", accepted);
-    f("existing_removed", existing_removed), f("inserted", inserted);
+    forEachCount(*this, f);
   }
-  FusionCounters& operator+=(const FusionCounters& o) {
-    existing += o.existing, local += o.local, local_searches += o.local_searches;
-    candidates += o.candidates, moment_matches += o.moment_matches;
-    large_tests += o.large_tests, unscented_tests += o.unscented_tests;
-    fallback_tests += o.fallback_tests, accepted += o.accepted;
-    existing_removed += o.existing_removed, inserted += o.inserted;
-    return *this;
-  }
+  FusionCounters& operator+=(const FusionCounters& o) { return addCounts(*this, o); }
 };
 
 // R-tree operations (one struct per tree role: global map, local trees).
@@ -230,29 +246,23 @@ struct RTreeCounters {
   Count root_collapses = 0;
   Count node_writes = 0;  // node records written
   template <class F>
+  static void fields(F&& f) {
+    using C = RTreeCounters;
+    f("searches", &C::searches), f("search_node_visits", &C::search_node_visits);
+    f("search_entry_tests", &C::search_entry_tests), f("search_results", &C::search_results);
+    f("inserts", &C::inserts), f("insert_node_visits", &C::insert_node_visits);
+    f("pick_branch_evals", &C::pick_branch_evals), f("splits", &C::splits);
+    f("split_volume_evals", &C::split_volume_evals), f("new_roots", &C::new_roots);
+    f("removes", &C::removes), f("remove_node_visits", &C::remove_node_visits);
+    f("remove_entry_tests", &C::remove_entry_tests), f("eliminated_nodes", &C::eliminated_nodes);
+    f("reinserted_entries", &C::reinserted_entries), f("root_collapses", &C::root_collapses);
+    f("node_writes", &C::node_writes);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("searches", searches), f("search_node_visits", search_node_visits);
-    f("search_entry_tests", search_entry_tests), f("search_results", search_results);
-    f("inserts", inserts), f("insert_node_visits", insert_node_visits);
-    f("pick_branch_evals", pick_branch_evals), f("splits", splits);
-    f("split_volume_evals", split_volume_evals), f("new_roots", new_roots);
-    f("removes", removes), f("remove_node_visits", remove_node_visits);
-    f("remove_entry_tests", remove_entry_tests), f("eliminated_nodes", eliminated_nodes);
-    f("reinserted_entries", reinserted_entries), f("root_collapses", root_collapses);
-    f("node_writes", node_writes);
+    forEachCount(*this, f);
   }
-  RTreeCounters& operator+=(const RTreeCounters& o) {
-    searches += o.searches, search_node_visits += o.search_node_visits;
-    search_entry_tests += o.search_entry_tests, search_results += o.search_results;
-    inserts += o.inserts, insert_node_visits += o.insert_node_visits;
-    pick_branch_evals += o.pick_branch_evals, splits += o.splits;
-    split_volume_evals += o.split_volume_evals, new_roots += o.new_roots;
-    removes += o.removes, remove_node_visits += o.remove_node_visits;
-    remove_entry_tests += o.remove_entry_tests, eliminated_nodes += o.eliminated_nodes;
-    reinserted_entries += o.reinserted_entries, root_collapses += o.root_collapses;
-    node_writes += o.node_writes;
-    return *this;
-  }
+  RTreeCounters& operator+=(const RTreeCounters& o) { return addCounts(*this, o); }
 };
 
 // Record store (the global buffer): every record access the kernels make.
@@ -271,25 +281,21 @@ struct StorageCounters {
   Count bytes_read = 0;
   Count bytes_written = 0;
   template <class F>
+  static void fields(F&& f) {
+    using C = StorageCounters;
+    f("gaussian_loads", &C::gaussian_loads), f("gaussian_stores", &C::gaussian_stores);
+    f("node_loads", &C::node_loads), f("node_stores", &C::node_stores);
+    f("gaussian_allocs", &C::gaussian_allocs), f("gaussian_frees", &C::gaussian_frees);
+    f("node_allocs", &C::node_allocs), f("node_frees", &C::node_frees);
+    f("freelist_reads", &C::freelist_reads), f("freelist_writes", &C::freelist_writes);
+    f("header_writes", &C::header_writes), f("bytes_read", &C::bytes_read);
+    f("bytes_written", &C::bytes_written);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("gaussian_loads", gaussian_loads), f("gaussian_stores", gaussian_stores);
-    f("node_loads", node_loads), f("node_stores", node_stores);
-    f("gaussian_allocs", gaussian_allocs), f("gaussian_frees", gaussian_frees);
-    f("node_allocs", node_allocs), f("node_frees", node_frees);
-    f("freelist_reads", freelist_reads), f("freelist_writes", freelist_writes);
-    f("header_writes", header_writes), f("bytes_read", bytes_read);
-    f("bytes_written", bytes_written);
+    forEachCount(*this, f);
   }
-  StorageCounters& operator+=(const StorageCounters& o) {
-    gaussian_loads += o.gaussian_loads, gaussian_stores += o.gaussian_stores;
-    node_loads += o.node_loads, node_stores += o.node_stores;
-    gaussian_allocs += o.gaussian_allocs, gaussian_frees += o.gaussian_frees;
-    node_allocs += o.node_allocs, node_frees += o.node_frees;
-    freelist_reads += o.freelist_reads, freelist_writes += o.freelist_writes;
-    header_writes += o.header_writes, bytes_read += o.bytes_read;
-    bytes_written += o.bytes_written;
-    return *this;
-  }
+  StorageCounters& operator+=(const StorageCounters& o) { return addCounts(*this, o); }
 };
 
 // Gaussian-mixture regression (queries).
@@ -301,17 +307,17 @@ struct QueryCounters {
   Count evaluations = 0;           // (Gaussian, coordinate) weight evaluations (solve + exp)
   Count occupied_evaluations = 0;  // ... of which occupied Gaussians
   template <class F>
+  static void fields(F&& f) {
+    using C = QueryCounters;
+    f("coordinates", &C::coordinates), f("batches", &C::batches);
+    f("gaussians_fetched", &C::gaussians_fetched), f("gating_tests", &C::gating_tests);
+    f("evaluations", &C::evaluations), f("occupied_evaluations", &C::occupied_evaluations);
+  }
+  template <class F>
   void forEach(F&& f) const {
-    f("coordinates", coordinates), f("batches", batches);
-    f("gaussians_fetched", gaussians_fetched), f("gating_tests", gating_tests);
-    f("evaluations", evaluations), f("occupied_evaluations", occupied_evaluations);
+    forEachCount(*this, f);
   }
-  QueryCounters& operator+=(const QueryCounters& o) {
-    coordinates += o.coordinates, batches += o.batches;
-    gaussians_fetched += o.gaussians_fetched, gating_tests += o.gating_tests;
-    evaluations += o.evaluations, occupied_evaluations += o.occupied_evaluations;
-    return *this;
-  }
+  QueryCounters& operator+=(const QueryCounters& o) { return addCounts(*this, o); }
 };
 
 // Everything one frame of construction did.

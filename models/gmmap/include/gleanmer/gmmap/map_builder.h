@@ -132,22 +132,8 @@ class MapBuilder {
 
   void finishCounters(const StorageCounters& before) {
     const StorageCounters& now = map_->store().counters();
-    StorageCounters d;
     // Per-frame storage counters = difference of the store's running counters.
-    d.gaussian_loads = now.gaussian_loads - before.gaussian_loads;
-    d.gaussian_stores = now.gaussian_stores - before.gaussian_stores;
-    d.node_loads = now.node_loads - before.node_loads;
-    d.node_stores = now.node_stores - before.node_stores;
-    d.gaussian_allocs = now.gaussian_allocs - before.gaussian_allocs;
-    d.gaussian_frees = now.gaussian_frees - before.gaussian_frees;
-    d.node_allocs = now.node_allocs - before.node_allocs;
-    d.node_frees = now.node_frees - before.node_frees;
-    d.freelist_reads = now.freelist_reads - before.freelist_reads;
-    d.freelist_writes = now.freelist_writes - before.freelist_writes;
-    d.header_writes = now.header_writes - before.header_writes;
-    d.bytes_read = now.bytes_read - before.bytes_read;
-    d.bytes_written = now.bytes_written - before.bytes_written;
-    last_.storage = d;
+    last_.storage = countsSince(now, before);
     totals_ += last_;
   }
 
