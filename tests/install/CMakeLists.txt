@@ -1,7 +1,8 @@
 # The installed package: `cmake --install` into a prefix inside this build folder, then an
-# out-of-tree project (consumer/) finds it with find_package(GleanmerVP), builds two small
-# programs (the golden model on the room; a clock domain and a StreamFifo under SystemC) and runs
-# them; the installed gleanmer-vp then runs one frame on the installed firmware. Needs the whole
+# out-of-tree project (consumer/) finds it with find_package(GleanmerVP), builds three small
+# programs (the golden model on the room; a clock domain and a StreamFifo under SystemC; the whole
+# SoC running one room frame on the installed firmware) and runs them; the installed gleanmer-vp
+# then runs one frame on the installed firmware too. Needs the whole
 # build: the install copies every product target.
 get_property(firmware_dir GLOBAL PROPERTY GLEANMER_FIRMWARE_DIR)
 set(firmware OFF)

@@ -68,6 +68,15 @@ if(NOT run_output MATCHES "fifo pipe: sum 55, done at cycle 31")
   message(FATAL_ERROR "fifo_pipe: unexpected output: ${run_output}")
 endif()
 
+# The consumer's own SoC runs one frame of the room on the installed frame-loop firmware.
+if(FIRMWARE)
+  run("soc_one_frame" ${WORK}/soc_one_frame ${PREFIX}/firmware/frame_loop.elf)
+  message(STATUS "${run_output}")
+  if(NOT run_output MATCHES "soc one frame: exit 0, 1 frame\\(s\\) done, [1-9][0-9]* SoC cycles")
+    message(FATAL_ERROR "soc_one_frame: unexpected output: ${run_output}")
+  endif()
+endif()
+
 # The installed VP runs one frame of the room on its installed frame-loop firmware.
 if(FIRMWARE)
   run("installed gleanmer-vp" ${PREFIX}/bin/gleanmer-vp run --scenario room --frames 1

@@ -13,3 +13,7 @@ target_link_libraries(golden_map PRIVATE gleanmer::gmmap gleanmer::scenarios)
 # A SystemC piece of the platform: a clock domain and a stream FIFO between two threads.
 add_executable(fifo_pipe fifo_pipe.cpp)
 target_link_libraries(fifo_pipe PRIVATE gleanmer::core)
+
+# The whole SoC (gleanmer::platform): one room frame on a firmware ELF given on the command line.
+add_executable(soc_one_frame soc_one_frame.cpp)
+target_link_libraries(soc_one_frame PRIVATE gleanmer::platform)
