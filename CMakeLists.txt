@@ -21,6 +21,7 @@ include(GleanmerDependencies)
 include(GleanmerTesting)
 
 # Libraries, in dependency order (everything points toward models/gmmap).
+add_subdirectory(models/config)
 add_subdirectory(models/gmmap)
 add_subdirectory(scenarios)
 add_subdirectory(sw-driver)

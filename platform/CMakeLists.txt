@@ -1,8 +1,8 @@
 # platform: the SoC top, the parameter registry / JSON config, and the gleanmer-vp CLI
 # (DESIGN.md sections 1, 3, 7).
 add_library(gleanmer_platform
-  src/config.cpp
   src/parameters.cpp
+  src/power_architecture.cpp
   src/interrupt_controller.cpp
   src/soc.cpp
   src/vcd.cpp
@@ -13,7 +13,7 @@ add_library(gleanmer_platform
 )
 target_include_directories(gleanmer_platform PUBLIC include)
 target_link_libraries(gleanmer_platform
-  PUBLIC gleanmer::bus gleanmer::io gleanmer::accel gleanmer::cpu gleanmer::memory_map
+  PUBLIC gleanmer::config gleanmer::bus gleanmer::io gleanmer::accel gleanmer::cpu gleanmer::memory_map
     gleanmer::scenarios gleanmer::power nlohmann_json::nlohmann_json
   PRIVATE spdlog::spdlog gleanmer_warnings)
 # The built-in frame-loop firmware is firmware/app/frame_loop.c, built by the firmware project

@@ -30,9 +30,12 @@ add_library(gleanmer::power ALIAS gleanmer_power)
 
 # gleanmer-power-table: inspect the resolved tables (tools/power_table.cpp).
 add_executable(gleanmer-power-table tools/power_table.cpp)
-target_link_libraries(gleanmer-power-table PRIVATE gleanmer_power CLI11::CLI11 gleanmer_warnings)
+# The tools read configurations as gleanmer-vp does (the platform's registry and derivation).
+target_link_libraries(gleanmer-power-table PRIVATE gleanmer_power gleanmer::platform CLI11::CLI11
+  gleanmer_warnings)
 
 # gleanmer-power-estimate: energy of the golden model's work under the tables (tools/power_estimate.cpp).
 add_executable(gleanmer-power-estimate tools/power_estimate.cpp)
-target_link_libraries(gleanmer-power-estimate PRIVATE gleanmer_power gleanmer::scenarios
+target_link_libraries(gleanmer-power-estimate PRIVATE gleanmer_power gleanmer::platform
+  gleanmer::scenarios
   CLI11::CLI11 gleanmer_warnings)

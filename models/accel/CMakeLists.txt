@@ -9,10 +9,11 @@
 # so that their tests link without SystemC.
 add_library(gleanmer_accel_core src/engine_residency.cpp src/cost_model.cpp)
 target_include_directories(gleanmer_accel_core PUBLIC include)
-target_link_libraries(gleanmer_accel_core PUBLIC gleanmer::gmmap PRIVATE gleanmer_warnings)
+target_link_libraries(gleanmer_accel_core PUBLIC gleanmer::gmmap gleanmer::config PRIVATE gleanmer_warnings)
 add_library(gleanmer::accel_core ALIAS gleanmer_accel_core)
 
 add_library(gleanmer_accel
+  src/accelerator_config.cpp
   src/register_block.cpp
   src/engine.cpp
   src/depth_decoder_engine.cpp

@@ -21,5 +21,5 @@ add_library(gleanmer_bus
   src/register_device.cpp
 )
 target_include_directories(gleanmer_bus PUBLIC include)
-target_link_libraries(gleanmer_bus PUBLIC gleanmer::systemc gleanmer_bus_core PRIVATE gleanmer_warnings)
+target_link_libraries(gleanmer_bus PUBLIC gleanmer::systemc gleanmer_bus_core gleanmer::config PRIVATE gleanmer_warnings)
 add_library(gleanmer::bus ALIAS gleanmer_bus)

@@ -8,5 +8,5 @@ add_library(gleanmer_cache
   src/cached_map.cpp
 )
 target_include_directories(gleanmer_cache PUBLIC include)
-target_link_libraries(gleanmer_cache PUBLIC gleanmer::gmmap PRIVATE gleanmer_warnings)
+target_link_libraries(gleanmer_cache PUBLIC gleanmer::gmmap gleanmer::config PRIVATE gleanmer_warnings)
 add_library(gleanmer::cache ALIAS gleanmer_cache)

@@ -12,7 +12,7 @@ add_library(gleanmer_cpu_core
   src/hart.cpp
 )
 target_include_directories(gleanmer_cpu_core PUBLIC include)
-target_link_libraries(gleanmer_cpu_core PRIVATE gleanmer_warnings)
+target_link_libraries(gleanmer_cpu_core PUBLIC gleanmer::config PRIVATE gleanmer_warnings)
 add_library(gleanmer::cpu_core ALIAS gleanmer_cpu_core)
 
 add_library(gleanmer_cpu

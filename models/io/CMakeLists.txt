@@ -17,6 +17,6 @@ add_library(gleanmer_io
   src/host_link.cpp
 )
 target_include_directories(gleanmer_io PUBLIC include)
-target_link_libraries(gleanmer_io PUBLIC gleanmer::io_core gleanmer::bus gleanmer::memory_map
+target_link_libraries(gleanmer_io PUBLIC gleanmer::io_core gleanmer::bus gleanmer::config gleanmer::memory_map
   gleanmer::scenarios PRIVATE gleanmer_warnings)
 add_library(gleanmer::io ALIAS gleanmer_io)

@@ -31,6 +31,10 @@ gleanmer_config_block configBlockFor(const scenarios::FrameSource& source, float
   return b;
 }
 
+void applyChipOptions(gleanmer_config_block& block, const accel::AcceleratorOptions& options) {
+  block.thresholds[GLEANMER_THR_FGBG_RAYS] = static_cast<std::uint32_t>(options.free_bases_rays);
+}
+
 void fillThresholds(const gmmap::GmmapParams& p, std::uint32_t* t) {
   // The same registers the accelerator's threshold page holds (one encoding, in models/accel).
   const auto regs = accel::thresholdRegisters(p);

@@ -52,6 +52,9 @@ int sc_main(int argc, char* argv[]) {
                "print the effective configuration (value, unit, range, source) and exit");
   app.add_flag("--print-config-json", print_config_json,
                "print the effective configuration as JSON (a loadable --config file) and exit");
+  bool print_reference = false;
+  app.add_flag("--print-config-markdown", print_reference,
+               "print the configuration reference (docs/configuration.md) and exit");
 
   CLI::App* run = app.add_subcommand(
       "run", "run firmware, or a frame source with the frame-loop firmware, on the SoC");
@@ -123,6 +126,10 @@ int sc_main(int argc, char* argv[]) {
     }
     if (print_config) {
       config.print(std::cout);
+      return 0;
+    }
+    if (print_reference) {
+      writeConfigurationReference(std::cout);
       return 0;
     }
     if (print_config_json) {

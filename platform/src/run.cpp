@@ -18,10 +18,10 @@
 #include "gleanmer/platform/config_block.h"
 #include "gleanmer/platform/exit_codes.h"
 #include "gleanmer/platform/run_options.h"
+#include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/platform/run_report.h"
 #include "gleanmer/platform/soc.h"
 #include "gleanmer/platform/vcd.h"
-#include "gleanmer/power/architecture.h"
 #include "gleanmer/power/gmmap_activity.h"
 #include "gleanmer/power/progress.h"
 #include "gleanmer/scenarios/explored_waypoints.h"
@@ -331,7 +331,7 @@ void fillAccelSummary(AccelSummary& x, Soc& soc, const Config& config) {
 // The power vocabulary's activity of each phase (construction, query) from the engines' counters.
 PhaseActivities phaseActivities(Soc& soc, const Config& config) {
   accel::Accelerator& acc = soc.accelerator();
-  const power::Architecture arch = power::Architecture::fromConfig(config.toJson());
+  const power::Architecture arch = architectureOf(SocConfig::fromConfig(config));
   const accel::AcceleratorConfig& ac = acc.config();
   const std::uint32_t line = ac.gm.cache.line_bytes;
   const std::uint32_t bus_bytes = soc.router().config().width_bytes;
@@ -383,6 +383,9 @@ std::string builtinFirmware() {
 }
 
 int run(const Config& config, const RunOptions& options, RunSummary* summary_out) {
+  // The configuration's cross-field checks first: a bad combination is refused before the source
+  // is opened or anything is built.
+  SocConfig soc_config = SocConfig::fromConfig(config);
   // The frame source first: bad source options are bad input before anything is built.
   std::unique_ptr<scenarios::FrameSource> owned_source;
   const scenarios::FrameSource* source = options.source_object;
@@ -399,7 +402,6 @@ int run(const Config& config, const RunOptions& options, RunSummary* summary_out
     if (!source) throw ConfigError("run: give --elf FILE or a frame source (--scenario ...)");
     elf = builtinFirmware();
   }
-  SocConfig soc_config = SocConfig::fromConfig(config);
   if (!options.fault.empty()) soc_config.host.fault = io::parseHostFault(options.fault);
   // The ELF's entry point is the reset PC.
   const cpu::ElfImage image = cpu::readElf(elf);
@@ -429,11 +431,12 @@ int run(const Config& config, const RunOptions& options, RunSummary* summary_out
   if (source) {
     const float scale = source->frameCount() > 0 ? source->frame(0).depth.scale : 1.0f;
     const auto query_count = static_cast<std::uint32_t>(config.getUint("query.coordinates"));
-    fillConfigBlock(
-        soc, image, elf,
+    gleanmer_config_block block =
         configBlockFor(*source, scale,
                        static_cast<std::uint32_t>(config.getUint("firmware.report_every")),
-                       query_count));
+                       query_count);
+    applyChipOptions(block, soc_config.accel.options);
+    fillConfigBlock(soc, image, elf, block);
     soc.hostLink().setFrameSource(source);
     // The query stream: trajectory coordinates through the region the map covers when the
     // firmware asks for them (after the frames), in host batches.

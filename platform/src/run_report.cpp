@@ -18,8 +18,8 @@
 #include "gleanmer/accel/accelerator.h"
 #include "gleanmer/cache/cached_map.h"
 #include "gleanmer/gmmap/roc_auc.h"
+#include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/platform/soc.h"
-#include "gleanmer/power/architecture.h"
 #include "gleanmer/power/area_model.h"
 #include "gleanmer/power/calibration.h"
 #include "gleanmer/power/datapath.h"
@@ -80,7 +80,7 @@ power::RunReport makeRunReport(const RunSummary& s, const PhaseActivities& acts,
     if (f.error == 0) r.frame_cycles.push_back(f.cycles);
 
   // Power per phase, each at its own corner.
-  const power::Architecture arch = power::Architecture::fromConfig(config.toJson());
+  const power::Architecture arch = architectureOf(SocConfig::fromConfig(config));
   const power::Calibration calibration = power::Calibration::load(power::defaultCalibrationFile());
   if (hasPhase(acts.construction)) {
     r.construction = phaseReport(acts.construction, arch, calibration, r.scenario, r);

@@ -7,149 +7,58 @@
 
 namespace gleanmer::platform {
 
-SocConfig SocConfig::fromConfig(const Config& c) {
+namespace {
+
+// "key = value (from source)" for an error message about a combination of values.
+std::string settingOf(const config::Config& c, const std::string& key) {
+  const nlohmann::json& v = c.valueOf(key);
+  std::string text = key + " = " + (v.is_string() ? v.get<std::string>() : v.dump());
+  const std::string& source = c.sourceOf(key);
+  return text + (source == "default" ? " (default)" : " (from " + source + ")");
+}
+
+ConfigError combinationError(const config::Config& c, const std::vector<std::string>& keys,
+                             const std::string& why) {
+  std::string text;
+  for (const std::string& k : keys)
+    text += (text.empty() ? "" : ", ") + settingOf(c, k);
+  return ConfigError(text + ": " + why);
+}
+
+// The checks no single key's range expresses; run when the configuration is loaded.
+void checkCombinations(const config::Config& c, const SocConfig& s) {
+  const accel::AcceleratorConfig& a = s.accel;
+  const std::string why = cache::checkCacheConfig(a.gm.cache);
+  if (!why.empty()) {
+    throw combinationError(c, {"accel.cache.size_kb", "accel.cache.line_bytes", "accel.cache.ways"},
+                           why);
+  }
+  if (a.gm.cache.capacity_bytes != 0 && a.gm.capacity_bytes % a.gm.cache.line_bytes != 0) {
+    throw combinationError(c, {"memories.glb.size_bytes", "accel.cache.line_bytes"},
+                           "the global buffer must be a whole number of cache lines");
+  }
+  const int k = a.options.free_bases_rays;
+  if (k != 1 && k != 6 && k != 7) {
+    throw combinationError(c, {"accel.fgbg.rays"}, "K must be 1, 6 or 7 (the golden model's)");
+  }
+}
+
+}  // namespace
+
+SocConfig SocConfig::fromConfig(const config::Config& c) {
   SocConfig s;
-  s.construction_hz = c.getDouble("clocks.construction_hz");
-  s.construction_vdd = c.getDouble("clocks.construction_vdd");
-  s.query_hz = c.getDouble("clocks.query_hz");
-  s.query_vdd = c.getDouble("clocks.query_vdd");
-  s.soc_domain = c.getString("clocks.soc_domain");
-  s.timebase_hz = c.getDouble("clocks.timebase_hz");
-  s.bus.width_bytes = static_cast<std::uint32_t>(c.getUint("bus.width_bytes"));
-  s.bus.address_phase_cycles = static_cast<std::uint32_t>(c.getUint("bus.address_phase_cycles"));
-  s.bus.arbitration = bus::parseArbitrationPolicy(c.getString("bus.arbitration"));
-  s.bus.topology = bus::parseBusTopology(c.getString("bus.topology"));
-  cpu::CpuTiming& t = s.cpu.timing;
-  auto cycles = [&c](const char* key) { return static_cast<std::uint32_t>(c.getUint(key)); };
-  t.alu = cycles("cpu.timing.alu");
-  t.branch_taken = cycles("cpu.timing.branch_taken");
-  t.branch_not_taken = cycles("cpu.timing.branch_not_taken");
-  t.jump = cycles("cpu.timing.jump");
-  t.load = cycles("cpu.timing.load");
-  t.store = cycles("cpu.timing.store");
-  t.mul = cycles("cpu.timing.mul");
-  t.div = cycles("cpu.timing.div");
-  t.csr = cycles("cpu.timing.csr");
-  t.system = cycles("cpu.timing.system");
-  t.trap_entry = cycles("cpu.timing.trap_entry");
-  t.fetch_hidden_cycles = cycles("cpu.timing.fetch_hidden_cycles");
-  s.cpu.quantum_cycles = c.getUint("cpu.quantum_cycles");
-  s.cpu.dmi = c.getBool("cpu.dmi");
-  s.cpu.reset_pc = static_cast<std::uint32_t>(c.getUint("cpu.reset_pc"));
-  s.cpu.hart_id = static_cast<std::uint32_t>(c.getUint("cpu.hart_id"));
-  s.cpu.misaligned = cpu::parseMisalignedMode(c.getString("cpu.misaligned"));
-  s.cpu.pmp.entries = static_cast<std::uint32_t>(c.getUint("cpu.pmp.entries"));
-  s.cpu.pmp.granularity = static_cast<std::uint32_t>(c.getUint("cpu.pmp.granularity"));
-  s.cpu.max_cycles = c.getUint("sim.max_cycles");
-  s.cpu.max_seconds = c.getDouble("sim.max_seconds");
-  s.cpu_master.outstanding_limit =
-      static_cast<std::uint32_t>(c.getUint("bus.cpu.outstanding_limit"));
-  s.cpu_master.qos = static_cast<std::uint8_t>(c.getUint("bus.cpu.qos"));
-  s.sram.size_bytes = c.getUint("memories.sram.size_bytes");
-  s.sram.read_latency_cycles =
-      static_cast<std::uint32_t>(c.getUint("memories.sram.read_latency_cycles"));
-  s.sram.write_latency_cycles =
-      static_cast<std::uint32_t>(c.getUint("memories.sram.write_latency_cycles"));
+  config::readFields(c, fields(), s);
+  // Fields that follow others (one key each, copied where the models take them).
   s.sram.dmi = true;
-  s.glb.size_bytes = c.getUint("memories.glb.size_bytes");
-  s.glb.read_latency_cycles =
-      static_cast<std::uint32_t>(c.getUint("memories.glb.read_latency_cycles"));
-  s.glb.write_latency_cycles =
-      static_cast<std::uint32_t>(c.getUint("memories.glb.write_latency_cycles"));
-  s.extra_read_latency_cycles =
-      static_cast<std::uint32_t>(c.getUint("memories.extra.read_latency_cycles"));
-  s.extra_write_latency_cycles =
-      static_cast<std::uint32_t>(c.getUint("memories.extra.write_latency_cycles"));
-  s.register_latency_cycles =
-      static_cast<std::uint32_t>(c.getUint("devices.register_latency_cycles"));
-  s.host.bytes_per_second = c.getDouble("io.link.bytes_per_second");
-  s.host.out_bytes_per_second = c.getDouble("io.link.out_bytes_per_second");
-  s.host.watchdog_cycles = c.getUint("io.host.watchdog_cycles");
-  s.depth_fifo_rows = c.getUint("io.depth.fifo_rows");
-  s.query_in_fifo_batches = c.getUint("io.query_in.fifo_batches");
-  s.query_out_fifo_batches = c.getUint("io.query_out.fifo_batches");
-  s.accel.register_latency_cycles = s.register_latency_cycles;
-  s.accel.decoder.pixels_per_cycle =
-      static_cast<std::uint32_t>(c.getUint("accel.decoder.pixels_per_cycle"));
-  s.accel.decoder.input_timeout_cycles = c.getUint("accel.decoder.input_timeout_cycles");
-  s.accel.decoder_out_fifo_rows = c.getUint("accel.decoder.out_fifo_rows");
   accel::AcceleratorConfig& a = s.accel;
+  a.register_latency_cycles = s.register_latency_cycles;
   a.construction_hz = s.construction_hz;
   a.query_hz = s.query_hz;
-  a.options.number_format = gmmap::numberFormatFromString(c.getString("accel.number_format"));
-  a.options.free_bases = c.getString("accel.fgbg.method") == "segments"
-                             ? gmmap::FreeBasesMethod::kPixelRays
-                             : gmmap::FreeBasesMethod::kOccupiedGaussians;
-  a.options.slope = gmmap::slopeModeFromString(c.getString("accel.ss.slope"));
-  auto u = [&c](const char* key) { return c.getUint(key); };
-  a.ss.cost.pixels_per_cycle = static_cast<std::uint32_t>(u("accel.ss.pixels_per_cycle"));
-  a.ss.cost.interleave_rows =
-      a.options.slope == gmmap::SlopeMode::kExact
-          ? static_cast<std::uint32_t>(u("accel.ss.exact_interleave_rows"))
-          : 1u;
-  a.ss.cost.row_overhead_cycles = u("accel.ss.row_overhead_cycles");
-  a.ss.cost.segment_out_cycles = u("accel.ss.segment_out_cycles");
-  a.ss_out_fifo_rows = u("accel.ss.out_fifo_rows");
-  {
-    accel::SfCostParams& p = a.sf.cost;
-    p.row_overhead_cycles = u("accel.sf.row_overhead_cycles");
-    p.segment_read_cycles = u("accel.sf.segment_read_cycles");
-    p.overlap_test_cycles = u("accel.sf.overlap_test_cycles");
-    p.merge_test_cycles = u("accel.sf.merge_test_cycles");
-    p.onplane_test_cycles = u("accel.sf.onplane_test_cycles");
-    p.merge_cycles = u("accel.sf.merge_cycles");
-    p.cluster_cycles = u("accel.sf.cluster_cycles");
-    p.gaussian_cycles = u("accel.sf.gaussian_cycles");
-    p.cholesky_retry_cycles = u("accel.sf.cholesky_retry_cycles");
-  }
-  a.sf_out_fifo_entries = u("accel.sf.out_fifo_entries");
-  a.fgbg.cost.basis_cycles = u("accel.fgbg.basis_cycles");
-  a.fgbg.cost.ray_cycles = u("accel.fgbg.ray_cycles");
-  a.fgbg_out_fifo_entries = u("accel.fgbg.out_fifo_entries");
-  a.fusion.basis_cycles = u("accel.fusion.basis_cycles");
-  accel::FusionCostParams& f = a.fusion.cost;
-  f.slab_moment_cycles = u("accel.fusion.slab_moment_cycles");
-  f.box_test_cycles = u("accel.fusion.box_test_cycles");
-  f.candidate_cycles = u("accel.fusion.candidate_cycles");
-  f.point_evaluation_cycles = u("accel.fusion.point_evaluation_cycles");
-  f.unscented_overhead_cycles = u("accel.fusion.unscented_overhead_cycles");
-  f.closed_form_cycles = u("accel.fusion.closed_form_cycles");
-  f.eigen_cycles = u("accel.fusion.eigen_cycles");
-  f.cholesky_cycles = u("accel.fusion.cholesky_cycles");
-  f.transform_cycles = u("accel.fusion.transform_cycles");
-  f.moment_match_cycles = u("accel.fusion.moment_match_cycles");
-  f.gaussian_cycles = u("accel.fusion.gaussian_cycles");
-  a.gm.fusion = f;
-  a.gm.rtree.node_visit_cycles = u("accel.rtree.node_visit_cycles");
-  a.gm.rtree.volume_eval_cycles = u("accel.rtree.volume_eval_cycles");
-  a.gm.rtree.node_write_cycles = u("accel.rtree.node_write_cycles");
-  a.gm.rtree.result_cycles = u("accel.rtree.result_cycles");
-  a.gm_job_fifo_entries = u("accel.gm.job_fifo_entries");
-  cache::CacheConfig& cc = a.gm.cache;
-  cc.capacity_bytes = static_cast<std::uint32_t>(u("accel.cache.size_kb") * 1024u);
-  cc.line_bytes = static_cast<std::uint32_t>(u("accel.cache.line_bytes"));
-  const std::uint64_t ways = u("accel.cache.ways");
-  cc.ways = ways == 0 ? cache::kFullyAssociative : static_cast<std::uint32_t>(ways);
-  cc.replacement = cache::parseReplacement(c.getString("accel.cache.replacement"));
-  cc.write_policy = cache::parseWritePolicy(c.getString("accel.cache.write_policy"));
-  cc.write_allocate = c.getBool("accel.cache.write_allocate");
-  cc.hit_latency_cycles = static_cast<std::uint32_t>(u("accel.cache.hit_latency_cycles"));
-  const std::string why = cache::checkCacheConfig(cc);
-  if (!why.empty()) throw ConfigError("accel.cache: " + why);
+  a.resolveInterleave();
+  a.gm.fusion = a.fusion.cost;
   a.gm.glb_base = GLEANMER_GLB_BASE;
   a.gm.capacity_bytes = static_cast<std::uint32_t>(s.glb.size_bytes);
-  if (cc.capacity_bytes != 0 && a.gm.capacity_bytes % cc.line_bytes != 0) {
-    throw ConfigError("memories.glb.size_bytes = " + std::to_string(a.gm.capacity_bytes) +
-                      ": must be a multiple of accel.cache.line_bytes");
-  }
-  a.regression.batch = static_cast<std::uint32_t>(u("accel.regression.batch"));
-  a.regression.pipeline_batches = u("accel.regression.pipeline_batches");
-  accel::RegressionCostParams& r = a.regression.cost;
-  r.batch_overhead_cycles = u("accel.regression.batch_overhead_cycles");
-  r.coordinate_cycles = u("accel.regression.coordinate_cycles");
-  r.fetch_cycles = u("accel.regression.fetch_cycles");
-  r.pair_cycles = u("accel.regression.pair_cycles");
-  r.pipeline_latency_cycles = u("accel.regression.pipeline_latency_cycles");
+  checkCombinations(c, s);
   return s;
 }
 

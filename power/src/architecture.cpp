@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <utility>
 
 #include "gleanmer/gmmap/record_codec.h"
 
@@ -27,92 +26,6 @@ Architecture Architecture::baseline() {
 
 namespace {
 
-using json = nlohmann::json;
-
-// Finds a key in a flat ({"a.b": v}) or nested ({"a": {"b": v}}) object.
-const json* findKey(const json& config, const std::string& key) {
-  if (!config.is_object()) return nullptr;
-  if (auto it = config.find(key); it != config.end()) return &*it;
-  const json* node = &config;
-  std::size_t start = 0;
-  while (start <= key.size()) {
-    const std::size_t dot = key.find('.', start);
-    const std::string part =
-        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!node->is_object()) return nullptr;
-    auto it = node->find(part);
-    if (it == node->end()) {
-      // The rest of the key may be stored flat inside this level ({"accel": {"cache.size_kb": 1}}).
-      if (dot == std::string::npos) return nullptr;
-      auto flat = node->find(key.substr(start));
-      return flat == node->end() ? nullptr : &*flat;
-    }
-    node = &*it;
-    if (dot == std::string::npos) return node;
-    start = dot + 1;
-  }
-  return nullptr;
-}
-
-double number(const json& v, const std::string& key) {
-  if (v.is_number()) return v.get<double>();
-  if (v.is_string()) {
-    const std::string s = v.get<std::string>();
-    try {
-      std::size_t used = 0;
-      const double d = std::stod(s, &used);
-      if (used == s.size()) return d;
-    } catch (const std::exception&) {
-    }
-  }
-  throw std::invalid_argument("config key " + key + ": expected a number, got " + v.dump());
-}
-
-std::string text(const json& v, const std::string& key) {
-  if (v.is_string()) return v.get<std::string>();
-  throw std::invalid_argument("config key " + key + ": expected a string, got " + v.dump());
-}
-
-bool readNumber(const json& config, const std::string& key, double& out, double min, double max) {
-  const json* v = findKey(config, key);
-  if (!v) return false;
-  const double d = number(*v, key);
-  if (!(d >= min && d <= max)) {
-    throw std::invalid_argument("config key " + key + ": " + v->dump() + " is outside [" +
-                                std::to_string(min) + ", " + std::to_string(max) + "]");
-  }
-  out = d;
-  return true;
-}
-
-void readInt(const json& config, const std::string& key, int& out, double min, double max) {
-  double d = out;
-  if (!readNumber(config, key, d, min, max)) return;
-  if (d != std::floor(d)) {
-    throw std::invalid_argument("config key " + key + ": expected an integer, got " +
-                                std::to_string(d));
-  }
-  out = static_cast<int>(d);
-}
-
-// A key whose value is one of two names: `out` becomes the value of the name given; any other
-// name is an error listing both.
-template <class T>
-void readChoice(const json& config, const std::string& key, T& out,
-                const std::pair<const char*, T>& first, const std::pair<const char*, T>& second) {
-  const json* v = findKey(config, key);
-  if (!v) return;
-  const std::string s = text(*v, key);
-  if (s == first.first) {
-    out = first.second;
-  } else if (s == second.first) {
-    out = second.second;
-  } else {
-    throw std::invalid_argument("config key " + key + ": '" + s + "' is not " + first.first +
-                                " or " + second.first);
-  }
-}
-
 int ceilLog2(double x) {
   int bits = 0;
   while (std::ldexp(1.0, bits) < x)
@@ -122,43 +35,13 @@ int ceilLog2(double x) {
 
 }  // namespace
 
-Architecture Architecture::fromConfig(const json& config) {
-  Architecture a;
-  readChoice(config, "accel.number_format", a.number_format,
-             {"float32", gmmap::NumberFormat::kFloat32},
-             {"float19", gmmap::NumberFormat::kFloat19});
-  readChoice(config, "accel.fgbg.method", a.fgbg_method, {"segments", FgbgMethod::kSegments},
-             {"gaussians", FgbgMethod::kGaussians});
-  readChoice(config, "accel.ss.slope", a.ss_interleave_rows, {"exact", 4}, {"approximate", 1});
-  readInt(config, "accel.ss.interleave_rows", a.ss_interleave_rows, 1, 64);
-  readInt(config, "accel.fgbg.rays", a.fgbg_rays, 1, 64);
-  readInt(config, "accel.regression.batch", a.query_batch, 1, 4096);
-  readNumber(config, "accel.cache.size_kb", a.cache_kb, 0, 4096);
-  readInt(config, "accel.cache.line_bytes", a.cache_line_bytes, 4, 4096);
-  readInt(config, "accel.cache.ways", a.cache_ways, 1, 64);
-  double bytes = 0;
-  if (readNumber(config, "memories.glb.size_bytes", bytes, 1024, 1e9)) a.glb_kb = bytes / 1024;
-  if (readNumber(config, "memories.sram.size_bytes", bytes, 1024, 1e9)) {
-    a.cpu_sram_kb = bytes / 1024;
-  }
-  readInt(config, "bus.width_bytes", a.bus_width_bytes, 1, 256);
-  readInt(config, "power.arch.glb_banks", a.glb_banks, 1, 1024);
-  readNumber(config, "power.arch.bus_route_mm", a.bus_route_mm, 0, 100);
-  readInt(config, "power.arch.image_width", a.image_width, 1, 16384);
-  readInt(config, "power.arch.ss_segments_per_row", a.ss_segments_per_row, 1, 4096);
-  readInt(config, "power.arch.sf_max_clusters", a.sf_max_clusters, 1, 65536);
-  readInt(config, "power.arch.fusion_local_gaussians", a.fusion_local_gaussians, 1, 1 << 20);
-  readInt(config, "power.arch.fusion_local_nodes", a.fusion_local_nodes, 1, 1 << 20);
-  readInt(config, "power.arch.io_fifo_entries", a.io_fifo_entries, 1, 1 << 20);
-  return a;
-}
-
 nlohmann::ordered_json Architecture::toJson() const {
   nlohmann::ordered_json j;
   j["accel.number_format"] = number_format == gmmap::NumberFormat::kFloat19 ? "float19" : "float32";
   j["accel.fgbg.method"] = fgbgMethodName(fgbg_method);
   j["accel.fgbg.rays"] = fgbg_rays;
-  j["accel.ss.interleave_rows"] = ss_interleave_rows;
+  j["accel.ss.slope"] = ss_interleave_rows > 1 ? "exact" : "approximate";
+  if (ss_interleave_rows > 1) j["accel.ss.exact_interleave_rows"] = ss_interleave_rows;
   j["accel.regression.batch"] = query_batch;
   j["accel.cache.size_kb"] = cache_kb;
   j["accel.cache.line_bytes"] = cache_line_bytes;

@@ -13,6 +13,7 @@
 
 #include "gleanmer/gmmap/host.h"
 #include "gleanmer/gmmap/query_workload.h"
+#include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/power/energy_model.h"
 #include "gleanmer/power/gmmap_activity.h"
 #include "gleanmer/power/run_report.h"
@@ -59,18 +60,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   std::size_t queries = 2000;
   std::string json_out;
-  app.add_option("--set", sets, "architecture knob key=value (accel.fgbg.method=segments, ...)");
+  app.add_option("--set", sets, "configuration key=value, as gleanmer-vp --set (accel.fgbg.method=segments, ...)");
   app.add_option("--queries", queries, "trajectory query coordinates (0 = none)");
   app.add_option("--json", json_out, "also write the numbers as JSON to this file");
   CLI11_PARSE(app, argc, argv);
   try {
-    nlohmann::json cfg = nlohmann::json::object();
-    for (const std::string& s : sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("bad --set " + s);
-      cfg[s.substr(0, eq)] = s.substr(eq + 1);
-    }
-    const Architecture arch = Architecture::fromConfig(cfg);
+    const Architecture arch = gleanmer::platform::architectureOfConfig("", sets);
     auto src = scenarios::openSource(source);
     gmmap::GmmapParams p = src->params();
     p.free_bases = arch.fgbg_method == FgbgMethod::kSegments

@@ -15,6 +15,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/power/area_model.h"
 #include "gleanmer/power/calibration.h"
 #include "gleanmer/power/energy_model.h"
@@ -52,22 +53,7 @@ int main(int argc, char** argv) {
                  "commit), recorded in the provenance");
   CLI11_PARSE(app, argc, argv);
   try {
-    nlohmann::json cfg = nlohmann::json::object();
-    if (!config_file.empty()) {
-      std::ifstream cin(config_file);
-      if (!cin) throw std::invalid_argument("cannot read " + config_file);
-      std::stringstream cs;
-      cs << cin.rdbuf();
-      cfg = nlohmann::json::parse(cs.str());
-      if (cfg.is_object() && cfg.contains("report_format")) cfg = cfg.at("config");
-      if (!cfg.is_object()) throw std::invalid_argument(config_file + ": expected a JSON object");
-    }
-    for (const std::string& s : sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("bad --set " + s);
-      cfg[s.substr(0, eq)] = s.substr(eq + 1);
-    }
-    const Architecture arch = Architecture::fromConfig(cfg);
+    const Architecture arch = gleanmer::platform::architectureOfConfig(config_file, sets);
     const std::filesystem::path dir =
         tables.empty() ? defaultTablesDir() : std::filesystem::path(tables);
     if (!fit.empty()) {

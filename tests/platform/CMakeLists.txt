@@ -5,6 +5,8 @@ gleanmer_add_gtest(test_platform_intc SYSTEMC SOURCES interrupt_controller_test.
   LIBS gleanmer::platform TIMEOUT 30)
 target_include_directories(test_platform_intc PRIVATE ${GLEANMER_TRAFFIC_GENERATOR_DIR})
 gleanmer_add_gtest(test_platform_soc SYSTEMC SOURCES soc_test.cpp LIBS gleanmer::platform TIMEOUT 30)
+gleanmer_add_gtest(test_platform_power_architecture SYSTEMC SOURCES power_architecture_test.cpp
+  LIBS gleanmer::platform TIMEOUT 30)
 target_include_directories(test_platform_soc PRIVATE ${GLEANMER_TRAFFIC_GENERATOR_DIR})
 gleanmer_add_gtest(test_platform_registers_doc SOURCES registers_doc_test.cpp)
 target_compile_definitions(test_platform_registers_doc PRIVATE
@@ -32,6 +34,18 @@ gleanmer_cli_test(BadConfigFile 120 "bad_config.json: unknown key 'bus.speed'"
 gleanmer_cli_test(MissingElf 120 "File does not exist" run --elf /nonexistent.elf)
 gleanmer_cli_test(MisalignedBadValue 120 "cpu.misaligned" --set cpu.misaligned=emulate --print-config)
 gleanmer_cli_test(PmpEntriesOutOfRange 120 "cpu.pmp.entries" --set cpu.pmp.entries=17 --print-config)
+# Cross-field checks run when the configuration is loaded, before anything is simulated.
+gleanmer_cli_test(CacheGeometryRefusedUpFront 120
+  "accel.cache.size_kb = 8 \\(from --set\\), accel.cache.line_bytes = 64 \\(default\\), accel.cache.ways = 11 \\(default\\): cache.capacity_bytes = 8192 is not a multiple"
+  run --scenario room --frames 2 --set accel.cache.size_kb=8)
+# docs/configuration.md is the output of --print-config-markdown (regenerate it with
+# `gleanmer-vp --print-config-markdown > docs/configuration.md`).
+add_test(NAME platform.cli.ConfigurationReferenceUpToDate
+  COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp>
+          -DPAGE=${PROJECT_SOURCE_DIR}/docs/configuration.md
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/configuration.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/configuration_page.cmake)
+set_tests_properties(platform.cli.ConfigurationReferenceUpToDate PROPERTIES TIMEOUT 60)
 
 # Firmware-on-VP tests of the platform (need the RISC-V cross compiler and the CPU model).
 # fw/bus_faults.c: DECERR / SLVERR reach the CPU as access-fault traps and the firmware reports
@@ -92,6 +106,14 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
       gleanmer_add_gtest(test_platform_engines SYSTEMC SOURCES engines_bitexact_test.cpp
         LIBS gleanmer::platform TIMEOUT 240)
       add_dependencies(test_platform_engines gleanmer_firmware)
+      # A fully associative (ways = 0) and an 88-way cache run end to end with the report (the
+      # power and area model take the resolved geometry).
+      gleanmer_cli_test(FullyAssociativeCacheRunWithReport 0 "queries done: 64 coordinates.*firmware exit code 0"
+        run --scenario room --frames 1 --set accel.cache.ways=0 --set query.coordinates=64
+        --out ${CMAKE_CURRENT_BINARY_DIR}/room1_fully_associative)
+      gleanmer_cli_test(EightyEightWayCacheRunWithReport 0 "queries done: 64 coordinates.*firmware exit code 0"
+        run --scenario room --frames 1 --set accel.cache.ways=88 --set query.coordinates=64
+        --out ${CMAKE_CURRENT_BINARY_DIR}/room1_88_ways)
       add_test(NAME platform.cli.ScenarioRoomTwentyFramesAllReported
         COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp> -DFRAMES=20
                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/room20 -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario_frames.cmake)

@@ -1,6 +1,7 @@
 // Area model: each knob moves exactly its component; Fig. 7c steps come from the knobs.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "gleanmer/power/area_model.h"
@@ -84,6 +85,21 @@ TEST(AreaModel, PartsSumToTheComponentAndTotals) {
   EXPECT_GT(b.sram_kb, 512 + 32 + 44);
 }
 
+TEST(AreaModel, FullyAssociativeCacheIsOneSetOfEveryLine) {
+  // accel.cache.ways = 0 resolves to all 704 lines of the 44 KB cache as ways of one set.
+  Architecture fa = Architecture::gleanmer();
+  fa.cache_ways = 44 * 1024 / 64;
+  EXPECT_EQ(fa.cacheSets(), 1);
+  Architecture set_assoc = fa;
+  set_assoc.cache_ways = 11;
+  // One set: the tag holds every address bit above the line offset.
+  EXPECT_GT(fa.cacheTagBits(), set_assoc.cacheTagBits());
+  EXPECT_GT(fa.bufferKb("cache_tag"), set_assoc.bufferKb("cache_tag"));
+  const AreaBreakdown b = model().evaluate(fa);
+  EXPECT_TRUE(std::isfinite(b.total_mm2));
+  EXPECT_GT(b.find("cache")->totalMm2(), model().evaluate(set_assoc).find("cache")->totalMm2());
+}
+
 TEST(AreaModel, Fig7cStepsAreComputedFromTheKnobs) {
   const std::vector<AreaStep> steps = model().fig7cSteps();
   ASSERT_EQ(steps.size(), 4u);
@@ -98,53 +114,6 @@ TEST(AreaModel, Fig7cStepsAreComputedFromTheKnobs) {
   }
   EXPECT_NEAR(steps[3].area.accelerator_mm2,
               model().evaluate(Architecture::gleanmer()).accelerator_mm2, 1e-12);
-}
-
-TEST(Architecture, FromConfigReadsNestedFlatAndStringValues) {
-  const auto cfg = nlohmann::json::parse(R"({
-    "accel": {"number_format": "float32", "fgbg": {"method": "segments"},
-              "cache.size_kb": "22", "regression": {"batch": 8}, "ss": {"slope": "exact"}},
-    "bus.width_bytes": 4})");
-  const Architecture a = Architecture::fromConfig(cfg);
-  EXPECT_EQ(a.number_format, gmmap::NumberFormat::kFloat32);
-  EXPECT_EQ(a.fgbg_method, FgbgMethod::kSegments);
-  EXPECT_EQ(a.cache_kb, 22);
-  EXPECT_EQ(a.query_batch, 8);
-  EXPECT_EQ(a.ss_interleave_rows, 4);
-  EXPECT_EQ(a.bus_width_bytes, 4);
-  EXPECT_EQ(Architecture::fromConfig(nlohmann::json::object()).cache_kb, 44);
-  EXPECT_THROW(Architecture::fromConfig(nlohmann::json::parse(R"({"accel.number_format":"f16"})")),
-               std::invalid_argument);
-  EXPECT_THROW(Architecture::fromConfig(nlohmann::json::parse(R"({"accel.cache.size_kb":"big"})")),
-               std::invalid_argument);
-  EXPECT_THROW(Architecture::fromConfig(nlohmann::json::parse(R"({"accel.regression.batch":1.5})")),
-               std::invalid_argument);
-}
-
-TEST(Architecture, FromConfigChoicesTakeEitherNameAndNameBothInTheError) {
-  const Architecture a = Architecture::fromConfig(nlohmann::json::parse(
-      R"({"accel.number_format": "float19", "accel.fgbg.method": "gaussians",
-          "accel.ss.slope": "approximate", "accel.ss.interleave_rows": 1})"));
-  EXPECT_EQ(a.number_format, gmmap::NumberFormat::kFloat19);
-  EXPECT_EQ(a.fgbg_method, FgbgMethod::kGaussians);
-  EXPECT_EQ(a.ss_interleave_rows, 1);
-  EXPECT_EQ(Architecture::fromConfig(nlohmann::json::parse(R"({"accel.ss.slope": "exact"})"))
-                .ss_interleave_rows,
-            4);
-  const auto message = [](const char* config) {
-    try {
-      Architecture::fromConfig(nlohmann::json::parse(config));
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_EQ(message(R"({"accel.number_format": "f16"})"),
-            "config key accel.number_format: 'f16' is not float32 or float19");
-  EXPECT_EQ(message(R"({"accel": {"fgbg": {"method": "rays"}}})"),
-            "config key accel.fgbg.method: 'rays' is not segments or gaussians");
-  EXPECT_EQ(message(R"({"accel.ss.slope": "fast"})"),
-            "config key accel.ss.slope: 'fast' is not exact or approximate");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "gleanmer/platform/config.h"
+#include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/platform/run_options.h"
 #include "gleanmer/power/calibration.h"
 #include "gleanmer/power/energy_model.h"
@@ -62,7 +63,7 @@ double engineUj(const json& phase, const std::string& name) {
 // Evaluates an activity file as the report should have: its own corner, the calibration factor.
 double independentEnergyUj(const std::filesystem::path& activity_file, const Config& config) {
   const power::Activity a = power::activityFromJson(readJson(activity_file));
-  const power::Architecture arch = power::Architecture::fromConfig(config.toJson());
+  const power::Architecture arch = architectureOf(SocConfig::fromConfig(config));
   const power::EnergyTable t = power::loadEnergyTable(power::defaultCornerFile(a.domain()), arch);
   const power::Calibration cal = power::Calibration::load(power::defaultCalibrationFile());
   return power::evaluateEnergy(a, t, cal.factor(a.domain())).totalPj() * 1e-6;

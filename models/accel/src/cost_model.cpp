@@ -76,4 +76,106 @@ std::uint64_t regressionCycles(const RegressionCostParams& p, const gmmap::Query
          q.gating_tests * p.pair_cycles;
 }
 
+namespace {
+
+// A "first cut" or DESIGN cycle count of a cost model: 0..1e6 cycles.
+template <class P>
+config::Field<P> cycles(const char* key, std::uint64_t P::*member, const char* doc) {
+  return config::number<P>(key, member, "cycles", 0, 1e6, doc);
+}
+
+}  // namespace
+
+const config::Fields<SsCostParams>& SsCostParams::fields() {
+  using P = SsCostParams;
+  static const config::Fields<P> f = {
+      config::number<P>("pixels_per_cycle", &P::pixels_per_cycle, "pixels/cycle", 1, 64,
+                        "DESIGN: 1 pixel/cycle"),
+      cycles("row_overhead_cycles", &P::row_overhead_cycles,
+             "first cut: pipeline fill/drain per row (interleave group)"),
+      cycles("segment_out_cycles", &P::segment_out_cycles,
+             "first cut: per segment written to the SF line-segment buffer"),
+  };
+  return f;
+}
+
+const config::Fields<SfCostParams>& SfCostParams::fields() {
+  using P = SfCostParams;
+  static const config::Fields<P> f = {
+      cycles("row_overhead_cycles", &P::row_overhead_cycles, "first cut: per row"),
+      cycles("segment_read_cycles", &P::segment_read_cycles, "first cut: per segment"),
+      cycles("overlap_test_cycles", &P::overlap_test_cycles,
+             "first cut: per segment x incomplete cluster overlap test"),
+      cycles("merge_test_cycles", &P::merge_test_cycles,
+             "first cut: plane length + parallel test"),
+      cycles("onplane_test_cycles", &P::onplane_test_cycles, "first cut: on-plane test"),
+      cycles("merge_cycles", &P::merge_cycles, "first cut: cluster sums update"),
+      cycles("cluster_cycles", &P::cluster_cycles, "first cut: new or completed cluster"),
+      cycles("gaussian_cycles", &P::gaussian_cycles,
+             "first cut: occupied Gaussian from the sums (mean, covariance, Cholesky)"),
+      cycles("cholesky_retry_cycles", &P::cholesky_retry_cycles,
+             "first cut: per regularised Cholesky retry"),
+  };
+  return f;
+}
+
+const config::Fields<FgbgCostParams>& FgbgCostParams::fields() {
+  using P = FgbgCostParams;
+  static const config::Fields<P> f = {
+      cycles("basis_cycles", &P::basis_cycles, "first cut: per basis"),
+      cycles("ray_cycles", &P::ray_cycles,
+             "first cut: per representative ray (gaussians method)"),
+  };
+  return f;
+}
+
+const config::Fields<FusionCostParams>& FusionCostParams::fields() {
+  using P = FusionCostParams;
+  static const config::Fields<P> f = {
+      cycles("slab_moment_cycles", &P::slab_moment_cycles, "first cut: closed-form slab moments"),
+      cycles("box_test_cycles", &P::box_test_cycles, "first cut"),
+      cycles("candidate_cycles", &P::candidate_cycles, "first cut"),
+      cycles("point_evaluation_cycles", &P::point_evaluation_cycles,
+             "first cut: pipelined pdf evaluation (II 1), 54 per unscented test"),
+      cycles("unscented_overhead_cycles", &P::unscented_overhead_cycles,
+             "first cut: per unscented Hellinger test"),
+      cycles("closed_form_cycles", &P::closed_form_cycles, "first cut: closed-form Hellinger test"),
+      cycles("eigen_cycles", &P::eigen_cycles, "first cut: 3x3 eigen-decomposition"),
+      cycles("cholesky_cycles", &P::cholesky_cycles, "first cut: 3x3 Cholesky"),
+      cycles("transform_cycles", &P::transform_cycles, "first cut: camera -> world transform"),
+      cycles("moment_match_cycles", &P::moment_match_cycles, "first cut: fused moments"),
+      cycles("gaussian_cycles", &P::gaussian_cycles,
+             "first cut: free Gaussian from slab moments"),
+  };
+  return f;
+}
+
+const config::Fields<RtreeCostParams>& RtreeCostParams::fields() {
+  using P = RtreeCostParams;
+  static const config::Fields<P> f = {
+      cycles("node_visit_cycles", &P::node_visit_cycles,
+             "first cut: per node visit (entries compared in parallel)"),
+      cycles("volume_eval_cycles", &P::volume_eval_cycles,
+             "first cut: per sphere-volume evaluation"),
+      cycles("node_write_cycles", &P::node_write_cycles, "first cut: per node write"),
+      cycles("result_cycles", &P::result_cycles, "first cut: per search result"),
+  };
+  return f;
+}
+
+const config::Fields<RegressionCostParams>& RegressionCostParams::fields() {
+  using P = RegressionCostParams;
+  static const config::Fields<P> f = {
+      cycles("batch_overhead_cycles", &P::batch_overhead_cycles, "first cut: per batch"),
+      cycles("coordinate_cycles", &P::coordinate_cycles,
+             "first cut: per coordinate (box, final division)"),
+      cycles("fetch_cycles", &P::fetch_cycles, "first cut: per Gaussian fetched"),
+      cycles("pair_cycles", &P::pair_cycles,
+             "DESIGN: per (Gaussian, coordinate) pair, time-interleaved"),
+      cycles("pipeline_latency_cycles", &P::pipeline_latency_cycles,
+             "first cut: evaluation pipeline depth, paid once per batch"),
+  };
+  return f;
+}
+
 }  // namespace gleanmer::accel

@@ -450,4 +450,23 @@ void AxiRouter::printStats(std::ostream& os) const {
     row("target", t.name, t.stats);
 }
 
+const config::Fields<RouterConfig>& RouterConfig::fields() {
+  using R = RouterConfig;
+  static const config::Fields<R> f = {
+      config::number<R>("width_bytes", &R::width_bytes, "bytes", 1, 64,
+                        "data bus width (power of two)")
+          .pow2(),
+      config::number<R>("address_phase_cycles", &R::address_phase_cycles, "cycles", 0, 64,
+                        "address phase per AXI burst"),
+      config::choice<R>("arbitration", &R::arbitration,
+                        {{"round_robin", ArbitrationPolicy::kRoundRobin},
+                         {"qos", ArbitrationPolicy::kQos}},
+                        "arbitration policy"),
+      config::choice<R>("topology", &R::topology,
+                        {{"shared", BusTopology::kShared}, {"crossbar", BusTopology::kCrossbar}},
+                        "one shared read+write channel pair, or one pair per target"),
+  };
+  return f;
+}
+
 }  // namespace gleanmer::bus

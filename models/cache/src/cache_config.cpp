@@ -12,6 +12,42 @@ bool isPowerOfTwo(std::uint32_t v) {
 
 }  // namespace
 
+const config::Fields<CacheConfig>& CacheConfig::fields() {
+  using C = CacheConfig;
+  using config::ParamSpec;
+  using nlohmann::json;
+  static const config::Fields<C> f = {
+      config::custom<C>(
+          config::intParam("size_kb", 0, "KB", 0, 512, "paper: 44 KB Gaussian cache, 0 = none"),
+          [](const C& c) { return json(c.capacity_bytes / 1024u); },
+          [](C& c, const json& v) {
+            c.capacity_bytes = static_cast<std::uint32_t>(v.get<std::uint64_t>() * 1024u);
+          }),
+      config::number<C>("line_bytes", &C::line_bytes, "bytes", kMinLineBytes, kMaxLineBytes,
+                        "decision 0600: 64 B lines")
+          .pow2(),
+      config::custom<C>(
+          config::intParam("ways", 0, "ways", 0, 65536,
+                           "decision 0600: 11 ways (one 4 KB bank each), 0 = fully associative"),
+          [](const C& c) { return json(c.ways == kFullyAssociative ? 0u : c.ways); },
+          [](C& c, const json& v) {
+            const auto ways = v.get<std::uint64_t>();
+            c.ways = ways == 0 ? kFullyAssociative : static_cast<std::uint32_t>(ways);
+          }),
+      config::choice<C>("replacement", &C::replacement,
+                        {{"lru", Replacement::kLru}, {"plru", Replacement::kTreePlru}},
+                        "replacement policy"),
+      config::choice<C>(
+          "write_policy", &C::write_policy,
+          {{"write_back", WritePolicy::kWriteBack}, {"write_through", WritePolicy::kWriteThrough}},
+          "write policy"),
+      config::flag<C>("write_allocate", &C::write_allocate, "a write miss fills the line"),
+      config::number<C>("hit_latency_cycles", &C::hit_latency_cycles, "cycles", 0, 1000,
+                        "first cut: tag check + data array"),
+  };
+  return f;
+}
+
 std::string checkCacheConfig(const CacheConfig& c) {
   std::ostringstream os;
   if (!isPowerOfTwo(c.line_bytes)) {

@@ -125,4 +125,59 @@ const char* instrClassName(InstrClass c) {
   return "?";
 }
 
+const config::Fields<CpuTiming>& CpuTiming::fields() {
+  using T = CpuTiming;
+  auto cycles = [](const char* key, std::uint32_t T::*m, double min, const char* doc) {
+    return config::number<T>(key, m, "cycles", min, 1000, doc);
+  };
+  static const config::Fields<T> f = {
+      cycles("alu", &T::alu, 1, "integer ALU ops, lui, auipc"),
+      cycles("branch_taken", &T::branch_taken, 1, "taken conditional branch"),
+      cycles("branch_not_taken", &T::branch_not_taken, 1, "not-taken branch"),
+      cycles("jump", &T::jump, 1, "jal, jalr"),
+      cycles("load", &T::load, 1, "load issue (+ bus latency)"),
+      cycles("store", &T::store, 1, "store issue (+ bus latency)"),
+      cycles("mul", &T::mul, 1, "mul, mulh*"),
+      cycles("div", &T::div, 1, "div, divu, rem, remu"),
+      cycles("csr", &T::csr, 1, "csr instructions"),
+      cycles("system", &T::system, 1, "ecall, ebreak, mret, wfi, fence"),
+      cycles("trap_entry", &T::trap_entry, 0, "extra cycles on trap entry"),
+      cycles("fetch_hidden_cycles", &T::fetch_hidden_cycles, 0,
+             "fetch latency hidden by the prefetch buffer"),
+  };
+  return f;
+}
+
+const config::Fields<PmpConfig>& PmpConfig::fields() {
+  using P = PmpConfig;
+  static const config::Fields<P> f = {
+      config::number<P>("entries", &P::entries, "", 0, 16,
+                        "implemented PMP entries (decision 0308)"),
+      config::number<P>("granularity", &P::granularity, "", 0, 29,
+                        "PMP granularity G: 2^(G+2)-byte regions"),
+  };
+  return f;
+}
+
+const config::Fields<CpuConfig>& CpuConfig::fields() {
+  using C = CpuConfig;
+  static const config::Fields<C> f = config::join<C>({
+      {
+          config::number<C>("quantum_cycles", &C::quantum_cycles, "cycles", 1, 1e9,
+                            "temporal decoupling quantum"),
+          config::flag<C>("dmi", &C::dmi, "use DMI where memories grant it"),
+          config::number<C>("reset_pc", &C::reset_pc, "address", 0, 4294967295.0,
+                            "reset PC when no ELF entry is used"),
+          config::number<C>("hart_id", &C::hart_id, "", 0, 1023, "mhartid"),
+          config::choice<C>(
+              "misaligned", &C::misaligned,
+              {{"trap", MisalignedMode::kTrap}, {"split", MisalignedMode::kSplit}},
+              "misaligned loads/stores: precise trap, or aligned pieces (decision 0307)"),
+      },
+      config::nest<C>("pmp.", &C::pmp, PmpConfig::fields()),
+      config::nest<C>("timing.", &C::timing, CpuTiming::fields()),
+  });
+  return f;
+}
+
 }  // namespace gleanmer::cpu

@@ -243,4 +243,20 @@ void HostLink::resultsThread() {
   }
 }
 
+const config::Fields<HostLinkConfig>& HostLinkConfig::fields() {
+  using H = HostLinkConfig;
+  static const config::Fields<H> f = {
+      config::number<H>("link.bytes_per_second", &H::bytes_per_second, "B/s", 1e3, 1e12,
+                        "host link bandwidth host -> SoC (frame headers, depth pixels, poses, "
+                        "queries)"),
+      config::number<H>("link.out_bytes_per_second", &H::out_bytes_per_second, "B/s", 0, 1e12,
+                        "host link bandwidth SoC -> host (query results), 0 = "
+                        "io.link.bytes_per_second"),
+      config::number<H>("host.watchdog_cycles", &H::watchdog_cycles, "cycles", 0, 1e15,
+                        "the host gives up (exit 125) when held longer by a full FIFO or an "
+                        "untaken frame, 0 = never"),
+  };
+  return f;
+}
+
 }  // namespace gleanmer::io

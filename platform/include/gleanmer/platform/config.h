@@ -1,101 +1,35 @@
 #pragma once
-// The platform's one configuration: every parameter is declared once in a ParamRegistry (key
-// path, type, default, unit, allowed range or choices, description); a Config holds the
-// effective values, loaded from defaults, then JSON files, then `--set key=value` overrides.
-// Unknown keys, wrong types and out-of-range values are errors (ConfigError) whose message names
-// the key and where the value came from (file path or "--set").
-//
-// Adding a parameter is one line in platformParameters() (src/parameters.cpp); later issues add
-// accelerator parameters there (or register their own with ParamRegistry::add).
-#include <cstdint>
-#include <limits>
-#include <map>
-#include <nlohmann/json.hpp>
+// The platform's configuration: a gleanmer::config::Config over the platform's registry (every
+// key of SocConfig and WorkloadConfig, derived from their field descriptions in
+// src/parameters.cpp). The configuration types are gleanmer::config's; the names below keep the
+// platform's call sites short.
 #include <ostream>
-#include <stdexcept>
-#include <string>
-#include <vector>
+
+#include "gleanmer/config/config.h"
 
 namespace gleanmer::platform {
 
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using config::boolParam;
+using config::choiceParam;
+using config::ConfigError;
+using config::floatParam;
+using config::intParam;
+using config::ParamRegistry;
+using config::ParamSpec;
+using config::ParamType;
+using config::pow2Param;
 
-enum class ParamType { kInt, kFloat, kBool, kString };
-
-struct ParamSpec {
-  std::string key;  // dotted path, e.g. "bus.width_bytes"
-  ParamType type = ParamType::kInt;
-  nlohmann::json default_value;
-  std::string unit;  // "bytes", "cycles", "Hz", "V", "s", "" (dimensionless)
-  double min = -std::numeric_limits<double>::infinity();  // numeric range, inclusive
-  double max = std::numeric_limits<double>::infinity();
-  std::vector<std::string> choices;  // allowed strings (kString), empty = any
-  std::string description;
-  bool power_of_two = false;  // kInt: the value must be a power of two
-};
-
-// One-line declarations.
-ParamSpec intParam(std::string key, std::int64_t def, std::string unit, double min, double max,
-                   std::string description);
-ParamSpec floatParam(std::string key, double def, std::string unit, double min, double max,
-                     std::string description);
-ParamSpec pow2Param(std::string key, std::int64_t def, std::string unit, double min, double max,
-                    std::string description);  // an intParam that must be a power of two
-ParamSpec boolParam(std::string key, bool def, std::string description);
-ParamSpec choiceParam(std::string key, std::string def, std::vector<std::string> choices,
-                      std::string description);
-
-class ParamRegistry {
- public:
-  ParamRegistry() = default;
-  explicit ParamRegistry(const std::vector<ParamSpec>& specs);
-  // Throws std::logic_error on a duplicate key or a default that violates its own range.
-  void add(ParamSpec spec);
-  const ParamSpec* find(const std::string& key) const;
-  const std::map<std::string, ParamSpec>& all() const { return specs_; }
-
- private:
-  std::map<std::string, ParamSpec> specs_;  // ordered by key: deterministic printing
-};
-
-// The registry of every platform parameter (the table in src/parameters.cpp).
+// The registry of every platform parameter.
 const ParamRegistry& platformRegistry();
 
-class Config {
+// The configuration reference page (docs/configuration.md): every key with its type, default,
+// unit, range and description, generated from the field descriptions.
+void writeConfigurationReference(std::ostream& os);
+
+// A Config over platformRegistry() unless another registry is given.
+class Config : public config::Config {
  public:
-  explicit Config(const ParamRegistry& registry = platformRegistry());
-
-  // A JSON object, nested ({"bus": {"width_bytes": 8}}) or with dotted keys
-  // ({"bus.width_bytes": 8}); `source` names it in errors.
-  void loadJson(const nlohmann::json& json, const std::string& source);
-  void loadFile(const std::string& path);
-  // "key=value"; the value is parsed according to the parameter's type.
-  void set(const std::string& assignment, const std::string& source = "--set");
-  void setValue(const std::string& key, const nlohmann::json& value, const std::string& source);
-
-  std::int64_t getInt(const std::string& key) const;
-  std::uint64_t getUint(const std::string& key) const;
-  double getDouble(const std::string& key) const;
-  bool getBool(const std::string& key) const;
-  std::string getString(const std::string& key) const;
-  const std::string& sourceOf(const std::string& key) const;
-
-  // Effective configuration, one parameter per line: key = value unit  [range] (source).
-  void print(std::ostream& os) const;
-  // Nested JSON of the effective values (loadable again by loadJson).
-  nlohmann::json toJson() const;
-  const ParamRegistry& registry() const { return registry_; }
-
- private:
-  const nlohmann::json& value(const std::string& key, ParamType expected) const;
-  void flatten(const nlohmann::json& json, const std::string& prefix, const std::string& source);
-
-  const ParamRegistry& registry_;
-  std::map<std::string, nlohmann::json> values_;
-  std::map<std::string, std::string> sources_;
+  explicit Config(const ParamRegistry& registry = platformRegistry()) : config::Config(registry) {}
 };
 
 }  // namespace gleanmer::platform

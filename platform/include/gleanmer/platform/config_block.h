@@ -5,6 +5,7 @@
 // "Frame-loop firmware").
 #include <cstdint>
 
+#include "gleanmer/accel/frame_config.h"
 #include "gleanmer/accel_regs.h"
 #include "gleanmer/scenarios/frame_source.h"
 
@@ -18,6 +19,9 @@ gleanmer_config_block configBlockFor(const scenarios::FrameSource& source, float
                                      std::uint32_t report_every,
                                      std::uint32_t query_coordinates = 0,
                                      std::uint32_t query_batch = 0);
+// The chip options the firmware programs as thresholds: K (accel.fgbg.rays) into FGBG_RAYS,
+// in place of the source's.
+void applyChipOptions(gleanmer_config_block& block, const accel::AcceleratorOptions& options);
 // The thresholds array of a config block for GMMap parameters `p` (GLEANMER_THR_* order).
 void fillThresholds(const gmmap::GmmapParams& p, std::uint32_t* thresholds);
 

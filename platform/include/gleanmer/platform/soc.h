@@ -37,12 +37,16 @@
 #include "gleanmer/io/pose_mailbox.h"
 #include "gleanmer/io/query_streams.h"
 #include "gleanmer/io/sim_control.h"
+#include "gleanmer/config/fields.h"
 #include "gleanmer/platform/config.h"
 #include "gleanmer/platform/interrupt_controller.h"
+#include "gleanmer/power/architecture.h"
 
 namespace gleanmer::platform {
 
-// The typed view of a Config that the SoC is built from.
+// The typed configuration the SoC is built from. Its fields (and those of the model structs it
+// nests) are described once in SocConfig::fields(); the platform registry, fromConfig() and the
+// reference page docs/configuration.md are derived from those descriptions.
 struct SocConfig {
   double construction_hz = 125e6;
   double construction_vdd = 0.85;
@@ -63,8 +67,16 @@ struct SocConfig {
   std::size_t query_in_fifo_batches = 4;
   std::size_t query_out_fifo_batches = 4;
   accel::AcceleratorConfig accel;
+  power::ArchitectureAssumptions power_arch;  // power.arch.*: the energy/area model's guesses
 
-  static SocConfig fromConfig(const Config& config);
+  // Every SoC key: clocks.*, cpu.*, sim.*, bus.*, memories.*, devices.*, io.*, accel.*,
+  // power.arch.*.
+  static const config::Fields<SocConfig>& fields();
+  // The typed configuration of `config`'s effective values, with the derived fields filled in
+  // (the accelerator's clocks and register latency, the SS interleave, the global buffer the
+  // map may use) and checked across fields: a ConfigError naming the keys, their values and
+  // where they came from, before anything is simulated.
+  static SocConfig fromConfig(const config::Config& config);
 };
 
 struct ExtraMemory {

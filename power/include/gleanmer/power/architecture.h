@@ -6,8 +6,8 @@
 //
 // Defaults are the Gleanmer chip (paper Figs. 3-8); baseline() is the starting point of the
 // paper's Fig. 7c (segments-based free bases, 4-row SS interleave, float32 Gaussians).
-// fromConfig() reads the run's effective configuration; keys that are absent keep the default,
-// present keys with a bad type or value are errors naming the key.
+// The power library reads no configuration: the platform derives an Architecture from its typed
+// configuration (platform::architectureOf), whose keys are named in brackets below.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -23,22 +23,9 @@ enum class FgbgMethod {
 };
 const char* fgbgMethodName(FgbgMethod m);
 
-struct Architecture {
-  // --- knobs that a config can set (key in brackets) ---
-  gmmap::NumberFormat number_format = gmmap::NumberFormat::kFloat19;  // [accel.number_format]
-  FgbgMethod fgbg_method = FgbgMethod::kGaussians;                    // [accel.fgbg.method]
-  int fgbg_rays = 7;           // representative rays per Gaussian     [accel.fgbg.rays]
-  int ss_interleave_rows = 1;  // 4 = exact slope (4-row interleave), 1 = approximation
-                               //   [accel.ss.slope: exact|approximate, or accel.ss.interleave_rows]
-  int query_batch = 16;        // coordinates per batch               [accel.regression.batch]
-  double cache_kb = 44;        // Gaussian cache, 0 = no cache        [accel.cache.size_kb]
-  int cache_line_bytes = 64;   //                                     [accel.cache.line_bytes]
-  int cache_ways = 4;          //                                     [accel.cache.ways]
-  double glb_kb = 512;         // global buffer                       [memories.glb.size_bytes]
-  double cpu_sram_kb = 32;     // CPU instruction/data SRAM           [memories.sram.size_bytes]
-  int bus_width_bytes = 8;     // AXI data width                      [bus.width_bytes]
-
-  // --- microarchitecture assumptions (documented in docs/power.md; config keys power.arch.*) ---
+// The microarchitecture assumptions of the energy and area model (documented in docs/power.md;
+// config keys power.arch.*, registered by the platform).
+struct ArchitectureAssumptions {
   int glb_banks = 16;            // 512 KB as 16 x 32 KB banks   [power.arch.glb_banks]
   double bus_route_mm = 1.0;     // average AXI route length     [power.arch.bus_route_mm]
   int image_width = 640;         // depth FIFO holds one row     [power.arch.image_width]
@@ -47,16 +34,29 @@ struct Architecture {
   int fusion_local_gaussians = 256;  // local Gaussian buffer [power.arch.fusion_local_gaussians]
   int fusion_local_nodes = 64;       // local R-tree node buffer     [power.arch.fusion_local_nodes]
   int io_fifo_entries = 16;          // query/result FIFO depth      [power.arch.io_fifo_entries]
+};
+
+struct Architecture : ArchitectureAssumptions {
+  // --- the chip's knobs (the configuration key each follows in brackets) ---
+  gmmap::NumberFormat number_format = gmmap::NumberFormat::kFloat19;  // [accel.number_format]
+  FgbgMethod fgbg_method = FgbgMethod::kGaussians;                    // [accel.fgbg.method]
+  int fgbg_rays = 7;           // representative rays per Gaussian     [accel.fgbg.rays]
+  int ss_interleave_rows = 1;  // 1 = approximate slope, else exact with this many rows
+                               //   [accel.ss.slope, accel.ss.exact_interleave_rows]
+  int query_batch = 16;        // coordinates per batch               [accel.regression.batch]
+  double cache_kb = 44;        // Gaussian cache, 0 = no cache        [accel.cache.size_kb]
+  int cache_line_bytes = 64;   //                                     [accel.cache.line_bytes]
+  int cache_ways = 4;          // resolved: all lines when fully assoc. [accel.cache.ways]
+  double glb_kb = 512;         // global buffer                       [memories.glb.size_bytes]
+  double cpu_sram_kb = 32;     // CPU instruction/data SRAM           [memories.sram.size_bytes]
+  int bus_width_bytes = 8;     // AXI data width                      [bus.width_bytes]
 
   static Architecture gleanmer();  // the chip (= default-constructed)
   static Architecture baseline();  // Fig. 7c baseline: segments, 4 rows, float32
 
-  // Reads the knobs from a configuration: nested ({"accel": {"cache": {"size_kb": 22}}}) or
-  // flat ({"accel.cache.size_kb": 22}); numbers may also be given as strings ("22"), as
-  // `--set` produces. Throws std::invalid_argument naming the key on a bad value.
-  static Architecture fromConfig(const nlohmann::json& config);
-
-  // The knobs as a flat JSON object (config keys), for reports.
+  // The knobs as a flat JSON object of configuration keys, for reports and the area table's
+  // conditions: accel.ss.slope (and accel.ss.exact_interleave_rows when exact), no other
+  // derived names.
   nlohmann::ordered_json toJson() const;
 
   // --- derived sizes (bytes), shared by the energy tables and the area model ---

@@ -62,6 +62,17 @@ struct AcceleratorConfig {
   GaussianManagementConfig gm;
   std::size_t gm_job_fifo_entries = 2;  // requests queued at the Gaussian management engine
   RegressionEngineConfig regression;
+  // Rows the SS unit interleaves when options.slope is exact (ss.cost.interleave_rows is this
+  // with the exact slope and 1 with the approximation: resolveInterleave()).
+  std::uint32_t ss_exact_interleave_rows = 4;
+
+  void resolveInterleave() {
+    ss.cost.interleave_rows =
+        options.slope == gmmap::SlopeMode::kExact ? ss_exact_interleave_rows : 1u;
+  }
+  // The accel.* keys (relative: "cache.ways", "ss.slope", ...): the chip's options, the engines'
+  // cost models, FIFO sizes and the Gaussian cache.
+  static const config::Fields<AcceleratorConfig>& fields();
 };
 
 // One frame (or query phase, or flush) as the accelerator saw it (accelerator clock cycles).

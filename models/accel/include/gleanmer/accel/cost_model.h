@@ -6,12 +6,14 @@
 // the hardware needed. Memory access cycles are not in here: they come from the Gaussian cache's
 // cycle accumulator (the cache model returns each access's latency).
 //
-// Every parameter is a config key (platform/src/parameters.cpp, accel.*) with its default, unit
-// and provenance: "DESIGN" (DESIGN.md section 4 table), "paper" (gleanmer-paper.md) or "first
-// cut" (a plausible datapath figure, to validate against RTL or the paper's budgets).
+// Every parameter is a config key (each struct's fields(), nested as accel.* by
+// AcceleratorConfig::fields()) with its default, unit and provenance: "DESIGN" (section 4 table of
+// the design), "paper" (gleanmer-paper.md) or "first cut" (a plausible datapath figure, to
+// validate against RTL or the paper's budgets).
 // docs/accelerator.md explains each formula.
 #include <cstdint>
 
+#include "gleanmer/config/fields.h"
 #include "gleanmer/gmmap/counters.h"
 
 namespace gleanmer::accel {
@@ -25,6 +27,10 @@ struct SsCostParams {
   std::uint32_t interleave_rows = 1;     // 4 for the exact slope (DESIGN), 1 for the approximation
   std::uint64_t row_overhead_cycles = 4; // first cut: pipeline fill/drain per row (the 4-stage slope)
   std::uint64_t segment_out_cycles = 1;  // first cut: one segment written to the SF buffer per cycle
+
+  // pixels_per_cycle, row_overhead_cycles, segment_out_cycles (interleave_rows follows
+  // accel.ss.slope and accel.ss.exact_interleave_rows).
+  static const config::Fields<SsCostParams>& fields();
 };
 // Cycles to segment `rows` rows of `pixels_per_row` pixels that emitted `segments` segments in
 // total, processed as one interleave group (rows <= interleave_rows).
@@ -43,6 +49,8 @@ struct SfCostParams {
   std::uint64_t cluster_cycles = 1;       // first cut: new / completed cluster bookkeeping
   std::uint64_t gaussian_cycles = 12;     // first cut: mean/covariance from the sums + Cholesky
   std::uint64_t cholesky_retry_cycles = 8;  // first cut: one regularised retry
+
+  static const config::Fields<SfCostParams>& fields();
 };
 std::uint64_t sfRowCycles(const SfCostParams& p, const gmmap::SegmentFusionCounters& sf,
                           const gmmap::GaussianCounters& created);
@@ -52,6 +60,8 @@ std::uint64_t sfRowCycles(const SfCostParams& p, const gmmap::SegmentFusionCount
 struct FgbgCostParams {
   std::uint64_t basis_cycles = 2;  // first cut: basis record written (both methods)
   std::uint64_t ray_cycles = 1;    // first cut: one representative ray per cycle (pipelined)
+
+  static const config::Fields<FgbgCostParams>& fields();
 };
 std::uint64_t fgbgCycles(const FgbgCostParams& p, Count bases, Count rays_sampled);
 
@@ -69,6 +79,8 @@ struct FusionCostParams {
   std::uint64_t transform_cycles = 6;           // first cut: R S R^T + t, pipelined
   std::uint64_t moment_match_cycles = 4;        // first cut: fused moments of two Gaussians
   std::uint64_t gaussian_cycles = 4;            // first cut: free Gaussian from slab moments
+
+  static const config::Fields<FusionCostParams>& fields();
 };
 // The math of the free-space stage (slab moments, merging tests, free Gaussians).
 std::uint64_t freeSpaceCycles(const FusionCostParams& p, const gmmap::FreeSpaceCounters& fs,
@@ -86,6 +98,8 @@ struct RtreeCostParams {
   std::uint64_t volume_eval_cycles = 1;  // first cut: PickBranch/PickSeeds sphere volume
   std::uint64_t node_write_cycles = 1;   // first cut: node record assembly
   std::uint64_t result_cycles = 1;       // first cut: one search result handed on per cycle
+
+  static const config::Fields<RtreeCostParams>& fields();
 };
 std::uint64_t rtreeCycles(const RtreeCostParams& p, const gmmap::RTreeCounters& t);
 
@@ -98,6 +112,8 @@ struct RegressionCostParams {
   std::uint64_t fetch_cycles = 1;           // first cut: Gaussian record into the unit
   std::uint64_t pair_cycles = 1;            // DESIGN: per (Gaussian, coordinate) pair, II = 1
   std::uint64_t pipeline_latency_cycles = 20;  // first cut: solve + exp + accumulate depth
+
+  static const config::Fields<RegressionCostParams>& fields();
 };
 std::uint64_t regressionCycles(const RegressionCostParams& p, const gmmap::QueryCounters& q);
 

@@ -41,6 +41,9 @@ struct AcceleratorOptions {
   gmmap::NumberFormat number_format = gmmap::NumberFormat::kFloat19;
   gmmap::FreeBasesMethod free_bases = gmmap::FreeBasesMethod::kOccupiedGaussians;
   gmmap::SlopeMode slope = gmmap::SlopeMode::kApproximate;
+  // K representative rays per occupied Gaussian (gaussians method). The engines read K from the
+  // FGBG_RAYS threshold register; the host writes this value into the frame-loop config block.
+  int free_bases_rays = 7;
 };
 
 // The golden model's parameters of a frame: thresholds and extra parameters from the register

@@ -53,6 +53,7 @@
 #include "gleanmer/bus/burst.h"
 #include "gleanmer/bus/bus_timing.h"
 #include "gleanmer/bus/clock.h"
+#include "gleanmer/config/fields.h"
 
 namespace gleanmer::bus {
 
@@ -65,6 +66,8 @@ struct RouterConfig {
   std::uint32_t address_phase_cycles = 1;  // AR/AW handshake per AXI burst
   ArbitrationPolicy arbitration = ArbitrationPolicy::kRoundRobin;
   BusTopology topology = BusTopology::kShared;
+
+  static const config::Fields<RouterConfig>& fields();  // width_bytes, ..., topology
 };
 
 struct MasterConfig {

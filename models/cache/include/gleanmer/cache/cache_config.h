@@ -2,13 +2,16 @@
 // Configuration of the Gaussian cache (docs/cache.md "Geometry and policies").
 //
 // The default is the chip's 44 KB cache as 11 ways x 64 sets x 64-byte lines (one 4 KB SRAM bank
-// per way, power-of-two sets: decision 0600). Every field is a knob of the VP's config; the
-// platform maps its JSON keys onto this struct and calls validateCacheConfig() once.
+// per way, power-of-two sets: decision 0600). Every field is a knob of the VP's config, described
+// once in CacheConfig::fields() (key, unit, range, doc); the platform nests it as accel.cache.*
+// and calls checkCacheConfig() when the configuration is loaded.
 
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "gleanmer/config/fields.h"
 
 namespace gleanmer::cache {
 
@@ -51,6 +54,10 @@ struct CacheConfig {
   WritePolicy write_policy = WritePolicy::kWriteBack;
   bool write_allocate = true;            // a write miss fills the line (else: writes around it)
   std::uint32_t hit_latency_cycles = 1;  // tag check + data array, charged to every cached access
+
+  // size_kb (capacity in KB), line_bytes, ways (0 = fully associative), replacement,
+  // write_policy, write_allocate, hit_latency_cycles.
+  static const config::Fields<CacheConfig>& fields();
 };
 
 // The resolved geometry of a valid configuration.

@@ -16,6 +16,8 @@
 #include <cstdint>
 #include <string>
 
+#include "gleanmer/config/fields.h"
+
 namespace gleanmer::cpu {
 
 struct CpuTiming {
@@ -35,6 +37,8 @@ struct CpuTiming {
   // Throws std::invalid_argument naming the field if a value is out of range (instruction
   // classes must cost 1..1000 cycles, so that every instruction advances time).
   void validate() const;
+
+  static const config::Fields<CpuTiming>& fields();  // one key per member, in cycles
 };
 
 // What a load or store whose address is not a multiple of its size does
@@ -54,6 +58,8 @@ MisalignedMode parseMisalignedMode(const std::string& text,
 struct PmpConfig {
   std::uint32_t entries = 16;     // 0..16
   std::uint32_t granularity = 0;  // G: regions are multiples of 2^(G+2) bytes (0..29)
+
+  static const config::Fields<PmpConfig>& fields();  // entries, granularity
 };
 
 struct CpuConfig {
@@ -68,6 +74,10 @@ struct CpuConfig {
   double max_seconds = 0.0;      // host wall-clock limit, 0 = unlimited (kMaxSeconds)
 
   void validate() const;  // throws std::invalid_argument naming the field
+
+  // quantum_cycles, dmi, reset_pc, hart_id, misaligned, pmp.*, timing.* (the run limits
+  // max_cycles and max_seconds are the platform's sim.* keys).
+  static const config::Fields<CpuConfig>& fields();
 };
 
 enum class StopReason {

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "gleanmer/bus/clock.h"
+#include "gleanmer/config/fields.h"
 #include "gleanmer/io/depth_input.h"
 #include "gleanmer/io/link_timing.h"
 #include "gleanmer/io/pose_mailbox.h"
@@ -51,6 +52,10 @@ struct HostLinkConfig {
   double out_bytes_per_second = 0;           // SoC -> host (results); 0 = bytes_per_second
   std::uint64_t watchdog_cycles = 10000000;  // 0 = wait forever
   HostFault fault;
+
+  // link.bytes_per_second, link.out_bytes_per_second, host.watchdog_cycles (the fault is a
+  // run option, not a configuration key).
+  static const config::Fields<HostLinkConfig>& fields();
 };
 
 struct HostFrameRecord {

@@ -1,11 +1,11 @@
-#include "gleanmer/platform/config.h"
+#include "gleanmer/config/config.h"
 
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 
-namespace gleanmer::platform {
+namespace gleanmer::config {
 
 using nlohmann::json;
 
@@ -34,6 +34,61 @@ std::string formatNumber(double v) {
 
 std::string describe(const json& v) {
   return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+std::string valueText(const json& v) {
+  return v.is_number_float() ? formatNumber(v.get<double>()) : describe(v);
+}
+
+// Empty if `v` (of the spec's JSON type) satisfies the spec, else why not.
+std::string violation(const ParamSpec& spec, const json& v) {
+  switch (spec.type) {
+    case ParamType::kInt: {
+      if (!v.is_number_integer()) return "expected an integer";
+      const double d = v.get<double>();
+      if (d < spec.min || d > spec.max) {
+        return "out of range [" + formatNumber(spec.min) + ", " + formatNumber(spec.max) + "]";
+      }
+      if (spec.power_of_two) {
+        const auto u = static_cast<std::uint64_t>(d);
+        if (u == 0 || (u & (u - 1)) != 0) return "expected a power of two";
+      }
+      return "";
+    }
+    case ParamType::kFloat: {
+      if (!v.is_number()) return "expected a number";
+      const double d = v.get<double>();
+      if (!std::isfinite(d) || d < spec.min || d > spec.max) {
+        return "out of range [" + formatNumber(spec.min) + ", " + formatNumber(spec.max) + "]";
+      }
+      return "";
+    }
+    case ParamType::kBool:
+      return v.is_boolean() ? "" : "expected true or false";
+    case ParamType::kString: {
+      if (!v.is_string()) return "expected a string";
+      if (spec.choices.empty()) return "";
+      std::string list;
+      for (const std::string& c : spec.choices) {
+        if (c == v.get<std::string>()) return "";
+        list += (list.empty() ? "" : ", ") + c;
+      }
+      return "expected one of " + list;
+    }
+  }
+  return "unknown type";
+}
+
+std::string rangeText(const ParamSpec& spec, const char* separator) {
+  std::string range;
+  if (spec.type == ParamType::kInt || spec.type == ParamType::kFloat) {
+    range = "[" + formatNumber(spec.min) + ", " + formatNumber(spec.max) + "]";
+  } else if (!spec.choices.empty()) {
+    for (const std::string& c : spec.choices)
+      range += (range.empty() ? "{" : separator) + c;
+    range += "}";
+  }
+  return range;
 }
 
 }  // namespace
@@ -92,8 +147,18 @@ void ParamRegistry::add(ParamSpec spec) {
       throw std::logic_error("parameter '" + spec.key + "' clashes with '" + key + "'");
     }
   }
+  const std::string why = violation(spec, spec.default_value);
+  if (!why.empty()) {
+    throw std::logic_error("parameter '" + spec.key + "': default " + describe(spec.default_value) +
+                           ": " + why);
+  }
   const std::string key = spec.key;
   specs_.emplace(key, std::move(spec));
+}
+
+void ParamRegistry::add(const std::vector<ParamSpec>& specs) {
+  for (const ParamSpec& s : specs)
+    add(s);
 }
 
 const ParamSpec* ParamRegistry::find(const std::string& key) const {
@@ -275,6 +340,12 @@ bool Config::getBool(const std::string& key) const {
 std::string Config::getString(const std::string& key) const {
   return value(key, ParamType::kString).get<std::string>();
 }
+const json& Config::valueOf(const std::string& key) const {
+  if (registry_.find(key) == nullptr) {
+    throw std::logic_error("no parameter '" + key + "' in the registry");
+  }
+  return values_.at(key);
+}
 const std::string& Config::sourceOf(const std::string& key) const {
   return sources_.at(key);
 }
@@ -284,21 +355,31 @@ void Config::print(std::ostream& os) const {
   for (const auto& [key, spec] : registry_.all())
     width = std::max(width, key.size());
   for (const auto& [key, spec] : registry_.all()) {
-    const json& v = values_.at(key);
-    std::string value_text = v.is_number_float() ? formatNumber(v.get<double>()) : describe(v);
-    std::string range;
-    if (spec.type == ParamType::kInt || spec.type == ParamType::kFloat) {
-      range = "[" + formatNumber(spec.min) + ", " + formatNumber(spec.max) + "]";
-    } else if (!spec.choices.empty()) {
-      for (const std::string& c : spec.choices)
-        range += (range.empty() ? "{" : "|") + c;
-      range += "}";
-    }
+    const std::string value_text = valueText(values_.at(key));
+    const std::string range = rangeText(spec, "|");
     os << std::left << std::setw(static_cast<int>(width)) << key << " = " << std::setw(14)
        << value_text << ' ' << std::setw(12) << spec.unit << ' ' << std::setw(20) << range << ' '
        << spec.description;
     if (sources_.at(key) != "default") os << " (from " << sources_.at(key) << ")";
     os << '\n';
+  }
+}
+
+void Config::printMarkdown(std::ostream& os) const {
+  auto cell = [](std::string text) {
+    std::string out;
+    for (const char ch : text)
+      out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    return out;
+  };
+  os << "| key | type | default | unit | range | description |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const auto& [key, spec] : registry_.all()) {
+    std::string type = typeName(spec.type);
+    if (spec.power_of_two) type += ", power of two";
+    os << "| `" << key << "` | " << type << " | `" << cell(valueText(spec.default_value)) << "` | "
+       << cell(spec.unit) << " | " << cell(rangeText(spec, ", ")) << " | " << cell(spec.description)
+       << " |\n";
   }
 }
 
@@ -316,4 +397,4 @@ json Config::toJson() const {
   return out;
 }
 
-}  // namespace gleanmer::platform
+}  // namespace gleanmer::config

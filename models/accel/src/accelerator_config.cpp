@@ -1,0 +1,76 @@
+// The accel.* configuration keys, declared once on the config structs of the accelerator.
+#include "gleanmer/accel/accelerator.h"
+
+namespace gleanmer::accel {
+
+const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
+  using A = AcceleratorConfig;
+  using config::choice;
+  using config::nest;
+  using config::number;
+  constexpr double kMaxCycles = 1e15;
+  auto fifo = [](const char* key, std::size_t A::*member, const char* unit, const char* doc) {
+    return number<A>(key, member, unit, 1, 4096, doc);
+  };
+  static const config::Fields<A> f = config::join<A>({
+      {
+          number<A>("decoder.pixels_per_cycle",
+                    [](A& a) -> auto& { return a.decoder.pixels_per_cycle; }, "pixels/cycle", 1,
+                    64, "depth decoder throughput"),
+          fifo("decoder.out_fifo_rows", &A::decoder_out_fifo_rows, "rows",
+               "depth decoder -> SS FIFO capacity"),
+          number<A>("decoder.input_timeout_cycles",
+                    [](A& a) -> auto& { return a.decoder.input_timeout_cycles; }, "cycles", 0,
+                    kMaxCycles,
+                    "INPUT_TIMEOUT error when no depth row arrives for this long, 0 = never"),
+          // The chip's options (defaults: the Gleanmer chip; the baseline GMMap accelerator is
+          // float32 + segments + exact).
+          choice<A>("number_format", [](A& a) -> auto& { return a.options.number_format; },
+                    {{"float32", gmmap::NumberFormat::kFloat32},
+                     {"float19", gmmap::NumberFormat::kFloat19}},
+                    "Gaussian record format (paper: 19-bit fields, covariance float32)"),
+          choice<A>("fgbg.method", [](A& a) -> auto& { return a.options.free_bases; },
+                    {{"segments", gmmap::FreeBasesMethod::kPixelRays},
+                     {"gaussians", gmmap::FreeBasesMethod::kOccupiedGaussians}},
+                    "free bases from per-pixel rays of segments (baseline) or from K rays sampled "
+                    "from occupied Gaussians (paper, Gleanmer)"),
+          number<A>("fgbg.rays", [](A& a) -> auto& { return a.options.free_bases_rays; }, "rays",
+                    1, 7,
+                    "K of the gaussians method: rays sampled per occupied Gaussian, 1, 6 or 7 "
+                    "(paper: 7); the frames' FGBG_RAYS threshold, overriding the source's"),
+          choice<A>("ss.slope", [](A& a) -> auto& { return a.options.slope; },
+                    {{"exact", gmmap::SlopeMode::kExact},
+                     {"approximate", gmmap::SlopeMode::kApproximate}},
+                    "SS stage-2 slope: exact (4-row interleave) or from 4 pixels earlier (paper)"),
+          number<A>("ss.exact_interleave_rows", &A::ss_exact_interleave_rows, "rows", 1, 64,
+                    "DESIGN: rows interleaved to hide the exact slope's 4-cycle feedback"),
+          fifo("ss.out_fifo_rows", &A::ss_out_fifo_rows, "rows",
+               "SS -> SF line-segment buffer (rows of segments; first cut)"),
+          fifo("sf.out_fifo_entries", &A::sf_out_fifo_entries, "rows",
+               "SF -> FGBG FIFO (rows of completed clusters; first cut)"),
+          fifo("fgbg.out_fifo_entries", &A::fgbg_out_fifo_entries, "batches",
+               "FGBG -> fusion FIFO (first cut)"),
+          number<A>("fusion.basis_cycles", [](A& a) -> auto& { return a.fusion.basis_cycles; },
+                    "cycles", 0, 1e6, "first cut: a basis into its slab bucket"),
+          number<A>("gm.job_fifo_entries", &A::gm_job_fifo_entries, "jobs", 1, 64,
+                    "requests queued at the Gaussian management engine"),
+          number<A>("regression.batch", [](A& a) -> auto& { return a.regression.batch; },
+                    "coordinates", 1, 64,
+                    "paper: coordinates per batch sharing one R-tree search (reset value)"),
+          number<A>("regression.pipeline_batches",
+                    [](A& a) -> auto& { return a.regression.pipeline_batches; }, "batches", 1, 64,
+                    "first cut: answered batches between R-tree engine and evaluation"),
+      },
+      nest<A>("ss.", [](A& a) -> auto& { return a.ss.cost; }, SsCostParams::fields()),
+      nest<A>("sf.", [](A& a) -> auto& { return a.sf.cost; }, SfCostParams::fields()),
+      nest<A>("fgbg.", [](A& a) -> auto& { return a.fgbg.cost; }, FgbgCostParams::fields()),
+      nest<A>("fusion.", [](A& a) -> auto& { return a.fusion.cost; }, FusionCostParams::fields()),
+      nest<A>("rtree.", [](A& a) -> auto& { return a.gm.rtree; }, RtreeCostParams::fields()),
+      nest<A>("cache.", [](A& a) -> auto& { return a.gm.cache; }, cache::CacheConfig::fields()),
+      nest<A>("regression.", [](A& a) -> auto& { return a.regression.cost; },
+              RegressionCostParams::fields()),
+  });
+  return f;
+}
+
+}  // namespace gleanmer::accel

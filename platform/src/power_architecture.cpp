@@ -1,0 +1,54 @@
+#include "gleanmer/platform/power_architecture.h"
+
+#include <fstream>
+
+#include "gleanmer/cache/cache_config.h"
+
+namespace gleanmer::platform {
+
+power::Architecture architectureOf(const SocConfig& s) {
+  power::Architecture a;
+  static_cast<power::ArchitectureAssumptions&>(a) = s.power_arch;
+  const accel::AcceleratorConfig& ac = s.accel;
+  a.number_format = ac.options.number_format;
+  a.fgbg_method = ac.options.free_bases == gmmap::FreeBasesMethod::kPixelRays
+                      ? power::FgbgMethod::kSegments
+                      : power::FgbgMethod::kGaussians;
+  a.fgbg_rays = ac.options.free_bases_rays;
+  a.ss_interleave_rows = static_cast<int>(ac.ss.cost.interleave_rows);
+  a.query_batch = static_cast<int>(ac.regression.batch);
+  const cache::CacheConfig& c = ac.gm.cache;
+  a.cache_kb = c.capacity_bytes / 1024.0;
+  a.cache_line_bytes = static_cast<int>(c.line_bytes);
+  if (c.capacity_bytes == 0) {
+    a.cache_ways = c.ways == cache::kFullyAssociative ? 1 : static_cast<int>(c.ways);
+  } else {
+    a.cache_ways = static_cast<int>(cache::cacheGeometry(c).ways);
+  }
+  a.glb_kb = static_cast<double>(s.glb.size_bytes) / 1024.0;
+  a.cpu_sram_kb = static_cast<double>(s.sram.size_bytes) / 1024.0;
+  a.bus_width_bytes = static_cast<int>(s.bus.width_bytes);
+  return a;
+}
+
+power::Architecture architectureOfConfig(const std::string& config_file,
+                                         const std::vector<std::string>& sets) {
+  Config config;
+  if (!config_file.empty()) {
+    std::ifstream in(config_file);
+    if (!in) throw ConfigError(config_file + ": cannot open configuration file");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw ConfigError(config_file + ": invalid JSON: " + e.what());
+    }
+    if (j.is_object() && j.contains("report_format") && j.contains("config")) j = j.at("config");
+    config.loadJson(j, config_file);
+  }
+  for (const std::string& s : sets)
+    config.set(s);
+  return architectureOf(SocConfig::fromConfig(config));
+}
+
+}  // namespace gleanmer::platform
