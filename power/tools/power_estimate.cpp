@@ -8,8 +8,10 @@
 //   gleanmer-power-estimate [--scenario room|city|forest|FILE] [--frames N] [--set key=value]...
 //                           [--queries N] [--json FILE]
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <systemc>
 
 #include "gleanmer/gmmap/host.h"
 #include "gleanmer/gmmap/query_workload.h"
@@ -53,7 +55,7 @@ void printPhase(const char* title, const EnergyBreakdown& b, double per, const c
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int sc_main(int argc, char** argv) {
   CLI::App app{"Energy of the golden model's work under the power tables (no timing model)"};
   scenarios::SourceOptions source;
   scenarios::addSourceOptions(app, source);
@@ -175,4 +177,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 0;
+}
+
+// The configuration is read with the platform's types, which link SystemC, whose library calls
+// sc_main: main is SystemC's elaboration, without its banner.
+int main(int argc, char* argv[]) {
+  setenv("SC_COPYRIGHT_MESSAGE", "DISABLE", /*overwrite=*/0);
+  return sc_core::sc_elab_and_sim(argc, argv);
 }

@@ -9,11 +9,13 @@
 // activity.h) against the calibration file's target (the paper's Room figure) and, with --write,
 // stores it in the calibration file with its provenance. Only `room` may be fitted.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <systemc>
 
 #include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/power/area_model.h"
@@ -23,7 +25,7 @@
 
 using namespace gleanmer::power;
 
-int main(int argc, char** argv) {
+int sc_main(int argc, char** argv) {
   CLI::App app{"Print the resolved energy table, area breakdown and Fig. 7c steps"};
   std::string corner = "construction";
   std::vector<std::string> sets;
@@ -142,4 +144,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 0;
+}
+
+// The configuration is read with the platform's types, which link SystemC, whose library calls
+// sc_main: main is SystemC's elaboration, without its banner.
+int main(int argc, char* argv[]) {
+  setenv("SC_COPYRIGHT_MESSAGE", "DISABLE", /*overwrite=*/0);
+  return sc_core::sc_elab_and_sim(argc, argv);
 }
