@@ -17,8 +17,8 @@
 #include "gleanmer/gmmap/query_workload.h"
 #include "gleanmer/platform/config_block.h"
 #include "gleanmer/platform/exit_codes.h"
-#include "gleanmer/platform/run_options.h"
 #include "gleanmer/platform/power_architecture.h"
+#include "gleanmer/platform/run_options.h"
 #include "gleanmer/platform/run_report.h"
 #include "gleanmer/platform/soc.h"
 #include "gleanmer/platform/vcd.h"
@@ -431,10 +431,9 @@ int run(const Config& config, const RunOptions& options, RunSummary* summary_out
   if (source) {
     const float scale = source->frameCount() > 0 ? source->frame(0).depth.scale : 1.0f;
     const auto query_count = static_cast<std::uint32_t>(config.getUint("query.coordinates"));
-    gleanmer_config_block block =
-        configBlockFor(*source, scale,
-                       static_cast<std::uint32_t>(config.getUint("firmware.report_every")),
-                       query_count);
+    gleanmer_config_block block = configBlockFor(
+        *source, scale, static_cast<std::uint32_t>(config.getUint("firmware.report_every")),
+        query_count);
     applyChipOptions(block, soc_config.accel.options);
     fillConfigBlock(soc, image, elf, block);
     soc.hostLink().setFrameSource(source);

@@ -8,8 +8,8 @@
 //   gleanmer-power-estimate [--scenario room|city|forest|FILE] [--frames N] [--set key=value]...
 //                           [--queries N] [--json FILE]
 #include <CLI/CLI.hpp>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <systemc>
 
@@ -62,7 +62,8 @@ int sc_main(int argc, char** argv) {
   std::vector<std::string> sets;
   std::size_t queries = 2000;
   std::string json_out;
-  app.add_option("--set", sets, "configuration key=value, as gleanmer-vp --set (accel.fgbg.method=segments, ...)");
+  app.add_option("--set", sets,
+                 "configuration key=value, as gleanmer-vp --set (accel.fgbg.method=segments, ...)");
   app.add_option("--queries", queries, "trajectory query coordinates (0 = none)");
   app.add_option("--json", json_out, "also write the numbers as JSON to this file");
   CLI11_PARSE(app, argc, argv);

@@ -9,8 +9,8 @@
 // activity.h) against the calibration file's target (the paper's Room figure) and, with --write,
 // stores it in the calibration file with its provenance. Only `room` may be fitted.
 #include <CLI/CLI.hpp>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iostream>

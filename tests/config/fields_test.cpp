@@ -33,7 +33,7 @@ struct Outer {
     static const Fields<Outer> f = join<Outer>({
         {
             number<Outer>("clock.hz", &Outer::hz, "Hz", 1e6, 1e9, "clock"),
-            flag<Outer>("fast", [](Outer& o) -> auto& { return o.fast; }, "fast path"),
+            flag<Outer>("fast", &Outer::fast, "fast path"),
             custom<Outer>(
                 intParam("size_kb", 0, "KB", 0, 16, "size in KB"),
                 [](const Outer& o) { return nlohmann::json(o.size_bytes / 1024); },
@@ -115,8 +115,7 @@ TEST(Fields, ADefaultOutsideItsOwnRangeIsADeclarationError) {
   struct Unnamed {
     Policy p = static_cast<Policy>(7);
   };
-  const Fields<Unnamed> g = {
-      choice<Unnamed>("p", &Unnamed::p, {{"first", Policy::kFirst}}, "p")};
+  const Fields<Unnamed> g = {choice<Unnamed>("p", &Unnamed::p, {{"first", Policy::kFirst}}, "p")};
   EXPECT_THROW(r.add(specsOf(g)), std::logic_error);
 }
 

@@ -54,8 +54,8 @@ void expectKnobsAreRegisteredKeys(const std::vector<std::string>& sets) {
 
 TEST(PowerArchitecture, EveryKnobIsARegisteredKeyWithItsConfiguredValue) {
   expectKnobsAreRegisteredKeys({});
-  expectKnobsAreRegisteredKeys({"accel.fgbg.method=segments", "accel.ss.slope=exact",
-                                "accel.number_format=float32"});
+  expectKnobsAreRegisteredKeys(
+      {"accel.fgbg.method=segments", "accel.ss.slope=exact", "accel.number_format=float32"});
   expectKnobsAreRegisteredKeys({"accel.cache.size_kb=22", "accel.fgbg.rays=6",
                                 "accel.ss.slope=exact", "accel.ss.exact_interleave_rows=8",
                                 "power.arch.glb_banks=8", "power.arch.bus_route_mm=2.5",
@@ -88,8 +88,7 @@ TEST(PowerArchitecture, KnobsFollowTheConfiguration) {
 }
 
 TEST(PowerArchitecture, FullyAssociativeAndWideCachesAreAccepted) {
-  const power::AreaModel area =
-      power::AreaModel::load(power::defaultTablesDir() / "area.json");
+  const power::AreaModel area = power::AreaModel::load(power::defaultTablesDir() / "area.json");
   const power::Architecture fa = archOf({"accel.cache.ways=0"});
   EXPECT_EQ(fa.cache_ways, 44 * 1024 / 64);
   EXPECT_EQ(fa.cacheSets(), 1);
@@ -110,8 +109,8 @@ TEST(PowerArchitecture, BadCombinationsNameTheKeysAndWhereTheyCameFrom) {
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   e = errorOf({"accel.fgbg.rays=5"});
   EXPECT_NE(e.find("accel.fgbg.rays = 5 (from --set)"), std::string::npos) << e;
-  e = errorOf({"accel.cache.line_bytes=2048", "memories.glb.size_bytes=3072",
-               "accel.cache.size_kb=0"});
+  e = errorOf(
+      {"accel.cache.line_bytes=2048", "memories.glb.size_bytes=3072", "accel.cache.size_kb=0"});
   EXPECT_EQ(e, "no error");  // no cache: the line size does not constrain the global buffer
   e = errorOf({"accel.cache.line_bytes=2048", "memories.glb.size_bytes=3072",
                "accel.cache.size_kb=22", "accel.cache.ways=11"});

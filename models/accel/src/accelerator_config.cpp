@@ -5,6 +5,7 @@ namespace gleanmer::accel {
 
 const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
   using A = AcceleratorConfig;
+  using config::at;
   using config::choice;
   using config::nest;
   using config::number;
@@ -15,30 +16,30 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
   static const config::Fields<A> f = config::join<A>({
       {
           number<A>("decoder.pixels_per_cycle",
-                    [](A& a) -> auto& { return a.decoder.pixels_per_cycle; }, "pixels/cycle", 1,
-                    64, "depth decoder throughput"),
+                    at(&A::decoder, &DepthDecoderConfig::pixels_per_cycle), "pixels/cycle", 1, 64,
+                    "depth decoder throughput"),
           fifo("decoder.out_fifo_rows", &A::decoder_out_fifo_rows, "rows",
                "depth decoder -> SS FIFO capacity"),
           number<A>("decoder.input_timeout_cycles",
-                    [](A& a) -> auto& { return a.decoder.input_timeout_cycles; }, "cycles", 0,
+                    at(&A::decoder, &DepthDecoderConfig::input_timeout_cycles), "cycles", 0,
                     kMaxCycles,
                     "INPUT_TIMEOUT error when no depth row arrives for this long, 0 = never"),
           // The chip's options (defaults: the Gleanmer chip; the baseline GMMap accelerator is
           // float32 + segments + exact).
-          choice<A>("number_format", [](A& a) -> auto& { return a.options.number_format; },
+          choice<A>("number_format", at(&A::options, &AcceleratorOptions::number_format),
                     {{"float32", gmmap::NumberFormat::kFloat32},
                      {"float19", gmmap::NumberFormat::kFloat19}},
                     "Gaussian record format (paper: 19-bit fields, covariance float32)"),
-          choice<A>("fgbg.method", [](A& a) -> auto& { return a.options.free_bases; },
+          choice<A>("fgbg.method", at(&A::options, &AcceleratorOptions::free_bases),
                     {{"segments", gmmap::FreeBasesMethod::kPixelRays},
                      {"gaussians", gmmap::FreeBasesMethod::kOccupiedGaussians}},
                     "free bases from per-pixel rays of segments (baseline) or from K rays sampled "
                     "from occupied Gaussians (paper, Gleanmer)"),
-          number<A>("fgbg.rays", [](A& a) -> auto& { return a.options.free_bases_rays; }, "rays",
-                    1, 7,
+          number<A>("fgbg.rays", at(&A::options, &AcceleratorOptions::free_bases_rays), "rays", 1,
+                    7,
                     "K of the gaussians method: rays sampled per occupied Gaussian, 1, 6 or 7 "
                     "(paper: 7); the frames' FGBG_RAYS threshold, overriding the source's"),
-          choice<A>("ss.slope", [](A& a) -> auto& { return a.options.slope; },
+          choice<A>("ss.slope", at(&A::options, &AcceleratorOptions::slope),
                     {{"exact", gmmap::SlopeMode::kExact},
                      {"approximate", gmmap::SlopeMode::kApproximate}},
                     "SS stage-2 slope: exact (4-row interleave) or from 4 pixels earlier (paper)"),
@@ -50,24 +51,24 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
                "SF -> FGBG FIFO (rows of completed clusters; first cut)"),
           fifo("fgbg.out_fifo_entries", &A::fgbg_out_fifo_entries, "batches",
                "FGBG -> fusion FIFO (first cut)"),
-          number<A>("fusion.basis_cycles", [](A& a) -> auto& { return a.fusion.basis_cycles; },
+          number<A>("fusion.basis_cycles", at(&A::fusion, &FusionEngineConfig::basis_cycles),
                     "cycles", 0, 1e6, "first cut: a basis into its slab bucket"),
           number<A>("gm.job_fifo_entries", &A::gm_job_fifo_entries, "jobs", 1, 64,
                     "requests queued at the Gaussian management engine"),
-          number<A>("regression.batch", [](A& a) -> auto& { return a.regression.batch; },
+          number<A>("regression.batch", at(&A::regression, &RegressionEngineConfig::batch),
                     "coordinates", 1, 64,
                     "paper: coordinates per batch sharing one R-tree search (reset value)"),
           number<A>("regression.pipeline_batches",
-                    [](A& a) -> auto& { return a.regression.pipeline_batches; }, "batches", 1, 64,
+                    at(&A::regression, &RegressionEngineConfig::pipeline_batches), "batches", 1, 64,
                     "first cut: answered batches between R-tree engine and evaluation"),
       },
-      nest<A>("ss.", [](A& a) -> auto& { return a.ss.cost; }, SsCostParams::fields()),
-      nest<A>("sf.", [](A& a) -> auto& { return a.sf.cost; }, SfCostParams::fields()),
-      nest<A>("fgbg.", [](A& a) -> auto& { return a.fgbg.cost; }, FgbgCostParams::fields()),
-      nest<A>("fusion.", [](A& a) -> auto& { return a.fusion.cost; }, FusionCostParams::fields()),
-      nest<A>("rtree.", [](A& a) -> auto& { return a.gm.rtree; }, RtreeCostParams::fields()),
-      nest<A>("cache.", [](A& a) -> auto& { return a.gm.cache; }, cache::CacheConfig::fields()),
-      nest<A>("regression.", [](A& a) -> auto& { return a.regression.cost; },
+      nest<A>("ss.", at(&A::ss, &SsEngineConfig::cost), SsCostParams::fields()),
+      nest<A>("sf.", at(&A::sf, &SfEngineConfig::cost), SfCostParams::fields()),
+      nest<A>("fgbg.", at(&A::fgbg, &FgbgEngineConfig::cost), FgbgCostParams::fields()),
+      nest<A>("fusion.", at(&A::fusion, &FusionEngineConfig::cost), FusionCostParams::fields()),
+      nest<A>("rtree.", at(&A::gm, &GaussianManagementConfig::rtree), RtreeCostParams::fields()),
+      nest<A>("cache.", at(&A::gm, &GaussianManagementConfig::cache), cache::CacheConfig::fields()),
+      nest<A>("regression.", at(&A::regression, &RegressionEngineConfig::cost),
               RegressionCostParams::fields()),
   });
   return f;

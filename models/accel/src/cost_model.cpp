@@ -106,8 +106,7 @@ const config::Fields<SfCostParams>& SfCostParams::fields() {
       cycles("segment_read_cycles", &P::segment_read_cycles, "first cut: per segment"),
       cycles("overlap_test_cycles", &P::overlap_test_cycles,
              "first cut: per segment x incomplete cluster overlap test"),
-      cycles("merge_test_cycles", &P::merge_test_cycles,
-             "first cut: plane length + parallel test"),
+      cycles("merge_test_cycles", &P::merge_test_cycles, "first cut: plane length + parallel test"),
       cycles("onplane_test_cycles", &P::onplane_test_cycles, "first cut: on-plane test"),
       cycles("merge_cycles", &P::merge_cycles, "first cut: cluster sums update"),
       cycles("cluster_cycles", &P::cluster_cycles, "first cut: new or completed cluster"),
@@ -123,8 +122,7 @@ const config::Fields<FgbgCostParams>& FgbgCostParams::fields() {
   using P = FgbgCostParams;
   static const config::Fields<P> f = {
       cycles("basis_cycles", &P::basis_cycles, "first cut: per basis"),
-      cycles("ray_cycles", &P::ray_cycles,
-             "first cut: per representative ray (gaussians method)"),
+      cycles("ray_cycles", &P::ray_cycles, "first cut: per representative ray (gaussians method)"),
   };
   return f;
 }
@@ -144,8 +142,7 @@ const config::Fields<FusionCostParams>& FusionCostParams::fields() {
       cycles("cholesky_cycles", &P::cholesky_cycles, "first cut: 3x3 Cholesky"),
       cycles("transform_cycles", &P::transform_cycles, "first cut: camera -> world transform"),
       cycles("moment_match_cycles", &P::moment_match_cycles, "first cut: fused moments"),
-      cycles("gaussian_cycles", &P::gaussian_cycles,
-             "first cut: free Gaussian from slab moments"),
+      cycles("gaussian_cycles", &P::gaussian_cycles, "first cut: free Gaussian from slab moments"),
   };
   return f;
 }

@@ -55,8 +55,8 @@ auto& member(const Access& access, S& s) {
 }
 
 template <class S, class Access>
-using MemberType = std::remove_reference_t<decltype(member<S>(std::declval<Access>(),
-                                                              std::declval<S&>()))>;
+using MemberType =
+    std::remove_reference_t<decltype(member<S>(std::declval<Access>(), std::declval<S&>()))>;
 
 template <class T>
 T numberAs(const nlohmann::json& v) {
@@ -102,9 +102,7 @@ Field<S> flag(std::string key, Access access, std::string description) {
   f.get = [access](const S& s) {
     return nlohmann::json(static_cast<bool>(detail::member<S>(access, const_cast<S&>(s))));
   };
-  f.set = [access](S& s, const nlohmann::json& v) {
-    detail::member<S>(access, s) = v.get<bool>();
-  };
+  f.set = [access](S& s, const nlohmann::json& v) { detail::member<S>(access, s) = v.get<bool>(); };
   return f;
 }
 
@@ -130,6 +128,13 @@ Field<S> choice(std::string key, Access access, std::vector<std::pair<std::strin
       if (name == v.get<std::string>()) detail::member<S>(access, s) = value;
   };
   return f;
+}
+
+// The member `inner` of the member `outer` of S, as an accessor for number/flag/choice/nest:
+// at(&AcceleratorConfig::decoder, &DepthDecoderConfig::pixels_per_cycle).
+template <class S, class M, class T>
+auto at(M S::*outer, T M::*inner) {
+  return [outer, inner](S& s) -> T& { return (s.*outer).*inner; };
 }
 
 // A field whose key does not map 1:1 onto one member (a unit conversion, an encoded value).
