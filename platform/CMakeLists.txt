@@ -3,7 +3,7 @@
 # line is apps/gleanmer-vp.
 gleanmer_library(platform
   SOURCES
-    src/config.cpp
+    src/power_architecture.cpp
     src/parameters.cpp
     src/interrupt_controller.cpp
     src/soc.cpp
@@ -12,7 +12,7 @@ gleanmer_library(platform
     src/config_block.cpp
     src/run.cpp
     src/run_report.cpp
-  PUBLIC gleanmer::core gleanmer::bus gleanmer::io gleanmer::accel gleanmer::cpu
+  PUBLIC gleanmer::config gleanmer::core gleanmer::bus gleanmer::io gleanmer::accel gleanmer::cpu
     gleanmer::memory_map gleanmer::scenarios gleanmer::power gleanmer::report
     nlohmann_json::nlohmann_json
   PRIVATE spdlog::spdlog)

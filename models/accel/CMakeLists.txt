@@ -8,9 +8,10 @@
 #   gleanmer::accel: the SystemC engines and the register block.
 gleanmer_library(accel_core
   SOURCES src/engine_residency.cpp src/cost_model.cpp
-  PUBLIC gleanmer::gmmap)
+  PUBLIC gleanmer::gmmap gleanmer::config)
 gleanmer_library(accel
   SOURCES
+    src/accelerator_config.cpp
     src/register_block.cpp
     src/engine.cpp
     src/depth_decoder_engine.cpp

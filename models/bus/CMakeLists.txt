@@ -6,4 +6,4 @@
 #   gleanmer::bus: AxiRouter (LT AXI-4 interconnect), Sram, GlobalBuffer.
 gleanmer_library(bus_core SOURCES src/burst.cpp src/bus_timing.cpp src/dmi_booking_ledger.cpp)
 gleanmer_library(bus SOURCES src/axi_router.cpp src/sram.cpp src/global_buffer.cpp
-  PUBLIC gleanmer::systemc gleanmer::core gleanmer::bus_core)
+  PUBLIC gleanmer::systemc gleanmer::core gleanmer::bus_core gleanmer::config)

@@ -3,4 +3,4 @@
 # (a gmmap ByteStorage policy) and the golden templates instantiated for it.
 gleanmer_library(cache
   SOURCES src/cache_config.cpp src/backing_memory.cpp src/gaussian_cache.cpp src/cached_map.cpp
-  PUBLIC gleanmer::gmmap)
+  PUBLIC gleanmer::gmmap gleanmer::config)

@@ -14,7 +14,8 @@ gleanmer_library(cpu_core
     src/hart_decode_cache.cpp
     src/hart_execute.cpp
     src/hart_memory.cpp
-    src/hart_pmp.cpp)
+    src/hart_pmp.cpp
+  PUBLIC gleanmer::config)
 gleanmer_library(cpu
   SOURCES src/clint.cpp src/cpu_core.cpp
   PUBLIC gleanmer::cpu_core gleanmer::core gleanmer::bus gleanmer::memory_map gleanmer::systemc

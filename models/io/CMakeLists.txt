@@ -14,4 +14,4 @@ gleanmer_library(io
     src/pose_mailbox.cpp
     src/query_streams.cpp
     src/host_link.cpp
-  PUBLIC gleanmer::io_core gleanmer::core gleanmer::memory_map)
+  PUBLIC gleanmer::io_core gleanmer::core gleanmer::config gleanmer::memory_map)

@@ -17,11 +17,11 @@
 #include "gleanmer/gmmap/query_workload.h"
 #include "gleanmer/platform/config_block.h"
 #include "gleanmer/platform/exit_codes.h"
+#include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/platform/run_options.h"
 #include "gleanmer/platform/run_report.h"
 #include "gleanmer/platform/soc.h"
 #include "gleanmer/platform/vcd.h"
-#include "gleanmer/power/architecture.h"
 #include "gleanmer/power/gmmap_activity.h"
 #include "gleanmer/report/progress_bar.h"
 #include "gleanmer/scenarios/explored_waypoints.h"
@@ -321,7 +321,7 @@ void fillAccelSummary(AccelSummary& x, Soc& soc) {
 // The power vocabulary's activity of each phase (construction, query) from the engines' counters.
 PhaseActivities phaseActivities(Soc& soc, const Config& config) {
   accel::Accelerator& acc = soc.accelerator();
-  const power::Architecture arch = power::Architecture::fromConfig(config.toJson());
+  const power::Architecture arch = architectureOf(SocConfig::fromConfig(config));
   const accel::AcceleratorConfig& ac = acc.config();
   const std::uint32_t line = ac.gm.cache.line_bytes;
   const std::uint32_t bus_bytes = soc.router().config().width_bytes;
@@ -425,6 +425,9 @@ class PlatformRun {
 
  private:
   void setUp() {
+    // The configuration's cross-field checks first: a bad combination is refused before the
+    // source is opened or anything is built.
+    soc_config_ = SocConfig::fromConfig(config_);
     openSource();  // bad source options are bad input before anything is built
     loadFirmware();
     buildSoc();
@@ -448,7 +451,6 @@ class PlatformRun {
       if (!source_) throw ConfigError("run: give --elf FILE or a frame source (--scenario ...)");
       elf_ = builtinFirmware();
     }
-    soc_config_ = SocConfig::fromConfig(config_);
     if (!options_.fault.empty()) soc_config_.host.fault = io::parseHostFault(options_.fault);
     // The ELF's entry point is the reset PC.
     image_ = cpu::readElf(elf_);
@@ -479,11 +481,11 @@ class PlatformRun {
   void connectSource() {
     const float scale = source_->frameCount() > 0 ? source_->frame(0).depth.scale : 1.0f;
     queries_ = QueryStream::fromConfig(config_);
-    fillConfigBlock(
-        *soc_, image_, elf_,
-        configBlockFor(*source_, scale,
-                       static_cast<std::uint32_t>(config_.getUint("firmware.report_every")),
-                       queries_.coordinates));
+    gleanmer_config_block block = configBlockFor(
+        *source_, scale, static_cast<std::uint32_t>(config_.getUint("firmware.report_every")),
+        queries_.coordinates);
+    applyChipOptions(block, soc_config_.accel.options);
+    fillConfigBlock(*soc_, image_, elf_, block);
     soc_->hostLink().setFrameSource(source_);
     soc_->hostLink().setQueryGenerator([this] { return queryBatches(); });
   }

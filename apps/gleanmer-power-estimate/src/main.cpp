@@ -9,11 +9,14 @@
 //                           [--queries N] [--json FILE]
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <systemc>
 
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/gmmap/host.h"
 #include "gleanmer/gmmap/query_workload.h"
+#include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/power/energy_model.h"
 #include "gleanmer/power/gmmap_activity.h"
 #include "gleanmer/power/run_report.h"
@@ -53,25 +56,20 @@ void printPhase(const char* title, const EnergyBreakdown& b, double per, const c
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int sc_main(int argc, char** argv) {
   CLI::App app{"Energy of the golden model's work under the power tables (no timing model)"};
   scenarios::SourceOptions source;
   apps::addSourceOptions(app, source);
   std::vector<std::string> sets;
   std::size_t queries = 2000;
   std::string json_out;
-  app.add_option("--set", sets, "architecture knob key=value (accel.fgbg.method=segments, ...)");
+  app.add_option("--set", sets,
+                 "configuration key=value, as gleanmer-vp --set (accel.fgbg.method=segments, ...)");
   app.add_option("--queries", queries, "trajectory query coordinates (0 = none)");
   app.add_option("--json", json_out, "also write the numbers as JSON to this file");
   CLI11_PARSE(app, argc, argv);
   try {
-    nlohmann::json cfg = nlohmann::json::object();
-    for (const std::string& s : sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("bad --set " + s);
-      cfg[s.substr(0, eq)] = s.substr(eq + 1);
-    }
-    const Architecture arch = Architecture::fromConfig(cfg);
+    const Architecture arch = gleanmer::platform::architectureOfConfig("", sets);
     auto src = scenarios::openSource(source);
     gmmap::GmmapParams p = src->params();
     p.free_bases = arch.fgbg_method == FgbgMethod::kSegments
@@ -181,4 +179,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 0;
+}
+
+// The configuration is read with the platform's types, which link SystemC, whose library calls
+// sc_main: main is SystemC's elaboration, without its banner.
+int main(int argc, char* argv[]) {
+  setenv("SC_COPYRIGHT_MESSAGE", "DISABLE", /*overwrite=*/0);
+  return sc_core::sc_elab_and_sim(argc, argv);
 }

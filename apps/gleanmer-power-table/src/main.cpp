@@ -10,11 +10,14 @@
 // stores it in the calibration file with its provenance. Only `room` may be fitted.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <systemc>
 
+#include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/power/area_model.h"
 #include "gleanmer/power/calibration.h"
 #include "gleanmer/power/energy_model.h"
@@ -22,7 +25,7 @@
 
 using namespace gleanmer::power;
 
-int main(int argc, char** argv) {
+int sc_main(int argc, char** argv) {
   CLI::App app{"Print the resolved energy table, area breakdown and Fig. 7c steps"};
   std::string corner = "construction";
   std::vector<std::string> sets;
@@ -52,22 +55,7 @@ int main(int argc, char** argv) {
                  "commit), recorded in the provenance");
   CLI11_PARSE(app, argc, argv);
   try {
-    nlohmann::json cfg = nlohmann::json::object();
-    if (!config_file.empty()) {
-      std::ifstream cin(config_file);
-      if (!cin) throw std::invalid_argument("cannot read " + config_file);
-      std::stringstream cs;
-      cs << cin.rdbuf();
-      cfg = nlohmann::json::parse(cs.str());
-      if (cfg.is_object() && cfg.contains("report_format")) cfg = cfg.at("config");
-      if (!cfg.is_object()) throw std::invalid_argument(config_file + ": expected a JSON object");
-    }
-    for (const std::string& s : sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("bad --set " + s);
-      cfg[s.substr(0, eq)] = s.substr(eq + 1);
-    }
-    const Architecture arch = Architecture::fromConfig(cfg);
+    const Architecture arch = gleanmer::platform::architectureOfConfig(config_file, sets);
     const std::filesystem::path dir =
         tables.empty() ? defaultTablesDir() : std::filesystem::path(tables);
     if (!fit.empty()) {
@@ -156,4 +144,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 0;
+}
+
+// The configuration is read with the platform's types, which link SystemC, whose library calls
+// sc_main: main is SystemC's elaboration, without its banner.
+int main(int argc, char* argv[]) {
+  setenv("SC_COPYRIGHT_MESSAGE", "DISABLE", /*overwrite=*/0);
+  return sc_core::sc_elab_and_sim(argc, argv);
 }

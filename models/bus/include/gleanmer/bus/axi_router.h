@@ -48,6 +48,7 @@
 #include "gleanmer/bus/bus_timing.h"
 #include "gleanmer/bus/dmi_booking.h"
 #include "gleanmer/bus/dmi_booking_ledger.h"
+#include "gleanmer/config/fields.h"
 #include "gleanmer/core/clock.h"
 
 namespace gleanmer::bus {
@@ -61,6 +62,8 @@ struct RouterConfig {
   std::uint32_t address_phase_cycles = 1;  // AR/AW handshake per AXI burst
   ArbitrationPolicy arbitration = ArbitrationPolicy::kRoundRobin;
   BusTopology topology = BusTopology::kShared;
+
+  static const config::Fields<RouterConfig>& fields();  // width_bytes, ..., topology
 };
 
 struct MasterConfig {
