@@ -1,5 +1,5 @@
 # CMake toolchain for Gleanmer firmware: bare-metal RV32IMC (machine mode), Debian's
-# riscv64-unknown-elf-gcc 12 + picolibc (../shared/specs/toolchain.md, section 5).
+# riscv64-unknown-elf-gcc 12 + picolibc (docs/firmware.md "Toolchain and build").
 #
 #   cmake -S firmware/rv32 -B build-fw -G Ninja \
 #         -DCMAKE_TOOLCHAIN_FILE=firmware/toolchain-rv32.cmake

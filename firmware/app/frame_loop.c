@@ -1,4 +1,4 @@
-/* The Gleanmer frame loop (DESIGN.md section 3, "Firmware's job"): the firmware that
+/* The Gleanmer frame loop (docs/architecture.md "Firmware"): the firmware that
  * `gleanmer-vp run --scenario` runs by default.
  *
  * Boot: check the config block the VP filled from the scenario (struct gleanmer_config_block,

@@ -19,7 +19,7 @@ gleanmer_library(gmmap
     src/roc_auc.cpp
   PUBLIC Eigen3::Eigen)
 # Bit-exact float semantics for the library and for every user that instantiates its templated
-# kernels (the VP): no FMA contraction, no fast-math (docs/decisions/0201).
+# kernels (the VP): no FMA contraction, no fast-math (docs/decisions/0005).
 target_compile_options(gleanmer_gmmap PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off -fno-fast-math>)
 # errno is never read: sqrt/exp need no error path (values are the same IEEE results).
 target_compile_options(gleanmer_gmmap PRIVATE -fno-math-errno)

@@ -26,7 +26,7 @@ const config::Fields<SocConfig>& SocConfig::fields() {
   };
   static const config::Fields<S> f = config::join<S>({
       {
-          // Clock domains and operating corners (decision 0402).
+          // Clock domains and operating corners (decision 0034).
           number<S>("clocks.construction_hz", &S::construction_hz, "Hz", 1e6, 2e9,
                     "construction-domain clock"),
           number<S>("clocks.construction_vdd", &S::construction_vdd, "V", 0.4, 1.5,
@@ -70,7 +70,7 @@ const config::Fields<SocConfig>& SocConfig::fields() {
           // Devices.
           latency("devices.register_latency_cycles", &S::register_latency_cycles,
                   "access latency of device register pages (intc, console, simctrl, accel)"),
-          // External IO (decision 0405: the IO pages and the host link run in the SoC clock).
+          // External IO (decision 0037: the IO pages and the host link run in the SoC clock).
           number<S>("io.depth.fifo_rows", &S::depth_fifo_rows, "rows", 1, 4096,
                     "depth input FIFO capacity"),
           number<S>("io.query_in.fifo_batches", &S::query_in_fifo_batches, "batches", 1, 4096,
@@ -126,7 +126,7 @@ const config::Fields<WorkloadConfig>& WorkloadConfig::fields() {
       number<W>("query.step_m", &W::query_step_m, "m", 1e-4, 100,
                 "spacing of successive coordinates"),
       config::choice<W>("query.mode", &W::query_mode, {{"explored", "explored"}, {"box", "box"}},
-                        "decision 0106: explored = paths between waypoints on observed rays of "
+                        "decision 0024: explored = paths between waypoints on observed rays of "
                         "the source (navigation-like, as gleanmer-ref); box = uniform waypoints "
                         "in the map's bounding box"),
       number<W>("query.waypoints", &W::query_waypoints, "waypoints", 1, 1e6,
@@ -138,7 +138,7 @@ const config::Fields<WorkloadConfig>& WorkloadConfig::fields() {
                 "(query.nearest)"),
       number<W>("query.nearest", &W::query_nearest, "waypoints", 0, 4294967295.0,
                 "explored mode without max_leg_m: next waypoint among the K nearest (a roadmap, "
-                "decision 0106); 0 = PRM*'s k, 4294967295 = any"),
+                "decision 0024); 0 = PRM*'s k, 4294967295 = any"),
       // Frame-loop firmware (written into its config block by run --scenario).
       number<W>("firmware.report_every", &W::firmware_report_every, "frames", 0, 1e9,
                 "one summary line every N frames, 0 = only the final line"),

@@ -496,7 +496,7 @@ class PlatformRun {
     accel::GaussianManagementEngine& gm = soc_->accelerator().gm();
     gmmap::Box3 region;
     if (queries_.coordinates == 0 || !gm.hasMap() || !gm.map().bounds(region)) return batches;
-    // The navigation-like workload (decision 0106, the same as gleanmer-ref's default): paths
+    // The navigation-like workload (decision 0024, the same as gleanmer-ref's default): paths
     // between waypoints on rays the source observed, i.e. through explored free space near
     // the surfaces; box mode: uniform waypoints in the map's bounding box.
     const QueryStream& q = queries_;

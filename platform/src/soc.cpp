@@ -108,7 +108,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& config, const SocOptions
   bus::Clock& clk = socClock();
   router_ = std::make_unique<bus::AxiRouter>("bus", clk, config_.bus);
   if (options.with_cpu) {
-    // The CPU is master 0; it runs in the SoC clock (decision 0402).
+    // The CPU is master 0; it runs in the SoC clock (decision 0034).
     cpu_ = std::make_unique<cpu::CpuCore>("cpu", clk, config_.cpu);
     router_->connectMaster(cpu_->socket, config_.cpu_master);
   }
@@ -123,7 +123,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& config, const SocOptions
   query_out_ = std::make_unique<io::QueryOutput>("query_out", clk, config_.register_latency_cycles,
                                                  config_.query_out_fifo_batches);
   // The accelerator's registers answer at the bus clock; its engines run in the construction
-  // clock (decision 0402).
+  // clock (decision 0034).
   accel_ = std::make_unique<accel::Accelerator>("accel", clk, config_.accel, depth_->fifo(),
                                                 &query_in_->fifo(), &query_out_->fifo());
   host_ = std::make_unique<io::HostLink>("host", clk, config_.host, *depth_, *pose_, *query_in_,

@@ -60,7 +60,7 @@ nlohmann::ordered_json Architecture::toJson() const {
   return j;
 }
 
-// SS line segment (gmmap-algorithm.md section 4.2) without the free-basis sums:
+// SS line segment (docs/gmmap.md section 1) without the free-basis sums:
 // N 4, W 4, S 12, J 24 (6 unique floats), p_L 12, p_R 12, LeftPixel 2, RightPixel 2,
 // LineVec 12, PlaneWidth 4, depth_idx 1.
 double Architecture::segmentRecordBytes() const {

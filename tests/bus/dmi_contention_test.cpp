@@ -1,4 +1,4 @@
-// DMI on a shared channel (decision 0655): a DMI user (an in-order initiator like the CPU: one
+// DMI on a shared channel (decision 0049): a DMI user (an in-order initiator like the CPU: one
 // access at a time, temporally decoupled, DMI where the router hands it out) and a second bus
 // master on the same shared channel pair complete every access at the same cycle as the same
 // initiator using b_transport only. The router revokes DMI when the other master requests the

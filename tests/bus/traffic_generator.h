@@ -1,5 +1,5 @@
 #pragma once
-// A table-driven traffic generator (libsystemctlm-soc style, vp-practice.md section 3): an
+// A table-driven traffic generator (libsystemctlm-soc style): an
 // initiator that plays a list of transfers, each with its issue cycle, AXI attributes, data and
 // expectations (response, read data, completion cycle). Used by the bus, io and platform tests
 // until the CPU exists, and as a second master afterwards.

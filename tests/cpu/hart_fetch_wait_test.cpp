@@ -1,5 +1,5 @@
 // Kernel-free: a decode-miss fetch that waited for another bus master (BusResult::wait_cycles,
-// decision 0655) pays the wait once; the instruction's steady-state fetch stall comes from the
+// decision 0049) pays the wait once; the instruction's steady-state fetch stall comes from the
 // uncontended latency, as with DMI (which never waits).
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Kernel-free tests of two Hart options: misaligned loads/stores split into aligned pieces
-// (CpuConfig::misaligned = split, docs/decisions/0307-misaligned-split-option.md) and PMP for
-// the machine-mode-only hart (docs/decisions/0308-pmp.md).
+// (CpuConfig::misaligned = split, docs/decisions/0031-misaligned-split-option.md) and PMP for
+// the machine-mode-only hart (docs/decisions/0032-pmp.md).
 #include <gtest/gtest.h>
 
 #include <cstring>

@@ -1,5 +1,5 @@
 // The query workloads (query_workload.h): box mode unchanged, and the waypoint mode used for the
-// navigation-like workload (decision 0106).
+// navigation-like workload (decision 0024).
 
 #include "gleanmer/gmmap/query_workload.h"
 

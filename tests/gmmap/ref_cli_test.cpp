@@ -66,7 +66,7 @@ TEST(GleanmerRef, ReportsMapSizeAccuracySpeedAndWritesOutputs) {
   EXPECT_FALSE(j["accuracy"]["exact_labels"].is_null());
   EXPECT_GT(j["speed"]["construction_fps"].get<double>(), 0.0);
   EXPECT_GT(j["speed"]["query"]["cps_batch"].get<double>(), 0.0);
-  // The navigation-like workload by default (decision 0106): PRM*'s k for 512 candidates, and
+  // The navigation-like workload by default (decision 0024): PRM*'s k for 512 candidates, and
   // the work per coordinate the report breaks down.
   const auto& q = j["speed"]["query"];
   EXPECT_EQ(q["workload"]["mode"], "explored");

@@ -1,5 +1,5 @@
 // Scanline segmentation pinned to the output of its single-pass implementation (before the speed
-// work of decision 0211): the segments of 640 x 480 synthetic-room frames, every field and every
+// work of decision 0015): the segments of 640 x 480 synthetic-room frames, every field and every
 // lane of their sums, and the SS counters, hashed. The expected hashes were produced by the
 // single-pass code (commit 0b7b670) compiled with the library's float flags; a change of any bit
 // of any segment or counter fails the test.

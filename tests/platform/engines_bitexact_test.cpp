@@ -1,4 +1,4 @@
-// The accelerator engines are bit-exact with the golden model (issue 6, item 5): for each
+// The accelerator engines are bit-exact with the golden model: for each
 // scenario and option combination of the matrix, `gleanmer-vp run --scenario S --frames 3` (the
 // built-in frame-loop firmware, the whole SoC) leaves in the global buffer, after the firmware's
 // cache flush, exactly the bytes of the golden model's HostByteStorage built with the same
@@ -97,7 +97,7 @@ Golden runGolden(const Case& c) {
   g.free = map.freeCount();
   gmmap::Box3 region;
   EXPECT_TRUE(map.bounds(region));
-  // The VP's default query workload (query.mode explored, decision 0106): paths between 512
+  // The VP's default query workload (query.mode explored, decision 0024): paths between 512
   // waypoints on observed rays of the source, seed 1, 0.1 m steps.
   const std::vector<gmmap::Vec3> waypoints = scenarios::sampleExploredWaypoints(*src, 512, 1);
   const std::vector<gmmap::Vec3> xs = gmmap::trajectoryQueries(waypoints, kQueries, {1, 0.1f});

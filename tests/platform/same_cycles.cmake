@@ -11,7 +11,7 @@ set(first_frames "")
 # QUANTA_ONLY: only the quantum varies (DMI on). A bus master that runs while the CPU executes
 # (the Gaussian management engine's AXI bursts during a cache flush) contends with the CPU's SRAM
 # traffic on the shared bus; the router revokes the CPU's DMI meanwhile and the CPU syncs after
-# device accesses, so every variant gives the same cycles (decision 0655).
+# device accesses, so every variant gives the same cycles (decision 0049).
 # (Variants: options separated by commas, "-" for none.)
 set(variants "-" "--no-dmi" "--quantum-cycles,1" "--no-dmi,--quantum-cycles,1" "--quantum-cycles,1000")
 if(QUANTA_ONLY)

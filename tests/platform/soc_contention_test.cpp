@@ -53,7 +53,7 @@ TEST(SocContention, CpuSlowsByTheWaitCyclesTheBusCharged) {
   config.cpu.reset_pc = image.entry;
   // A one-cycle quantum keeps the CPU in step with the engine, so that contention is seen by
   // the master that really arrives second (with a large quantum the run-ahead CPU books its slots
-  // first and only the engine waits: decision 0401). The CPU's cycles alone do not depend on it.
+  // first and only the engine waits: decision 0033). The CPU's cycles alone do not depend on it.
   config.cpu.quantum_cycles = 1;
   SocOptions options;
   options.console_sink = [](const std::string&) {};

@@ -1,5 +1,5 @@
 // Waypoints in observed free space (explored_waypoints.h) and the navigation-like workload they
-// make with gmmap::trajectoryQueries (decision 0106).
+// make with gmmap::trajectoryQueries (decision 0024).
 
 #include "gleanmer/scenarios/explored_waypoints.h"
 

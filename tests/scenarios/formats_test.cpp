@@ -200,8 +200,8 @@ TEST(Tum, RoundTripOfRoom) {
 }
 
 TEST(Tum, DefaultsAndNearestTimestampAssociation) {
-  // A hand-written sequence without gleanmer.json: the spec's TUM defaults apply; each depth
-  // frame takes the pose of nearest timestamp and frames farther than 0.02 s are skipped.
+  // A hand-written sequence without gleanmer.json: the reference code's TUM defaults apply; each
+  // depth frame takes the pose of nearest timestamp and frames farther than 0.02 s are skipped.
   TempDir dir;
   fs::create_directories(dir / "depth");
   std::vector<std::uint16_t> px(640 * 480, 5000);  // 1 m

@@ -1,4 +1,4 @@
-// The structured-light sensor model (sensor_model.h steps 3, 4, 7, 8; decision 0105) against
+// The structured-light sensor model (sensor_model.h steps 3, 4, 7, 8; decision 0023) against
 // hand-computed values, and the scenario-file keys that configure it (materials included).
 
 #include <gtest/gtest.h>

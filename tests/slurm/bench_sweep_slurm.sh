@@ -3,7 +3,7 @@
 # (accel.cache.size_kb=0,22,44,88 x accel.regression.batch=1,4,8,16, room, FRAMES frames per point,
 # default 20) with --backend local --jobs <CPUs> and with --backend slurm on the scripts/slurm-local
 # cluster (as many tasks at once as the node has CPUs), alternating ROUNDS times (default 2);
-# prints each time and the ratio slurm/local (issue 8: <= 1.3). A benchmark, not a test: it asserts
+# prints each time and the ratio slurm/local (target: <= 1.3). A benchmark, not a test: it asserts
 # nothing about time. Needs root; starts and stops a cluster when none is running.
 set -euo pipefail
 cd "$(dirname "$0")/../.."

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # tests/slurm/sweep_slurm_test.sh [BUILD_DIR]: the Slurm backend of `gleanmer-vp sweep` on the
-# one-node cluster of scripts/slurm-local (issue 8, docs/sweeps.md "Testing the Slurm backend").
+# one-node cluster of scripts/slurm-local (docs/sweeps.md "Testing the Slurm backend").
 #
 #   1. a 4-point sweep (2 x 2 settings) with --backend local and with --backend slurm: both end
 #      with exit 0 and their comparison.md/.json/.svg are byte-identical;

@@ -1,6 +1,6 @@
 #pragma once
 // Map accuracy as ROC-AUC of the occupancy at labelled points (docs/gmmap.md "Accuracy"):
-//   ray labels   GMMap's evaluation (spec section 8): for pixels on a stride grid of the
+//   ray labels   GMMap's evaluation (docs/gmmap.md section 9): for pixels on a stride grid of the
 //                evaluation frames, samples every 0.1 m along the measured ray are free, the
 //                measured endpoint is occupied (scenarios::sampleRayLabels);
 //   exact labels for synthetic scenes: the same pixels, but the ray is cast into the analytic

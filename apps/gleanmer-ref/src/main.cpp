@@ -171,9 +171,9 @@ class RefRun {
 
  private:
   // Untimed classification of the query coordinates: which ones no Gaussian covers (the
-  // unexplored prior alone), the planner's classes (occupancy < 0.2 free, > 0.8 occupied; spec
-  // section 7), evaluations per coordinate by class and how many coordinates see more than 4
-  // Gaussians: where the work is.
+  // unexplored prior alone), the planner's classes (occupancy < 0.2 free, > 0.8 occupied;
+  // docs/gmmap.md section 7), evaluations per coordinate by class and how many coordinates see more
+  // than 4 Gaussians: where the work is.
   struct QueryClasses {
     std::size_t unexplored = 0, free_n = 0, occupied_n = 0, over4 = 0;
     double evals_free = 0.0, evals_occupied = 0.0, evals_uncertain = 0.0;
@@ -351,7 +351,7 @@ class RefRun {
       workload = {{"mode", "box"}};
       return gm::trajectoryQueries(bounds_, o_.queries, qp);
     }
-    // Navigation-like: paths between points on observed rays (decision 0106).
+    // Navigation-like: paths between points on observed rays (decision 0024).
     gs::WaypointSampling ws;
     ws.frames = o_.query_waypoint_frames;
     ws.volume_uniform = o_.query_fraction == "volume";

@@ -1,4 +1,4 @@
-// gleanmer-vp: the Gleanmer virtual prototype's command line (DESIGN.md section 7).
+// gleanmer-vp: the Gleanmer virtual prototype's command line (docs/architecture.md "Entry points").
 //   gleanmer-vp [--config F] [--set k=v]... --print-config
 //   gleanmer-vp run (--elf FILE | --scenario NAME|FILE | --tum DIR | --tartanair DIR) [--frames N]
 //                   [--elf FILE] [--config F] [--set k=v]... [--memory BASE:SIZE]...

@@ -44,7 +44,7 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
                      {"approximate", gmmap::SlopeMode::kApproximate}},
                     "SS stage-2 slope: exact (4-row interleave) or from 4 pixels earlier (paper)"),
           number<A>("ss.exact_interleave_rows", &A::ss_exact_interleave_rows, "rows", 1, 64,
-                    "DESIGN: rows interleaved to hide the exact slope's 4-cycle feedback"),
+                    "design: rows interleaved to hide the exact slope's 4-cycle feedback"),
           fifo("ss.out_fifo_rows", &A::ss_out_fifo_rows, "rows",
                "SS -> SF line-segment buffer (rows of segments; first cut)"),
           fifo("sf.out_fifo_entries", &A::sf_out_fifo_entries, "rows",

@@ -78,7 +78,7 @@ std::uint64_t regressionCycles(const RegressionCostParams& p, const gmmap::Query
 
 namespace {
 
-// A "first cut" or DESIGN cycle count of a cost model: 0..1e6 cycles.
+// A "first cut" or design cycle count of a cost model: 0..1e6 cycles.
 template <class P>
 config::Field<P> cycles(const char* key, std::uint64_t P::*member, const char* doc) {
   return config::number<P>(key, member, "cycles", 0, 1e6, doc);
@@ -90,7 +90,7 @@ const config::Fields<SsCostParams>& SsCostParams::fields() {
   using P = SsCostParams;
   static const config::Fields<P> f = {
       config::number<P>("pixels_per_cycle", &P::pixels_per_cycle, "pixels/cycle", 1, 64,
-                        "DESIGN: 1 pixel/cycle"),
+                        "design: 1 pixel/cycle"),
       cycles("row_overhead_cycles", &P::row_overhead_cycles,
              "first cut: pipeline fill/drain per row (interleave group)"),
       cycles("segment_out_cycles", &P::segment_out_cycles,
@@ -168,7 +168,7 @@ const config::Fields<RegressionCostParams>& RegressionCostParams::fields() {
              "first cut: per coordinate (box, final division)"),
       cycles("fetch_cycles", &P::fetch_cycles, "first cut: per Gaussian fetched"),
       cycles("pair_cycles", &P::pair_cycles,
-             "DESIGN: per (Gaussian, coordinate) pair, time-interleaved"),
+             "design: per (Gaussian, coordinate) pair, time-interleaved"),
       cycles("pipeline_latency_cycles", &P::pipeline_latency_cycles,
              "first cut: evaluation pipeline depth, paid once per batch"),
   };

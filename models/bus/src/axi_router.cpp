@@ -207,7 +207,7 @@ Burst AxiRouter::burstOf(const tlm::tlm_generic_payload& gp, const AxiExtension*
                       : static_cast<std::uint32_t>(length / gp.get_streaming_width());
     burst.type = BurstType::kFixed;
   } else if (ext == nullptr) {
-    // A plain payload is one transfer of ceil(length / width) beats (decision 0401: the start
+    // A plain payload is one transfer of ceil(length / width) beats (decision 0033: the start
     // alignment is not charged, so any CPU access of <= width bytes is one beat).
     burst.address = address;
     burst.beat_bytes = size;

@@ -24,11 +24,11 @@ const config::Fields<CacheConfig>& CacheConfig::fields() {
             c.capacity_bytes = static_cast<std::uint32_t>(v.get<std::uint64_t>() * 1024u);
           }),
       config::number<C>("line_bytes", &C::line_bytes, "bytes", kMinLineBytes, kMaxLineBytes,
-                        "decision 0600: 64 B lines")
+                        "decision 0041: 64 B lines")
           .pow2(),
       config::custom<C>(
           config::intParam("ways", 0, "ways", 0, 65536,
-                           "decision 0600: 11 ways (one 4 KB bank each), 0 = fully associative"),
+                           "decision 0041: 11 ways (one 4 KB bank each), 0 = fully associative"),
           [](const C& c) { return json(c.ways == kFullyAssociative ? 0u : c.ways); },
           [](C& c, const json& v) {
             const auto ways = v.get<std::uint64_t>();

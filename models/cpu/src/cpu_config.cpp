@@ -142,7 +142,7 @@ const config::Fields<PmpConfig>& PmpConfig::fields() {
   using P = PmpConfig;
   static const config::Fields<P> f = {
       config::number<P>("entries", &P::entries, "", 0, 16,
-                        "implemented PMP entries (decision 0308)"),
+                        "implemented PMP entries (decision 0032)"),
       config::number<P>("granularity", &P::granularity, "", 0, 29,
                         "PMP granularity G: 2^(G+2)-byte regions"),
   };
@@ -162,7 +162,7 @@ const config::Fields<CpuConfig>& CpuConfig::fields() {
           config::choice<C>(
               "misaligned", &C::misaligned,
               {{"trap", MisalignedMode::kTrap}, {"split", MisalignedMode::kSplit}},
-              "misaligned loads/stores: precise trap, or aligned pieces (decision 0307)"),
+              "misaligned loads/stores: precise trap, or aligned pieces (decision 0031)"),
       },
       config::nest<C>("pmp.", &C::pmp, PmpConfig::fields()),
       config::nest<C>("timing.", &C::timing, CpuTiming::fields()),

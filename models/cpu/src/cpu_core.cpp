@@ -180,7 +180,7 @@ void CpuCore::rebase() {
 void CpuCore::bookDmiAccesses() {
   // Other masters only run while this thread waits, so booking the last DMI access of each
   // direction before every wait is what the same accesses through b_transport would have left
-  // on the channels (decision 0655).
+  // on the channels (decision 0049).
   if (dmi_booking_ == nullptr) return;
   std::uint64_t c = 0;
   std::uint32_t a = 0;
@@ -530,7 +530,7 @@ void CpuCore::requestDmi(std::uint32_t addr, bool write) {
       std::min<std::uint64_t>(dmi.get_end_address(), region->first + region->second - 1);
   if (!granted || dmi.get_dmi_ptr() == nullptr || lo > hi || addr < lo || addr > hi) {
     // Remember the range the target refused (the router refuses a single address while another
-    // master shares the channel, decision 0655), or the whole region if it named none.
+    // master shares the channel, decision 0049), or the whole region if it named none.
     if (!granted && lo <= hi && addr >= lo && addr <= hi) {
       dmi_refused_.emplace_back(lo, hi);
     } else {
@@ -595,7 +595,7 @@ BusResult CpuCore::transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned 
   const sc_core::sc_time took = done > issued ? done - issued : sc_core::SC_ZERO_TIME;
   result.latency_cycles = latencyCycles(took);
   if (bus_wait_.wait != sc_core::SC_ZERO_TIME) {
-    // The router's wait for other masters (decision 0655): the uncontended latency is the rest.
+    // The router's wait for other masters (decision 0049): the uncontended latency is the rest.
     const sc_core::sc_time uncontended =
         took > bus_wait_.wait ? took - bus_wait_.wait : sc_core::SC_ZERO_TIME;
     result.wait_cycles = result.latency_cycles - latencyCycles(uncontended);
@@ -617,7 +617,7 @@ BusResult CpuCore::transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned 
     hart_->requestBreak();  // re-plan the run (a timer may have been reprogrammed)
     // Resume synchronised at the end of this instruction: whatever the access started (an
     // engine's bus traffic) runs at its own time before the CPU books anything later, as with a
-    // quantum of one cycle (decision 0655).
+    // quantum of one cycle (decision 0049).
     sync_after_device_ = true;
   } else if (config_.dmi && result.ok && gp_.is_dmi_allowed()) {
     requestDmi(addr, cmd == tlm::TLM_WRITE_COMMAND);

@@ -1,4 +1,4 @@
-// Hart: instruction fetch, decoding and the decode cache (docs/decisions/0303-decode-cache.md).
+// Hart: instruction fetch, decoding and the decode cache (docs/decisions/0027-decode-cache.md).
 #include <algorithm>
 #include <cstring>
 #include <memory>
@@ -93,7 +93,7 @@ const Hart::Slot* Hart::decodeAt(Slot* slot, std::uint32_t pc, bool honour_break
     }
   }
   // The steady-state fetch stall comes from the uncontended latency: a miss that waited for
-  // another master pays the wait once (decision 0655), as with DMI, which never waits.
+  // another master pays the wait once (decision 0049), as with DMI, which never waits.
   fillSlot(*slot, decode(raw), latency - wait);
   cycle_ += latency;
   return slot;

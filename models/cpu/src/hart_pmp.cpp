@@ -1,4 +1,4 @@
-// Hart: physical memory protection (docs/decisions/0308-pmp.md). In machine mode only locked
+// Hart: physical memory protection (docs/decisions/0032-pmp.md). In machine mode only locked
 // entries restrict accesses.
 #include <stdexcept>
 #include <string>

@@ -17,7 +17,7 @@ MixtureComponent component(const Gaussian& g) {
   return m;
 }
 
-// Product of the two largest side lengths (sides clamped at 0, docs/decisions/0204).
+// Product of the two largest side lengths (sides clamped at 0, docs/decisions/0008).
 float largestFaceArea(const Box3& b) {
   const Vec3 s = boxSizes(b);
   float v[3] = {std::max(s.x, 0.0f), std::max(s.y, 0.0f), std::max(s.z, 0.0f)};

@@ -62,7 +62,7 @@ void validateParams(const GmmapParams& p) {
           p.slope_lag_pixels, "in [1, 16]");
   require(p.query_batch >= 1 && p.query_batch <= 1024, "query_batch", p.query_batch,
           "in [1, 1024]");
-  // The slab table must stay small (spec section 4.1: 11-14 slabs for the shipped configs).
+  // The slab table must stay small (docs/gmmap.md section 1: 11-14 slabs for the shipped configs).
   require(p.max_depth / p.min_gau_len <= 4096.0f, "max_depth", p.max_depth,
           "<= 4096 * min_gau_len (slab table size)");
 }

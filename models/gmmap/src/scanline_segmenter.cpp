@@ -134,7 +134,7 @@ void ScanlineSegmenter::emit(int slot, std::vector<Segment>& out, Count& emitted
 // CPU (GCC target_clones, an ifunc): the three passes are inlined into each clone. Both clones
 // execute the same IEEE operations in the same order (no FMA: -ffp-contract=off, and AVX2 does
 // not enable FMA), so the results are bit-identical; the AVX2 clone only encodes them better
-// (three-operand VEX forms, fewer register moves): decision 0212.
+// (three-operand VEX forms, fewer register moves): decision 0016.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif

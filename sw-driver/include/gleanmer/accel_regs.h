@@ -1,8 +1,8 @@
 /* Accelerator register block at GLEANMER_ACCEL_BASE (64 KB): a top page (page 0) and one 4 KB
- * page per engine (DESIGN.md section 4). The single source of truth for firmware (C, RV32) and
- * the models (models/accel); docs/registers.md documents every define (a test checks the
- * values). All registers are 32-bit; floats are IEEE float32 bit patterns. An access to a page or
- * offset without a register answers SLVERR.
+ * page per engine (docs/architecture.md "Accelerator engines"). The single source of truth for
+ * firmware (C, RV32) and the models (models/accel); docs/registers.md documents every define (a
+ * test checks the values). All registers are 32-bit; floats are IEEE float32 bit patterns. An
+ * access to a page or offset without a register answers SLVERR.
  *
  * Also the firmware config block (struct gleanmer_config_block) that the VP fills from the
  * scenario before reset. */
@@ -15,7 +15,7 @@
 
 /* ---- Pages ---------------------------------------------------------------------------------- */
 #define GLEANMER_ACCEL_PAGE_TOP 0u
-#define GLEANMER_ACCEL_PAGE_DECODER 1u    /* depth decoder (issue 5) */
+#define GLEANMER_ACCEL_PAGE_DECODER 1u    /* depth decoder */
 #define GLEANMER_ACCEL_PAGE_SS 2u         /* scanline segmentation */
 #define GLEANMER_ACCEL_PAGE_SF 3u         /* segment fusion (+ occupied Gaussians) */
 #define GLEANMER_ACCEL_PAGE_FGBG 4u       /* free Gaussian bases */
@@ -100,7 +100,7 @@
 #define GLEANMER_ACCEL_DEPTH_SCALE 0x0D8u /* RW float: 16-bit depth units per metre, > 0 */
 #define GLEANMER_ACCEL_MAX_DEPTH 0x0DCu   /* RW float: metres; farther pixels are invalid, > 0 */
 
-/* Algorithm thresholds (GMMap parameters, ../shared/specs/gmmap-algorithm.md section 3) for the
+/* Algorithm thresholds (GMMap parameters, docs/gmmap.md section 3) for the
  * SS, SF and fusion engines: GLEANMER_THR_COUNT words from GLEANMER_ACCEL_THRESHOLDS, index
  * GLEANMER_THR_*; float32 unless marked (int). Stored now, consumed by the next issue's engines. */
 #define GLEANMER_ACCEL_THRESHOLDS 0x100u

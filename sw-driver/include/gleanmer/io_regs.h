@@ -1,4 +1,4 @@
-/* External IO register pages (DESIGN.md section 3), offsets from each page's base:
+/* External IO register pages (docs/architecture.md "SoC platform"), offsets from each page's base:
  *   depth input    GLEANMER_IO_BASE + GLEANMER_IO_DEPTH_OFFSET
  *   pose mailbox   GLEANMER_IO_BASE + GLEANMER_IO_POSE_OFFSET
  *   query input    GLEANMER_IO_BASE + GLEANMER_IO_QUERY_IN_OFFSET

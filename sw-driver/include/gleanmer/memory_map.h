@@ -1,5 +1,5 @@
 /* Gleanmer SoC memory map: the single source of truth, included by the firmware (C, RV32) and by
- * the C++ models. DESIGN.md section 3. Plain C so both compilers read it. */
+ * the C++ models. docs/architecture.md "SoC platform". Plain C so both compilers read it. */
 #ifndef GLEANMER_MEMORY_MAP_H
 #define GLEANMER_MEMORY_MAP_H
 

@@ -1,4 +1,4 @@
-// Simulation speed of the accelerator engines (issue 6 checks): the room scenario's 640x480
+// Simulation speed of the accelerator engines: the room scenario's 640x480
 // frames through the full VP (host link, frame-loop firmware on the CPU, decoder, SS, SF, FGBG,
 // fusion, Gaussian management with the cache over AXI, regression), in frames per host second,
 // against the golden model's own host time per frame (gmmap::HostMapBuilder::integrate on the

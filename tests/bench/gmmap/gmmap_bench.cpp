@@ -1,6 +1,6 @@
 // Google Benchmarks of the golden GMMap model, single-threaded: construction frames/s at
-// 640x480 and query coordinates/s, one at a time and in batches (DESIGN.md section 2; issue 3).
-// items_per_second is frames/s for construction and coordinates/s for queries.
+// 640x480 and query coordinates/s, one at a time and in batches (docs/architecture.md "Golden
+// model"). items_per_second is frames/s for construction and coordinates/s for queries.
 #include <benchmark/benchmark.h>
 
 #include <memory>

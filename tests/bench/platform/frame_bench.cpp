@@ -1,5 +1,5 @@
 // Simulation speed of the frame pipeline: host time per 640x480 frame through the host link
-// (IO), the depth decoder and the frame-loop firmware on the CPU (issue 5 target: <= 5 ms).
+// (IO), the depth decoder and the frame-loop firmware on the CPU (target: <= 5 ms).
 // The room scenario's first frame is rendered once before timing (the renderer is the scenarios
 // library's cost, measured by its own benchmark); the timed part is gleanmer-vp's simulation
 // of N frames (sc_start), reported as ms per frame. SystemC elaborates once per process, so each

@@ -1,9 +1,9 @@
 #pragma once
-// Interrupt controller at GLEANMER_INTC_BASE (DESIGN.md section 3; docs/registers.md): a small
-// PLIC-like block. Sources latch *pending* on a rising edge of their line (or on raise());
-// firmware enables sources, claims the lowest-numbered pending+enabled source (which clears its
-// pending bit and marks it in service) and completes it. `irq` (to CpuCore::irq_external, MEIP)
-// is high while any source is pending, enabled and not in service.
+// Interrupt controller at GLEANMER_INTC_BASE (docs/architecture.md "SoC platform";
+// docs/registers.md): a small PLIC-like block. Sources latch *pending* on a rising edge of their
+// line (or on raise()); firmware enables sources, claims the lowest-numbered pending+enabled source
+// (which clears its pending bit and marks it in service) and completes it. `irq` (to
+// CpuCore::irq_external, MEIP) is high while any source is pending, enabled and not in service.
 //
 // Registers (32-bit, offsets from GLEANMER_INTC_BASE):
 //   0x00 PENDING   R   bit n = source n pending

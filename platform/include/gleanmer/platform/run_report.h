@@ -1,5 +1,5 @@
 #pragma once
-// The report of one `gleanmer-vp run --out DIR` (issue 7, docs/power.md "Reports"): the run
+// The report of one `gleanmer-vp run --out DIR` (docs/power.md "Reports"): the run
 // summary and the activity of each phase turned into power::RunReport (throughput, power and
 // energy per engine from the energy tables, area, map size and accuracy) and written as
 // report.json, report.md and the SVG plots.

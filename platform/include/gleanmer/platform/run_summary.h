@@ -1,8 +1,8 @@
 #pragma once
 // RunSummary: what one `gleanmer-vp run` produced, as a plain struct (printed at the end of the
-// run, written as summary.json with --out DIR). The power engineer's report writer takes it over
-// later: every field is a number or a string measured by the models, nothing is derived here
-// except ratios (utilisations, means, fps).
+// run, written as summary.json with --out DIR). power::RunReport (the run's report) is built from
+// it: every field is a number or a string measured by the models, nothing is derived here except
+// ratios (utilisations, means, fps).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <ostream>

@@ -1,5 +1,5 @@
 #pragma once
-// Soc: the Gleanmer SoC top (DESIGN.md section 3). Wires, at the addresses of
+// Soc: the Gleanmer SoC top (docs/architecture.md "SoC platform"). Wires, at the addresses of
 // sw-driver/include/gleanmer/memory_map.h:
 //   CpuCore "cpu" (models/cpu, master 0 of the bus; MEIP from intc, MTIP/MSIP from the CLINT)
 //   AxiRouter (shared AXI-4 bus) <- masters: the CPU, then extra masters (connectMaster)
@@ -13,7 +13,7 @@
 // Interrupt controller sources: accelerator done (1) and error (2), frame ready (3), query
 // ready (4), the CLINT timer (5), IO error (6: depth, pose or query input error).
 //   extra Sram regions from SocOptions::extra_memories (e.g. 0x8000_0000 for riscv-tests)
-// Clock domains (decision 0402): construction and query clocks exist side by side; the CPU, the
+// Clock domains (decision 0034): construction and query clocks exist side by side; the CPU, the
 // bus, the memories and the devices run in the domain named by clocks.soc_domain
 // (construction by default).
 #include <cstdint>

@@ -99,7 +99,7 @@ struct MapReport {
   Count gaussians_occupied = 0;
   Count gaussians_free = 0;
   Count rtree_entries = 0;
-  // The golden model's metric: 88 B per Gaussian + 40 B per R-tree entry (gmmap-algorithm.md 1).
+  // The golden model's metric: 88 B per Gaussian + 40 B per R-tree entry (docs/gmmap.md section 4).
   Count metricBytes() const {
     return 88 * (gaussians_occupied + gaussians_free) + 40 * rtree_entries;
   }

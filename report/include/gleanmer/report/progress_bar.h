@@ -1,5 +1,5 @@
 #pragma once
-// ProgressBar: one self-overwriting line on a terminal during long runs (issue 7: frames done,
+// ProgressBar: one self-overwriting line on a terminal during long runs (frames done,
 // simulated fps, ETA), silent when the stream is not a terminal. Kernel-free: the caller passes
 // the work done, the simulated seconds so far and the host seconds so far (the VP measures host
 // time; the model never reads a clock).

@@ -1,6 +1,6 @@
 #pragma once
 // Waypoint candidates in a source's observed free space, for the navigation-like query workload
-// (gmmap::trajectoryQueries with waypoints, decision 0106): a device plans its paths through
+// (gmmap::trajectoryQueries with waypoints, decision 0024): a device plans its paths through
 // space its sensor has seen to be free, so the workload's waypoints lie on measured rays.
 //
 // Algorithm (deterministic, seeded; gmmap::SplitMix64): `frames` frame indices are drawn
@@ -26,7 +26,7 @@ struct WaypointSampling {
   int max_pixel_draws = 4096;  // per waypoint before its frame counts as empty
   // The fraction is cbrt(u) scaled to [min, max) instead of u: uniform in the volume of the
   // observed view cone (its cross-section grows with r^2) rather than in distance along the ray,
-  // which crowds waypoints around the camera (decision 0106).
+  // which crowds waypoints around the camera (decision 0024).
   bool volume_uniform = true;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 // GMMap parameters <-> JSON, keyed by the GmmapParams field names (which are the reference
-// code's config names, spec section 3). Enums are strings: free_bases "pixel_rays" |
+// code's config names, docs/gmmap.md section 3). Enums are strings: free_bases "pixel_rays" |
 // "occupied_gaussians", slope "exact" | "approximate", number_format "float32" | "float19".
 
 #include <nlohmann/json.hpp>

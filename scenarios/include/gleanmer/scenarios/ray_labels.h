@@ -1,5 +1,5 @@
 #pragma once
-// GMMap's ray-sampled accuracy labels (spec section 8, the reference code's
+// GMMap's ray-sampled accuracy labels (docs/gmmap.md section 9, the reference code's
 // evaluateOccupancyAccuracyAndVarianceRay): for each pixel with valid depth d (0 < d <=
 // max_depth), back-project the endpoint p; with L = |p - camera| and n = ceil(L / spacing),
 // samples camera + i * spacing * (p - camera) / L for i = 1 .. n-1 are free and the endpoint p

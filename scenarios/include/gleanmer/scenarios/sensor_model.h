@@ -1,6 +1,6 @@
 #pragma once
 // Depth sensor model: pinhole intrinsics, range limits, a structured-light (Kinect v1) model,
-// noise, dropout and 16-bit quantisation (docs/scenarios.md section 5, decision 0105).
+// noise, dropout and 16-bit quantisation (docs/scenarios.md section 5, decision 0023).
 //
 // A rendered pixel goes through these steps (depth_renderer.h):
 //  1. ray cast through the pixel centre ((u - cx) / fx, (v - cy) / fy, 1); true z-depth z, or

@@ -3,7 +3,7 @@
 // pose_left.txt (one "tx ty tz qx qy qz qw" line per frame: the camera body pose in a NED world,
 // body axes x forward, y right, z down).
 //
-// Reading follows the spec (gmmap-algorithm.md section 2): pose = (R_ned * M, t_ned) with
+// Reading follows GMMap's reference code (decision 0019): pose = (R_ned * M, t_ned) with
 // M = [[0,0,1],[1,0,0],[0,1,0]], which turns the body axes into the camera's optical axes
 // (x right, y down, z forward); the world stays NED. Depth is quantised to 16 bits with
 // `depth_scale` units per metre; 0 and depths beyond 65535 units (TartanAir's sky) become

@@ -5,7 +5,7 @@
 // pose of nearest timestamp; frames without a pose within max_dt_s are skipped (logged).
 //
 // writeTum also writes gleanmer.json (intrinsics, depth scale, GMMap parameters, name); the
-// reader uses it when present, else the TUM defaults of the spec (640x480, fx = fy = 525,
+// reader uses it when present, else the reference code's TUM defaults (640x480, fx = fy = 525,
 // cx = 319.5, cy = 239.5, scale 5000, preset "tum").
 
 #include <memory>

@@ -1,4 +1,4 @@
-/* Console and sim-control drivers (the IO page of DESIGN.md section 3). */
+/* Console and sim-control drivers (the IO page of docs/architecture.md "SoC platform"). */
 #ifndef GLEANMER_DRIVER_CONSOLE_H
 #define GLEANMER_DRIVER_CONSOLE_H
 

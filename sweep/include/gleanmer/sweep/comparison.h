@@ -21,7 +21,7 @@ struct Metric {
   double scale = 1;     // value = scale * json value
   bool higher_is_better = false;
   // A property of the host, not of the model (wall time): differs between any two runs of the
-  // same point, so it is compared only when asked for by key (decision 0801).
+  // same point, so it is compared only when asked for by key (decision 0056).
   bool host = false;
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// The Slurm backend of a sweep (docs/sweeps.md, decision 0800): the same points and the same
+// The Slurm backend of a sweep (docs/sweeps.md, decision 0055): the same points and the same
 // per-point command as the local backend (runSweep), run as the tasks of ONE Slurm job array.
 //
 //   <out>/slurm/plan.tsv  one line per point, line i = array task i:

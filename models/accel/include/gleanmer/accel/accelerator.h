@@ -1,5 +1,6 @@
 #pragma once
-// Accelerator: the GMMap accelerator's top (DESIGN.md section 4) at GLEANMER_ACCEL_BASE.
+// Accelerator: the GMMap accelerator's top (docs/architecture.md "Accelerator engines") at
+// GLEANMER_ACCEL_BASE.
 //   - AccelRegisterBlock: the 64 KB register window (top page + one page per engine; layout in
 //     sw-driver/include/gleanmer/accel_regs.h, docs/registers.md).
 //   - Top page: id/version, control (START_FRAME, START_QUERY, RESET, FLUSH), status (busy,
@@ -47,8 +48,8 @@ namespace gleanmer::accel {
 
 struct AcceleratorConfig {
   std::uint32_t register_latency_cycles = 1;  // bus clock cycles per register access
-  double construction_hz = 125e6;             // DESIGN: construction corner
-  double query_hz = 250e6;                    // DESIGN: query corner
+  double construction_hz = 125e6;             // design: construction corner
+  double query_hz = 250e6;                    // design: query corner
   AcceleratorOptions options;
   DepthDecoderConfig decoder;
   std::size_t decoder_out_fifo_rows = 4;  // decoder -> SS (rows of points)

@@ -7,8 +7,8 @@
 // cycle accumulator (the cache model returns each access's latency).
 //
 // Every parameter is a config key (each struct's fields(), nested as accel.* by
-// AcceleratorConfig::fields()) with its default, unit and provenance: "DESIGN" (section 4 table of
-// the design), "paper" (gleanmer-paper.md) or "first cut" (a plausible datapath figure, to
+// AcceleratorConfig::fields()) with its default, unit and provenance: "design" (section 4 table of
+// the design), "paper" (the Gleanmer paper) or "first cut" (a plausible datapath figure, to
 // validate against RTL or the paper's budgets).
 // docs/accelerator.md explains each formula.
 #include <cstdint>
@@ -20,11 +20,11 @@ namespace gleanmer::accel {
 
 using gmmap::Count;
 
-// SS unit: 1 pixel per cycle (DESIGN); the exact slope needs a 4-cycle feedback per pixel, which
+// SS unit: 1 pixel per cycle (design); the exact slope needs a 4-cycle feedback per pixel, which
 // the chip hides by interleaving `interleave_rows` rows (4 = exact, 1 = approximation).
 struct SsCostParams {
-  std::uint32_t pixels_per_cycle = 1;    // DESIGN: 1 pixel/cycle
-  std::uint32_t interleave_rows = 1;     // 4 for the exact slope (DESIGN), 1 for the approximation
+  std::uint32_t pixels_per_cycle = 1;    // design: 1 pixel/cycle
+  std::uint32_t interleave_rows = 1;     // 4 for the exact slope (design), 1 for the approximation
   std::uint64_t row_overhead_cycles = 4; // first cut: pipeline fill/drain per row (the 4-stage slope)
   std::uint64_t segment_out_cycles = 1;  // first cut: one segment written to the SF buffer per cycle
 
@@ -37,7 +37,7 @@ struct SsCostParams {
 std::uint64_t ssGroupCycles(const SsCostParams& p, std::uint32_t rows, std::uint32_t pixels_per_row,
                             Count segments);
 
-// SF unit: every segment is compared with the incomplete clusters (DESIGN: cycles per segment
+// SF unit: every segment is compared with the incomplete clusters (design: cycles per segment
 // proportional to the incomplete clusters compared).
 struct SfCostParams {
   std::uint64_t row_overhead_cycles = 2;  // first cut: row start, completion scan
@@ -65,7 +65,7 @@ struct FgbgCostParams {
 };
 std::uint64_t fgbgCycles(const FgbgCostParams& p, Count bases, Count rays_sampled);
 
-// Fusion engine: pipelined math units (DESIGN: cycles per test and per merge). The unscented
+// Fusion engine: pipelined math units (design: cycles per test and per merge). The unscented
 // Hellinger test evaluates 54 (sigma point, component) pdfs at one per `point_evaluation_cycles`.
 struct FusionCostParams {
   std::uint64_t slab_moment_cycles = 2;         // first cut: closed-form slab moments of a basis
@@ -104,13 +104,13 @@ struct RtreeCostParams {
 std::uint64_t rtreeCycles(const RtreeCostParams& p, const gmmap::RTreeCounters& t);
 
 // Regression unit: one Gaussian fetched per `fetch_cycles`, evaluated against the batch's
-// coordinates time-interleaved (one (Gaussian, coordinate) pair per `pair_cycles`, DESIGN: cycles
+// coordinates time-interleaved (one (Gaussian, coordinate) pair per `pair_cycles`, design: cycles
 // per pair), the batch box and the final division per coordinate.
 struct RegressionCostParams {
   std::uint64_t batch_overhead_cycles = 4;  // first cut: batch box, search start, drain
   std::uint64_t coordinate_cycles = 1;      // first cut: coordinate boxed and finalised (divide)
   std::uint64_t fetch_cycles = 1;           // first cut: Gaussian record into the unit
-  std::uint64_t pair_cycles = 1;            // DESIGN: per (Gaussian, coordinate) pair, II = 1
+  std::uint64_t pair_cycles = 1;            // design: per (Gaussian, coordinate) pair, II = 1
   std::uint64_t pipeline_latency_cycles = 20;  // first cut: solve + exp + accumulate depth
 
   static const config::Fields<RegressionCostParams>& fields();

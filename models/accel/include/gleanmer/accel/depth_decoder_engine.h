@@ -1,6 +1,7 @@
 #pragma once
-// DepthDecoderEngine: the first accelerator engine (DESIGN.md section 4; register page
-// GLEANMER_ACCEL_PAGE_DECODER). Per frame, started by the top page with a FrameConfig:
+// DepthDecoderEngine: the first accelerator engine (docs/architecture.md "Accelerator engines";
+// register page GLEANMER_ACCEL_PAGE_DECODER). Per frame, started by the top page with a
+// FrameConfig:
 //   for each of the HEIGHT rows: pop the row from the depth input FIFO (stall_in while it is
 //   empty, INPUT_TIMEOUT after `input_timeout_cycles`), check it (ROW_MISMATCH if its width or
 //   row index differs from the configuration, STREAM_ABORT on the depth input's abort marker),

@@ -1,5 +1,6 @@
 #pragma once
-// Engine: the base of every accelerator engine (DESIGN.md section 4): a SystemC module with
+// Engine: the base of every accelerator engine (docs/architecture.md "Accelerator engines"): a
+// SystemC module with
 //   - its clock domain (construction or query Clock; every cost is cycles of it),
 //   - its 4 KB register page in the accelerator window, with the common registers of
 //     accel_regs.h (ID, STATUS, busy/stall cycles, frames, FIFO levels) declared here and its

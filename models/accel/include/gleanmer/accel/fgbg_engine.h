@@ -1,10 +1,10 @@
 #pragma once
-// FgbgEngine: the free Gaussian bases generation unit (DESIGN.md section 4; register page
-// GLEANMER_ACCEL_PAGE_FGBG). For each occupied Gaussian SF created it makes the free-space basis
-// with the golden kernel: from the cluster's per-pixel ray sums (segments method, the baseline:
-// gmmap::freeBasisFromCluster) or from K representative rays sampled from the Gaussian (gaussians
-// method, Gleanmer: gmmap::freeBasisFromGaussian), and hands Gaussians and bases to fusion.
-// Timing: cost_model.h fgbgCycles (per basis, per sampled ray).
+// FgbgEngine: the free Gaussian bases generation unit (docs/architecture.md "Accelerator engines";
+// register page GLEANMER_ACCEL_PAGE_FGBG). For each occupied Gaussian SF created it makes the
+// free-space basis with the golden kernel: from the cluster's per-pixel ray sums (segments method,
+// the baseline: gmmap::freeBasisFromCluster) or from K representative rays sampled from the
+// Gaussian (gaussians method, Gleanmer: gmmap::freeBasisFromGaussian), and hands Gaussians and
+// bases to fusion. Timing: cost_model.h fgbgCycles (per basis, per sampled ray).
 #include <cstdint>
 #include <optional>
 #include <systemc>

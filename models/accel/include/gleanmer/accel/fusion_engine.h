@@ -1,15 +1,15 @@
 #pragma once
-// FusionEngine: the fusion engine (DESIGN.md section 4; register page GLEANMER_ACCEL_PAGE_FUSION).
-// Per frame: it collects the occupied Gaussians and free bases from FGBG (gmmap::FreeSpaceBuilder
-// ::addBasis, in completion order), builds the slab free-space Gaussians at the end of the frame
-// (FreeSpaceBuilder::finish: slab moments, unscented Hellinger merging), then hands the frame's
-// local Gaussians to the Gaussian management engine, which fuses them into the map in the global
-// buffer (gmmap::MapBuilder::fuseLocal: transform, local trees, Hellinger tests, moment matching,
-// commit). The fusion math of that step (cost_model.h fusionCycles) and the R-tree/memory work
-// run serially: the fusion engine waits for the map (stall_out) while the R-tree engine works,
-// and the R-tree engine waits (stall_in) while the fusion math works. The fusion engine is the
-// last stage of the frame pipeline: it reports the frame done (or the map's error: buffer full,
-// bus error).
+// FusionEngine: the fusion engine (docs/architecture.md "Accelerator engines"; register page
+// GLEANMER_ACCEL_PAGE_FUSION). Per frame: it collects the occupied Gaussians and free bases from
+// FGBG (gmmap::FreeSpaceBuilder ::addBasis, in completion order), builds the slab free-space
+// Gaussians at the end of the frame (FreeSpaceBuilder::finish: slab moments, unscented Hellinger
+// merging), then hands the frame's local Gaussians to the Gaussian management engine, which fuses
+// them into the map in the global buffer (gmmap::MapBuilder::fuseLocal: transform, local trees,
+// Hellinger tests, moment matching, commit). The fusion math of that step (cost_model.h
+// fusionCycles) and the R-tree/memory work run serially: the fusion engine waits for the map
+// (stall_out) while the R-tree engine works, and the R-tree engine waits (stall_in) while the
+// fusion math works. The fusion engine is the last stage of the frame pipeline: it reports the
+// frame done (or the map's error: buffer full, bus error).
 // Timing: per basis `basis_cycles`; free space: cost_model.h freeSpaceCycles.
 #include <cstdint>
 #include <memory>

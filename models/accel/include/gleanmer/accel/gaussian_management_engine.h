@@ -1,9 +1,9 @@
 #pragma once
 // GaussianManagementEngine: the R-tree engine and the Gaussian cache in front of the global
-// buffer (DESIGN.md section 4; register page GLEANMER_ACCEL_PAGE_GMGMT). The only engine that
-// touches the map: it owns the map's RecordStore over cache::CachedStorage, whose backing memory
-// (AxiBackingMemory) issues AXI bursts from this engine's initiator socket (bus master "gm") to
-// the GlobalBuffer. Jobs come through one FIFO:
+// buffer (docs/architecture.md "Accelerator engines"; register page GLEANMER_ACCEL_PAGE_GMGMT). The
+// only engine that touches the map: it owns the map's RecordStore over cache::CachedStorage, whose
+// backing memory (AxiBackingMemory) issues AXI bursts from this engine's initiator socket (bus
+// master "gm") to the GlobalBuffer. Jobs come through one FIFO:
 //   kFuse  (fusion engine): gmmap::MapBuilder::fuseLocal of a frame's local Gaussians (transform,
 //          local R-trees, global search, Hellinger passes, commit) in a RecordStore transaction;
 //          a map that does not fit raises BUFFER_FULL and the frame is rolled back byte for byte.

@@ -1,5 +1,5 @@
 #pragma once
-// RegressionEngine: the regression unit (DESIGN.md section 4; register page
+// RegressionEngine: the regression unit (docs/architecture.md "Accelerator engines"; register page
 // GLEANMER_ACCEL_PAGE_REGRESSION). Started by START_QUERY for COUNT coordinates: an issue thread
 // takes the host's coordinate batches from the query input FIFO (io::QueryFifo), cuts them into
 // regression batches of BATCH (1..64) coordinates and sends each to the Gaussian management

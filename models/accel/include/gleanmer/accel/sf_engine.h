@@ -1,11 +1,11 @@
 #pragma once
-// SfEngine: the segment fusion unit (DESIGN.md section 4; register page GLEANMER_ACCEL_PAGE_SF).
-// Per row of segments from SS it runs the golden kernel (gmmap::SegmentFusion::processRow: the
-// row's segments against the incomplete clusters) and, for each kept cluster the row completed,
-// the occupied Gaussian (gmmap::makeOccupiedGaussian: mean and covariance from the cluster sums,
-// Cholesky); rows that completed clusters go on to FGBG with their Gaussians.
-// Timing: cost_model.h sfRowCycles (per segment, per segment x cluster overlap test, per merge
-// and on-plane test, per Gaussian created).
+// SfEngine: the segment fusion unit (docs/architecture.md "Accelerator engines"; register page
+// GLEANMER_ACCEL_PAGE_SF). Per row of segments from SS it runs the golden kernel
+// (gmmap::SegmentFusion::processRow: the row's segments against the incomplete clusters) and, for
+// each kept cluster the row completed, the occupied Gaussian (gmmap::makeOccupiedGaussian: mean and
+// covariance from the cluster sums, Cholesky); rows that completed clusters go on to FGBG with
+// their Gaussians. Timing: cost_model.h sfRowCycles (per segment, per segment x cluster overlap
+// test, per merge and on-plane test, per Gaussian created).
 #include <cstdint>
 #include <systemc>
 #include <vector>

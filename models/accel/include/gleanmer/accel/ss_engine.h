@@ -1,6 +1,6 @@
 #pragma once
-// SsEngine: the scanline segmentation unit (DESIGN.md section 4; register page
-// GLEANMER_ACCEL_PAGE_SS). Per row of points from the depth decoder it runs the golden kernel
+// SsEngine: the scanline segmentation unit (docs/architecture.md "Accelerator engines"; register
+// page GLEANMER_ACCEL_PAGE_SS). Per row of points from the depth decoder it runs the golden kernel
 // (gmmap::ScanlineSegmenter::processRow) and pushes the row's segments to SF.
 //
 // Timing (cost_model.h ssGroupCycles): 1 pixel per cycle. With the exact slope the stage-2

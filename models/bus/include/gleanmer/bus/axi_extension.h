@@ -1,9 +1,9 @@
 #pragma once
-// AXI-4 attributes carried on a tlm_generic_payload as an *ignorable* extension (DESIGN.md
-// section 3, vp-practice.md section 3): a target that does not know it still sees a plain
+// AXI-4 attributes carried on a tlm_generic_payload as an *ignorable* extension
+// (docs/architecture.md "SoC platform"): a target that does not know it still sees a plain
 // generic-payload read or write. The router reads it to cost bursts (beats of `size` bytes,
-// INCR/WRAP/FIXED) and stamps `master_id` with the index of the master port the transaction came
-// in on, so targets such as the global buffer can count per requester.
+// INCR/WRAP/FIXED) and stamps `master_id` with the index of the master port the transaction came in
+// on, so targets such as the global buffer can count per requester.
 
 #include <cstdint>
 #include <tlm>

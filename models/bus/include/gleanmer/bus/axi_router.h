@@ -1,5 +1,6 @@
 #pragma once
-// AxiRouter: the SoC's AXI-4 interconnect in loosely-timed TLM-2.0 (DESIGN.md section 3).
+// AxiRouter: the SoC's AXI-4 interconnect in loosely-timed TLM-2.0 (docs/architecture.md "SoC
+// platform").
 //
 // - Masters bind to `target_socket` through connectMaster(), targets to `initiator_socket`
 //   through connectTarget(); the master index (bind order) is stamped into the payload's

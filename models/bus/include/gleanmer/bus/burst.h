@@ -1,5 +1,5 @@
 #pragma once
-// AXI-4 burst arithmetic, in one kernel-free helper (vp-practice.md sections 3 and 10: the bugs
+// AXI-4 burst arithmetic, in one kernel-free helper (the bugs
 // users hit in AXI models are in this per-beat address and byte-lane math, so it lives once and
 // is tested hard). Follows the AXI-4 specification's pseudo-code for beat addresses (A3.4.1) and
 // byte lanes:

@@ -6,7 +6,7 @@
 //   sum over its bursts of (address_phase_cycles + beats) + target latency
 // A channel is busy for that whole cost (the model's interconnect is not pipelined: the next
 // burst on the same channel starts when the previous one has completed). See
-// docs/decisions/0401-bus-timing-and-arbitration.md.
+// docs/decisions/0033-bus-timing-and-arbitration.md.
 
 #include <cstddef>
 #include <cstdint>
@@ -56,7 +56,7 @@ class Arbiter {
 // bus, or of one target port in the crossbar topology). It remembers until when each master's
 // transactions occupy it: a master's request waits only for the *other* masters' transactions.
 // How far a master overlaps its own accesses is its own timing model's business (the CPU's
-// prefetch, an engine's pipelining), bounded by its OutstandingWindow; decision 0401.
+// prefetch, an engine's pipelining), bounded by its OutstandingWindow; decision 0033.
 class Channel {
  public:
   // Until when masters other than `master` occupy the channel.
@@ -73,7 +73,7 @@ class Channel {
   // `master` occupies the channel for `cycles` from `grant`.
   void occupy(std::uint32_t master, std::uint64_t grant, std::uint64_t cycles);
   // `master` occupied the channel until `until` without the router seeing the transactions
-  // (DMI accesses booked afterwards, decision 0655): other masters wait for it, the channel's
+  // (DMI accesses booked afterwards, decision 0049): other masters wait for it, the channel's
   // busy cycles do not count it.
   void occupyUntil(std::uint32_t master, std::uint64_t until);
   std::uint64_t busyCycles() const { return busy_cycles_; }

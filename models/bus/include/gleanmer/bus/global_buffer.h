@@ -1,9 +1,9 @@
 #pragma once
-// GlobalBuffer: the 512 KB on-chip buffer that holds the map (DESIGN.md section 3). An Sram that
-// counts reads, writes and bytes per requester (the AxiExtension master id stamped by the
-// router) and tracks its high-water mark; these counters feed the energy model.
+// GlobalBuffer: the 512 KB on-chip buffer that holds the map (docs/architecture.md "SoC platform").
+// An Sram that counts reads, writes and bytes per requester (the AxiExtension master id stamped by
+// the router) and tracks its high-water mark; these counters feed the energy model.
 //
-// It never grants DMI: every access must be seen to be counted (docs/decisions/0403).
+// It never grants DMI: every access must be seen to be counted (docs/decisions/0035).
 
 #include <cstdint>
 #include <map>

@@ -2,7 +2,7 @@
 // Sram: a memory target with read/write latencies in cycles of its Clock, byte enables, TLM
 // streaming, transport_dbg, DMI, and a backdoor for image loading.
 //
-// DMI contract (docs/briefs/cpu.md): the tlm_dmi read/write latencies it grants are exactly the
+// DMI contract (decision 0025): the tlm_dmi read/write latencies it grants are exactly the
 // latencies its b_transport adds, so an initiator's DMI path charges the same time.
 
 #include <tlm_utils/simple_target_socket.h>

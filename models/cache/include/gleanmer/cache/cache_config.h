@@ -2,7 +2,7 @@
 // Configuration of the Gaussian cache (docs/cache.md "Geometry and policies").
 //
 // The default is the chip's 44 KB cache as 11 ways x 64 sets x 64-byte lines (one 4 KB SRAM bank
-// per way, power-of-two sets: decision 0600). Every field is a knob of the VP's config, described
+// per way, power-of-two sets: decision 0041). Every field is a knob of the VP's config, described
 // once in CacheConfig::fields() (key, unit, range, doc); the platform nests it as accel.cache.*
 // and calls checkCacheConfig() when the configuration is loaded.
 
@@ -63,7 +63,7 @@ struct CacheConfig {
 // The resolved geometry of a valid configuration.
 struct CacheGeometry {
   std::uint32_t lines = 0;  // capacity / line size (0 = no cache)
-  std::uint32_t sets = 0;   // lines / ways (any positive integer: decision 0600)
+  std::uint32_t sets = 0;   // lines / ways (any positive integer: decision 0041)
   std::uint32_t ways = 0;   // resolved associativity (kFullyAssociative -> lines)
   std::uint32_t line_bytes = 0;
   std::uint32_t line_shift = 0;  // log2(line_bytes)

@@ -17,13 +17,13 @@
 //   write-back's and the fill's burst latencies, as the backing memory returns them, in that
 //   order; a write-through adds the write burst. The functions return the cycles of the access;
 //   BurstInfo::issue tells the backing memory the requester-local time of each burst
-//   (decision 0601).
+//   (decision 0042).
 // - peek/poke are untimed debug accesses that see the same bytes as read/write (cache first,
 //   then memory) and never change the cache state or counters.
 //
 // The implementation finds a resident line through a host-side table indexed by line number
 // (line -> slot), equivalent to comparing the tags of the line's set; the tags are kept for the
-// victims. Hits are a table load, the replacement update and a memcpy (decision 0601).
+// victims. Hits are a table load, the replacement update and a memcpy (decision 0042).
 
 #include <cstdint>
 #include <cstring>

@@ -1,7 +1,8 @@
 #pragma once
 // StreamFifo<T>: a bounded FIFO between two SystemC threads (an IO stream and an engine, or two
 // engines), sized like the chip's buffer in entries (rows, batches, ...). Entries are whole units
-// of work, so a row costs one push and one pop: never one event per pixel (DESIGN.md section 4).
+// of work, so a row costs one push and one pop: never one event per pixel (docs/architecture.md
+// "Accelerator engines").
 //
 // - A producer that finds it full waits until a slot frees (back-pressure); a consumer that finds
 //   it empty waits for data (starvation). Both may give up after a timeout (watchdogs).

@@ -13,7 +13,7 @@
 // timer_irq = (mtime >= mtimecmp), software_irq = msip, updated at the exact crossing time by a
 // timed method. The CPU also reads the same state directly (CpuCore::connectClint) so that it
 // can stop its run-ahead at the next crossing: timer interrupts then do not depend on the
-// quantum (docs/decisions/0302-quantum-invariant-interrupts.md).
+// quantum (docs/decisions/0026-quantum-invariant-interrupts.md).
 
 #include <tlm_utils/simple_target_socket.h>
 

@@ -2,7 +2,7 @@
 // Configuration, statistics and stop reasons of the RV32IMC CPU. Plain C++ (no SystemC): the ISS
 // core (Hart) and the SystemC shell (CpuCore) share these types.
 //
-// Timing model (docs/firmware.md, docs/decisions/0301-cpu-timing-model.md): every instruction
+// Timing model (docs/firmware.md, docs/decisions/0025-cpu-timing-model.md): every instruction
 // costs the cycles of its class below, plus
 //   - for loads and stores: the latency of the bus access (the delay b_transport adds, or the
 //     tlm_dmi read/write latency on the DMI path), rounded up to whole CPU cycles;
@@ -42,7 +42,7 @@ struct CpuTiming {
 };
 
 // What a load or store whose address is not a multiple of its size does
-// (docs/decisions/0307-misaligned-split-option.md).
+// (docs/decisions/0031-misaligned-split-option.md).
 enum class MisalignedMode : std::uint8_t {
   kTrap,   // precise load/store address-misaligned exception (mcause 4/6, mtval = address)
   kSplit,  // done as word-aligned pieces, one bus access each (as Ibex does in hardware)
@@ -51,7 +51,7 @@ enum class MisalignedMode : std::uint8_t {
 MisalignedMode parseMisalignedMode(const std::string& text,
                                    const std::string& key = "cpu.misaligned");
 
-// Physical memory protection of the machine-mode-only hart (docs/decisions/0308-pmp.md).
+// Physical memory protection of the machine-mode-only hart (docs/decisions/0032-pmp.md).
 // Entries 0..entries-1 exist (pmpcfg0..3, pmpaddr0..15); the others read as zero. An M-mode
 // access is checked only against locked (L = 1) entries.
 struct PmpConfig {

@@ -109,12 +109,12 @@ class Hart {
 
   // --- Options ---
   // Misaligned loads/stores: precise trap (default) or split into word-aligned pieces, each a
-  // bus access with its own latency (docs/decisions/0307-misaligned-split-option.md). A piece
+  // bus access with its own latency (docs/decisions/0031-misaligned-split-option.md). A piece
   // that faults raises the access fault with mtval = the access's address; the other piece is
   // still performed (a store that faults half-way leaves the other piece's bytes written).
   void setMisalignedMode(MisalignedMode mode) { misaligned_ = mode; }
   // PMP: `entries` (0..16) implemented entries with granularity 2^(granularity+2) bytes; resets
-  // all PMP registers to zero (docs/decisions/0308-pmp.md). Throws std::invalid_argument.
+  // all PMP registers to zero (docs/decisions/0032-pmp.md). Throws std::invalid_argument.
   void configurePmp(std::uint32_t entries, std::uint32_t granularity);
   // True if some locked entry is active: accesses are then checked (and the DMI fast path off).
   bool pmpEnforcing() const { return pmp_active_; }
@@ -140,7 +140,7 @@ class Hart {
   void invalidateDmi(std::uint64_t start, std::uint64_t end);
   void clearDmi();
   // The issue cycle and address of the last DMI read (write) since the previous call; false if
-  // there was none. The SystemC shell books it on the bus before it yields (decision 0655).
+  // there was none. The SystemC shell books it on the bus before it yields (decision 0049).
   bool takeLastDmiAccess(bool write, std::uint64_t& cycle, std::uint32_t& addr);
   // Forgets decoded instructions overlapping [addr, addr + len) (external writes into code).
   void invalidateCode(std::uint32_t addr, std::uint64_t len);

@@ -1,11 +1,11 @@
 #pragma once
-// Stage 1: depth decode + back-projection, one image row at a time (spec section 2).
+// Stage 1: depth decode + back-projection, one image row at a time (docs/gmmap.md section 1).
 //
 // Raw 16-bit units become metres (units / scale); a pixel with d <= 0, d > max_depth or NaN is
 // skipped entirely (it produces no point; it does not terminate a segment). A valid pixel
 // (row v, column u, depth d) back-projects to p = (((u - cx) / fx) d, ((v - cy) / fy) d, d): the
 // per-column and per-row ray slopes are constants, so a pixel costs two multiplications (the
-// reference divides per pixel; docs/decisions/0203).
+// reference divides per pixel; docs/decisions/0007).
 
 #include <cstdint>
 #include <vector>

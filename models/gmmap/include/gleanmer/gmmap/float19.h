@@ -1,8 +1,8 @@
 #pragma once
-// The Gleanmer reduced float format (DESIGN.md section 2): 19 bits = 1 sign, 8 exponent (bias 127,
-// as float32), 10 mantissa bits. A float19 value is the float32 value with the 13 low mantissa
-// bits rounded away, round to nearest, ties to even. Subnormals round the same way; values that
-// round past the largest finite float19 become infinity; NaN stays NaN (quiet).
+// The Gleanmer reduced float format (docs/architecture.md "Golden model"): 19 bits = 1 sign, 8
+// exponent (bias 127, as float32), 10 mantissa bits. A float19 value is the float32 value with the
+// 13 low mantissa bits rounded away, round to nearest, ties to even. Subnormals round the same way;
+// values that round past the largest finite float19 become infinity; NaN stays NaN (quiet).
 //
 // Bit pattern: bit 18 sign, bits 17..10 exponent, bits 9..0 mantissa, i.e. float32 bits >> 13.
 

@@ -1,5 +1,5 @@
 #pragma once
-// Free space (spec sections 4.5 and 4.6): free Gaussian bases, one per kept occupied cluster,
+// Free space (docs/gmmap.md section 1): free Gaussian bases, one per kept occupied cluster,
 // either from the cluster's per-pixel ray sums (baseline GMMap) or from K representative rays
 // sampled from the cluster's occupied Gaussian (Gleanmer's FGBG unit); then the slab free-space
 // Gaussians built from the bases, slab by slab from the deepest to the camera, with greedy

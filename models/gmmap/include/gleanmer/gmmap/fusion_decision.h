@@ -1,5 +1,5 @@
 #pragma once
-// The fusion decision between a new Gaussian n and an existing one e (spec section 5, the
+// The fusion decision between a new Gaussian n and an existing one e (docs/gmmap.md section 1, the
 // reference's clusterFusionDecisionOpt), given their fused candidate f. Storage-independent.
 
 #include "gleanmer/gmmap/counters.h"

@@ -67,7 +67,7 @@ void gaussianSums(const Gaussian& g, Vec3& s, Sym3& j);
 
 // A Gaussian prepared for regression (once per fetched record): w(x) = (W / det L) exp(-d^2 / 2)
 // with d^2 = |L^{-1}(x - mean)|^2 by forward substitution with the reciprocals of L's diagonal
-// (no (2 pi)^{3/2}; decision 0203).
+// (no (2 pi)^{3/2}; decision 0007).
 struct RegressionGaussian {
   Vec3 mean;
   float l10 = 0.0f, l20 = 0.0f, l21 = 0.0f;

@@ -14,8 +14,8 @@
 
 namespace gleanmer::gmmap {
 
-// The published map-size metric (spec section 1.1): 88 B per Gaussian + 40 B per R-tree branch
-// entry (leaf and internal), plus what the map really occupies in the arena.
+// The published map-size metric (docs/gmmap.md section 4): 88 B per Gaussian + 40 B per R-tree
+// branch entry (leaf and internal), plus what the map really occupies in the arena.
 struct MapSize {
   std::uint64_t occupied = 0;
   std::uint64_t free = 0;

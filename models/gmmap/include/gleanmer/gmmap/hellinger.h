@@ -1,5 +1,5 @@
 #pragma once
-// Squared Hellinger distances (spec section 5): the closed form between two Gaussians, the
+// Squared Hellinger distances (docs/gmmap.md section 1): the closed form between two Gaussians, the
 // 6-sigma-point unscented estimate between two mixtures, and the eigenvector of the smallest
 // eigenvalue for the occupied fallback's normal similarity.
 

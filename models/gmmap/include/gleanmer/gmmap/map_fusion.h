@@ -1,5 +1,5 @@
 #pragma once
-// Fusion of a frame's local Gaussians into the global map (spec sections 4.7 and 5; the
+// Fusion of a frame's local Gaussians into the global map (docs/gmmap.md section 1; the
 // reference's insertGMMsIntoCurrentMap). Stages, each callable on its own:
 //   transformToWorld  camera -> world, quantised to the number format
 //   buildLocalTrees   one record per local Gaussian; local free and occupied R-trees

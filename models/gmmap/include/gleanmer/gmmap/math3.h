@@ -5,7 +5,7 @@
 // out with a fixed evaluation order, so a result depends only on IEEE-754 float semantics (no
 // reassociation, no FMA contraction: the library and its users compile with -ffp-contract=off)
 // and never on how a compiler or Eigen version chooses to vectorise or unroll a reduction. That
-// is what makes the golden model and the VP byte-identical (docs/decisions/0201).
+// is what makes the golden model and the VP byte-identical (docs/decisions/0005).
 
 #include <cmath>
 #include <cstdint>
@@ -189,7 +189,7 @@ inline bool choleskyFactor(const Sym3& a, Chol3& l) {
   return true;
 }
 
-// The reference code's regularisation (spec section 1.3): if the factorisation fails, add
+// The reference code's regularisation (docs/gmmap.md section 1): if the factorisation fails, add
 // 1e-5*I, and multiply the added term by 10 on each retry. The reference loops forever on a
 // non-finite matrix; here the loop gives up after kMaxCholeskyRetries and reports failure (the
 // caller drops the Gaussian and counts it).
@@ -287,7 +287,7 @@ inline float boxMaxSide(const Box3& b) {
   const Vec3 s = boxSizes(b);
   return fmaxf2(fmaxf2(s.x, s.y), s.z);
 }
-// Volume with every side clamped at 0 (an empty intersection has volume 0; docs/decisions/0204).
+// Volume with every side clamped at 0 (an empty intersection has volume 0; docs/decisions/0008).
 inline float boxVolumeClamped(const Box3& b) {
   const Vec3 s = boxSizes(b);
   return (fmaxf2(s.x, 0.0f) * fmaxf2(s.y, 0.0f)) * fmaxf2(s.z, 0.0f);

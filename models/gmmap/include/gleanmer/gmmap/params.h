@@ -1,8 +1,8 @@
 #pragma once
-// GMMap parameters (../shared/specs/gmmap-algorithm.md section 3) and the Gleanmer chip's
-// algorithm options (DESIGN.md section 2). Presets reproduce the reference code's shipped
-// configs: example/indoor/tum.json (TUM fr1/room), example/indoor/tartanair.json (Soulcity),
-// example/outdoor/tartanair.json (Gascola).
+// GMMap parameters (docs/gmmap.md section 3) and the Gleanmer chip's
+// algorithm options (docs/architecture.md "Golden model"). Presets reproduce the reference code's
+// shipped configs: example/indoor/tum.json (TUM fr1/room), example/indoor/tartanair.json
+// (Soulcity), example/outdoor/tartanair.json (Gascola).
 
 #include <string>
 

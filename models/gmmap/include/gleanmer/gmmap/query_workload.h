@@ -9,13 +9,13 @@
 // the region and emits points every `step` metres along the straight segment from the current
 // position towards it (the waypoint itself is not emitted; the next segment starts there).
 //
-// Waypoint mode (the navigation-like workload, decision 0106): instead of a box, a list
+// Waypoint mode (the navigation-like workload, decision 0024): instead of a box, a list
 // of waypoint candidates (e.g. points in the map's observed free space, scenarios::
 // sampleExploredWaypoints). The walk starts at a candidate drawn uniformly; each next waypoint is
 // another candidate drawn uniformly among the k candidates nearest to the current one (distance
 // ties broken by index; k from `nearest`, PRM*'s rule by default), or, with max_leg_m > 0, among
 // the candidates within max_leg_m of the current one (any candidate if none is that close). The
-// nearest-neighbour legs are a roadmap's edges (decision 0106): a planned path hops between nearby
+// nearest-neighbour legs are a roadmap's edges (decision 0024): a planned path hops between nearby
 // points of explored free space instead of cutting straight across the map through furniture and
 // unobserved pockets (cost: O(n log k) per leg, a scan of the n candidates; fine for the
 // hundreds to thousands of candidates a workload uses). Points are emitted every
@@ -53,7 +53,7 @@ struct TrajectoryQueryParams {
   float step_m = 0.1f;     // spacing of successive coordinates
   float max_leg_m = 0.0f;  // waypoint mode: prefer next waypoints this close (0 = any)
   // Waypoint mode without max_leg_m: the next waypoint is one of the k candidates nearest to the
-  // current one (a k-nearest roadmap, decision 0106). nearest = 0: PRM*'s k(n) =
+  // current one (a k-nearest roadmap, decision 0024). nearest = 0: PRM*'s k(n) =
   // ceil(e (1 + 1/3) ln n) for n candidates in 3D (prmStarNeighbours); nearest = K: K; K >= n - 1
   // (kAnyWaypoint): any other candidate.
   std::uint32_t nearest = 0;

@@ -21,7 +21,7 @@ namespace gleanmer::gmmap {
 using Handle = std::uint32_t;
 inline constexpr Handle kNullHandle = 0;
 
-// Guttman R-tree node capacity (spec section 6).
+// Guttman R-tree node capacity (docs/gmmap.md section 4).
 inline constexpr int kNodeMaxEntries = 8;
 inline constexpr int kNodeMinEntries = 4;
 

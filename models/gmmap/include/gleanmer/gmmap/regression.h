@@ -1,5 +1,5 @@
 #pragma once
-// Queries: Gaussian-mixture regression with the unexplored prior (spec section 7).
+// Queries: Gaussian-mixture regression with the unexplored prior (docs/gmmap.md section 7).
 //
 //   occ(x) = (0.5 pi0 + sum_occ w_k(x)) / (pi0 + sum_all w_k(x))
 //   var(x) = (pi0 (0.25 + sigma0^2) + sum_occ w_k(x)) / (pi0 + sum_all w_k(x)) - occ^2

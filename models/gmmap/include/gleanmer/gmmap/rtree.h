@@ -1,6 +1,6 @@
 #pragma once
-// The Guttman R-tree of the reference code (nushoin/Greg Douglas "RTree.h", spec section 6):
-// 8/4 entries per node, PickBranch by least growth of the bounding-sphere volume (ties: smaller
+// The Guttman R-tree of the reference code (nushoin/Greg Douglas "RTree.h", docs/gmmap.md section
+// 4): 8/4 entries per node, PickBranch by least growth of the bounding-sphere volume (ties: smaller
 // volume), quadratic split (PickSeeds by most wasted volume, greedy ChoosePartition with the
 // minimum fill), removal that moves a node's last entry into the freed slot, eliminates
 // under-full nodes and reinserts their entries at their level, and collapses a one-child root.

@@ -1,5 +1,5 @@
 #pragma once
-// Stage 2: scanline segmentation (SS), one image row at a time (spec section 4.2).
+// Stage 2: scanline segmentation (SS), one image row at a time (docs/gmmap.md section 1).
 
 #include <cstdint>
 #include <vector>

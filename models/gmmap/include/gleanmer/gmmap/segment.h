@@ -12,8 +12,8 @@
 
 namespace gleanmer::gmmap {
 
-// Free-space basis sums of a segment or cluster (spec section 4.5). For the rays from the camera
-// to points p with length l = |p| and depth z = p_z:
+// Free-space basis sums of a segment or cluster (docs/gmmap.md section 1). For the rays from the
+// camera to points p with length l = |p| and depth z = p_z:
 //   "ray ends": w_re = sum l, s_re = sum l/2 p, j_re = sum l/3 p p^T
 //   "basis":    w_b = sum l/z, s_b = sum l/2 p / z^2, j_b = sum l/3 p p^T / z^3
 struct FreeBasisSums {
@@ -25,7 +25,7 @@ struct FreeBasisSums {
   Sym3 j_b;
 
   // Adds the ray 0 -> p with weight `weight` (1 for a pixel, N/K for a representative ray).
-  // Arithmetic (docs/decisions/0203): with l = |p|, r = 1/p_z and the scalar coefficients
+  // Arithmetic (docs/decisions/0007): with l = |p|, r = 1/p_z and the scalar coefficients
   //   a = l/2, b = l * (1/3), the sums get  w_re += weight*l,  s_re += (weight*a) p,
   //   j_re += (weight*b) p p^T,  w_b += weight*(l*r),  s_b += (weight*(a*r*r)) p,
   //   j_b += (weight*(b*r*r*r)) p p^T  (one division per ray).

@@ -1,6 +1,6 @@
 #pragma once
-// Stage 3: segment fusion (SF), one row at a time, in row order (spec section 4.3): the segments
-// of consecutive rows merge into occupied clusters.
+// Stage 3: segment fusion (SF), one row at a time, in row order (docs/gmmap.md section 1): the
+// segments of consecutive rows merge into occupied clusters.
 
 #include <vector>
 

@@ -1,7 +1,7 @@
 #pragma once
-// Depth partition into free-space slabs ("virtual planes", spec section 4.1). Computed once per
-// camera and parameter set; it bounds segment and cluster extents (SS, SF) and defines the slabs
-// of the free-space Gaussians.
+// Depth partition into free-space slabs ("virtual planes", docs/gmmap.md section 1). Computed once
+// per camera and parameter set; it bounds segment and cluster extents (SS, SF) and defines the
+// slabs of the free-space Gaussians.
 
 #include <vector>
 

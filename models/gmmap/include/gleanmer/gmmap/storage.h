@@ -34,7 +34,7 @@ concept ByteStorage = requires(S s, const S cs, std::uint32_t off, void* dst, co
   s.poke(off, src, n);
 };
 
-// The chip's global buffer (DESIGN.md section 3).
+// The chip's global buffer (docs/architecture.md "SoC platform").
 inline constexpr std::uint32_t kGlobalBufferBytes = 512u * 1024u;
 
 // Host memory. Memory is committed as the map grows (the capacity is a limit, not an

@@ -1,5 +1,6 @@
 #pragma once
-// HostLink: the testbench that plays the host on the SoC's external link (DESIGN.md section 3).
+// HostLink: the testbench that plays the host on the SoC's external link (docs/architecture.md "SoC
+// platform").
 //
 // Frames (from a FrameSource: a scenario, a TUM or a TartanAir sequence), one after
 // the other, each as:

@@ -1,9 +1,9 @@
 #pragma once
-// What travels on the SoC's external IO streams (DESIGN.md section 3): frame headers and rows of
-// 16-bit depth pixels (host -> depth input FIFO -> depth decoder), camera poses (host -> pose
-// mailbox), query coordinates (host -> query input FIFO -> regression engine) and occupancy
-// results (regression engine -> query output FIFO -> host). One FIFO entry is one row or one
-// batch: the streams never cost one event per pixel or per coordinate.
+// What travels on the SoC's external IO streams (docs/architecture.md "SoC platform"): frame
+// headers and rows of 16-bit depth pixels (host -> depth input FIFO -> depth decoder), camera poses
+// (host -> pose mailbox), query coordinates (host -> query input FIFO -> regression engine) and
+// occupancy results (regression engine -> query output FIFO -> host). One FIFO entry is one row or
+// one batch: the streams never cost one event per pixel or per coordinate.
 #include <array>
 #include <cstdint>
 #include <vector>
