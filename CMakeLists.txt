@@ -36,7 +36,10 @@ add_subdirectory(models/accel)
 add_subdirectory(power)
 add_subdirectory(sweep)
 add_subdirectory(platform)
-add_subdirectory(firmware)
+# The host side of the firmware gets its own binary folder: build/<preset>/firmware is the
+# cross-compiled project's own (its ELFs and its cmake_install.cmake), which would otherwise
+# overwrite the host's install script for this folder.
+add_subdirectory(firmware firmware-host)
 # Executables.
 add_subdirectory(apps)
 # `cmake --install`: the GleanmerVP package (libraries, headers, apps, firmware).

@@ -22,6 +22,7 @@
 #include "gleanmer/platform/run_report.h"
 #include "gleanmer/platform/soc.h"
 #include "gleanmer/platform/vcd.h"
+#include "gleanmer/platform/workload_config.h"
 #include "gleanmer/power/gmmap_activity.h"
 #include "gleanmer/report/progress_bar.h"
 #include "gleanmer/scenarios/explored_waypoints.h"
@@ -380,27 +381,31 @@ double secondsBetween(SteadyClock::time_point a, SteadyClock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// The host's query stream (config query.*): trajectory coordinates through the region the map
-// covers, sent in host batches when the firmware asks for them (after the frames).
+// The host's workload (config query.*, firmware.report_every): trajectory coordinates through the
+// region the map covers, sent in host batches when the firmware asks for them (after the frames).
 struct QueryStream {
   std::uint32_t coordinates = 0;
   std::size_t host_batch = 1;
+  std::uint32_t report_every = 1;  // firmware.report_every: the frame loop's summary interval
   gmmap::TrajectoryQueryParams trajectory;
   bool explored = true;
   std::size_t waypoints = 0;
   scenarios::WaypointSampling sampling;
 
   static QueryStream fromConfig(const Config& config) {
+    WorkloadConfig w;
+    config::readFields(config, WorkloadConfig::fields(), w);
     QueryStream q;
-    q.coordinates = static_cast<std::uint32_t>(config.getUint("query.coordinates"));
-    q.host_batch = config.getUint("query.host_batch");
-    q.trajectory.seed = config.getUint("query.seed");
-    q.trajectory.step_m = static_cast<float>(config.getDouble("query.step_m"));
-    q.trajectory.max_leg_m = static_cast<float>(config.getDouble("query.max_leg_m"));
-    q.trajectory.nearest = static_cast<std::uint32_t>(config.getUint("query.nearest"));
-    q.explored = config.getString("query.mode") == "explored";
-    q.waypoints = config.getUint("query.waypoints");
-    q.sampling.frames = static_cast<int>(config.getUint("query.waypoint_frames"));
+    q.coordinates = static_cast<std::uint32_t>(w.query_coordinates);
+    q.host_batch = w.query_host_batch;
+    q.trajectory.seed = w.query_seed;
+    q.trajectory.step_m = static_cast<float>(w.query_step_m);
+    q.trajectory.max_leg_m = static_cast<float>(w.query_max_leg_m);
+    q.trajectory.nearest = static_cast<std::uint32_t>(w.query_nearest);
+    q.explored = w.query_mode == "explored";
+    q.waypoints = w.query_waypoints;
+    q.sampling.frames = static_cast<int>(w.query_waypoint_frames);
+    q.report_every = static_cast<std::uint32_t>(w.firmware_report_every);
     return q;
   }
 };
@@ -482,8 +487,7 @@ class PlatformRun {
     const float scale = source_->frameCount() > 0 ? source_->frame(0).depth.scale : 1.0f;
     queries_ = QueryStream::fromConfig(config_);
     gleanmer_config_block block = configBlockFor(
-        *source_, scale, static_cast<std::uint32_t>(config_.getUint("firmware.report_every")),
-        queries_.coordinates);
+        *source_, scale, queries_.report_every, queries_.coordinates);
     applyChipOptions(block, soc_config_.accel.options);
     fillConfigBlock(*soc_, image_, elf_, block);
     soc_->hostLink().setFrameSource(source_);

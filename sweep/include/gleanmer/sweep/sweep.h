@@ -64,7 +64,7 @@ struct SweepFile {
   SweepPlan plan;
   std::vector<Setting> baseline;     // selects the baseline point; empty = the first point
   std::vector<std::string> metrics;  // metric keys (comparison.h); empty = all
-  nlohmann::json requires_keys = nlohmann::json::object();   // config key -> who declares it
+  nlohmann::json requires_keys = nlohmann::json::object();   // config key -> what it means
   nlohmann::json paper = nlohmann::json::object();           // the paper's claim, for docs
   static SweepFile load(const std::filesystem::path& file);  // throws TableError
 };
