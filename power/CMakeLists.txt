@@ -15,9 +15,13 @@ gleanmer_library(power
     src/gmmap_activity.cpp
   PUBLIC gleanmer::gmmap nlohmann_json::nlohmann_json
   PRIVATE gleanmer::report)
-# The default tables are the source tree's (GLEANMER_POWER_TABLES overrides it at run time); the
-# installed package carries a copy in share/gleanmer-vp/power.
+# The default tables: GLEANMER_POWER_TABLES at run time, else the installed copy beside an
+# installed tool (share/gleanmer-vp/power/tables, found from the executable's folder), else the
+# source tree's.
+file(RELATIVE_PATH _gleanmer_tables_from_bin "/prefix/${CMAKE_INSTALL_BINDIR}"
+  "/prefix/${CMAKE_INSTALL_DATADIR}/gleanmer-vp/power/tables")
 target_compile_definitions(gleanmer_power PRIVATE
   GLEANMER_POWER_TABLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tables"
+  GLEANMER_INSTALLED_TABLES_FROM_BIN="${_gleanmer_tables_from_bin}"
   GLEANMER_PROJECT_VERSION="${PROJECT_VERSION}")
 install(DIRECTORY tables sweeps DESTINATION ${CMAKE_INSTALL_DATADIR}/gleanmer-vp/power)

@@ -12,6 +12,9 @@
 #ifndef GLEANMER_POWER_TABLES_DIR
 #define GLEANMER_POWER_TABLES_DIR "power/tables"
 #endif
+#ifndef GLEANMER_INSTALLED_TABLES_FROM_BIN
+#define GLEANMER_INSTALLED_TABLES_FROM_BIN "../share/gleanmer-vp/power/tables"
+#endif
 
 namespace gleanmer::power {
 
@@ -62,6 +65,13 @@ double stillmakerBaas(const std::vector<double>& poly, double vdd) {
 
 std::filesystem::path defaultTablesDir() {
   if (const char* env = std::getenv("GLEANMER_POWER_TABLES"); env && *env) return env;
+  // An installed tool must not depend on the source tree it was built from.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path() / GLEANMER_INSTALLED_TABLES_FROM_BIN;
+    if (std::filesystem::is_directory(installed, ec)) return installed.lexically_normal();
+  }
   return GLEANMER_POWER_TABLES_DIR;
 }
 

@@ -68,6 +68,14 @@ if(NOT run_output MATCHES "fifo pipe: sum 55, done at cycle 31")
   message(FATAL_ERROR "fifo_pipe: unexpected output: ${run_output}")
 endif()
 
+# Installed tools read the installed power tables, not the source tree's.
+run("installed gleanmer-power-table --help" ${CMAKE_COMMAND} -E env --unset=GLEANMER_POWER_TABLES
+    ${PREFIX}/bin/gleanmer-power-table --help)
+if(NOT run_output MATCHES "default: ${PREFIX}/share/gleanmer-vp/power/tables\\)")
+  message(FATAL_ERROR "installed gleanmer-power-table does not default to the installed tables:\n"
+          "${run_output}")
+endif()
+
 # The consumer's own SoC runs one frame of the room on the installed frame-loop firmware.
 if(FIRMWARE)
   run("soc_one_frame" ${WORK}/soc_one_frame ${PREFIX}/firmware/frame_loop.elf)

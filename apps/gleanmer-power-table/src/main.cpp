@@ -35,7 +35,8 @@ int sc_main(int argc, char** argv) {
   bool derivation = false;
   app.add_option("--corner", corner, "corner file name in the tables folder");
   app.add_option("--set", sets, "architecture knob key=value (e.g. accel.cache.size_kb=22)");
-  app.add_option("--tables", tables, "tables folder (default: the shipped power/tables)");
+  app.add_option("--tables", tables,
+                 "tables folder (default: " + gleanmer::power::defaultTablesDir().string() + ")");
   app.add_flag("--area", area, "print the area breakdown instead of the energy table");
   app.add_flag("--fig7c", fig7c, "print the cumulative area steps of the paper's Fig. 7c");
   app.add_flag("--derivation", derivation, "add the derivation of every action energy");

@@ -85,8 +85,9 @@ EnergyTable loadEnergyTable(const std::filesystem::path& corner_file, const Arch
 // Stillmaker & Baas energy polynomial a*V^2 + b*V + c.
 double stillmakerBaas(const std::vector<double>& poly, double vdd);
 
-// Folder of the shipped tables: $GLEANMER_POWER_TABLES if set, else power/tables in the source
-// tree this library was built from.
+// Folder of the shipped tables: $GLEANMER_POWER_TABLES if set; else, for an installed tool, the
+// tables installed beside it (<bin>/../share/gleanmer-vp/power/tables); else power/tables in the
+// source tree this library was built from.
 std::filesystem::path defaultTablesDir();
 std::filesystem::path defaultCornerFile(const std::string& corner);  // <dir>/<corner>.json
 
