@@ -14,7 +14,7 @@ gleanmer_library(power
     src/report_writer.cpp
     src/gmmap_activity.cpp
   PUBLIC gleanmer::gmmap nlohmann_json::nlohmann_json
-  PRIVATE gleanmer::report)
+  PRIVATE gleanmer::config gleanmer::report)
 # The default tables are the source tree's (GLEANMER_POWER_TABLES overrides it at run time); the
 # installed package carries a copy in share/gleanmer-vp/power.
 target_compile_definitions(gleanmer_power PRIVATE

@@ -1,8 +1,7 @@
 #include "gleanmer/platform/power_architecture.h"
 
-#include <fstream>
-
 #include "gleanmer/cache/cache_config.h"
+#include "gleanmer/config/json_reader.h"
 
 namespace gleanmer::platform {
 
@@ -35,13 +34,11 @@ power::Architecture architectureOfConfig(const std::string& config_file,
                                          const std::vector<std::string>& sets) {
   Config config;
   if (!config_file.empty()) {
-    std::ifstream in(config_file);
-    if (!in) throw ConfigError(config_file + ": cannot open configuration file");
     nlohmann::json j;
     try {
-      j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw ConfigError(config_file + ": invalid JSON: " + e.what());
+      j = config::readJsonFile(config_file, "configuration file");
+    } catch (const config::JsonInputError& e) {
+      throw ConfigError(e.what());
     }
     if (j.is_object() && j.contains("report_format") && j.contains("config")) j = j.at("config");
     config.loadJson(j, config_file);

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "gleanmer/config/json_reader.h"
 #include "gleanmer/power/activity.h"
 #include "gleanmer/power/table_error.h"
 
@@ -17,16 +18,13 @@ using json = nlohmann::json;
 namespace table_json {
 
 json parseFile(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw TableError(file.string(), "", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    return json::parse(ss.str());
-  } catch (const json::parse_error& e) {
+    return config::readJsonFile(file, "file");
+  } catch (const config::JsonInputError& e) {
+    // The reader's message starts with the file name; TableError adds it again.
     std::string what = e.what();
-    for (char& c : what)
-      if (c == '\n') c = ' ';
+    const std::string prefix = file.string() + ": ";
+    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
     throw TableError(file.string(), "", what);
   }
 }

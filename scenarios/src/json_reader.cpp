@@ -3,20 +3,24 @@
 #include <cmath>
 #include <sstream>
 
+#include "gleanmer/config/json_reader.h"
 #include "gleanmer/scenarios/input_error.h"
 
 namespace gleanmer::scenarios::detail {
 
 nlohmann::json parseJsonText(const std::string& text, const std::string& file) {
   try {
-    return nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/true,
-                                 /*ignore_comments=*/true);
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: ..."
-    std::string what = e.what();
-    const auto pos = what.find("parse error");
-    if (pos != std::string::npos) what = what.substr(pos);
-    throw InputError(file + ": invalid JSON: " + what);
+    return config::parseJsonText(text, file, {.allow_comments = true});
+  } catch (const config::JsonInputError& e) {
+    throw InputError(e.what());
+  }
+}
+
+std::string readJsonFileText(const std::string& path, const std::string& what) {
+  try {
+    return config::readJsonFileText(path, what);
+  } catch (const config::JsonInputError& e) {
+    throw InputError(e.what());
   }
 }
 

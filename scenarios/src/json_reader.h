@@ -13,8 +13,11 @@
 
 namespace gleanmer::scenarios::detail {
 
-// Parses `text` (comments allowed); syntax errors name `file` and the parser's line/column.
+// Parses `text` (comments allowed) with the strict reader of gleanmer::config (depth limit,
+// duplicate keys, number range); errors are InputError naming `file`.
 nlohmann::json parseJsonText(const std::string& text, const std::string& file);
+// A JSON file's text after the reader's file checks (regular file, size limit).
+std::string readJsonFileText(const std::string& path, const std::string& what);
 
 class JsonObject {
  public:

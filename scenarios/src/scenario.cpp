@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "gleanmer/scenarios/input_error.h"
+#include "json_reader.h"
 #include "text_io.h"
 
 namespace gleanmer::scenarios {
@@ -29,7 +30,7 @@ std::unique_ptr<Scenario> Scenario::fromJson(const std::string& text, const std:
 }
 
 std::unique_ptr<Scenario> Scenario::fromFile(const std::string& path) {
-  return fromJson(detail::readTextFile(path), path);
+  return fromJson(detail::readJsonFileText(path, "scenario file"), path);
 }
 
 void Scenario::checkIndex(int index) const {

@@ -29,7 +29,7 @@ std::optional<SequenceSidecar> readSidecar(const std::string& dir, const std::st
   const std::string path = (std::filesystem::path(dir) / kSidecarName).string();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return std::nullopt;
-  const nlohmann::json j = parseJsonText(readTextFile(path), path);
+  const nlohmann::json j = parseJsonText(readJsonFileText(path, "sequence description"), path);
   const JsonObject o(j, path, "");
   SequenceSidecar s;
   if (o.string("format") != "gleanmer-sequence") o.fail("format", "expected 'gleanmer-sequence'");

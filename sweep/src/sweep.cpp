@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "gleanmer/config/json_reader.h"
 #include "gleanmer/power/datapath.h"
 #include "gleanmer/power/table_error.h"
 
@@ -281,18 +282,16 @@ pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
 void collect(PointResult& r) {
   if (!r.error.empty()) return;
   const auto report = r.dir / "report.json";
-  std::ifstream in(report);
-  if (!in) {
+  std::error_code ec;
+  if (!std::filesystem::exists(report, ec)) {
     r.error = "no report.json (exit code " + std::to_string(r.exit_code) + ", see " +
               (r.dir / "run.log").string() + ")";
     return;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    r.report = nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    r.error = report.string() + ": " + e.what();
+    r.report = config::readJsonFile(report, "run report");
+  } catch (const config::JsonInputError& e) {
+    r.error = e.what();
     return;
   }
   if (r.exit_code != 0) {
@@ -321,13 +320,11 @@ std::optional<int> readExitCode(const std::filesystem::path& dir) {
 }
 
 std::optional<nlohmann::json> readJsonFile(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return std::nullopt;
   try {
-    return nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error&) {
+    return config::readJsonFile(file, "file");
+  } catch (const config::JsonInputError&) {
     return std::nullopt;
   }
 }

@@ -165,4 +165,28 @@ TEST(GleanmerRef, BadInputGivesAOneLineErrorAndNonZeroExit) {
   fs::remove_all(d);
 }
 
+TEST(GleanmerRef, BadScenarioJsonGivesAOneLineErrorNamingTheFile) {
+  const fs::path d = tempDir("bad_json");
+  // 100000 levels of gmmap.overrides used to overflow the stack while the value was copied.
+  std::string deep = "{\"gmmap\": {\"overrides\": ";
+  for (int i = 0; i < 100000; ++i)
+    deep += "{\"a\":";
+  deep += "1" + std::string(100000, '}') + "}}";
+  std::ofstream(d / "deep.json") << deep;
+  CliRun r = runTool("--scenario " + (d / "deep.json").string() + " --frames 1");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("deep.json: invalid JSON: nested deeper than 64"), std::string::npos)
+      << r.out;
+  std::ofstream(d / "dup.json") << R"({"sensor": {"fx": 50, "fx": 500}})";
+  r = runTool("--scenario " + (d / "dup.json").string() + " --frames 1");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("dup.json: invalid JSON: duplicate key 'fx' in sensor"), std::string::npos)
+      << r.out;
+  std::ofstream(d / "big.json") << R"({"frames": 1e400})";
+  r = runTool("--scenario " + (d / "big.json").string() + " --frames 1");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("big.json: invalid JSON: byte "), std::string::npos) << r.out;
+  fs::remove_all(d);
+}
+
 }  // namespace

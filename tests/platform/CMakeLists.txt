@@ -31,6 +31,21 @@ gleanmer_cli_test(OutOfRange 120 "key 'memories.sram.read_latency_cycles' = 5000
   --set memories.sram.read_latency_cycles=5000 --print-config)
 gleanmer_cli_test(BadConfigFile 120 "bad_config.json: unknown key 'bus.speed'"
   --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_config.json --print-config)
+# Bad JSON in a --config file: one line naming the file, the configuration error exit code (the
+# 100000-level file used to overflow the stack while flattening).
+set(bad_json_script ${PROJECT_SOURCE_DIR}/tests/config/bad_json_cli.cmake)
+foreach(kind_regex IN ITEMS "deep|nested deeper than 64" "duplicate|duplicate key 'fx'"
+                            "overflow|invalid JSON: byte [0-9]+: number overflow")
+  string(REPLACE "|" ";" kind_regex "${kind_regex}")
+  list(GET kind_regex 0 kind)
+  list(GET kind_regex 1 regex)
+  add_test(NAME platform.cli.BadJsonConfig_${kind}
+    COMMAND ${CMAKE_COMMAND} -DKIND=${kind} -DFILE=${CMAKE_CURRENT_BINARY_DIR}/bad_${kind}.json
+            "-DPREFIX={\"bus\": " "-DSUFFIX=}"
+            "-DCMD=$<TARGET_FILE:gleanmer-vp>;--config;%JSON%;--print-config" -DEXPECT_CODE=120
+            "-DEXPECT_OUTPUT=bad_${kind}.json: .*${regex}" -P ${bad_json_script})
+  set_tests_properties(platform.cli.BadJsonConfig_${kind} PROPERTIES TIMEOUT 60)
+endforeach()
 gleanmer_cli_test(MissingElf 120 "File does not exist" run --elf /nonexistent.elf)
 gleanmer_cli_test(MisalignedBadValue 120 "cpu.misaligned" --set cpu.misaligned=emulate --print-config)
 gleanmer_cli_test(PmpEntriesOutOfRange 120 "cpu.pmp.entries" --set cpu.pmp.entries=17 --print-config)

@@ -13,6 +13,31 @@ gleanmer_add_gtest(test_scenarios_options SOURCES source_options_test.cpp
 set(scene_tool $<TARGET_FILE:gleanmer-scene>)
 set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli)
 add_test(NAME scenarios_cli.List COMMAND ${scene_tool} list)
+# Bad JSON in a scenario file: a 100000-level gmmap.overrides (used to overflow the stack while
+# the value was copied), a duplicate key, a number out of double range.
+foreach(kind_regex IN ITEMS "deep|nested deeper than 64" "duplicate|duplicate key 'fx' in sensor"
+                            "overflow|invalid JSON: byte [0-9]+: number overflow")
+  string(REPLACE "|" ";" kind_regex "${kind_regex}")
+  list(GET kind_regex 0 kind)
+  list(GET kind_regex 1 regex)
+  if(kind STREQUAL "deep")
+    set(prefix "{\"gmmap\": {\"overrides\": ")
+    set(suffix "}}")
+  elseif(kind STREQUAL "duplicate")
+    set(prefix "{\"sensor\": ")
+    set(suffix "}")
+  else()
+    set(prefix "{\"frames\": ")
+    set(suffix "}")
+  endif()
+  add_test(NAME scenarios_cli.BadJson_${kind}
+    COMMAND ${CMAKE_COMMAND} -DKIND=${kind} -DFILE=${cli_out}/bad_${kind}.json
+            "-DPREFIX=${prefix}" "-DSUFFIX=${suffix}"
+            "-DCMD=${scene_tool};info;--scenario;%JSON%" -DEXPECT_CODE=1
+            "-DEXPECT_OUTPUT=^gleanmer-scene: error: .*bad_${kind}.json: .*${regex}"
+            -P ${PROJECT_SOURCE_DIR}/tests/config/bad_json_cli.cmake)
+  set_tests_properties(scenarios_cli.BadJson_${kind} PROPERTIES TIMEOUT 120 LABELS scenarios)
+endforeach()
 set_tests_properties(scenarios_cli.List PROPERTIES
   PASS_REGULAR_EXPRESSION "room .*\ncity .*\nforest ")
 add_test(NAME scenarios_cli.RenderRoom

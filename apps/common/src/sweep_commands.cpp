@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "gleanmer/config/json_reader.h"
 #include "gleanmer/sweep/comparison.h"
 #include "gleanmer/power/report_writer.h"
 #include "gleanmer/sweep/sweep.h"
@@ -316,15 +317,11 @@ int runCompareCommand(const CompareCommandOptions& o, std::ostream& out, std::os
     for (const std::string& r : o.reports) {
       std::filesystem::path p = r;
       if (std::filesystem::is_directory(p)) p /= "report.json";
-      std::ifstream in(p);
-      if (!in) throw SweepError("cannot read report " + p.string());
-      std::stringstream ss;
-      ss << in.rdbuf();
       nlohmann::json j;
       try {
-        j = nlohmann::json::parse(ss.str());
-      } catch (const nlohmann::json::parse_error& e) {
-        throw SweepError(p.string() + ": " + e.what());
+        j = config::readJsonFile(p, "run report");
+      } catch (const config::JsonInputError& e) {
+        throw SweepError(e.what());
       }
       if (!j.is_object() || j.value("report_format", "") != "gleanmer-run-report/1") {
         throw SweepError(p.string() + ": not a gleanmer-run-report/1 file");

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <systemc>
 
+#include "gleanmer/config/json_reader.h"
 #include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/power/area_model.h"
 #include "gleanmer/power/calibration.h"
@@ -63,11 +64,7 @@ int sc_main(int argc, char** argv) {
         throw std::invalid_argument(
             "--fit: calibration is fitted on the room scenario only (got '" + scenario + "')");
       }
-      std::ifstream in(fit);
-      if (!in) throw std::invalid_argument("cannot read " + fit);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      const Activity run = activityFromJson(nlohmann::json::parse(ss.str()));
+      const Activity run = activityFromJson(gleanmer::config::readJsonFile(fit, "activity file"));
       const EnergyTable t = loadEnergyTable(dir / (corner + ".json"), arch);
       const std::filesystem::path cal_path = calibration_file.empty()
                                                  ? dir / "calibration.json"

@@ -1,5 +1,7 @@
 #include "gleanmer/config/config.h"
 
+#include "gleanmer/config/json_reader.h"
+
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -248,13 +250,11 @@ void Config::loadJson(const json& j, const std::string& source) {
 }
 
 void Config::loadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open configuration file");
   json j;
   try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw ConfigError(path + ": invalid JSON: " + e.what());
+    j = readJsonFile(path, "configuration file");
+  } catch (const JsonInputError& e) {
+    throw ConfigError(e.what());
   }
   loadJson(j, path);
 }
