@@ -1,11 +1,11 @@
 #include "gleanmer/config/config.h"
 
-#include "gleanmer/config/json_reader.h"
-
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+
+#include "gleanmer/config/json_reader.h"
 
 namespace gleanmer::config {
 
