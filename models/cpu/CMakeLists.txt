@@ -1,5 +1,6 @@
 # models/cpu: the RV32IMC ISS.
-#   gleanmer::cpu_core: the instruction-set simulator core (Hart), decoder, ELF loader, plain C++
+#   gleanmer::cpu_core: the instruction-set simulator core (Hart), decoder, ELF loader, the
+#     --memory BASE:SIZE parser (extra program memory, shared limit), plain C++
 #     memory and the GDB remote protocol stub; no SystemC (kernel-free tests and benchmarks use it).
 #   gleanmer::cpu: the SystemC/TLM-2.0 shell CpuCore and the CLINT.
 gleanmer_library(cpu_core
@@ -7,6 +8,7 @@ gleanmer_library(cpu_core
     src/cpu_config.cpp
     src/decoder.cpp
     src/elf_loader.cpp
+    src/extra_memory.cpp
     src/flat_memory.cpp
     src/gdb_server.cpp
     src/hart.cpp
@@ -15,7 +17,8 @@ gleanmer_library(cpu_core
     src/hart_execute.cpp
     src/hart_memory.cpp
     src/hart_pmp.cpp
-  PUBLIC gleanmer::config)
+  PUBLIC gleanmer::config
+  PRIVATE spdlog::spdlog)
 gleanmer_library(cpu
   SOURCES src/clint.cpp src/cpu_core.cpp
   PUBLIC gleanmer::cpu_core gleanmer::core gleanmer::bus gleanmer::memory_map gleanmer::systemc

@@ -254,8 +254,55 @@ TEST_F(ElfLoaderTest, RejectsSegmentStraddlingTheEndOfMemory) {
 
 TEST_F(ElfLoaderTest, RejectsEntryOutsideCode) {
   good_.entry = 0x5000;
-  EXPECT_NE(errorOf(write("entry.elf", good_.build())).find("entry point 0x5000"),
+  EXPECT_NE(errorOf(write("entry.elf", good_.build()))
+                .find("entry point 0x5000 is not inside any loadable segment"),
             std::string::npos);
+}
+
+// riscv-test-env's p/link.ld gives its one PT_LOAD only PF_R: Spike and QEMU load it anyway.
+TEST_F(ElfLoaderTest, LoadsSegmentWithoutExecuteFlagAndWarns) {
+  good_.segments[0].flags = 4;  // R only
+  const auto path = write("r_only.elf", good_.build());
+  const ElfImage image = loadElf(path, sram());
+  EXPECT_EQ(memory_[0x1FF], 0x13);
+  ASSERT_EQ(image.warnings.size(), 1u);
+  EXPECT_EQ(image.warnings[0].rfind(path + ": entry point 0x100", 0), 0u) << image.warnings[0];
+  EXPECT_NE(image.warnings[0].find("PF_X"), std::string::npos) << image.warnings[0];
+  EXPECT_EQ(image.warnings[0].find('\n'), std::string::npos);
+}
+
+TEST_F(ElfLoaderTest, EntryInExecutableSegmentDoesNotWarn) {
+  const ElfImage image = loadElf(write("good.elf", good_.build()), sram());
+  EXPECT_TRUE(image.warnings.empty());
+}
+
+TEST_F(ElfLoaderTest, RejectsOddEntry) {
+  good_.entry = 0x101;
+  EXPECT_NE(errorOf(write("odd.elf", good_.build())).find("entry point 0x101 is not 2-byte aligned"),
+            std::string::npos);
+  good_.entry = 0x102;  // 2-byte aligned: fine for RV32IMC
+  EXPECT_EQ(errorOf(write("even.elf", good_.build())), "");
+}
+
+TEST_F(ElfLoaderTest, RejectsOverlappingSegmentsNamingBoth) {
+  good_.segments.push_back({0x1008, {9, 9}, 0x10, 6});
+  const auto msg = errorOf(write("overlap.elf", good_.build()));
+  EXPECT_NE(msg.find("segment 1 [0x1000, 0x1010) overlaps segment 2 [0x1008, 0x1018)"),
+            std::string::npos)
+      << msg;
+  EXPECT_EQ(memory_[0x1000], 0xEE);  // nothing was written
+}
+
+TEST_F(ElfLoaderTest, AdjacentSegmentsDoNotOverlap) {
+  good_.segments.push_back({0x1010, {9, 9}, 0x10, 6});
+  EXPECT_EQ(errorOf(write("adjacent.elf", good_.build())), "");
+}
+
+TEST_F(ElfLoaderTest, RejectsTohostOutsideTheMemories) {
+  good_.symbols["tohost"] = 0x30000000;
+  const auto msg = errorOf(write("tohost.elf", good_.build()));
+  EXPECT_NE(msg.find("tohost 0x30000000 is outside the memories"), std::string::npos) << msg;
+  EXPECT_EQ(memory_[0], 0xEE);  // nothing was written
 }
 
 TEST_F(ElfLoaderTest, MissingFile) {

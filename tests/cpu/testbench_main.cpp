@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cpu_testbench.h"
+#include "gleanmer/cpu/extra_memory.h"
 
 namespace {
 
@@ -58,7 +59,7 @@ int sc_main(int argc, char* argv[]) {
   app.add_option("--max-cycles", max_cycles, "stop after this many CPU cycles (0 = no limit)");
   app.add_option("--max-seconds", max_seconds, "stop after this much host time (0 = no limit)");
   app.add_option("--gdb", gdb_port, "wait for gdb on this TCP port (0 = any free port)");
-  app.add_option("--memory", memories, "extra memory BASE:SIZE (e.g. 0x80000000:0x100000)");
+  app.add_option("--memory", memories, "extra memory BASE:SIZE (e.g. 0x80000000:64K; at most 1 GB)");
   app.add_option("--dump", dumps, "print SYMBOL[:WORDS] words after the run");
   app.add_option("--set", patches, "write SYMBOL=VALUE (a 32-bit word) before the run");
   app.add_option("--cpu-hz", cpu_hz, "CPU and bus clock (Hz)");
@@ -94,11 +95,9 @@ int sc_main(int argc, char* argv[]) {
       if (!quiet) std::cout << "[fw] " << line << std::endl;
     };
     for (const std::string& m : memories) {
-      const auto colon = m.find(':');
-      if (colon == std::string::npos)
-        throw std::invalid_argument("--memory " + m + ": expected BASE:SIZE");
-      cfg.extra_memories.emplace_back(parseNumber(m.substr(0, colon), "--memory base"),
-                                      parseNumber(m.substr(colon + 1), "--memory size"));
+      // The same parser and size limit as gleanmer-vp, checked before anything is allocated.
+      const gleanmer::cpu::ExtraMemory mem = gleanmer::cpu::parseExtraMemory(m);
+      cfg.extra_memories.emplace_back(mem.base, mem.size);
     }
     gleanmer::cpu::testbench::Testbench tb("tb", cfg);
     const auto& image = tb.load(elf);

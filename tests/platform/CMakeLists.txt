@@ -32,6 +32,10 @@ gleanmer_cli_test(OutOfRange 120 "key 'memories.sram.read_latency_cycles' = 5000
 gleanmer_cli_test(BadConfigFile 120 "bad_config.json: unknown key 'bus.speed'"
   --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_config.json --print-config)
 gleanmer_cli_test(MissingElf 120 "File does not exist" run --elf /nonexistent.elf)
+# --memory: one size limit shared with gleanmer-cpu-tb (cpu::kMaxExtraMemoryBytes), checked
+# before anything is allocated.
+gleanmer_cli_test(MemoryTooLarge 120 "0x80000000:0xffffffff: size must be between 1 byte and 1 GB"
+  run --memory 0x80000000:0xffffffff --elf ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
 gleanmer_cli_test(MisalignedBadValue 120 "cpu.misaligned" --set cpu.misaligned=emulate --print-config)
 gleanmer_cli_test(PmpEntriesOutOfRange 120 "cpu.pmp.entries" --set cpu.pmp.entries=17 --print-config)
 # Cross-field checks run when the configuration is loaded, before anything is simulated.

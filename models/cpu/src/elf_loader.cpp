@@ -1,10 +1,13 @@
 #include "gleanmer/cpu/elf_loader.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+
+#include <spdlog/spdlog.h>
 
 namespace gleanmer::cpu {
 
@@ -13,6 +16,7 @@ namespace {
 constexpr std::uint16_t kEtExec = 2;
 constexpr std::uint16_t kEmRiscv = 243;
 constexpr std::uint32_t kPtLoad = 1;
+constexpr std::uint32_t kPfX = 1;
 constexpr std::uint32_t kShtSymtab = 2;
 constexpr std::uint32_t kEfRiscvFloatAbi = 0x6;
 constexpr std::uint32_t kEfRiscvRve = 0x8;
@@ -128,7 +132,9 @@ ElfImage readElf(const std::string& path) {
   if (phnum == 0) r.fail("no program headers: nothing to load");
   if (phentsize != kPhdrSize) r.fail("program header size " + std::to_string(phentsize) + " != 32");
   r.need(phoff, std::uint64_t{phnum} * kPhdrSize, "program header table");
-  bool entry_in_segment = false;
+  // Every PT_LOAD is loaded whatever its flags, as Spike and QEMU do: riscv-test-env's
+  // p/link.ld declares its one segment without PF_X.
+  std::vector<unsigned> index;  // program header index of each kept segment (for messages)
   for (unsigned i = 0; i < phnum; ++i) {
     const std::uint64_t ph = phoff + std::uint64_t{i} * kPhdrSize;
     if (r.u32(ph) != kPtLoad) continue;
@@ -151,14 +157,42 @@ ElfImage readElf(const std::string& path) {
     if (seg.mem_size == 0) continue;
     r.need(offset, filesz, name + " data");
     seg.data.assign(r.at(offset), r.at(offset) + filesz);
-    if (image.entry >= seg.vaddr && image.entry - seg.vaddr < seg.mem_size && (seg.flags & 1u)) {
-      entry_in_segment = true;
-    }
     image.segments.push_back(std::move(seg));
+    index.push_back(i);
   }
   if (image.segments.empty()) r.fail("no loadable (PT_LOAD) segment with data");
-  if (!entry_in_segment) {
-    r.fail("entry point " + hex(image.entry) + " is not inside an executable loadable segment");
+  // Overlapping segments would silently overwrite each other in file order.
+  for (std::size_t a = 0; a < image.segments.size(); ++a) {
+    for (std::size_t b = a + 1; b < image.segments.size(); ++b) {
+      const Segment& sa = image.segments[a];
+      const Segment& sb = image.segments[b];
+      const std::uint64_t a_end = std::uint64_t{sa.paddr} + sa.mem_size;
+      const std::uint64_t b_end = std::uint64_t{sb.paddr} + sb.mem_size;
+      if (sa.paddr < b_end && sb.paddr < a_end) {
+        r.fail("segment " + std::to_string(index[a]) + " [" + hex(sa.paddr) + ", " + hex(a_end) +
+               ") overlaps segment " + std::to_string(index[b]) + " [" + hex(sb.paddr) + ", " +
+               hex(b_end) + ")");
+      }
+    }
+  }
+  // The hart fetches 2-byte parcels (RV32IMC): an odd entry cannot be executed.
+  if (image.entry & 1u) {
+    r.fail("entry point " + hex(image.entry) + " is not 2-byte aligned");
+  }
+  const Segment* entry_segment = nullptr;
+  for (const Segment& seg : image.segments) {
+    if (image.entry >= seg.vaddr && image.entry - seg.vaddr < seg.mem_size) {
+      if (entry_segment == nullptr || (seg.flags & kPfX)) entry_segment = &seg;
+    }
+  }
+  if (entry_segment == nullptr) {
+    r.fail("entry point " + hex(image.entry) + " is not inside any loadable segment");
+  }
+  if ((entry_segment->flags & kPfX) == 0) {
+    image.warnings.push_back(path + ": entry point " + hex(image.entry) +
+                             " is in a segment without the execute flag (PF_X); loading it "
+                             "anyway, as Spike and QEMU do");
+    spdlog::warn("{}", image.warnings.back());
   }
 
   // Symbols (optional: a stripped file has none, but a truncated section table is an error).
@@ -228,6 +262,16 @@ void placeElf(const ElfImage& image, const std::vector<LoadTarget>& targets) {
                      (mems.empty() ? std::string("none") : mems) + ")");
     }
     where.push_back(found);
+  }
+  // A tohost outside every memory would never be seen: the program could not report its end.
+  if (const auto tohost = image.symbol("tohost")) {
+    const bool mapped = std::any_of(targets.begin(), targets.end(), [&](const LoadTarget& t) {
+      return *tohost >= t.base && std::uint64_t{*tohost} + 4 <= t.base + t.size;
+    });
+    if (!mapped) {
+      throw ElfError(image.path + ": symbol tohost " + hex(*tohost) +
+                     " is outside the memories it may be loaded into");
+    }
   }
   for (std::size_t i = 0; i < image.segments.size(); ++i) {
     const Segment& seg = image.segments[i];

@@ -32,6 +32,7 @@
 #include "gleanmer/cpu/clint.h"
 #include "gleanmer/cpu/cpu_config.h"
 #include "gleanmer/cpu/cpu_core.h"
+#include "gleanmer/cpu/extra_memory.h"
 #include "gleanmer/io/console.h"
 #include "gleanmer/io/depth_input.h"
 #include "gleanmer/io/host_link.h"
@@ -79,12 +80,9 @@ struct SocConfig {
   static SocConfig fromConfig(const config::Config& config);
 };
 
-struct ExtraMemory {
-  std::uint64_t base = 0;
-  std::uint64_t size = 0;
-};
-// Parses "BASE:SIZE" (hex or decimal, SIZE may end in K or M); throws ConfigError.
-ExtraMemory parseExtraMemory(const std::string& text);
+// --memory BASE:SIZE, shared with gleanmer-cpu-tb (one size limit: cpu::kMaxExtraMemoryBytes).
+using cpu::ExtraMemory;
+using cpu::parseExtraMemory;
 
 struct SocOptions {
   io::Console::LineSink console_sink;       // nullptr = stdout with "[fw] "

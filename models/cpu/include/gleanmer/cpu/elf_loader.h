@@ -3,7 +3,9 @@
 // writes its PT_LOAD segments into the memories it may use, through caller-supplied writers
 // (a backdoor, transport_dbg, FlatMemory, ...). Every problem throws ElfError with one line that
 // names the file: wrong class, endianness, machine or type, truncation, a float/RVE ABI this
-// core cannot run, and segments outside the given memories (e.g. overlapping MMIO).
+// core cannot run, overlapping segments, an odd entry point or one outside every segment, and
+// segments or a `tohost` outside the given memories (e.g. overlapping MMIO). Every PT_LOAD is
+// loaded whatever its flags (as Spike and QEMU do); an entry outside a PF_X segment only warns.
 
 #include <cstddef>
 #include <cstdint>
@@ -39,6 +41,8 @@ struct ElfImage {
   std::uint32_t entry = 0;
   std::vector<Segment> segments;             // PT_LOAD segments with mem_size > 0, file order
   std::map<std::string, ElfSymbol> symbols;  // from .symtab (global preferred over local)
+  // Loadable but questionable (one line each, naming the file; also logged with spdlog::warn).
+  std::vector<std::string> warnings;
 
   std::optional<std::uint32_t> symbol(const std::string& name) const;
 };
@@ -53,7 +57,8 @@ struct LoadTarget {
 };
 
 ElfImage readElf(const std::string& path);
-// Checks that every segment lies inside one target, then writes them (data and zero fill).
+// Checks that every segment (and `tohost`, if any) lies inside one target, then writes the
+// segments (data and zero fill).
 void placeElf(const ElfImage& image, const std::vector<LoadTarget>& targets);
 // readElf + placeElf.
 ElfImage loadElf(const std::string& path, const std::vector<LoadTarget>& targets);
