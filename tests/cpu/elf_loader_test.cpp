@@ -278,8 +278,9 @@ TEST_F(ElfLoaderTest, EntryInExecutableSegmentDoesNotWarn) {
 
 TEST_F(ElfLoaderTest, RejectsOddEntry) {
   good_.entry = 0x101;
-  EXPECT_NE(errorOf(write("odd.elf", good_.build())).find("entry point 0x101 is not 2-byte aligned"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf(write("odd.elf", good_.build())).find("entry point 0x101 is not 2-byte aligned"),
+      std::string::npos);
   good_.entry = 0x102;  // 2-byte aligned: fine for RV32IMC
   EXPECT_EQ(errorOf(write("even.elf", good_.build())), "");
 }

@@ -59,7 +59,8 @@ int sc_main(int argc, char* argv[]) {
   app.add_option("--max-cycles", max_cycles, "stop after this many CPU cycles (0 = no limit)");
   app.add_option("--max-seconds", max_seconds, "stop after this much host time (0 = no limit)");
   app.add_option("--gdb", gdb_port, "wait for gdb on this TCP port (0 = any free port)");
-  app.add_option("--memory", memories, "extra memory BASE:SIZE (e.g. 0x80000000:64K; at most 1 GB)");
+  app.add_option("--memory", memories,
+                 "extra memory BASE:SIZE (e.g. 0x80000000:64K; at most 1 GB)");
   app.add_option("--dump", dumps, "print SYMBOL[:WORDS] words after the run");
   app.add_option("--set", patches, "write SYMBOL=VALUE (a 32-bit word) before the run");
   app.add_option("--cpu-hz", cpu_hz, "CPU and bus clock (Hz)");

@@ -1,13 +1,13 @@
 #include "gleanmer/cpu/elf_loader.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
-
-#include <spdlog/spdlog.h>
 
 namespace gleanmer::cpu {
 
