@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <vector>
 
 #include "gleanmer/gmmap/host.h"
@@ -350,6 +352,176 @@ TEST_P(MapFormats, MapFileRoundTripAndBadFiles) {
   }
   EXPECT_THROW(loadMap("/nonexistent/dir/map.glmap", storage2), MapFileError);
   std::filesystem::remove(path);
+}
+
+// Arena surgery for the structure checks: a saved map's arena, the records in it, and the file
+// bytes again with the checksum recomputed (so only the structure checks can refuse it).
+struct ArenaEditor {
+  MapFileContents c;
+  NumberFormat fmt;
+  std::uint32_t header(int i) const {
+    std::uint32_t v;
+    std::memcpy(&v, c.arena.data() + 4 * i, 4);
+    return v;
+  }
+  Node node(Handle h) const { return decodeNode(c.arena.data() + h, fmt); }
+  void setNode(Handle h, const Node& n) { encodeNode(n, fmt, c.arena.data() + h); }
+  Gaussian gaussian(Handle h) const { return decodeGaussian(c.arena.data() + h, fmt); }
+  void setGaussian(Handle h, const Gaussian& g) { encodeGaussian(g, fmt, c.arena.data() + h); }
+  Handle root() const { return header(3); }
+  Handle firstLeafNode() const {
+    Handle h = root();
+    while (!node(h).isLeaf()) h = node(h).entries[0].handle;
+    return h;
+  }
+  std::vector<std::uint8_t> file() const { return encodeMapFile(c.intrinsics, c.params, c.arena); }
+};
+
+std::string loadError(const std::vector<std::uint8_t>& bytes) {
+  HostByteStorage s(8u << 20);
+  try {
+    decodeMap(std::span<const std::uint8_t>(bytes), s, "bad.glmap");
+  } catch (const MapFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_P(MapFormats, MapFilesWithAValidChecksumButABrokenStructureAreRefused) {
+  HostByteStorage storage(8u << 20);
+  HostMap map(storage, qvga(), params());
+  buildMap(map, 6);
+  const std::vector<std::uint8_t> good = encodeMap(map);
+  const ArenaEditor base{decodeMapFile(good, "x"), GetParam()};
+  ASSERT_FALSE(base.node(base.root()).isLeaf()) << "the test needs a tree of two levels or more";
+  ASSERT_EQ(loadError(base.file()), "");
+  auto expectRefused = [&](const ArenaEditor& e, const std::string& needle) {
+    const std::string err = loadError(e.file());
+    EXPECT_EQ(err.rfind("bad.glmap: ", 0), 0u) << err;
+    EXPECT_NE(err.find(needle), std::string::npos) << "'" << err << "' lacks '" << needle << "'";
+    EXPECT_NE(err.find("(record "), std::string::npos) << err;
+  };
+  const Handle leaf = base.firstLeafNode();
+  {  // Two leaf entries with one Gaussian handle.
+    ArenaEditor e = base;
+    Node n = e.node(leaf);
+    n.entries[1].handle = n.entries[0].handle;
+    e.setNode(leaf, n);
+    expectRefused(e, "duplicate handle");
+  }
+  {  // A DAG: the root's second entry reaches the first child again (box copied so it covers).
+    ArenaEditor e = base;
+    Node r = e.node(e.root());
+    r.entries[1] = r.entries[0];
+    e.setNode(e.root(), r);
+    expectRefused(e, "reached twice from the root (not a tree)");
+  }
+  {  // A leaf entry pointing at an R-tree node record.
+    ArenaEditor e = base;
+    Node n = e.node(leaf);
+    n.entries[0].handle = e.root();
+    e.setNode(leaf, n);
+    expectRefused(e, "leaf Gaussian handle lands on R-tree node");
+  }
+  {  // A leaf entry off its record by 2 bytes (misaligned) and by a whole word (overlap).
+    ArenaEditor e = base;
+    Node n = e.node(leaf);
+    n.entries[0].handle += 2;
+    e.setNode(leaf, n);
+    expectRefused(e, "misaligned");
+    e = base;
+    n = e.node(leaf);
+    n.entries[0].handle += 4;
+    e.setNode(leaf, n);
+    expectRefused(e, "misaligned");
+  }
+  {  // A live leaf Gaussian also on the Gaussian free list.
+    ArenaEditor e = base;
+    const Handle g = e.node(leaf).entries[0].handle;
+    std::memcpy(e.c.arena.data() + 4, &g, 4);  // the Gaussian free-list head
+    expectRefused(e, "free-list Gaussian record handle lands on leaf Gaussian");
+  }
+  {  // Cholesky diagonals so small that det L underflows (finite, positive, but useless).
+    ArenaEditor e = base;
+    const Handle g = e.node(leaf).entries[0].handle;
+    Gaussian x = e.gaussian(g);
+    x.chol.l00 = x.chol.l11 = x.chol.l22 = 1e-20f;
+    e.setGaussian(g, x);
+    expectRefused(e, "Cholesky diagonal 1e-20");
+    x.chol.l00 = x.chol.l11 = x.chol.l22 = 0.5f * kMinCholeskyDiagonal;
+    e.setGaussian(g, x);
+    expectRefused(e, "Cholesky diagonal");
+  }
+  {  // A huge weight W.
+    ArenaEditor e = base;
+    const Handle g = e.node(leaf).entries[0].handle;
+    Gaussian x = e.gaussian(g);
+    x.w = 1e20f;
+    e.setGaussian(g, x);
+    expectRefused(e, "weight W = 1");  // 1e20 in float32, rounded in float19
+  }
+  {  // An allocated slot that neither the tree nor a free list owns (a lost record).
+    ArenaEditor e = base;
+    const std::uint32_t hw = e.header(0) + gaussianSlotBytes(GetParam());
+    e.c.arena.resize(hw, 0);
+    std::memcpy(e.c.arena.data(), &hw, 4);
+    expectRefused(e, "owned by no record");
+  }
+  {  // A cycle in the Gaussian free list: a spare slot at the end that links to itself.
+    ArenaEditor e = base;
+    const std::uint32_t slot = e.header(0);
+    const std::uint32_t hw = slot + gaussianSlotBytes(GetParam());
+    e.c.arena.resize(hw, 0);
+    std::memcpy(e.c.arena.data(), &hw, 4);
+    std::memcpy(e.c.arena.data() + 4, &slot, 4);
+    std::memcpy(e.c.arena.data() + slot, &slot, 4);
+    expectRefused(e, "free list has a cycle");
+    // The same slot as a proper one-record free list loads.
+    const std::uint32_t next = base.header(1);
+    std::memcpy(e.c.arena.data() + slot, &next, 4);
+    EXPECT_EQ(loadError(e.file()), "");
+  }
+}
+
+TEST_P(MapFormats, RandomByteFlipsWithAFixedChecksumAreRefusedOrGiveFiniteAnswers) {
+  HostByteStorage storage(8u << 20);
+  HostMap map(storage, qvga(), params());
+  buildMap(map, 6);
+  const std::vector<std::uint8_t> good = encodeMap(map);
+  Box3 bounds;
+  ASSERT_TRUE(map.bounds(bounds));
+  const std::vector<Vec3> queries = trajectoryQueries(bounds, 60, {5, 0.1f});
+  std::mt19937 rng(12345);
+  int refused = 0, accepted = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<std::uint8_t> bytes = good;
+    const std::size_t at = std::uniform_int_distribution<std::size_t>(0, bytes.size() - 9)(rng);
+    bytes[at] ^= static_cast<std::uint8_t>(1u << std::uniform_int_distribution<int>(0, 7)(rng));
+    const std::uint64_t sum = mapFileChecksum(std::span<const std::uint8_t>(bytes).first(bytes.size() - 8));
+    std::memcpy(bytes.data() + bytes.size() - 8, &sum, 8);
+    HostByteStorage s(8u << 20);
+    std::unique_ptr<HostMap> m;
+    try {
+      m = decodeMap(std::span<const std::uint8_t>(bytes), s, "flip.glmap");
+    } catch (const MapFileError& e) {
+      EXPECT_NE(std::string(e.what()).find("flip.glmap: "), std::string::npos) << e.what();
+      ++refused;
+      continue;
+    }
+    ++accepted;
+    EXPECT_EQ(m->tree().validate(1u << 20), "") << "byte " << at;
+    m->forEachGaussian([&](Handle h, const Box3&, const Gaussian& g) {
+      EXPECT_EQ(gaussianProblem(g), "") << "byte " << at << " record " << h;
+    });
+    HostRegressor r(*m);
+    for (const Vec3& x : queries) {
+      const auto q = r.query(x);
+      ASSERT_TRUE(std::isfinite(q.occupancy) && std::isfinite(q.variance))
+          << "byte " << at << " flipped: query answer " << q.occupancy << " / " << q.variance;
+    }
+  }
+  EXPECT_EQ(refused + accepted, 200);
+  EXPECT_GT(refused, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, MapFormats,

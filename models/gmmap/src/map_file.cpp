@@ -1,5 +1,10 @@
 #include "gleanmer/gmmap/map_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -13,7 +18,9 @@ namespace {
 
 constexpr char kMagic[8] = {'G', 'L', 'N', 'R', 'M', 'A', 'P', '\0'};
 
-std::uint64_t fnv1a(std::span<const std::uint8_t> b) {
+}  // namespace
+
+std::uint64_t mapFileChecksum(std::span<const std::uint8_t> b) {
   std::uint64_t h = 0xcbf29ce484222325ull;
   for (std::uint8_t x : b) {
     h ^= x;
@@ -21,6 +28,8 @@ std::uint64_t fnv1a(std::span<const std::uint8_t> b) {
   }
   return h;
 }
+
+namespace {
 
 class Writer {
  public:
@@ -101,7 +110,8 @@ void visitParams(P& p, F&& f) {
   f("query_batch", p.query_batch);
 }
 
-constexpr std::uint32_t kParamBlockBytes = 6 * 4 + 27 * 4 + 3 * 4;  // intrinsics, fields, enums
+static_assert(kMapFileParamBlockBytes == 6 * 4 + 27 * 4 + 3 * 4);  // intrinsics, fields, enums
+constexpr std::uint32_t kParamBlockBytes = kMapFileParamBlockBytes;
 
 }  // namespace
 
@@ -136,7 +146,7 @@ std::vector<std::uint8_t> encodeMapFile(const CameraIntrinsics& k, const GmmapPa
     throw std::logic_error("map file: parameter block size");
   w.u32(static_cast<std::uint32_t>(arena.size()));
   w.raw(arena.data(), arena.size());
-  w.u64(fnv1a(w.out));
+  w.u64(mapFileChecksum(w.out));
   return std::move(w.out);
 }
 
@@ -199,6 +209,10 @@ MapFileContents decodeMapFile(std::span<const std::uint8_t> bytes, const std::st
     throw MapFileError(source + ": " + e.what());
   }
   const std::uint32_t arena_bytes = r.u32("the arena size");
+  if (arena_bytes > kMaxArenaBytes) {
+    throw MapFileError(source + ": arena of " + std::to_string(arena_bytes) +
+                       " bytes, more than the maximum " + std::to_string(kMaxArenaBytes));
+  }
   r.need(static_cast<std::size_t>(arena_bytes) + 8, "the arena and checksum");
   c.arena.resize(arena_bytes);
   r.get(c.arena.data(), arena_bytes, "the arena");
@@ -208,7 +222,7 @@ MapFileContents decodeMapFile(std::span<const std::uint8_t> bytes, const std::st
     throw MapFileError(source + ": " + std::to_string(bytes.size() - r.pos()) +
                        " unexpected bytes after the checksum");
   }
-  if (sum != fnv1a(bytes.subspan(0, covered))) {
+  if (sum != mapFileChecksum(bytes.subspan(0, covered))) {
     throw MapFileError(source + ": checksum mismatch (the file is corrupt)");
   }
   if (arena_bytes < kArenaHeaderBytes) {
@@ -225,11 +239,40 @@ MapFileContents decodeMapFile(std::span<const std::uint8_t> bytes, const std::st
 }
 
 std::vector<std::uint8_t> readFileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MapFileError(path + ": cannot open map file");
-  std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(in)),
-                              std::istreambuf_iterator<char>());
-  if (in.bad()) throw MapFileError(path + ": read error");
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat on the open descriptor then
+  // refuses anything but a regular file before a byte is read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw MapFileError(path + ": cannot open map file (" + std::strerror(errno) + ")");
+  struct Fd {
+    int fd;
+    ~Fd() { ::close(fd); }
+  } guard{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw MapFileError(path + ": cannot stat map file");
+  if (!S_ISREG(st.st_mode)) {
+    const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw MapFileError(path + ": not a regular file (" + kind + ")");
+  }
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size > kMaxMapFileBytes) {
+    throw MapFileError(path + ": " + std::to_string(size) + " bytes, more than a map file can be (" +
+                       std::to_string(kMaxMapFileBytes) + ")");
+  }
+  std::vector<std::uint8_t> b(static_cast<std::size_t>(size));
+  std::size_t got = 0;
+  while (got < b.size()) {
+    const ssize_t n = ::read(fd, b.data() + got, b.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw MapFileError(path + ": read error (" + std::strerror(errno) + ")");
+    if (n == 0) break;  // shrank while reading: decode reports it truncated
+    got += static_cast<std::size_t>(n);
+  }
+  b.resize(got);
   return b;
 }
 

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include "gleanmer/gmmap/gaussian.h"
 #include "gleanmer/gmmap/params.h"
@@ -34,6 +36,42 @@ struct MapSize {
 inline constexpr std::uint64_t kMetricBytesPerGaussian = 88;
 inline constexpr std::uint64_t kMetricBytesPerEntry = 40;
 
+// Limits a loaded map's Gaussians must meet (docs/gmmap.md section 8), so that every query
+// answer stays finite: with W <= kMaxGaussianWeight and every Cholesky diagonal >=
+// kMinCholeskyDiagonal, the regression scale W / det L <= 1e12 / 1e-18 = 1e30 (float max 3.4e38).
+inline constexpr float kMinCholeskyDiagonal = 1e-6f;  // m
+inline constexpr float kMaxCholeskyEntry = 1e6f;      // m
+inline constexpr float kMaxGaussianWeight = 1e12f;    // m of ray length (2^30 pixels x 1 km)
+inline constexpr float kMaxCoordinate = 1e6f;         // m, |mean| per axis
+
+// "" if g meets the limits above, else what is wrong.
+inline std::string gaussianProblem(const Gaussian& g) {
+  auto num = [](float v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", static_cast<double>(v));
+    return std::string(b);
+  };
+  auto within = [](float v, float lim) { return std::isfinite(v) && std::fabs(v) <= lim; };
+  if (!within(g.w, kMaxGaussianWeight) || g.w < 0.0f) {
+    return "weight W = " + num(g.w) + " outside [0, 1e12]";
+  }
+  if (!within(g.mean.x, kMaxCoordinate) || !within(g.mean.y, kMaxCoordinate) ||
+      !within(g.mean.z, kMaxCoordinate)) {
+    return "mean not finite or beyond 1e6 m";
+  }
+  const Chol3& l = g.chol;
+  for (float d : {l.l00, l.l11, l.l22}) {
+    if (!(d >= kMinCholeskyDiagonal) || !within(d, kMaxCholeskyEntry)) {
+      return "Cholesky diagonal " + num(d) + " outside [1e-6, 1e6] m";
+    }
+  }
+  if (!within(l.l10, kMaxCholeskyEntry) || !within(l.l20, kMaxCholeskyEntry) ||
+      !within(l.l21, kMaxCholeskyEntry)) {
+    return "Cholesky off-diagonal not finite or beyond 1e6 m";
+  }
+  return "";
+}
+
 template <ByteStorage S>
 class GaussianMap {
  public:
@@ -56,26 +94,28 @@ class GaussianMap {
         tree_(store_) {
     tree_.attach(store_.globalRoot());
     const std::uint32_t hw = store_.highWaterBytes();
-    if (hw < kArenaHeaderBytes || hw > storage.capacity()) {
+    if (hw < kArenaHeaderBytes || hw > storage.capacity() || hw % 4 != 0) {
       throw MapFileError("arena high-water mark " + std::to_string(hw) + " outside [16, " +
-                         std::to_string(storage.capacity()) + "]");
+                         std::to_string(storage.capacity()) + "] or not a multiple of 4");
     }
     const std::uint64_t max_nodes = hw / store_.nodeSlot() + 1;
     const std::string err = tree_.validate(max_nodes);
     if (!err.empty()) throw MapFileError("R-tree: " + err);
     std::uint64_t occ = 0, fr = 0, nodes = 0;
-    tree_.forEachLeaf([&](Handle h, const Box3&) {
+    // Structure first (every record where it should be), then the values of the leaf Gaussians.
+    ArenaClaims claims(hw);
+    std::vector<Handle> leaves;
+    claimTree(claims, store_.globalRoot(), leaves);
+    claimFreeList(claims, store_.gaussianFreeHead(), store_.gaussianSlot(),
+                  ArenaClaims::kFreeGaussian);
+    claimFreeList(claims, store_.nodeFreeHead(), store_.nodeSlot(), ArenaClaims::kFreeNode);
+    claims.checkCovered();
+    for (const Handle h : leaves) {
       const Gaussian g = store_.peekGaussian(h);
-      const Chol3& l = g.chol;
-      const bool ok = std::isfinite(g.w) && g.w >= 0.0f && std::isfinite(g.mean.x) &&
-                      std::isfinite(g.mean.y) && std::isfinite(g.mean.z) && l.l00 > 0.0f &&
-                      l.l11 > 0.0f && l.l22 > 0.0f && std::isfinite(l.l00 * l.l11 * l.l22) &&
-                      std::isfinite(l.l10) && std::isfinite(l.l20) && std::isfinite(l.l21);
-      if (!ok) throw MapFileError("Gaussian record at offset " + std::to_string(h) + " is invalid");
+      const std::string bad = gaussianProblem(g);
+      if (!bad.empty()) ArenaClaims::fail("Gaussian " + bad, h);
       (g.is_free ? fr : occ) += 1;
-    });
-    checkFreeList(store_.gaussianFreeHead(), store_.gaussianSlot(), "Gaussian");
-    checkFreeList(store_.nodeFreeHead(), store_.nodeSlot(), "node");
+    }
     nodes = tree_.stats().nodes;
     occupied_ = occ;
     free_ = fr;
@@ -132,15 +172,86 @@ class GaussianMap {
   }
 
  private:
-  void checkFreeList(Handle head, std::uint32_t slot, const char* kind) {
-    std::uint64_t steps = 0;
-    const std::uint64_t limit = store_.highWaterBytes() / slot + 1;
-    for (Handle h = head; h != kNullHandle;) {
-      if (h < kArenaHeaderBytes || static_cast<std::uint64_t>(h) + slot > store_.highWaterBytes() ||
-          ++steps > limit) {
-        throw MapFileError(std::string(kind) + " free list is corrupt at offset " +
-                           std::to_string(h));
+  // Which record owns each 4-byte word of [0, high-water): every record start is a multiple of
+  // 4 (the header and all slot sizes are), so a word map finds a handle reached twice, a handle
+  // into the middle or into another kind of record, and bytes no record accounts for.
+  class ArenaClaims {
+   public:
+    enum Kind : std::uint8_t { kNone, kNode, kGaussian, kFreeGaussian, kFreeNode };
+    explicit ArenaClaims(std::uint32_t high_water) : words_(high_water / 4, 0) {
+      for (std::uint32_t i = 0; i < kArenaHeaderBytes / 4 && i < words_.size(); ++i)
+        words_[i] = kStart | kNone;
+    }
+    void claim(Handle h, std::uint32_t slot, Kind k) {
+      if (h % 4 != 0 || h < kArenaHeaderBytes ||
+          static_cast<std::uint64_t>(h) + slot > 4ull * words_.size()) {
+        fail(std::string(name(k)) + " handle misaligned or outside the arena", h);
       }
+      const std::uint32_t first = h / 4, last = (h + slot) / 4;
+      for (std::uint32_t i = first; i < last; ++i) {
+        const std::uint8_t o = words_[i];
+        if (o == 0) continue;
+        const Kind other = static_cast<Kind>(o & 7);
+        if (i == first && (o & kStart) && other == k) fail(twice(k), h);
+        if (i == first && (o & kStart)) {
+          fail(std::string(name(k)) + " handle lands on " + name(other), h);
+        }
+        fail(std::string(name(k)) + " overlaps a " + name(other) + " (misaligned handle)", h);
+      }
+      for (std::uint32_t i = first; i < last; ++i)
+        words_[i] = static_cast<std::uint8_t>(k | (i == first ? kStart : 0));
+    }
+    // Every allocated slot is live or on its free list: bytes owned by no record mean a record
+    // the tree lost or a handle moved off its slot.
+    void checkCovered() const {
+      for (std::uint32_t i = 0; i < words_.size(); ++i) {
+        if (words_[i] == 0) fail("arena bytes owned by no record (lost or misaligned record)", 4 * i);
+      }
+    }
+    [[noreturn]] static void fail(const std::string& what, std::uint32_t offset) {
+      throw MapFileError(what + " (record " + std::to_string(offset) + ")");
+    }
+
+   private:
+    static constexpr std::uint8_t kStart = 8;
+    static const char* name(Kind k) {
+      switch (k) {
+        case kNode: return "R-tree node";
+        case kGaussian: return "leaf Gaussian";
+        case kFreeGaussian: return "free-list Gaussian record";
+        case kFreeNode: return "free-list node record";
+        default: return "arena header";
+      }
+    }
+    static std::string twice(Kind k) {
+      switch (k) {
+        case kNode: return "R-tree node reached twice from the root (not a tree)";
+        case kGaussian: return "Gaussian handle in two leaf entries (duplicate handle)";
+        default: return std::string(name(k)) + " reached twice (free list has a cycle)";
+      }
+    }
+    std::vector<std::uint8_t> words_;
+  };
+
+  // Walks the tree (already level- and count-checked by RTree::validate, so the depth is bounded
+  // by the root's level) claiming each node and leaf Gaussian; collects the leaf handles.
+  void claimTree(ArenaClaims& claims, Handle nh, std::vector<Handle>& leaves) {
+    claims.claim(nh, store_.nodeSlot(), ArenaClaims::kNode);
+    const Node node = store_.peekNode(nh);
+    for (int i = 0; i < node.count; ++i) {
+      const Handle h = node.entries[i].handle;
+      if (!node.isLeaf()) {
+        claimTree(claims, h, leaves);
+        continue;
+      }
+      claims.claim(h, store_.gaussianSlot(), ArenaClaims::kGaussian);
+      leaves.push_back(h);
+    }
+  }
+
+  void claimFreeList(ArenaClaims& claims, Handle head, std::uint32_t slot, ArenaClaims::Kind k) {
+    for (Handle h = head; h != kNullHandle;) {
+      claims.claim(h, slot, k);  // a cycle reaches a claimed record: bounded
       std::uint32_t next;
       store_.storage().peek(h, &next, 4);
       h = next;

@@ -13,8 +13,11 @@
 //   28+P 4 u32 arena bytes A (the allocator's high-water mark)
 //   32+P A arena bytes [0, A)
 //   ..  8  u64 FNV-1a checksum of every preceding byte
-// Errors (MapFileError) name the file and the problem: missing, truncated, wrong magic, other
-// version, bad parameter, checksum mismatch, corrupt tree.
+// Errors (MapFileError) name the file and the problem: missing, not a regular file, too large,
+// truncated, wrong magic, other version, bad parameter, checksum mismatch, and (the checksum only
+// proves the bytes are the ones written) every structural check of GaussianMap's Attach
+// constructor: a tree of unique handles, records of the right kind, free lists disjoint from live
+// records, Gaussians within the limits of gaussian_map.h.
 
 #include <cstdint>
 #include <fstream>
@@ -31,6 +34,15 @@
 namespace gleanmer::gmmap {
 
 inline constexpr std::uint32_t kMapFileVersion = 1;
+inline constexpr std::uint32_t kMapFileParamBlockBytes = 144;
+// The largest arena a map file may hold (1 GiB; the VP's map buffers are far smaller) and so the
+// largest file: readFileBytes refuses a bigger file before allocating.
+inline constexpr std::uint32_t kMaxArenaBytes = 1u << 30;
+inline constexpr std::uint64_t kMaxMapFileBytes =
+    28ull + kMapFileParamBlockBytes + 4 + kMaxArenaBytes + 8;
+
+// FNV-1a of the bytes: the checksum a file stores after every other byte.
+std::uint64_t mapFileChecksum(std::span<const std::uint8_t> bytes);
 
 // The file bytes for a camera, params and arena.
 std::vector<std::uint8_t> encodeMapFile(const CameraIntrinsics& k, const GmmapParams& p,
