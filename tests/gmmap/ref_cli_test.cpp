@@ -2,6 +2,8 @@
 // report, the PNG and the map file, and the errors and exit codes of bad input.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -162,6 +164,48 @@ TEST(GleanmerRef, BadInputGivesAOneLineErrorAndNonZeroExit) {
   r = runTool("--scenario room --frames 3 --no-accuracy --queries 0 --capacity-kb 1");
   EXPECT_EQ(r.exit_code, 3) << r.out;
   EXPECT_NE(r.out.find("buffer full"), std::string::npos) << r.out;
+  fs::remove_all(d);
+}
+
+TEST(GleanmerRef, LoadMapRefusesFilesThatAreNotRegularFiles) {
+  const fs::path d = tempDir("special");
+  // A character device that never ends: refused before a byte is read.
+  CliRun r = runTool("--load-map /dev/zero --no-accuracy");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("/dev/zero: not a regular file (a character device)"), std::string::npos)
+      << r.out;
+  // A FIFO without a writer: opening it must not wait for one.
+  const fs::path fifo = d / "map.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  r = runTool("--load-map " + fifo.string() + " --no-accuracy");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find(fifo.string() + ": not a regular file (a FIFO)"), std::string::npos) << r.out;
+  // A directory: an input error naming it, not an internal error.
+  r = runTool("--load-map " + d.string() + " --no-accuracy");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find(d.string() + ": not a regular file (a directory)"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+  // A (sparse) regular file larger than any map file: refused by its size, nothing allocated.
+  const fs::path big = d / "big.glmap";
+  std::ofstream(big).put('G');
+  fs::resize_file(big, 3ull << 30);
+  r = runTool("--load-map " + big.string() + " --no-accuracy");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("more than a map file can be"), std::string::npos) << r.out;
+  fs::remove_all(d);
+}
+
+TEST(GleanmerRef, LoadMapAcceptsTheGoldenMaps) {
+  // Every map a normal run saves passes the structure checks (both number formats).
+  const fs::path d = tempDir("golden");
+  for (const std::string opts : {"", " --number-format float19 --slope approximate"}) {
+    const CliRun s = runTool("--scenario room --frames 10 --no-accuracy --queries 0" + opts +
+                             " --save-map " + (d / "m.glmap").string());
+    ASSERT_EQ(s.exit_code, 0) << s.out;
+    const CliRun l = runTool("--load-map " + (d / "m.glmap").string() + " --no-accuracy");
+    EXPECT_EQ(l.exit_code, 0) << opts << ": " << l.out;
+  }
   fs::remove_all(d);
 }
 
