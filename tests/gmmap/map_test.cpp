@@ -371,7 +371,8 @@ struct ArenaEditor {
   Handle root() const { return header(3); }
   Handle firstLeafNode() const {
     Handle h = root();
-    while (!node(h).isLeaf()) h = node(h).entries[0].handle;
+    while (!node(h).isLeaf())
+      h = node(h).entries[0].handle;
     return h;
   }
   std::vector<std::uint8_t> file() const { return encodeMapFile(c.intrinsics, c.params, c.arena); }
@@ -497,7 +498,8 @@ TEST_P(MapFormats, RandomByteFlipsWithAFixedChecksumAreRefusedOrGiveFiniteAnswer
     std::vector<std::uint8_t> bytes = good;
     const std::size_t at = std::uniform_int_distribution<std::size_t>(0, bytes.size() - 9)(rng);
     bytes[at] ^= static_cast<std::uint8_t>(1u << std::uniform_int_distribution<int>(0, 7)(rng));
-    const std::uint64_t sum = mapFileChecksum(std::span<const std::uint8_t>(bytes).first(bytes.size() - 8));
+    const std::uint64_t sum =
+        mapFileChecksum(std::span<const std::uint8_t>(bytes).first(bytes.size() - 8));
     std::memcpy(bytes.data() + bytes.size() - 8, &sum, 8);
     HostByteStorage s(8u << 20);
     std::unique_ptr<HostMap> m;

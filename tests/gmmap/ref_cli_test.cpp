@@ -1,7 +1,6 @@
 // gleanmer-ref end to end: runs the tool on a few frames of the built-in room, checks the JSON
 // report, the PNG and the map file, and the errors and exit codes of bad input.
 #include <gtest/gtest.h>
-
 #include <sys/stat.h>
 
 #include <array>
@@ -179,7 +178,8 @@ TEST(GleanmerRef, LoadMapRefusesFilesThatAreNotRegularFiles) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   r = runTool("--load-map " + fifo.string() + " --no-accuracy");
   EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_NE(r.out.find(fifo.string() + ": not a regular file (a FIFO)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(fifo.string() + ": not a regular file (a FIFO)"), std::string::npos)
+      << r.out;
   // A directory: an input error naming it, not an internal error.
   r = runTool("--load-map " + d.string() + " --no-accuracy");
   EXPECT_EQ(r.exit_code, 1) << r.out;

@@ -260,8 +260,9 @@ std::vector<std::uint8_t> readFileBytes(const std::string& path) {
   }
   const auto size = static_cast<std::uint64_t>(st.st_size);
   if (size > kMaxMapFileBytes) {
-    throw MapFileError(path + ": " + std::to_string(size) + " bytes, more than a map file can be (" +
-                       std::to_string(kMaxMapFileBytes) + ")");
+    throw MapFileError(path + ": " + std::to_string(size) +
+                       " bytes, more than a map file can be (" + std::to_string(kMaxMapFileBytes) +
+                       ")");
   }
   std::vector<std::uint8_t> b(static_cast<std::size_t>(size));
   std::size_t got = 0;

@@ -205,7 +205,8 @@ class GaussianMap {
     // the tree lost or a handle moved off its slot.
     void checkCovered() const {
       for (std::uint32_t i = 0; i < words_.size(); ++i) {
-        if (words_[i] == 0) fail("arena bytes owned by no record (lost or misaligned record)", 4 * i);
+        if (words_[i] == 0)
+          fail("arena bytes owned by no record (lost or misaligned record)", 4 * i);
       }
     }
     [[noreturn]] static void fail(const std::string& what, std::uint32_t offset) {
@@ -216,18 +217,26 @@ class GaussianMap {
     static constexpr std::uint8_t kStart = 8;
     static const char* name(Kind k) {
       switch (k) {
-        case kNode: return "R-tree node";
-        case kGaussian: return "leaf Gaussian";
-        case kFreeGaussian: return "free-list Gaussian record";
-        case kFreeNode: return "free-list node record";
-        default: return "arena header";
+        case kNode:
+          return "R-tree node";
+        case kGaussian:
+          return "leaf Gaussian";
+        case kFreeGaussian:
+          return "free-list Gaussian record";
+        case kFreeNode:
+          return "free-list node record";
+        default:
+          return "arena header";
       }
     }
     static std::string twice(Kind k) {
       switch (k) {
-        case kNode: return "R-tree node reached twice from the root (not a tree)";
-        case kGaussian: return "Gaussian handle in two leaf entries (duplicate handle)";
-        default: return std::string(name(k)) + " reached twice (free list has a cycle)";
+        case kNode:
+          return "R-tree node reached twice from the root (not a tree)";
+        case kGaussian:
+          return "Gaussian handle in two leaf entries (duplicate handle)";
+        default:
+          return std::string(name(k)) + " reached twice (free list has a cycle)";
       }
     }
     std::vector<std::uint8_t> words_;
