@@ -77,6 +77,25 @@ std::string machineName(std::uint16_t m) {
   }
 }
 
+// Overlapping segments would silently overwrite each other in file order. `index` is the
+// program header index of each segment (for messages).
+void refuseOverlaps(const Reader& r, const std::vector<Segment>& segments,
+                    const std::vector<unsigned>& index) {
+  for (std::size_t a = 0; a < segments.size(); ++a) {
+    for (std::size_t b = a + 1; b < segments.size(); ++b) {
+      const Segment& sa = segments[a];
+      const Segment& sb = segments[b];
+      const std::uint64_t a_end = std::uint64_t{sa.paddr} + sa.mem_size;
+      const std::uint64_t b_end = std::uint64_t{sb.paddr} + sb.mem_size;
+      if (sa.paddr < b_end && sb.paddr < a_end) {
+        r.fail("segment " + std::to_string(index[a]) + " [" + hex(sa.paddr) + ", " + hex(a_end) +
+               ") overlaps segment " + std::to_string(index[b]) + " [" + hex(sb.paddr) + ", " +
+               hex(b_end) + ")");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::optional<std::uint32_t> ElfImage::symbol(const std::string& name) const {
@@ -161,20 +180,7 @@ ElfImage readElf(const std::string& path) {
     index.push_back(i);
   }
   if (image.segments.empty()) r.fail("no loadable (PT_LOAD) segment with data");
-  // Overlapping segments would silently overwrite each other in file order.
-  for (std::size_t a = 0; a < image.segments.size(); ++a) {
-    for (std::size_t b = a + 1; b < image.segments.size(); ++b) {
-      const Segment& sa = image.segments[a];
-      const Segment& sb = image.segments[b];
-      const std::uint64_t a_end = std::uint64_t{sa.paddr} + sa.mem_size;
-      const std::uint64_t b_end = std::uint64_t{sb.paddr} + sb.mem_size;
-      if (sa.paddr < b_end && sb.paddr < a_end) {
-        r.fail("segment " + std::to_string(index[a]) + " [" + hex(sa.paddr) + ", " + hex(a_end) +
-               ") overlaps segment " + std::to_string(index[b]) + " [" + hex(sb.paddr) + ", " +
-               hex(b_end) + ")");
-      }
-    }
-  }
+  refuseOverlaps(r, image.segments, index);
   // The hart fetches 2-byte parcels (RV32IMC): an odd entry cannot be executed.
   if (image.entry & 1u) {
     r.fail("entry point " + hex(image.entry) + " is not 2-byte aligned");
