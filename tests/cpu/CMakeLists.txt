@@ -59,3 +59,4 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
   set_tests_properties(cpu.vp.LoadsSegmentWithoutExecuteFlag PROPERTIES TIMEOUT 60 LABELS cpu
     ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
 endif()
+add_subdirectory(differential)
