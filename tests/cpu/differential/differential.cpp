@@ -14,13 +14,13 @@ namespace {
 
 const char* opMnemonic(Op op) {
   static constexpr const char* kNames[] = {
-      "(not decoded)", "illegal", "lui",   "auipc", "jal",    "jalr",   "beq",    "bne",
-      "blt",           "bge",     "bltu",  "bgeu",  "lb",     "lh",     "lw",     "lbu",
-      "lhu",           "sb",      "sh",    "sw",    "addi",   "slti",   "sltiu",  "xori",
-      "ori",           "andi",    "slli",  "srli",  "srai",   "add",    "sub",    "sll",
-      "slt",           "sltu",    "xor",   "srl",   "sra",    "or",     "and",    "mul",
-      "mulh",          "mulhsu",  "mulhu", "div",   "divu",   "rem",    "remu",   "fence",
-      "fence.i",       "ecall",   "ebreak", "mret", "wfi",    "csrrw",  "csrrs",  "csrrc",
+      "(not decoded)", "illegal", "lui",    "auipc",        "jal",  "jalr",  "beq",   "bne",
+      "blt",           "bge",     "bltu",   "bgeu",         "lb",   "lh",    "lw",    "lbu",
+      "lhu",           "sb",      "sh",     "sw",           "addi", "slti",  "sltiu", "xori",
+      "ori",           "andi",    "slli",   "srli",         "srai", "add",   "sub",   "sll",
+      "slt",           "sltu",    "xor",    "srl",          "sra",  "or",    "and",   "mul",
+      "mulh",          "mulhsu",  "mulhu",  "div",          "divu", "rem",   "remu",  "fence",
+      "fence.i",       "ecall",   "ebreak", "mret",         "wfi",  "csrrw", "csrrs", "csrrc",
       "csrrwi",        "csrrsi",  "csrrci", "(debug break)"};
   static_assert(std::size(kNames) == static_cast<std::size_t>(Op::kCount));
   return kNames[static_cast<std::size_t>(op)];
@@ -58,7 +58,8 @@ void traceProgram(const DiffOptions& o, std::uint64_t index, std::ostream& repor
   const std::string elf = o.workdir + "/trace.elf";
   writeElf(elf, image.base, image.entry, image.bytes);
   std::vector<ArchState> q, h;
-  const RunOutput qo = runOnQemu(o.qemu, elf, TraceRequest{&q, image.dump}, o.workdir + "/qemu.log");
+  const RunOutput qo =
+      runOnQemu(o.qemu, elf, TraceRequest{&q, image.dump}, o.workdir + "/qemu.log");
   const RunOutput ho = runOnHart(elf, o.fault, TraceRequest{&h, image.dump});
   if (!qo.error.empty() || !ho.error.empty()) {
     report << "  trace: " << qo.error << " " << ho.error << "\n";
@@ -86,8 +87,8 @@ void traceProgram(const DiffOptions& o, std::uint64_t index, std::ostream& repor
     if (i == 0) {
       report << "  first divergence: at the body's start:" << diff.str() << "\n";
     } else {
-      report << "  first divergence: instruction " << i - 1 << " at pc " << hex(q[i - 1].pc)
-             << ": " << describeInsn(image, q[i - 1].pc) << " ->" << diff.str() << "\n";
+      report << "  first divergence: instruction " << i - 1 << " at pc " << hex(q[i - 1].pc) << ": "
+             << describeInsn(image, q[i - 1].pc) << " ->" << diff.str() << "\n";
     }
     return;
   }

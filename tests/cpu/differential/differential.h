@@ -14,14 +14,14 @@ namespace gleanmer::cpu::differential {
 
 struct DiffOptions {
   std::uint64_t seed = 1;
-  std::uint64_t first = 0;       // first program index
-  std::uint64_t count = 500;     // programs
+  std::uint64_t first = 0;        // first program index
+  std::uint64_t count = 500;      // programs
   std::uint64_t per_image = 250;  // programs per QEMU start
   std::string qemu = "qemu-system-riscv32";
-  std::string workdir;            // ELF files and traces
+  std::string workdir;  // ELF files and traces
   InjectedFault fault = InjectedFault::kNone;
-  unsigned traces = 3;            // mismatching programs re-run with traces
-  unsigned reports = 20;          // mismatching programs reported
+  unsigned traces = 3;    // mismatching programs re-run with traces
+  unsigned reports = 20;  // mismatching programs reported
 };
 
 struct DiffResult {

@@ -15,7 +15,9 @@ namespace {
 
 constexpr std::uint32_t kUartThr = 0, kUartLsr = 5;
 constexpr std::uint32_t kLsrIdle = 0x60;  // THR empty, transmitter idle
-constexpr std::uint64_t kMaxCycles = 20'000'000'000ull;
+// A bound far above any image (a program is a few thousand cycles): a hang is reported, not waited
+// on.
+constexpr std::uint64_t kMaxCycles = 2'000'000'000ull;
 
 std::vector<std::string> splitLines(const std::string& text) {
   std::vector<std::string> lines;
@@ -71,11 +73,11 @@ RunOutput runOnHart(const std::string& elf, InjectedFault fault, const TraceRequ
           hart_ptr->requestBreak();
           return true;
         });
-    const ElfImage image = loadElf(
-        elf, {LoadTarget{"ram", kImageBase, kRamSize,
-                         [&mem](std::uint64_t a, const std::uint8_t* d, std::size_t n) {
-                           mem.write(static_cast<std::uint32_t>(a), d, n);
-                         }}});
+    const ElfImage image =
+        loadElf(elf, {LoadTarget{"ram", kImageBase, kRamSize,
+                                 [&mem](std::uint64_t a, const std::uint8_t* d, std::size_t n) {
+                                   mem.write(static_cast<std::uint32_t>(a), d, n);
+                                 }}});
     const CpuTiming timing;
     Hart hart(timing, mem, 0, image.entry);
     hart_ptr = &hart;

@@ -28,7 +28,8 @@ int main(int argc, char* argv[]) {
   app.add_option("--per-image", o.per_image, "programs per image (one QEMU start each)")
       ->check(CLI::Range(1, 1000));
   app.add_option("--qemu", o.qemu, "qemu-system-riscv32 executable");
-  app.add_option("--workdir", workdir, "folder for the images and traces (default: a temporary one)");
+  app.add_option("--workdir", workdir,
+                 "folder for the images and traces (default: a temporary one)");
   app.add_option("--traces", o.traces, "mismatching programs to re-run with instruction traces");
   app.add_option("--inject-fault", fault,
                  "test only: break the Hart on purpose (mulh-sign: mulh computes mulhsu)")
@@ -60,14 +61,14 @@ int main(int argc, char* argv[]) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (temporary) std::filesystem::remove_all(workdir);
-  std::printf("isa-diff: seed %llu programs %llu..%llu: %llu programs, %llu mismatches, %llu images, "
-              "%.1f s%s\n",
-              static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.first),
-              static_cast<unsigned long long>(o.first + o.count - 1),
-              static_cast<unsigned long long>(r.programs),
-              static_cast<unsigned long long>(r.mismatches),
-              static_cast<unsigned long long>(r.images), wall,
-              o.fault == InjectedFault::kNone ? "" : " (fault injected: mulh-sign)");
+  std::printf(
+      "isa-diff: seed %llu programs %llu..%llu: %llu programs, %llu mismatches, %llu images, "
+      "%.1f s%s\n",
+      static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.first),
+      static_cast<unsigned long long>(o.first + o.count - 1),
+      static_cast<unsigned long long>(r.programs), static_cast<unsigned long long>(r.mismatches),
+      static_cast<unsigned long long>(r.images), wall,
+      o.fault == InjectedFault::kNone ? "" : " (fault injected: mulh-sign)");
   if (!r.error.empty()) {
     std::cerr << "gleanmer-isa-diff: " << r.error << std::endl;
     return 2;

@@ -35,8 +35,8 @@ struct TraceRequest {
 RunOutput runOnHart(const std::string& elf, InjectedFault fault, const TraceRequest& trace = {});
 
 // `qemu`: the qemu-system-riscv32 executable; `log_path`: where QEMU writes its trace.
-RunOutput runOnQemu(const std::string& qemu, const std::string& elf,
-                    const TraceRequest& trace = {}, const std::string& log_path = {});
+RunOutput runOnQemu(const std::string& qemu, const std::string& elf, const TraceRequest& trace = {},
+                    const std::string& log_path = {});
 
 // The QEMU command line used (for reports and for users re-running by hand).
 std::string qemuCommand(const std::string& qemu, const std::string& elf, bool trace,

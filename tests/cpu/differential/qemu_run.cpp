@@ -54,9 +54,11 @@ std::vector<ArchState> parseCpuLog(const std::string& path, std::uint32_t entry,
 
 std::string qemuCommand(const std::string& qemu, const std::string& elf, bool trace,
                         const std::string& log_path) {
-  std::string cmd = "'" + qemu + "' -machine virt -cpu " + kCpu +
+  // timeout(1): a QEMU that never reaches the finisher is reported instead of waited on.
+  std::string cmd = "timeout 600 '" + qemu + "' -machine virt -cpu " + kCpu +
                     " -m 128M -bios none -display none -monitor none -serial stdio -no-reboot"
-                    " -kernel '" + elf + "'";
+                    " -kernel '" +
+                    elf + "'";
   if (trace) cmd += " -singlestep -d cpu,nochain -D '" + log_path + "'";
   return cmd;
 }
@@ -87,9 +89,8 @@ RunOutput runOnQemu(const std::string& qemu, const std::string& elf, const Trace
   if (!cur.empty()) out.lines.push_back(cur);
   const int status = pclose(pipe);
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    out.error = "qemu exited with status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status)
-                                                                              : -1) +
-                " (" + cmd + ")";
+    out.error = "qemu exited with status " +
+                std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + " (" + cmd + ")";
   }
   if (tracing) {
     std::ifstream probe(elf, std::ios::binary);

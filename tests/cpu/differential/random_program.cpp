@@ -39,10 +39,14 @@ class Rng {
   std::uint64_t s_;
 };
 
-Reg reg(std::uint32_t i) { return static_cast<Reg>(i); }
+Reg reg(std::uint32_t i) {
+  return static_cast<Reg>(i);
+}
 
 // --- Compressed encodings (RV32C) ---
-std::uint32_t bit(std::uint32_t v, unsigned b) { return (v >> b) & 1u; }
+std::uint32_t bit(std::uint32_t v, unsigned b) {
+  return (v >> b) & 1u;
+}
 std::uint32_t bits(std::uint32_t v, unsigned hi, unsigned lo) {
   return (v >> lo) & ((1u << (hi - lo + 1)) - 1);
 }
@@ -85,7 +89,8 @@ std::uint16_t cJump(std::uint32_t f3, std::int32_t off) {
   const auto o = static_cast<std::uint32_t>(off);
   return static_cast<std::uint16_t>((f3 << 13) | (bit(o, 11) << 12) | (bit(o, 4) << 11) |
                                     (bits(o, 9, 8) << 9) | (bit(o, 10) << 8) | (bit(o, 6) << 7) |
-                                    (bit(o, 7) << 6) | (bits(o, 3, 1) << 3) | (bit(o, 5) << 2) | 1u);
+                                    (bit(o, 7) << 6) | (bits(o, 3, 1) << 3) | (bit(o, 5) << 2) |
+                                    1u);
 }
 std::uint16_t cCr(std::uint32_t f4, std::uint32_t rd, std::uint32_t rs2) {
   return static_cast<std::uint16_t>((f4 << 12) | (rd << 7) | (rs2 << 2) | 2u);
@@ -179,7 +184,7 @@ class BodyBuilder {
   }
 
   void aluReg() {
-    static constexpr std::uint32_t kF3F7[][2] = {{0, 0}, {0, 0x20}, {1, 0}, {2, 0}, {3, 0},
+    static constexpr std::uint32_t kF3F7[][2] = {{0, 0}, {0, 0x20}, {1, 0},    {2, 0}, {3, 0},
                                                  {4, 0}, {5, 0},    {5, 0x20}, {6, 0}, {7, 0}};
     const auto& op = kF3F7[rng_.below(10)];
     add32(enc::r(op[1], anyRs(), anyRs(), op[0], anyRd(), 0x33));
@@ -187,15 +192,33 @@ class BodyBuilder {
   void aluImm() {
     const Reg rd = anyRd(), rs = anyRs();
     switch (rng_.below(9)) {
-      case 0: add32(addi(rd, rs, imm12())); break;
-      case 1: add32(slti(rd, rs, imm12())); break;
-      case 2: add32(sltiu(rd, rs, imm12())); break;
-      case 3: add32(xori(rd, rs, imm12())); break;
-      case 4: add32(ori(rd, rs, imm12())); break;
-      case 5: add32(andi(rd, rs, imm12())); break;
-      case 6: add32(slli(rd, rs, rng_.below(32))); break;
-      case 7: add32(srli(rd, rs, rng_.below(32))); break;
-      default: add32(srai(rd, rs, rng_.below(32))); break;
+      case 0:
+        add32(addi(rd, rs, imm12()));
+        break;
+      case 1:
+        add32(slti(rd, rs, imm12()));
+        break;
+      case 2:
+        add32(sltiu(rd, rs, imm12()));
+        break;
+      case 3:
+        add32(xori(rd, rs, imm12()));
+        break;
+      case 4:
+        add32(ori(rd, rs, imm12()));
+        break;
+      case 5:
+        add32(andi(rd, rs, imm12()));
+        break;
+      case 6:
+        add32(slli(rd, rs, rng_.below(32)));
+        break;
+      case 7:
+        add32(srli(rd, rs, rng_.below(32)));
+        break;
+      default:
+        add32(srai(rd, rs, rng_.below(32)));
+        break;
     }
   }
   void mulDiv() { add32(enc::r(1, anyRs(), anyRs(), rng_.below(8), anyRd(), 0x33)); }
@@ -247,7 +270,8 @@ class BodyBuilder {
     const Reg rt = anyRd();
     const int a = add32(auipc(rt, 0));
     const int j = add32(0, false);
-    jumpItem(j, forwardFrom(j), [=](std::int32_t off) { return jalr(rd, rt, off); }, a);
+    jumpItem(
+        j, forwardFrom(j), [=](std::int32_t off) { return jalr(rd, rt, off); }, a);
   }
   void csr() {
     static constexpr std::uint16_t kCsrs[] = {kCsrMscratch, kCsrMepc, kCsrMcause, kCsrMtval};
@@ -281,13 +305,27 @@ class BodyBuilder {
   }
   void trap() {
     switch (rng_.below(7)) {
-      case 0: add32(ecall()); break;
-      case 1: add32(ebreak()); break;
-      case 2: add16(0x9002); break;  // c.ebreak
-      case 3: add16(0x0000); break;  // the defined illegal instruction
-      case 4: add32(csrOp(1, 0, kCsrMvendorid, anyRs())); break;  // write to a read-only CSR
-      case 5: add32(csrOp(2, anyRd(), kCsrCustomRw, 0)); break;  // a CSR that does not exist
-      default: add32(0x0000000Bu | (anyRd() << 7) | (anyRs() << 15)); break;  // custom-0
+      case 0:
+        add32(ecall());
+        break;
+      case 1:
+        add32(ebreak());
+        break;
+      case 2:
+        add16(0x9002);
+        break;  // c.ebreak
+      case 3:
+        add16(0x0000);
+        break;  // the defined illegal instruction
+      case 4:
+        add32(csrOp(1, 0, kCsrMvendorid, anyRs()));
+        break;  // write to a read-only CSR
+      case 5:
+        add32(csrOp(2, anyRd(), kCsrCustomRw, 0));
+        break;  // a CSR that does not exist
+      default:
+        add32(0x0000000Bu | (anyRd() << 7) | (anyRs() << 15));
+        break;  // custom-0
     }
   }
   void compressedAlu() {
@@ -300,30 +338,54 @@ class BodyBuilder {
         add16(cCi(0, imm, rd, 1));  // c.addi
         break;
       }
-      case 1: add16(cCi(2, imm6(), rd, 1)); break;  // c.li
+      case 1:
+        add16(cCi(2, imm6(), rd, 1));
+        break;  // c.li
       case 2: {
         std::int32_t imm = imm6();
         if (imm == 0) imm = -1;
         add16(cCi(3, imm, rd, 1));  // c.lui (rd is neither x0 nor sp)
         break;
       }
-      case 3: add16(cCi(0, 1 + static_cast<std::int32_t>(rng_.below(31)), rd, 2)); break;  // c.slli
-      case 4: add16(cShiftAndi(0, rdp, 1 + static_cast<std::int32_t>(rng_.below(31)))); break;
-      case 5: add16(cShiftAndi(1, rdp, 1 + static_cast<std::int32_t>(rng_.below(31)))); break;
-      case 6: add16(cShiftAndi(2, rdp, imm6())); break;  // c.andi
-      case 7: add16(cAlu(rng_.below(4), rdp, rs2p)); break;  // c.sub c.xor c.or c.and
-      case 8: add16(cCr(8, rd, anyRd())); break;             // c.mv
-      case 9: add16(cCr(9, rd, anyRd())); break;             // c.add
-      case 10: add16(cAddi4spn(rdp, 4 * (1 + rng_.below(255)))); break;
-      default: add16(0x0001); break;  // c.nop
+      case 3:
+        add16(cCi(0, 1 + static_cast<std::int32_t>(rng_.below(31)), rd, 2));
+        break;  // c.slli
+      case 4:
+        add16(cShiftAndi(0, rdp, 1 + static_cast<std::int32_t>(rng_.below(31))));
+        break;
+      case 5:
+        add16(cShiftAndi(1, rdp, 1 + static_cast<std::int32_t>(rng_.below(31))));
+        break;
+      case 6:
+        add16(cShiftAndi(2, rdp, imm6()));
+        break;  // c.andi
+      case 7:
+        add16(cAlu(rng_.below(4), rdp, rs2p));
+        break;  // c.sub c.xor c.or c.and
+      case 8:
+        add16(cCr(8, rd, anyRd()));
+        break;  // c.mv
+      case 9:
+        add16(cCr(9, rd, anyRd()));
+        break;  // c.add
+      case 10:
+        add16(cAddi4spn(rdp, 4 * (1 + rng_.below(255))));
+        break;
+      default:
+        add16(0x0001);
+        break;  // c.nop
     }
   }
   void compressedMemory() {
     const std::uint32_t rp = primeReg();
     const std::uint32_t off = 4 * rng_.below(kScratchWords);
     switch (rng_.below(4)) {
-      case 0: add16(cLwsp(anyRd(), off)); break;
-      case 1: add16(cSwsp(anyRs(), off)); break;
+      case 0:
+        add16(cLwsp(anyRd(), off));
+        break;
+      case 1:
+        add16(cSwsp(anyRs(), off));
+        break;
       default: {
         // c.lw / c.sw through a prime register set to sp + part of the offset.
         const std::uint32_t split = 4 * rng_.below(off / 4 + 1);
@@ -350,7 +412,8 @@ class BodyBuilder {
       const int a = add32(auipc(rt, 0));
       const int s = add32(0, false);
       const int j = add16(cCr(pick == 2 ? 8 : 9, rt, 0), false);
-      jumpItem(s, forwardFrom(j), [=](std::int32_t off) { return addi(rt, rt, off); }, a);
+      jumpItem(
+          s, forwardFrom(j), [=](std::int32_t off) { return addi(rt, rt, off); }, a);
     }
   }
   void fences() { add32(rng_.chance(50) ? fence() : fence_i()); }
@@ -361,15 +424,24 @@ class BodyBuilder {
 
 std::uint32_t interestingValue(Rng& rng) {
   switch (rng.below(10)) {
-    case 0: return 0;
-    case 1: return 1;
-    case 2: return 0xFFFFFFFFu;
-    case 3: return 0x80000000u;
-    case 4: return 0x7FFFFFFFu;
-    case 5: return static_cast<std::uint32_t>(static_cast<std::int32_t>(rng.below(33)) - 16);
-    case 6: return kScratchBase + rng.below(kScratchBytes);
-    case 7: return static_cast<std::uint32_t>(static_cast<std::int16_t>(rng.next()));
-    default: return static_cast<std::uint32_t>(rng.next());
+    case 0:
+      return 0;
+    case 1:
+      return 1;
+    case 2:
+      return 0xFFFFFFFFu;
+    case 3:
+      return 0x80000000u;
+    case 4:
+      return 0x7FFFFFFFu;
+    case 5:
+      return static_cast<std::uint32_t>(static_cast<std::int32_t>(rng.below(33)) - 16);
+    case 6:
+      return kScratchBase + rng.below(kScratchBytes);
+    case 7:
+      return static_cast<std::uint32_t>(static_cast<std::int16_t>(rng.next()));
+    default:
+      return static_cast<std::uint32_t>(rng.next());
   }
 }
 
@@ -437,8 +509,8 @@ void emitDump(Program& p, std::uint32_t print) {
 }
 
 // One program; returns the address of its `next` li (patched by the caller).
-std::uint32_t emitProgram(Program& p, std::uint64_t seed, std::uint64_t index,
-                          std::uint32_t dump, ProgramSpan& span) {
+std::uint32_t emitProgram(Program& p, std::uint64_t seed, std::uint64_t index, std::uint32_t dump,
+                          ProgramSpan& span) {
   Rng rng(seed * 0x9E3779B97F4A7C15ull + index * 0xD1B54A32D192ED03ull + 1);
   span.index = index;
   span.start = p.here();

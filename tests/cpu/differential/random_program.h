@@ -45,10 +45,10 @@ inline constexpr std::uint32_t kMstatusMask = 0x88u;  // MPIE, MIE
 std::string lineWordName(unsigned i);
 
 struct ProgramSpan {
-  std::uint64_t index = 0;   // program index (with the seed, it names the program)
-  std::uint32_t start = 0;   // first instruction (its state set-up)
-  std::uint32_t body = 0;    // first instruction of the random body
-  std::uint32_t end = 0;     // the jump to the dump routine
+  std::uint64_t index = 0;  // program index (with the seed, it names the program)
+  std::uint32_t start = 0;  // first instruction (its state set-up)
+  std::uint32_t body = 0;   // first instruction of the random body
+  std::uint32_t end = 0;    // the jump to the dump routine
 };
 
 struct TestImage {
