@@ -26,7 +26,7 @@ int main(int argc, char* argv[]) {
   app.add_option("--first", o.first, "index of the first program");
   app.add_option("--programs", o.count, "number of programs");
   app.add_option("--per-image", o.per_image, "programs per image (one QEMU start each)")
-      ->check(CLI::Range(1, 1000));
+      ->check(CLI::Range(1, 500));  // 500 programs stay within jal range of the dump
   app.add_option("--qemu", o.qemu, "qemu-system-riscv32 executable");
   app.add_option("--workdir", workdir,
                  "folder for the images and traces (default: a temporary one)");
