@@ -22,6 +22,7 @@ include(GleanmerLibrary)
 include(GleanmerTesting)
 
 # Libraries, in dependency order (everything points toward models/gmmap).
+add_subdirectory(models/output_file)
 add_subdirectory(models/config)
 add_subdirectory(models/gmmap)
 add_subdirectory(sw-driver)

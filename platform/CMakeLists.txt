@@ -13,7 +13,7 @@ gleanmer_library(platform
     src/run.cpp
     src/run_report.cpp
   PUBLIC gleanmer::config gleanmer::core gleanmer::bus gleanmer::io gleanmer::accel gleanmer::cpu
-    gleanmer::memory_map gleanmer::scenarios gleanmer::power gleanmer::report
+    gleanmer::memory_map gleanmer::scenarios gleanmer::power gleanmer::report gleanmer::output_file
     nlohmann_json::nlohmann_json
   PRIVATE spdlog::spdlog)
 # The built-in frame-loop firmware is firmware/app/frame_loop.c, built by the firmware project

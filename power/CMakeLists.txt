@@ -14,7 +14,7 @@ gleanmer_library(power
     src/report_writer.cpp
     src/gmmap_activity.cpp
   PUBLIC gleanmer::gmmap nlohmann_json::nlohmann_json
-  PRIVATE gleanmer::config gleanmer::report)
+  PRIVATE gleanmer::config gleanmer::output_file gleanmer::report)
 # The default tables: GLEANMER_POWER_TABLES at run time, else the installed copy beside an
 # installed tool (share/gleanmer-vp/power/tables, found from the executable's folder), else the
 # source tree's.

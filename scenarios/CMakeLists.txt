@@ -46,7 +46,7 @@ gleanmer_library(scenarios
     src/tum.cpp
     ${embedded_cpp}
   PUBLIC gleanmer::gmmap gleanmer::io_core Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE gleanmer::config PNG::PNG spdlog::spdlog fmt::fmt Threads::Threads)
+  PRIVATE gleanmer::config gleanmer::output_file PNG::PNG spdlog::spdlog fmt::fmt Threads::Threads)
 target_include_directories(gleanmer_scenarios PRIVATE src)
 # -ffp-contract=off: no FMA contraction, so every inlined copy of the intersection code gives the
 # same floats (the renderer must match Scene::castRay bit for bit). -fno-math-errno: sqrt inline.

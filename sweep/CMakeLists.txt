@@ -4,4 +4,4 @@
 gleanmer_library(sweep
   SOURCES src/sweep.cpp src/sweep_slurm.cpp src/comparison.cpp
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE gleanmer::config gleanmer::power gleanmer::report Threads::Threads)
+  PRIVATE gleanmer::config gleanmer::output_file gleanmer::power gleanmer::report Threads::Threads)

@@ -1,5 +1,6 @@
 # GoogleTest suites, one folder per library under test, plus benchmarks in bench/.
 add_subdirectory(harness)
+add_subdirectory(output_file)
 add_subdirectory(config)
 add_subdirectory(gmmap)
 add_subdirectory(scenarios)

@@ -3,7 +3,7 @@
 gleanmer_library(apps_common NO_INSTALL
   SOURCES src/source_options_cli.cpp src/sweep_commands.cpp
   PUBLIC gleanmer::scenarios gleanmer::sweep
-  PRIVATE gleanmer::config gleanmer::power CLI11::CLI11)
+  PRIVATE gleanmer::config gleanmer::output_file gleanmer::power CLI11::CLI11)
 
 # Sanitizer builds: runtime defaults compiled into a binary (read by the ASan/UBSan runtimes at
 # start-up). gleanmer-vp and the test mains link it.

@@ -1,4 +1,5 @@
-# gleanmer::gmmap: the golden GMMap model. Plain C++20 + Eigen, no SystemC.
+# gleanmer::gmmap: the golden GMMap model. Plain C++20 + Eigen, no SystemC (map files are
+# written through gleanmer::output_file, which needs nothing).
 # docs/gmmap.md describes the model; headers are in include/gleanmer/gmmap/.
 gleanmer_library(gmmap
   SOURCES
@@ -17,7 +18,8 @@ gleanmer_library(gmmap
     src/map_file.cpp
     src/query_workload.cpp
     src/roc_auc.cpp
-  PUBLIC Eigen3::Eigen)
+  PUBLIC Eigen3::Eigen
+  PRIVATE gleanmer::output_file)
 # Bit-exact float semantics for the library and for every user that instantiates its templated
 # kernels (the VP): no FMA contraction, no fast-math (docs/decisions/0005).
 target_compile_options(gleanmer_gmmap PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off -fno-fast-math>)

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -15,6 +14,7 @@
 #include "gleanmer/cpu/elf_loader.h"
 #include "gleanmer/gmmap/map_file.h"
 #include "gleanmer/gmmap/query_workload.h"
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/platform/config_block.h"
 #include "gleanmer/platform/exit_codes.h"
 #include "gleanmer/platform/power_architecture.h"
@@ -344,10 +344,7 @@ void writeActivity(const std::filesystem::path& dir, const PhaseActivities& acts
   for (const auto& [name, a] : {std::pair<const char*, const power::Activity*>{
                                     "activity_construction.json", &acts.construction},
                                 {"activity_query.json", &acts.query}}) {
-    const std::filesystem::path p = dir / name;
-    std::ofstream out(p);
-    out << power::toJson(*a).dump(2) << '\n';
-    if (!out) throw ConfigError(p.string() + ": cannot write the activity file");
+    output_file::OutputFile::writeFile((dir / name).string(), power::toJson(*a).dump(2) + "\n");
   }
 }
 }  // namespace
@@ -430,6 +427,7 @@ class PlatformRun {
 
  private:
   void setUp() {
+    checkOutputPaths();
     // The configuration's cross-field checks first: a bad combination is refused before the
     // source is opened or anything is built.
     soc_config_ = SocConfig::fromConfig(config_);
@@ -437,6 +435,20 @@ class PlatformRun {
     loadFirmware();
     buildSoc();
     if (source_) connectSource();
+  }
+
+  // Output paths are bad input before any frame is simulated, not errors after the run.
+  void checkOutputPaths() const {
+    auto check = [](const char* option, const std::string& path, bool folder) {
+      if (path.empty()) return;  // not asked for
+      const std::string problem =
+          folder ? output_file::outputFolderProblem(path) : output_file::outputFileProblem(path);
+      if (!problem.empty()) throw ConfigError(std::string(option) + " " + path + ": " + problem);
+    };
+    check("--out", options_.out_dir, true);
+    check("--save-map", options_.save_map, false);
+    check("--vcd", options_.vcd, false);
+    check("--trace-bus", options_.trace_bus, false);
   }
 
   void openSource() {
@@ -523,9 +535,12 @@ class PlatformRun {
 
   void observe() {
     if (!options_.trace_bus.empty()) {
-      trace_.open(options_.trace_bus);
-      if (!trace_) throw ConfigError(options_.trace_bus + ": cannot open the bus trace file");
-      soc_->router().setTrace(&trace_);
+      trace_ = std::make_unique<output_file::OutputFile>(options_.trace_bus);
+      // A trace that cannot be written stops the run (the error follows sc_start).
+      trace_->onFailure([] {
+        if (sc_core::sc_is_running()) sc_core::sc_stop();
+      });
+      soc_->router().setTrace(&trace_->stream());
     }
     if (!options_.vcd.empty()) {
       vcd_ = std::make_unique<VcdTracer>(options_.vcd);
@@ -567,6 +582,11 @@ class PlatformRun {
     if (progress_) progress_->finish();
     wall_ = secondsBetween(start_, end_);
     soc_->console().flush();
+    // OutputFileError (the partial file removed) if a streamed write failed.
+    if (trace_) {
+      soc_->router().setTrace(nullptr);
+      trace_->commit();
+    }
     if (vcd_) vcd_->close();
   }
 
@@ -642,10 +662,9 @@ class PlatformRun {
   // summary.json, the activity files, report.json, report.md and the plots (power's energy model
   // over the activities).
   void writeFiles() const {
-    const std::filesystem::path p = std::filesystem::path(options_.out_dir) / "summary.json";
-    std::ofstream out(p);
-    out << summary_.toJson().dump(2) << '\n';
-    if (!out) throw ConfigError(p.string() + ": cannot write the run summary");
+    output_file::OutputFile::writeFile(
+        (std::filesystem::path(options_.out_dir) / "summary.json").string(),
+        summary_.toJson().dump(2) + "\n");
     const PhaseActivities acts = phaseActivities(*soc_, config_);
     writeActivity(options_.out_dir, acts);
     writeRunReport(options_.out_dir, summary_, acts, config_, *soc_);
@@ -663,7 +682,7 @@ class PlatformRun {
   std::unique_ptr<Soc> soc_;
   QueryStream queries_;
   // Observers (destroyed before the SoC, as they were taken after it).
-  std::ofstream trace_;
+  std::unique_ptr<output_file::OutputFile> trace_;
   std::unique_ptr<VcdTracer> vcd_;
   std::unique_ptr<report::ProgressBar> progress_;
   std::uint64_t progress_frames_ = 0;

@@ -1,6 +1,5 @@
 #include "gleanmer/platform/vcd.h"
 
-#include <fstream>
 #include <stdexcept>
 
 namespace gleanmer::platform {
@@ -136,15 +135,21 @@ class VcdTracer::Hook : public sc_core::sc_trace_file {
   VcdTracer& owner_;
 };
 
-VcdTracer::VcdTracer(const std::string& path) : path_(path) {
-  auto f = std::make_unique<std::ofstream>(path);
-  if (!*f) throw std::runtime_error(path + ": cannot open the VCD file for writing");
-  file_ = std::move(f);
-  writer_ = std::make_unique<VcdWriter>(*file_);
+VcdTracer::VcdTracer(const std::string& path)
+    : path_(path), file_(std::make_unique<output_file::OutputFile>(path)) {
+  // A waveform that cannot be written is not worth the rest of the run.
+  file_->onFailure([] {
+    if (sc_core::sc_is_running()) sc_core::sc_stop();
+  });
+  writer_ = std::make_unique<VcdWriter>(file_->stream());
 }
 
 VcdTracer::~VcdTracer() {
-  close();
+  try {
+    close();
+  } catch (const output_file::OutputFileError&) {
+    // Destroyed while unwinding or after a failed close(): the partial file is already gone.
+  }
 }
 
 void VcdTracer::add(const std::string& scope, const std::string& name, unsigned width,
@@ -179,7 +184,7 @@ void VcdTracer::close() {
     writer_->sample(pending_time_, values_);
     sc_core::sc_get_curr_simcontext()->remove_trace_file(hook_.get());
   }
-  file_->flush();
+  file_->commit();
 }
 
 }  // namespace gleanmer::platform

@@ -1,9 +1,9 @@
 #include "gleanmer/power/calibration.h"
 
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/power/datapath.h"
 #include "gleanmer/power/energy_model.h"
 #include "gleanmer/power/json_fields.h"
@@ -60,9 +60,7 @@ void Calibration::save(const std::filesystem::path& path) const {
   for (const auto& [name, e] : corners) {
     j["corners"][name] = e;
   }
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-  out << j.dump(2) << '\n';
+  output_file::OutputFile::writeFile(path.string(), j.dump(2) + "\n");
 }
 
 const CalibrationEntry* Calibration::find(const std::string& corner) const {

@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/report/svg.h"
 
 namespace gleanmer::power {
@@ -282,10 +282,7 @@ std::string cacheHitRateSvg(const RunReport& r) {
 }
 
 void writeTextFile(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-  out << text;
-  if (!out) throw std::runtime_error("error writing " + path.string());
+  output_file::OutputFile::writeFile(path.string(), text);
 }
 
 std::vector<std::filesystem::path> writeReport(const RunReport& r,

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <system_error>
 
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/scenarios/input_error.h"
 
 namespace gleanmer::scenarios::detail {
@@ -46,11 +47,12 @@ std::vector<std::uint8_t> readBinaryFile(const std::string& path) {
 }
 
 void writeBinaryFile(const std::string& path, const void* data, std::size_t size) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path + ": cannot write: " + std::strerror(errno));
-  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  out.close();
-  if (!out) throw InputError(path + ": write error");
+  try {
+    output_file::OutputFile::writeFile(path,
+                                       std::string_view(static_cast<const char*>(data), size));
+  } catch (const output_file::OutputFileError& e) {
+    throw InputError(e.what());
+  }
 }
 
 void writeTextFile(const std::string& path, const std::string& text) {

@@ -11,7 +11,7 @@ namespace gleanmer::scenarios::detail {
 // Whole file; InputError "<path>: cannot open: <reason>" if it cannot be read.
 std::string readTextFile(const std::string& path);
 std::vector<std::uint8_t> readBinaryFile(const std::string& path);
-// Writes atomically enough for our use (truncate + write); InputError on failure.
+// Whole or absent (gleanmer::output_file); InputError naming the path on failure.
 void writeTextFile(const std::string& path, const std::string& text);
 void writeBinaryFile(const std::string& path, const void* data, std::size_t size);
 // Creates `dir` and its parents; InputError on failure.

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "gleanmer/config/json_reader.h"
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/power/datapath.h"
 #include "gleanmer/power/table_error.h"
 
@@ -300,15 +301,17 @@ void collect(PointResult& r) {
   }
 }
 
-void writeExitCode(const std::filesystem::path& dir, int code) {
-  // Write then rename: a reader never sees a half-written file.
-  const auto tmp = dir / (std::string(kExitCodeFile) + ".tmp");
-  {
-    std::ofstream out(tmp);
-    out << code << '\n';
+void writeFile(const std::filesystem::path& file, const std::string& text) {
+  try {
+    output_file::OutputFile::writeFile(file.string(), text);
+  } catch (const output_file::OutputFileError& e) {
+    throw SweepError(e.what());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, dir / kExitCodeFile, ec);
+}
+
+// Whole or absent: --resume never reads a half-written exit code.
+void writeExitCode(const std::filesystem::path& dir, int code) {
+  writeFile(dir / kExitCodeFile, std::to_string(code) + "\n");
 }
 
 std::optional<int> readExitCode(const std::filesystem::path& dir) {
@@ -359,9 +362,7 @@ void preparePoint(const RunnerOptions& o, const SweepPoint& p) {
   if (ec) throw SweepError("cannot create " + dir.string() + ": " + ec.message());
   std::filesystem::remove(dir / "report.json", ec);  // never collect a stale report
   std::filesystem::remove(dir / kExitCodeFile, ec);
-  std::ofstream out(dir / kPointFile);
-  out << pointJson(o, p).dump(2) << '\n';
-  if (!out) throw SweepError("cannot write " + (dir / kPointFile).string());
+  writeFile(dir / kPointFile, pointJson(o, p).dump(2) + "\n");
 }
 
 bool pointComplete(const RunnerOptions& o, const SweepPoint& p) {

@@ -19,6 +19,8 @@
 #include <sstream>
 #include <thread>
 
+#include "gleanmer/output_file/output_file.h"
+
 extern char** environ;
 
 namespace gleanmer::sweep {
@@ -109,10 +111,11 @@ std::string joinWords(const std::vector<std::string>& argv) {
 }
 
 void writeFile(const std::filesystem::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw SweepError("cannot write " + file.string());
+  try {
+    output_file::OutputFile::writeFile(file.string(), text);
+  } catch (const output_file::OutputFileError& e) {
+    throw SweepError(e.what());
+  }
 }
 
 bool terminalState(const std::string& s) {

@@ -57,6 +57,17 @@ gleanmer_cli_test(PmpEntriesOutOfRange 120 "cpu.pmp.entries" --set cpu.pmp.entri
 gleanmer_cli_test(CacheGeometryRefusedUpFront 120
   "accel.cache.size_kb = 8 \\(from --set\\), accel.cache.line_bytes = 64 \\(default\\), accel.cache.ways = 11 \\(default\\): cache.capacity_bytes = 8192 is not a multiple"
   run --scenario room --frames 2 --set accel.cache.size_kb=8)
+# Output files are whole or absent: a VCD or bus trace that cannot be written ends the run with
+# 123 and the file named; bad output paths are refused (120) before anything is simulated.
+gleanmer_cli_test(VcdToFullDevice 123 "gleanmer-vp: /dev/full: cannot write: No space left on device"
+  run --scenario room --frames 2 --vcd /dev/full)
+gleanmer_cli_test(BusTraceToFullDevice 123
+  "gleanmer-vp: /dev/full: cannot write: No space left on device"
+  run --scenario room --frames 2 --trace-bus /dev/full)
+add_test(NAME platform.cli.OutputPathsRefusedBeforeTheRun
+  COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp>
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/output_paths -P ${CMAKE_CURRENT_SOURCE_DIR}/output_paths.cmake)
+set_tests_properties(platform.cli.OutputPathsRefusedBeforeTheRun PROPERTIES TIMEOUT 120)
 # docs/configuration.md is the output of --print-config-markdown (regenerate it with
 # `gleanmer-vp --print-config-markdown > docs/configuration.md`).
 add_test(NAME platform.cli.ConfigurationReferenceUpToDate

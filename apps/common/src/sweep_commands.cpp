@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gleanmer/config/json_reader.h"
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/sweep/comparison.h"
 #include "gleanmer/power/report_writer.h"
 #include "gleanmer/sweep/sweep.h"
@@ -104,6 +105,10 @@ class SweepCommand {
     }
     if (!slurm_ && o_.backend != "local") {
       throw SweepError("unknown --backend '" + o_.backend + "' (local or slurm)");
+    }
+    // Before any point runs: a sweep must not fail at its end for want of a folder.
+    if (const std::string p = output_file::outputFolderProblem(o_.out.string()); !p.empty()) {
+      throw SweepError("--out '" + o_.out.string() + "': " + p);
     }
     runPoints();
     return report();
@@ -312,6 +317,11 @@ int runSweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostrea
 int runCompareCommand(const CompareCommandOptions& o, std::ostream& out, std::ostream& err) {
   try {
     if (o.reports.size() < 2) throw SweepError("compare needs two or more reports");
+    if (!o.out.empty()) {
+      if (const std::string p = output_file::outputFolderProblem(o.out); !p.empty()) {
+        throw SweepError("--out '" + o.out + "': " + p);
+      }
+    }
     std::vector<std::string> names, errors;
     std::vector<std::optional<nlohmann::json>> reports;
     for (const std::string& r : o.reports) {

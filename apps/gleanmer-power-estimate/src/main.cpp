@@ -10,12 +10,13 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
+#include <stdexcept>
 #include <systemc>
 
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/gmmap/host.h"
 #include "gleanmer/gmmap/query_workload.h"
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/power/energy_model.h"
 #include "gleanmer/power/gmmap_activity.h"
@@ -69,6 +70,11 @@ int sc_main(int argc, char** argv) {
   app.add_option("--json", json_out, "also write the numbers as JSON to this file");
   CLI11_PARSE(app, argc, argv);
   try {
+    // Checked before the model runs, not after.
+    if (app.get_option("--json")->count() > 0) {
+      if (const std::string p = gleanmer::output_file::outputFileProblem(json_out); !p.empty())
+        throw std::invalid_argument("--json '" + json_out + "': " + p);
+    }
     const Architecture arch = gleanmer::platform::architectureOfConfig("", sets);
     auto src = scenarios::openSource(source);
     gmmap::GmmapParams p = src->params();
@@ -173,7 +179,8 @@ int sc_main(int argc, char** argv) {
             {"paper_nj_per_query", paper->query_mw / paper->cps * 1e6}};
       }
     }
-    if (!json_out.empty()) std::ofstream(json_out) << out.dump(2) << '\n';
+    if (!json_out.empty())
+      gleanmer::output_file::OutputFile::writeFile(json_out, out.dump(2) + "\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gleanmer-power-estimate: %s\n", e.what());
     return 2;

@@ -25,6 +25,7 @@
 #include "gleanmer/gmmap/host.h"
 #include "gleanmer/gmmap/map_file.h"
 #include "gleanmer/gmmap/query_workload.h"
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/scenarios/explored_waypoints.h"
 #include "gleanmer/scenarios/frame_source.h"
 #include "gleanmer/scenarios/input_error.h"
@@ -34,6 +35,7 @@
 namespace gm = gleanmer::gmmap;
 namespace gs = gleanmer::scenarios;
 namespace gr = gleanmer::ref;
+namespace of = gleanmer::output_file;
 using json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
@@ -154,6 +156,7 @@ class RefRun {
         storage_(o.capacity_kb * 1024u) {}
 
   int run() {
+    checkOutputPaths();
     setUp();
     construct();
     describeMap();
@@ -445,6 +448,18 @@ class RefRun {
     report_["counters"] = cj;
   }
 
+  // Bad output paths are refused before the map is built, not after.
+  void checkOutputPaths() const {
+    if (!o_.out_dir.empty()) {
+      if (const std::string p = of::outputFolderProblem(o_.out_dir); !p.empty())
+        throw gm::InputError("--out " + o_.out_dir + ": " + p);
+    }
+    if (!o_.save_map.empty()) {
+      if (const std::string p = of::outputFileProblem(o_.save_map); !p.empty())
+        throw gm::InputError("--save-map " + o_.save_map + ": " + p);
+    }
+  }
+
   void writeOutputs() {
     if (!o_.out_dir.empty()) std::filesystem::create_directories(o_.out_dir);
     if (has_bounds_ && !o_.out_dir.empty()) writeCrossSection();
@@ -454,10 +469,8 @@ class RefRun {
     }
     report_["outputs"] = outputs_;
     if (o_.out_dir.empty()) return;
-    const std::string path = (std::filesystem::path(o_.out_dir) / "report.json").string();
-    std::ofstream f(path);
-    f << report_.dump(2) << "\n";
-    if (!f) throw gm::InputError(path + ": cannot write the report");
+    of::OutputFile::writeFile((std::filesystem::path(o_.out_dir) / "report.json").string(),
+                              report_.dump(2) + "\n");
   }
 
   void writeCrossSection() {
@@ -676,6 +689,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  for (const char* name : {"--out", "--save-map"}) {
+    const CLI::Option* opt = app.get_option(name);
+    if (opt->count() > 0 && opt->as<std::string>().empty()) {
+      std::fprintf(stderr, "gleanmer-ref: error: %s: the path is empty\n", name);
+      return kExitError;
+    }
+  }
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   spdlog::set_pattern("gleanmer-ref: %l: %v");
   if (o.json_stdout && o.log_level == "info") spdlog::set_level(spdlog::level::warn);
@@ -691,6 +711,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gleanmer-ref: error: %s\n", e.what());
     return kExitError;
   } catch (const gs::InputError& e) {
+    std::fprintf(stderr, "gleanmer-ref: error: %s\n", e.what());
+    return kExitError;
+  } catch (const of::OutputFileError& e) {
     std::fprintf(stderr, "gleanmer-ref: error: %s\n", e.what());
     return kExitError;
   } catch (const std::exception& e) {

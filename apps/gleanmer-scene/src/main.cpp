@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "gleanmer/apps/source_options_cli.h"
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/scenarios/builtin_scenarios.h"
 #include "gleanmer/scenarios/depth_colormap.h"
 #include "gleanmer/scenarios/gmmap_params_json.h"
@@ -276,14 +277,8 @@ void cmdRender(const gs::SourceOptions& opts, const std::string& out, int every,
                        {"min_depth_m", lo},
                        {"max_depth_m", hi}};
   summary["per_frame"] = std::move(frames);
-  const std::string summary_path = (fs::path(out) / "summary.json").string();
-  {
-    std::FILE* fp = std::fopen(summary_path.c_str(), "w");
-    if (!fp) throw gs::InputError(summary_path + ": cannot write");
-    const std::string text = summary.dump(1) + "\n";
-    const bool ok = std::fwrite(text.data(), 1, text.size(), fp) == text.size();
-    if (std::fclose(fp) != 0 || !ok) throw gs::InputError(summary_path + ": write error");
-  }
+  gleanmer::output_file::OutputFile::writeFile((fs::path(out) / "summary.json").string(),
+                                               summary.dump(1) + "\n");
 
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -379,6 +374,12 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("gleanmer-scene: %l: %v");
 
   try {
+    // Output folders are checked before anything is rendered.
+    for (const auto& [sub, out] : {std::pair{render, &render_out}, std::pair{exp, &export_out}}) {
+      if (!sub->parsed()) continue;
+      if (const std::string p = gleanmer::output_file::outputFolderProblem(*out); !p.empty())
+        throw gs::InputError("--out '" + *out + "': " + p);
+    }
     if (app.got_subcommand("list")) cmdList();
     if (info->parsed()) cmdInfo(info_opts, info_json);
     if (render->parsed()) cmdRender(render_opts, render_out, every, save_depth);

@@ -19,6 +19,7 @@
 
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/apps/sweep_commands.h"
+#include "gleanmer/output_file/output_file.h"
 #include "gleanmer/platform/config.h"
 #include "gleanmer/platform/exit_codes.h"
 #include "gleanmer/platform/run_options.h"
@@ -72,12 +73,15 @@ int sc_main(int argc, char* argv[]) {
       ->check(CLI::ExistingFile);
   gleanmer::scenarios::SourceOptions source;
   gleanmer::apps::addSourceOptions(*run, source);
-  run->add_option("--vcd", options.vcd,
-                  "write a VCD waveform (CPU sleeping, interrupt lines, engine busy, FIFO levels)");
-  run->add_option("--out", options.out_dir,
-                  "write summary.json, activity_construction.json and activity_query.json into DIR");
-  run->add_option("--save-map", options.save_map,
-                  "save the map the accelerator built in the golden model's map file format");
+  auto* vcd_opt = run->add_option(
+      "--vcd", options.vcd,
+      "write a VCD waveform (CPU sleeping, interrupt lines, engine busy, FIFO levels)");
+  auto* out_opt = run->add_option(
+      "--out", options.out_dir,
+      "write summary.json, activity_construction.json and activity_query.json into DIR");
+  auto* save_map_opt =
+      run->add_option("--save-map", options.save_map,
+                      "save the map the accelerator built in the golden model's map file format");
   run->add_option("--fault", options.fault,
                   "inject a host link fault: short-payload, oversize-payload, double-pose or "
                   "stop-mid-frame, optionally @FRAME (default frame 0)");
@@ -96,7 +100,8 @@ int sc_main(int argc, char* argv[]) {
                                       "temporal decoupling quantum (cpu.quantum_cycles)")
                           ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
   run->add_flag("--no-dmi", no_dmi, "do not use DMI (cpu.dmi=false); same simulated cycles");
-  run->add_option("--trace-bus", options.trace_bus, "write one line per bus transaction to FILE");
+  auto* trace_bus_opt = run->add_option("--trace-bus", options.trace_bus,
+                                        "write one line per bus transaction to FILE");
   run->add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
@@ -151,11 +156,23 @@ int sc_main(int argc, char* argv[]) {
                    "--tartanair)\n";
       return kExitBadInput;
     }
+    // Output paths are checked before the run (platform::run); an empty one here would read as
+    // "not asked for".
+    for (const CLI::Option* o : {out_opt, save_map_opt, vcd_opt, trace_bus_opt}) {
+      if (o->count() > 0 && o->as<std::string>().empty()) {
+        std::cerr << "gleanmer-vp run: " << o->get_name() << ": the path is empty\n";
+        return kExitBadInput;
+      }
+    }
     if (!options.fault.empty() && !options.source) {
       std::cerr << "gleanmer-vp run: --fault needs a frame source\n";
       return kExitBadInput;
     }
     return gleanmer::platform::run(config, options);
+  } catch (const gleanmer::output_file::OutputFileError& e) {
+    // An output that could not be written during or after the run (disk full, I/O error).
+    std::cerr << "gleanmer-vp: " << e.what() << '\n';
+    return kExitFatal;
   } catch (const std::exception& e) {
     std::cerr << "gleanmer-vp: " << e.what() << '\n';
     return kExitBadInput;

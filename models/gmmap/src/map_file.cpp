@@ -7,10 +7,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <iterator>
 
 #include "gleanmer/gmmap/record_codec.h"
+#include "gleanmer/output_file/output_file.h"
 
 namespace gleanmer::gmmap {
 
@@ -278,11 +278,7 @@ std::vector<std::uint8_t> readFileBytes(const std::string& path) {
 }
 
 void writeFileBytes(const std::string& path, std::span<const std::uint8_t> bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw MapFileError(path + ": cannot create map file");
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw MapFileError(path + ": write error");
+  output_file::OutputFile::writeFile(path, bytes);
 }
 
 }  // namespace gleanmer::gmmap

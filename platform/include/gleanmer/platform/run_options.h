@@ -41,7 +41,10 @@ std::string builtinFirmware();
 // Builds the SoC from `config`, loads the ELF (and, with a frame source, fills the firmware's
 // config block and streams the frames), runs to the end, prints the summary to stderr and fills
 // `summary` if given. Returns the process exit code (exit_codes.h). Throws ConfigError /
-// std::exception for bad input, which main() reports as kExitBadInput.
+// std::exception for bad input, which main() reports as kExitBadInput; the output paths
+// (out_dir, save_map, vcd, trace_bus) are checked first, before anything is built. Every file is
+// written whole or not at all: a failed write throws output_file::OutputFileError (main():
+// kExitFatal), and a failed VCD or bus-trace write stops the simulation first.
 int run(const Config& config, const RunOptions& options, RunSummary* summary = nullptr);
 
 }  // namespace gleanmer::platform

@@ -16,6 +16,8 @@
 #include <systemc>
 #include <vector>
 
+#include "gleanmer/output_file/output_file.h"
+
 namespace gleanmer::platform {
 
 class VcdWriter {
@@ -46,7 +48,9 @@ class VcdWriter {
 class VcdTracer {
  public:
   using Probe = std::function<std::uint64_t()>;
-  explicit VcdTracer(const std::string& path);  // throws std::runtime_error if it cannot write
+  // The file is written through gleanmer::output_file: whole or absent. The first failed write
+  // stops the simulation (sc_stop); close() then throws OutputFileError naming the file.
+  explicit VcdTracer(const std::string& path);  // OutputFileError if it cannot be created
   ~VcdTracer();
   VcdTracer(const VcdTracer&) = delete;
   VcdTracer& operator=(const VcdTracer&) = delete;
@@ -55,7 +59,8 @@ class VcdTracer {
   void add(const std::string& scope, const std::string& name, unsigned width, Probe probe);
   // Registers with the kernel (call once, after the probes, before sc_start).
   void start();
-  // Samples once more at the final time and writes the file (also done by the destructor).
+  // Samples once more at the final time and finishes the file; OutputFileError if a write
+  // failed (the partial file is removed). The destructor closes too, without throwing.
   void close();
 
  private:
@@ -63,7 +68,7 @@ class VcdTracer {
   void sampleNow();
 
   std::string path_;
-  std::unique_ptr<std::ostream> file_;
+  std::unique_ptr<output_file::OutputFile> file_;
   std::unique_ptr<VcdWriter> writer_;
   std::vector<Probe> probes_;
   std::vector<std::uint64_t> values_;

@@ -26,7 +26,8 @@ std::string cacheHitRateSvg(const RunReport& report);
 std::vector<std::filesystem::path> writeReport(const RunReport& report,
                                                const std::filesystem::path& dir);
 
-// Writes `text` to `path`, throwing std::runtime_error naming the file on failure.
+// Writes `text` to `path`, whole or not at all (gleanmer::output_file); throws a
+// std::runtime_error naming the file on failure and leaves no partial file.
 void writeTextFile(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace gleanmer::power

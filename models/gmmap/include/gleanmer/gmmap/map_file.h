@@ -57,6 +57,7 @@ struct MapFileContents {
 MapFileContents decodeMapFile(std::span<const std::uint8_t> bytes, const std::string& source);
 
 std::vector<std::uint8_t> readFileBytes(const std::string& path);  // MapFileError if unreadable
+// Whole or absent (gleanmer::output_file); OutputFileError naming the path if it cannot be written.
 void writeFileBytes(const std::string& path, std::span<const std::uint8_t> bytes);
 
 template <ByteStorage S>
