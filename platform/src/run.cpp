@@ -439,10 +439,11 @@ class PlatformRun {
 
   // Output paths are bad input before any frame is simulated, not errors after the run.
   void checkOutputPaths() const {
-    auto check = [](const char* option, const std::string& path, bool folder) {
+    auto check = [this](const char* option, const std::string& path, bool folder) {
       if (path.empty()) return;  // not asked for
-      const std::string problem =
-          folder ? output_file::outputFolderProblem(path) : output_file::outputFileProblem(path);
+      // A file directly in the --out folder is fine: that folder is created before the run.
+      const std::string problem = folder ? output_file::outputFolderProblem(path)
+                                         : output_file::outputFileProblem(path, options_.out_dir);
       if (!problem.empty()) throw ConfigError(std::string(option) + " " + path + ": " + problem);
     };
     check("--out", options_.out_dir, true);
@@ -534,6 +535,12 @@ class PlatformRun {
   }
 
   void observe() {
+    // First: the trace files may be in it.
+    if (!options_.out_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(options_.out_dir, ec);
+      if (ec) throw ConfigError(options_.out_dir + ": cannot create the output folder");
+    }
     if (!options_.trace_bus.empty()) {
       trace_ = std::make_unique<output_file::OutputFile>(options_.trace_bus);
       // A trace that cannot be written stops the run (the error follows sc_start).
@@ -546,11 +553,6 @@ class PlatformRun {
       vcd_ = std::make_unique<VcdTracer>(options_.vcd);
       addProbes(*vcd_, *soc_);
       vcd_->start();
-    }
-    if (!options_.out_dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(options_.out_dir, ec);
-      if (ec) throw ConfigError(options_.out_dir + ": cannot create the output folder");
     }
     run_start_ = SteadyClock::now();
     if (source_ && report::ProgressBar::stderrIsTerminal()) showProgress();

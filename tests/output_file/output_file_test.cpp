@@ -156,6 +156,11 @@ TEST_F(OutputFileTest, PathChecksBeforeARun) {
   OutputFile::writeFile(path("plain"), std::string_view("x"));
   EXPECT_EQ(outputFolderProblem(path("plain/sub")), path("plain") + " is not a folder");
   EXPECT_EQ(outputFileProblem(path("plain/f.txt")), path("plain") + " is not a folder");
+  // A file directly in a folder the caller creates first (a run's --out), not deeper.
+  EXPECT_EQ(outputFileProblem(path("new/m.map"), path("new")), "");
+  EXPECT_EQ(outputFileProblem(path("new/m.map"), path("new/")), "");
+  EXPECT_EQ(outputFileProblem(path("new/sub/m.map"), path("new")),
+            "the folder " + path("new/sub") + " does not exist");
   EXPECT_FALSE(fs::exists(path("new")));  // checks create nothing
 }
 

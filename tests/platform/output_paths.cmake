@@ -40,4 +40,22 @@ expect_refused("gleanmer-vp run: --out: the path is empty")
 set(EMPTY_AFTER --save-map)
 expect_refused("gleanmer-vp run: --save-map: the path is empty" --out ${DIR}/out)
 unset(EMPTY_AFTER)
+
+# Files directly in the --out folder are fine: it is created before the run.
+execute_process(COMMAND ${VP} run --scenario room --frames 2 --out ${DIR}/new
+                        --save-map ${DIR}/new/m.gmmap --vcd ${DIR}/new/w.vcd
+                        --trace-bus ${DIR}/new/bus.txt
+  RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+if(NOT code EQUAL 0)
+  message(FATAL_ERROR "files in --out: exit ${code}:\n${out}${err}")
+endif()
+foreach(f summary.json report.json m.gmmap w.vcd bus.txt)
+  if(NOT EXISTS ${DIR}/new/${f})
+    message(FATAL_ERROR "files in --out: ${f} missing")
+  endif()
+endforeach()
+file(GLOB temporaries ${DIR}/new/.*)
+if(temporaries)
+  message(FATAL_ERROR "temporaries left: ${temporaries}")
+endif()
 file(REMOVE_RECURSE ${DIR})

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
+#include <fstream>
 #include <sstream>
 
 #include "gleanmer/apps/sweep_commands.h"
@@ -269,6 +270,32 @@ TEST(SweepCli, BadInputAndFailedPointsGiveExitCodes) {
   int code = 0;
   runCli(addSweepCommand, {"sweep", "--set", "=1"}, code);
   EXPECT_EQ(code, kCommandBadInput);
+}
+
+// Output folders are checked before any point runs: nothing is created, no point is started.
+TEST(SweepCli, BadOutputFolderIsRefusedBeforeAnyPoint) {
+  const auto dir = testing::scratchDir("out_folder");
+  std::ofstream(dir / "plain") << "a file";
+  std::ostringstream out, err;
+  SweepCommandOptions o;
+  o.sets = {"fake.fail=0,1"};
+  o.runner = kFake + " --out {out}";
+  o.quiet = true;
+  o.out = dir / "plain" / "sweep";
+  EXPECT_EQ(runSweepCommand(o, out, err), kCommandBadInput);
+  EXPECT_NE(err.str().find("--out '" + o.out.string() + "': " + (dir / "plain").string() +
+                           " is not a folder"),
+            std::string::npos)
+      << err.str();
+  o.out = "";
+  EXPECT_EQ(runSweepCommand(o, out, err), kCommandBadInput);
+  EXPECT_NE(err.str().find("the path is empty"), std::string::npos) << err.str();
+  CompareCommandOptions c;
+  c.reports = {"a", "b"};
+  c.out = (dir / "plain" / "cmp").string();
+  EXPECT_EQ(runCompareCommand(c, out, err), kCommandBadInput);
+  EXPECT_NE(err.str().find("compare: --out '" + c.out + "'"), std::string::npos) << err.str();
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
 }
 
 TEST(SweepCli, DryRunPrintsCommands) {

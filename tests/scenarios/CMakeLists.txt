@@ -64,7 +64,13 @@ add_test(NAME scenarios_cli.MissingTumFolder
           "-DARGS=info;--tum;${cli_out}/no_such_folder"
           "-DEXPECT=^gleanmer-scene: error: .*no_such_folder: not a directory"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_error.cmake)
+# Output folders are checked before anything is rendered (here: a path below a regular file).
+add_test(NAME scenarios_cli.OutputFolderRefused
+  COMMAND ${CMAKE_COMMAND} -DTOOL=${scene_tool}
+          "-DARGS=render;--scenario;room;--out;${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt/x"
+          "-DEXPECT=^gleanmer-scene: error: --out '.*/CMakeLists.txt/x': .*/CMakeLists.txt is not a folder$"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_error.cmake)
 set_tests_properties(scenarios_cli.List scenarios_cli.RenderRoom scenarios_cli.ExportAndReadBack
   scenarios_cli.UnknownScenarioFails
   scenarios_cli.UnknownScenarioMessage scenarios_cli.ExclusiveSources scenarios_cli.MissingTumFolder
-  PROPERTIES TIMEOUT 120 LABELS scenarios)
+  scenarios_cli.OutputFolderRefused PROPERTIES TIMEOUT 120 LABELS scenarios)

@@ -455,7 +455,7 @@ class RefRun {
         throw gm::InputError("--out " + o_.out_dir + ": " + p);
     }
     if (!o_.save_map.empty()) {
-      if (const std::string p = of::outputFileProblem(o_.save_map); !p.empty())
+      if (const std::string p = of::outputFileProblem(o_.save_map, o_.out_dir); !p.empty())
         throw gm::InputError("--save-map " + o_.save_map + ": " + p);
     }
   }

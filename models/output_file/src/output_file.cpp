@@ -221,6 +221,15 @@ void OutputFile::writeFile(const std::string& path, std::span<const std::uint8_t
 
 namespace {
 
+// Lexically: "out", "./out/" and "/cwd/out" are the same folder.
+bool sameFolder(const std::string& a, const std::string& b) {
+  auto norm = [](const std::string& p) {
+    std::filesystem::path n = std::filesystem::absolute(p).lexically_normal();
+    return n.has_filename() ? n : n.parent_path();
+  };
+  return norm(a) == norm(b);
+}
+
 std::string writableFolderProblem(const std::string& folder) {
   struct stat st {};
   if (::stat(folder.c_str(), &st) != 0) return "the folder " + folder + " does not exist";
@@ -232,7 +241,7 @@ std::string writableFolderProblem(const std::string& folder) {
 
 }  // namespace
 
-std::string outputFileProblem(const std::string& path) {
+std::string outputFileProblem(const std::string& path, const std::string& created_folder) {
   if (path.empty()) return "the path is empty";
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
@@ -241,6 +250,7 @@ std::string outputFileProblem(const std::string& path) {
       return ::access(path.c_str(), W_OK) == 0 ? "" : "not writable: " + reason(errno);
     }
   }
+  if (!created_folder.empty() && sameFolder(folderOf(path), created_folder)) return "";
   return writableFolderProblem(folderOf(path));
 }
 

@@ -73,7 +73,9 @@ class OutputFile {
 //           non-regular target such as /dev/stdout, the target itself is writable)
 //   folder: not empty; an existing folder that is writable, or one that can be created (its
 //           nearest existing ancestor is a writable folder)
-std::string outputFileProblem(const std::string& path);
+// `created_folder` (e.g. a run's --out, checked with outputFolderProblem) is a folder the caller
+// creates before it writes the file: a file directly in it passes.
+std::string outputFileProblem(const std::string& path, const std::string& created_folder = "");
 std::string outputFolderProblem(const std::string& path);
 
 }  // namespace gleanmer::output_file
