@@ -97,6 +97,49 @@ TEST(VcdTracer, SamplesProbesAtEveryTimeStep) {
       << text;
 }
 
+namespace {
+// A value change every nanosecond for a millisecond: megabytes of VCD.
+struct Counter : sc_core::sc_module {
+  unsigned value = 0;
+  SC_HAS_PROCESS(Counter);
+  explicit Counter(sc_core::sc_module_name n) : sc_module(n) { SC_THREAD(run); }
+  void run() {
+    for (int i = 0; i < 1000000; ++i) {
+      wait(1, sc_core::SC_NS);
+      ++value;
+    }
+  }
+};
+}  // namespace
+
+// A VCD that cannot be written stops the simulation at the first failed write, and close()
+// names the file.
+TEST(VcdTracer, AFailedWriteStopsTheSimulationAndCloseThrows) {
+  Counter c("c");
+  VcdTracer vcd("/dev/full");
+  vcd.add("c", "value", 32, [&c] { return c.value; });
+  vcd.start();
+  sc_core::sc_start();
+  EXPECT_LT(sc_core::sc_time_stamp(), sc_core::sc_time(1, sc_core::SC_MS)) << "not stopped";
+  EXPECT_LT(c.value, 100000u);
+  try {
+    vcd.close();
+    ADD_FAILURE() << "close() did not throw";
+  } catch (const gleanmer::output_file::OutputFileError& e) {
+    EXPECT_STREQ(e.what(), "/dev/full: cannot write: No space left on device");
+  }
+}
+
+TEST(VcdTracer, AMissingFolderIsRefusedAtConstruction) {
+  const std::string path = ::testing::TempDir() + "/no_such_folder/w.vcd";
+  try {
+    VcdTracer vcd(path);
+    ADD_FAILURE() << "no error";
+  } catch (const gleanmer::output_file::OutputFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": cannot write"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ConfigBlock, FilledFromTheSource) {
   gleanmer::testing::SyntheticSource src(48, 20, 7);
   const gleanmer_config_block b = configBlockFor(src, 5000.0f, 3);
