@@ -454,7 +454,11 @@ std::vector<PointResult> runSweep(const std::vector<SweepPoint>& points, const R
     results[i].exit_code = WIFEXITED(status)     ? WEXITSTATUS(status)
                            : WIFSIGNALED(status) ? 128 + WTERMSIG(status)
                                                  : -1;
-    writeExitCode(results[i].dir, results[i].exit_code);
+    try {
+      writeExitCode(results[i].dir, results[i].exit_code);
+    } catch (const SweepError& e) {
+      results[i].error = e.what();  // the point failed; the others keep running
+    }
     finish(i);
   }
   return results;
