@@ -3,6 +3,7 @@
 // structs under their prefixes. The platform registry is derived from these descriptions: a key
 // is added by describing a field here or in its model's struct, never in a second list.
 #include "gleanmer/config/fields.h"
+#include "gleanmer/gmmap/query_workload.h"
 #include "gleanmer/memory_map.h"
 #include "gleanmer/platform/config.h"
 #include "gleanmer/platform/soc.h"
@@ -39,9 +40,20 @@ const config::Fields<SocConfig>& SocConfig::fields() {
           number<S>("clocks.timebase_hz", &S::timebase_hz, "Hz", 1e3, 1e9, "CLINT mtime tick rate"),
           // Run limits (the CLI options override them).
           number<S>("sim.max_cycles", at(&S::cpu, &cpu::CpuConfig::max_cycles), "cycles", 0,
-                    kMaxCycles, "end the run after N SoC cycles, 0 = no limit"),
+                    kMaxCycles,
+                    "end the run after N SoC cycles (exit 121), 0 = the default cycle budget "
+                    "(sim.budget_cycles_per_frame)"),
           number<S>("sim.max_seconds", at(&S::cpu, &cpu::CpuConfig::max_seconds), "s", 0, 1e6,
                     "end the run after S host seconds, 0 = no limit"),
+          number<S>("sim.budget_cycles_per_frame", &S::budget_cycles_per_frame, "cycles", 0,
+                    kMaxCycles,
+                    "with sim.max_cycles = 0, runaway firmware is stopped (exit 121) after "
+                    "this many SoC cycles per frame plus one (--elf alone: one frame's worth) "
+                    "and sim.budget_cycles_per_coordinate per query coordinate; the scenes "
+                    "take under 1 million per frame; 0 = no default budget"),
+          number<S>("sim.budget_cycles_per_coordinate", &S::budget_cycles_per_coordinate, "cycles",
+                    0, 1e9,
+                    "query part of the default cycle budget (see sim.budget_cycles_per_frame)"),
           // The CPU as bus master 0.
           number<S>("bus.cpu.outstanding_limit",
                     at(&S::cpu_master, &bus::MasterConfig::outstanding_limit), "transactions", 0,
@@ -116,8 +128,10 @@ const config::Fields<WorkloadConfig>& WorkloadConfig::fields() {
   using config::number;
   static const config::Fields<W> f = {
       // Query workload of `run --scenario` (host side).
-      number<W>("query.coordinates", &W::query_coordinates, "coordinates", 0, 1e9,
-                "coordinates the host queries after the frames (0 = no query phase)"),
+      number<W>("query.coordinates", &W::query_coordinates, "coordinates", 0,
+                static_cast<double>(gmmap::kMaxQueryCoordinates),
+                "coordinates the host queries after the frames (0 = no query phase; the "
+                "host holds 12 bytes per coordinate)"),
       number<W>("query.host_batch", &W::query_host_batch, "coordinates", 1, 256,
                 "coordinates per host link batch (the regression unit cuts them into its "
                 "batches)"),

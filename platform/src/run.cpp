@@ -6,11 +6,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <string>
 
 #include "gleanmer/cpu/elf_loader.h"
 #include "gleanmer/gmmap/map_file.h"
@@ -36,18 +39,52 @@ int exitCodeFor(cpu::StopReason reason, int firmware_code) {
   switch (reason) {
     case cpu::StopReason::kExitRegister:
     case cpu::StopReason::kTohost:
-      return firmware_code & 0xFF;
+      // Outside the pass-through range a code would collide with the VP's own codes, wrap to 0
+      // (256) or look like a signal to a shell (128 and above).
+      return firmware_code >= 0 && firmware_code <= kMaxPassThroughExitCode
+                 ? firmware_code
+                 : kExitFirmwareCodeOutOfRange;
     case cpu::StopReason::kMaxCycles:
       return kExitMaxCycles;
     case cpu::StopReason::kMaxSeconds:
       return kExitMaxSeconds;
     case cpu::StopReason::kGdbDetach:
       return kExitGdbDetach;
+    case cpu::StopReason::kRunaway:
+      return kExitRunaway;
     case cpu::StopReason::kFatal:
     case cpu::StopReason::kNone:
       return kExitFatal;
   }
   return kExitFatal;
+}
+
+// "name+0xoff" of the ELF symbol an address is in (or the nearest one below it), "?" if none.
+std::string functionAt(const cpu::ElfImage& image, std::uint32_t addr) {
+  const std::string* best = nullptr;
+  std::uint32_t best_value = 0;
+  bool best_contains = false;
+  for (const auto& [name, sym] : image.symbols) {
+    if (sym.value > addr || name.empty() || name[0] == '.' || name[0] == '$') continue;
+    const bool contains = sym.size > 0 && addr - sym.value < sym.size;
+    // A symbol that contains the address beats one that is merely below it.
+    if (best == nullptr || (contains && !best_contains) ||
+        (contains == best_contains && sym.value > best_value)) {
+      best = &name;
+      best_value = sym.value;
+      best_contains = contains;
+    }
+  }
+  if (best == nullptr) return "?";
+  char off[16];
+  std::snprintf(off, sizeof(off), "+0x%x", addr - best_value);
+  return *best + (addr == best_value ? "" : off);
+}
+
+std::string hex32(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "0x%08x", v);
+  return buf;
 }
 
 // Writes the config block into the firmware's `gleanmer_config_block` (before reset).
@@ -434,6 +471,8 @@ class PlatformRun {
     // source is opened or anything is built.
     soc_config_ = SocConfig::fromConfig(config_);
     openSource();  // bad source options are bad input before anything is built
+    if (source_) queries_ = QueryStream::fromConfig(config_);
+    applyCycleBudget();
     loadFirmware();
     buildSoc();
     if (source_) connectSource();
@@ -448,6 +487,23 @@ class PlatformRun {
     // Frames are rendered/read on a second host thread ahead of the simulation (same bytes).
     owned_source_ = std::make_unique<scenarios::PrefetchSource>(std::move(owned_source_));
     source_ = owned_source_.get();
+  }
+
+  // Without sim.max_cycles a run still ends if the firmware runs away: after
+  // sim.budget_cycles_per_frame per frame plus one and sim.budget_cycles_per_coordinate per
+  // query coordinate (far above what the scenes need, so a legitimate run never reaches it).
+  void applyCycleBudget() {
+    cpu::CpuConfig& c = soc_config_.cpu;
+    if (c.max_cycles != 0 || soc_config_.budget_cycles_per_frame == 0) return;
+    const std::uint64_t frames =
+        source_ != nullptr ? static_cast<std::uint64_t>(std::max(source_->frameCount(), 0)) : 0;
+    // Saturating: the keys allow 1e15 cycles per frame.
+    const auto mul = [](std::uint64_t a, std::uint64_t b) {
+      return b != 0 && a > ~std::uint64_t{0} / b ? ~std::uint64_t{0} : a * b;
+    };
+    const std::uint64_t f = mul(soc_config_.budget_cycles_per_frame, frames + 1);
+    const std::uint64_t q = mul(soc_config_.budget_cycles_per_coordinate, queries_.coordinates);
+    c.cycle_budget = f > ~std::uint64_t{0} - q ? ~std::uint64_t{0} : f + q;
   }
 
   void loadFirmware() {
@@ -485,9 +541,8 @@ class PlatformRun {
   // The firmware's config block, the frames and the query stream.
   void connectSource() {
     const float scale = source_->frameCount() > 0 ? source_->frame(0).depth.scale : 1.0f;
-    queries_ = QueryStream::fromConfig(config_);
-    gleanmer_config_block block = configBlockFor(
-        *source_, scale, queries_.report_every, queries_.coordinates);
+    gleanmer_config_block block =
+        configBlockFor(*source_, scale, queries_.report_every, queries_.coordinates);
     applyChipOptions(block, soc_config_.accel.options);
     fillConfigBlock(*soc_, image_, elf_, block);
     soc_->hostLink().setFrameSource(source_);
@@ -596,7 +651,7 @@ class PlatformRun {
       s.exit_code = kExitHostLink;
       s.stop_reason = "host-link";
       s.message = soc_->hostFault();
-    } else if (reason == cpu::StopReason::kFatal) {
+    } else if (reason == cpu::StopReason::kFatal || reason == cpu::StopReason::kRunaway) {
       s.message = cpu.fatalMessage();
     } else if (reason == cpu::StopReason::kNone) {
       s.message = std::string("the simulation ended without an exit") +
@@ -623,20 +678,73 @@ class PlatformRun {
     const cpu::CpuStats& stats = soc_->cpu().stats();
     const int code = summary_.exit_code;
     const double mips = wall_ > 0 ? static_cast<double>(stats.instructions) / wall_ / 1e6 : 0.0;
-    std::cerr << std::fixed << std::setprecision(3) << "gleanmer-vp: " << summary_.stop_reason
-              << ", firmware exit code " << soc_->cpu().exitCode() << " (process exit " << code
-              << ")\n"
+    const cpu::StopReason reason = soc_->cpu().stopReason();
+    const bool exited =
+        reason == cpu::StopReason::kExitRegister || reason == cpu::StopReason::kTohost;
+    std::cerr << std::fixed << std::setprecision(3) << "gleanmer-vp: " << summary_.stop_reason;
+    if (exited) {
+      std::cerr << ", firmware exit code " << soc_->cpu().exitCode();
+      if (code == kExitFirmwareCodeOutOfRange)
+        std::cerr << " (outside 0.." << kMaxPassThroughExitCode << ")";
+    } else {
+      std::cerr << ", the firmware did not exit";
+    }
+    std::cerr << " (process exit " << code << ")\n"
               << "  instructions " << stats.instructions << ", cycles " << stats.cycles
               << " (sleep " << stats.sleep_cycles << ", bus stalls " << stats.stall_cycles
               << "), traps " << stats.traps << ", interrupts " << stats.interrupts
               << ", simulated time " << sc_core::sc_time_stamp().to_seconds() * 1e3 << " ms at "
               << soc_->socClock().frequencyHz() / 1e6 << " MHz\n"
               << "  host " << wall_ << " s, " << std::setprecision(1) << mips << " MIPS\n";
-    if (!summary_.message.empty()) {
-      std::cerr << (code == kExitHostLink ? "  " : "  fatal: ") << summary_.message << '\n';
+    if (code == kExitHostLink) {
+      std::cerr << "  " << summary_.message << '\n';
+    } else if (!exited) {
+      std::cerr << "  " << stopLine() << '\n';
     }
     if (source_) summary_.print(std::cerr);
     if (spdlog::get_level() <= spdlog::level::info) soc_->printStats(std::cerr);
+  }
+
+  // Why a run that did not exit stopped, and where: one line with the reason, the PC and its
+  // function (nearest ELF symbol), and for a fault the trap's mcause, mtval and mepc.
+  std::string stopLine() const {
+    const cpu::CpuCore& cpu = soc_->cpu();
+    const cpu::Hart& hart = cpu.hart();
+    const std::uint32_t pc = hart.pc();
+    std::string line;
+    switch (cpu.stopReason()) {
+      case cpu::StopReason::kMaxCycles:
+        line = cpu.cycleBudgetReached()
+                   ? "max-cycles: the default cycle budget of " +
+                         std::to_string(cpu.config().cycle_budget) +
+                         " cycles (sim.budget_cycles_per_frame, sim.budget_cycles_per_coordinate; "
+                         "--max-cycles N sets a limit instead)"
+                   : "max-cycles: " + std::to_string(cpu.config().max_cycles) + " cycles";
+        break;
+      case cpu::StopReason::kMaxSeconds:
+        line = (std::ostringstream()
+                << "max-seconds: " << cpu.config().max_seconds << " s of host time")
+                   .str();
+        break;
+      case cpu::StopReason::kRunaway:
+        line = "runaway: " + summary_.message;
+        break;
+      case cpu::StopReason::kGdbDetach:
+        line = "gdb-detach";
+        break;
+      default:
+        line = "fatal: " + summary_.message;
+        break;
+    }
+    line += "; pc " + hex32(pc) + " in " + functionAt(image_, pc);
+    if (cpu.stopReason() == cpu::StopReason::kRunaway ||
+        cpu.stopReason() == cpu::StopReason::kFatal) {
+      const std::uint32_t mepc = hart.readCsr(cpu::csr::kMepc).value_or(0);
+      line += ", mcause " + hex32(hart.readCsr(cpu::csr::kMcause).value_or(0)) + ", mtval " +
+              hex32(hart.readCsr(cpu::csr::kMtval).value_or(0)) + ", mepc " + hex32(mepc) + " in " +
+              functionAt(image_, mepc);
+    }
+    return line;
   }
 
   // summary.json, the activity files, report.json, report.md and the plots (power's energy model

@@ -279,7 +279,7 @@ TEST(CpuCore, MaxSecondsStopsAnInfiniteLoop) {
   EXPECT_GT(tb.cpu().stats().cycles, 1000u);
 }
 
-TEST(CpuCore, TrapLoopAtAnUnmappedVectorIsFatal) {
+TEST(CpuCore, TrapLoopAtAnUnmappedVectorIsRunaway) {
   TestbenchConfig cfg;
   Testbench tb("tb", cfg);
   Program p;
@@ -287,7 +287,7 @@ TEST(CpuCore, TrapLoopAtAnUnmappedVectorIsFatal) {
   p << csrw(csr::kMtvec, t0) << 0xFFFFFFFFu;
   loadProgram(tb, p);
   sc_core::sc_start();
-  EXPECT_EQ(tb.cpu().stopReason(), StopReason::kFatal);
+  EXPECT_EQ(tb.cpu().stopReason(), StopReason::kRunaway);
   EXPECT_NE(tb.cpu().fatalMessage().find("trap vector 0x40000000"), std::string::npos)
       << tb.cpu().fatalMessage();
 }

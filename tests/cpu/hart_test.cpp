@@ -354,6 +354,74 @@ TEST_F(HartTest, TrapLoopAtAnUnexecutableVectorIsFatalNotAHang) {
   EXPECT_NE(hart_->fatalMessage().find("trap vector"), std::string::npos) << hart_->fatalMessage();
 }
 
+// The runaway detector (Hart::runaway()): a handler that re-raises the trap it handles.
+TEST_F(HartTest, TrapRaisedAgainInsideItsHandlerIsRunaway) {
+  Program p;
+  setVector(p);
+  p << 0xFFFFFFFFu;
+  load(p);
+  Program h(kHandler);  // a "handler" that jumps back to the illegal instruction, without mret
+  h << csrr(t6, csr::kMepc) << jalr(zero, t6, 0);
+  load(h);
+  start();
+  EXPECT_EQ(hart_->run(100'000'000), HartExit::kFatal);
+  EXPECT_TRUE(hart_->runaway());
+  EXPECT_LT(hart_->cycle(), 100u);
+  EXPECT_NE(hart_->fatalMessage().find("again while its handler runs"), std::string::npos)
+      << hart_->fatalMessage();
+}
+
+TEST_F(HartTest, TrapsNestedWithoutMretBeyondTheLimitAreRunaway) {
+  Program p;
+  setVector(p);
+  p << ecall();
+  load(p);
+  // Every nested trap comes from a different pc: the handler jumps to the next ecall of a table.
+  constexpr std::uint32_t kTable = kHandler + 0x100;
+  Program h(kHandler);
+  h << addi(t5, t5, 1) << slli(t6, t5, 2) << addi(t6, t6, static_cast<std::int32_t>(kTable))
+    << jalr(zero, t6, 0);
+  load(h);
+  Program table(kTable);
+  for (unsigned i = 0; i < Hart::kMaxTrapNesting + 4; ++i)
+    table << ecall();
+  load(table);
+  start();
+  EXPECT_EQ(hart_->run(100'000'000), HartExit::kFatal);
+  EXPECT_TRUE(hart_->runaway());
+  EXPECT_NE(hart_->fatalMessage().find("nested 32 traps deep"), std::string::npos)
+      << hart_->fatalMessage();
+  EXPECT_EQ(hart_->stats().traps, Hart::kMaxTrapNesting + 1);  // the last one is taken
+}
+
+TEST_F(HartTest, FaultNeverSkippedIsATrapStorm) {
+  Program p;
+  setVector(p);
+  p << 0xFFFFFFFFu;
+  load(p);
+  loadSkippingHandler(0);  // returns to the illegal instruction: it never retires
+  start();
+  EXPECT_EQ(hart_->run(100'000'000), HartExit::kFatal);
+  EXPECT_TRUE(hart_->runaway());
+  EXPECT_NE(hart_->fatalMessage().find("trap storm"), std::string::npos) << hart_->fatalMessage();
+  EXPECT_EQ(hart_->stats().traps, Hart::kTrapStormLimit + 1);  // the first is not a repeat
+}
+
+TEST_F(HartTest, HandledTrapsInALoopAreProgressNotAStorm) {
+  Program p;
+  setVector(p);
+  p.li(a0, 3 * Hart::kTrapStormLimit);
+  const std::uint32_t loop = p.here();
+  p << 0xFFFFFFFFu << addi(a0, a0, -1);
+  p << bne(a0, zero, static_cast<std::int32_t>(loop - p.here())) << ebreak();
+  load(p);
+  loadSkippingHandler();
+  start();
+  EXPECT_EQ(runToEbreak(100'000'000), HartExit::kEbreak);
+  EXPECT_FALSE(hart_->runaway());
+  EXPECT_EQ(hart_->reg(s8), 3 * Hart::kTrapStormLimit);
+}
+
 TEST_F(HartTest, EcallAndEbreakTrap) {
   Program p;
   setVector(p);

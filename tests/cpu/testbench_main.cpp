@@ -142,10 +142,19 @@ int sc_main(int argc, char* argv[]) {
     if (tb.cpu().stopReason() == StopReason::kFatal) {
       std::cerr << "gleanmer-cpu-tb: fatal: " << tb.cpu().fatalMessage() << std::endl;
     }
+    // The exit codes of gleanmer-vp (platform/include/gleanmer/platform/exit_codes.h).
     switch (tb.cpu().stopReason()) {
       case StopReason::kExitRegister:
-      case StopReason::kTohost:
-        return tb.cpu().exitCode() & 0xFF;
+      case StopReason::kTohost: {
+        const int code = tb.cpu().exitCode();
+        if (code >= 0 && code <= 119) return code;
+        std::cerr << "gleanmer-cpu-tb: firmware exit code " << code << " is outside 0..119"
+                  << std::endl;
+        return 127;
+      }
+      case StopReason::kRunaway:
+        std::cerr << "gleanmer-cpu-tb: runaway: " << tb.cpu().fatalMessage() << std::endl;
+        return 126;
       case StopReason::kMaxCycles:
         std::cerr << "gleanmer-cpu-tb: stopped after --max-cycles " << max_cycles << std::endl;
         return 121;

@@ -20,6 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr int kExitBadInput = 120;  // every tool's bad-input code (gleanmer/apps/bad_input.h)
+
 struct CliRun {
   int exit_code = -1;
   std::string out;  // stdout + stderr
@@ -143,22 +145,27 @@ TEST(GleanmerRef, BadInputGivesAOneLineErrorAndNonZeroExit) {
   const auto size = fs::file_size(d / "m.glmap");
   fs::resize_file(d / "m.glmap", size / 2);
   CliRun r = runTool("--load-map " + (d / "m.glmap").string() + " --no-accuracy");
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, kExitBadInput);
   EXPECT_NE(r.out.find("truncated"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("m.glmap"), std::string::npos) << r.out;
   // Wrong magic.
   std::ofstream(d / "junk.glmap") << "not a map file at all, just text";
   r = runTool("--load-map " + (d / "junk.glmap").string() + " --no-accuracy");
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, kExitBadInput);
   EXPECT_NE(r.out.find("wrong magic"), std::string::npos) << r.out;
   // Missing file, unknown scenario, bad option value.
   r = runTool("--load-map " + (d / "missing.glmap").string() + " --no-accuracy");
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, kExitBadInput);
   EXPECT_NE(r.out.find("cannot open"), std::string::npos) << r.out;
   r = runTool("--scenario no_such_scenario --frames 1");
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
+  // A CLI11 parse error (a value its check refuses) is the same bad-input code.
   r = runTool("--scenario room --frames 1 --number-format float16");
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
+  // A query count above the documented limit is refused before anything is allocated.
+  r = runTool("--scenario room --frames 1 --queries 4000000000");
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
+  EXPECT_NE(r.out.find("--queries"), std::string::npos) << r.out;
   // A map that does not fit the capacity: buffer full, exit 3.
   r = runTool("--scenario room --frames 3 --no-accuracy --queries 0 --capacity-kb 1");
   EXPECT_EQ(r.exit_code, 3) << r.out;
@@ -175,17 +182,17 @@ TEST(GleanmerRef, BadScenarioJsonGivesAOneLineErrorNamingTheFile) {
   deep += "1" + std::string(100000, '}') + "}}";
   std::ofstream(d / "deep.json") << deep;
   CliRun r = runTool("--scenario " + (d / "deep.json").string() + " --frames 1");
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find("deep.json: invalid JSON: nested deeper than 64"), std::string::npos)
       << r.out;
   std::ofstream(d / "dup.json") << R"({"sensor": {"fx": 50, "fx": 500}})";
   r = runTool("--scenario " + (d / "dup.json").string() + " --frames 1");
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find("dup.json: invalid JSON: duplicate key 'fx' in sensor"), std::string::npos)
       << r.out;
   std::ofstream(d / "big.json") << R"({"frames": 1e400})";
   r = runTool("--scenario " + (d / "big.json").string() + " --frames 1");
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find("big.json: invalid JSON: byte "), std::string::npos) << r.out;
   fs::remove_all(d);
 }
@@ -194,19 +201,19 @@ TEST(GleanmerRef, LoadMapRefusesFilesThatAreNotRegularFiles) {
   const fs::path d = tempDir("special");
   // A character device that never ends: refused before a byte is read.
   CliRun r = runTool("--load-map /dev/zero --no-accuracy");
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find("/dev/zero: not a regular file (a character device)"), std::string::npos)
       << r.out;
   // A FIFO without a writer: opening it must not wait for one.
   const fs::path fifo = d / "map.fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   r = runTool("--load-map " + fifo.string() + " --no-accuracy");
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find(fifo.string() + ": not a regular file (a FIFO)"), std::string::npos)
       << r.out;
   // A directory: an input error naming it, not an internal error.
   r = runTool("--load-map " + d.string() + " --no-accuracy");
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find(d.string() + ": not a regular file (a directory)"), std::string::npos)
       << r.out;
   EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
@@ -215,7 +222,7 @@ TEST(GleanmerRef, LoadMapRefusesFilesThatAreNotRegularFiles) {
   std::ofstream(big).put('G');
   fs::resize_file(big, 3ull << 30);
   r = runTool("--load-map " + big.string() + " --no-accuracy");
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find("more than a map file can be"), std::string::npos) << r.out;
   fs::remove_all(d);
 }

@@ -73,13 +73,24 @@ find_program(GLEANMER_RV_GCC riscv64-unknown-elf-gcc)
 if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
   set(fw_dir ${CMAKE_CURRENT_SOURCE_DIR}/fw)
   set(fw_elfs)
-  foreach(prog bus_faults intc_irq spin compute sleep_forever glb_stream misaligned)
+  # <name>[=<source>:<-D option>]: fw/<name>.c, or fw/<source>.c built with the option.
+  foreach(prog bus_faults intc_irq spin compute sleep_forever glb_stream misaligned
+          illegal_no_handler glb_overflow stack_overflow timer_storm timer_polling
+          exit_code_119=exit_code:-DCODE=119 exit_code_256=exit_code:-DCODE=256
+          exit_code_139=exit_code:-DCODE=139 exit_code_minus1=exit_code:-DCODE=-1)
+    set(src ${prog})
+    set(def)
+    if(prog MATCHES "^([a-z0-9_]+)=([a-z0-9_]+):(.*)$")
+      set(prog ${CMAKE_MATCH_1})
+      set(src ${CMAKE_MATCH_2})
+      set(def ${CMAKE_MATCH_3})
+    endif()
     set(elf ${CMAKE_CURRENT_BINARY_DIR}/${prog}.elf)
     add_custom_command(OUTPUT ${elf}
       COMMAND ${GLEANMER_RV_GCC} -march=rv32im -misa-spec=2.2 -mabi=ilp32 -Os -ffreestanding
               -nostdlib -Wl,--no-warn-rwx-segments -I${PROJECT_SOURCE_DIR}/sw-driver/include
-              -T ${fw_dir}/link.ld ${fw_dir}/start.S ${fw_dir}/${prog}.c -lgcc -o ${elf}
-      DEPENDS ${fw_dir}/link.ld ${fw_dir}/start.S ${fw_dir}/${prog}.c
+              ${def} -T ${fw_dir}/link.ld ${fw_dir}/start.S ${fw_dir}/${src}.c -lgcc -o ${elf}
+      DEPENDS ${fw_dir}/link.ld ${fw_dir}/start.S ${fw_dir}/${src}.c
               ${PROJECT_SOURCE_DIR}/sw-driver/include/gleanmer/memory_map.h
       COMMENT "RISC-V firmware for the platform tests: ${prog}.elf")
     list(APPEND fw_elfs ${elf})
@@ -99,7 +110,7 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
     gleanmer_cli_test(HungFirmwareStopsAtMaxCycles 121 "max-cycles"
       run --max-cycles 1000000 --elf ${spin})
     gleanmer_cli_test(HungFirmwareStopsAtMaxSeconds 122 "max-seconds"
-      run --max-seconds 0.2 --elf ${spin})
+      run --max-seconds 0.2 --set sim.budget_cycles_per_frame=0 --elf ${spin})
     gleanmer_add_gtest(test_platform_contention SYSTEMC SOURCES soc_contention_test.cpp
       LIBS gleanmer::platform TIMEOUT 60)
     target_include_directories(test_platform_contention PRIVATE ${GLEANMER_TRAFFIC_GENERATOR_DIR})
@@ -116,6 +127,37 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
     gleanmer_cli_test(MisalignedTrapsByDefault 14 "firmware exit code 14" run --elf ${misaligned})
     gleanmer_cli_test(SleepingForeverIsFatal 123 "nothing can wake it"
       run --elf ${CMAKE_CURRENT_BINARY_DIR}/sleep_forever.elf)
+    # Runaway firmware stops by default (docs/decisions/NEW-runaway-firmware.md): the
+    # detector's one stop line names the rule, the PC and its function, mcause and mtval.
+    set(b ${CMAKE_CURRENT_BINARY_DIR})
+    gleanmer_cli_test(RunawayIllegalInstructionWithoutHandler 126
+      "runaway, the firmware did not exit \\(process exit 126\\).*runaway: trap loop: exception \\(mcause 0x00000002, mepc 0x[0-9a-f]+, mtval 0xffffffff\\) again while its handler runs.*mepc 0x[0-9a-f]+ in main"
+      run --elf ${b}/illegal_no_handler.elf)
+    gleanmer_cli_test(RunawayGlobalBufferOverflowWithoutHandler 126
+      "runaway: trap loop: exception \\(mcause 0x00000007, mepc 0x[0-9a-f]+, mtval 0x10080000\\).*in main"
+      run --elf ${b}/glb_overflow.elf)
+    gleanmer_cli_test(RunawayStackOverflow 126
+      "runaway: trap loop: exception \\(mcause 0x00000007.*again while its handler runs.*mepc 0x[0-9a-f]+ in trap_handler"
+      run --elf ${b}/stack_overflow.elf)
+    gleanmer_cli_test(RunawayTimerInterruptStorm 126
+      "runaway: trap storm: 10000 traps in a row.*mcause 0x80000007"
+      run --elf ${b}/timer_storm.elf)
+    gleanmer_cli_test(PollingAndWfiTimerFirmwareIsNotStopped 0 "firmware exit code 0 \\(process exit 0\\)"
+      run --elf ${b}/timer_polling.elf)
+    gleanmer_cli_test(HungFirmwareStopsAtTheDefaultBudget 121
+      "max-cycles: the default cycle budget of 100000000 cycles.*pc 0x[0-9a-f]+ in main"
+      run --elf ${b}/spin.elf)
+    gleanmer_cli_test(MaxCyclesNamesTheFinalPc 121 "max-cycles: 1000 cycles; pc 0x[0-9a-f]+ in main"
+      run --max-cycles 1000 --elf ${b}/spin.elf)
+    # Firmware exit codes: 0..119 pass through; others are 127 (never 0, never 128 and above).
+    gleanmer_cli_test(FirmwareExitCode119PassesThrough 119 "firmware exit code 119 \\(process exit 119\\)"
+      run --elf ${b}/exit_code_119.elf)
+    gleanmer_cli_test(FirmwareExitCode256IsNotSuccess 127
+      "firmware exit code 256 \\(outside 0..119\\) \\(process exit 127\\)" run --elf ${b}/exit_code_256.elf)
+    gleanmer_cli_test(FirmwareExitCode139IsNotASignal 127 "firmware exit code 139"
+      run --elf ${b}/exit_code_139.elf)
+    gleanmer_cli_test(FirmwareExitCodeNegative 127 "firmware exit code -1"
+      run --elf ${b}/exit_code_minus1.elf)
     # run --scenario with the built-in frame-loop firmware (firmware/app/frame_loop.c).
     get_property(gleanmer_fw_dir GLOBAL PROPERTY GLEANMER_FIRMWARE_DIR)
     if(gleanmer_fw_dir AND TARGET gleanmer_firmware)

@@ -33,7 +33,7 @@ foreach(kind_regex IN ITEMS "deep|nested deeper than 64" "duplicate|duplicate ke
   add_test(NAME scenarios_cli.BadJson_${kind}
     COMMAND ${CMAKE_COMMAND} -DKIND=${kind} -DFILE=${cli_out}/bad_${kind}.json
             "-DPREFIX=${prefix}" "-DSUFFIX=${suffix}"
-            "-DCMD=${scene_tool};info;--scenario;%JSON%" -DEXPECT_CODE=1
+            "-DCMD=${scene_tool};info;--scenario;%JSON%" -DEXPECT_CODE=120
             "-DEXPECT_OUTPUT=^gleanmer-scene: error: .*bad_${kind}.json: .*${regex}"
             -P ${PROJECT_SOURCE_DIR}/tests/config/bad_json_cli.cmake)
   set_tests_properties(scenarios_cli.BadJson_${kind} PROPERTIES TIMEOUT 120 LABELS scenarios)

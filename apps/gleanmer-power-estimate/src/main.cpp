@@ -16,6 +16,7 @@
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/gmmap/host.h"
 #include "gleanmer/gmmap/query_workload.h"
+#include "gleanmer/platform/exit_codes.h"
 #include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/power/energy_model.h"
 #include "gleanmer/power/gmmap_activity.h"
@@ -65,9 +66,14 @@ int sc_main(int argc, char** argv) {
   std::string json_out;
   app.add_option("--set", sets,
                  "configuration key=value, as gleanmer-vp --set (accel.fgbg.method=segments, ...)");
-  app.add_option("--queries", queries, "trajectory query coordinates (0 = none)");
+  app.add_option("--queries", queries, "trajectory query coordinates (0 = none; at most 10000000)")
+      ->check(CLI::Range(std::size_t{0}, gleanmer::gmmap::kMaxQueryCoordinates));
   app.add_option("--json", json_out, "also write the numbers as JSON to this file");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : gleanmer::platform::kExitBadInput;
+  }
   try {
     const Architecture arch = gleanmer::platform::architectureOfConfig("", sets);
     auto src = scenarios::openSource(source);
@@ -176,7 +182,7 @@ int sc_main(int argc, char** argv) {
     if (!json_out.empty()) std::ofstream(json_out) << out.dump(2) << '\n';
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gleanmer-power-estimate: %s\n", e.what());
-    return 2;
+    return gleanmer::platform::kExitBadInput;
   }
   return 0;
 }

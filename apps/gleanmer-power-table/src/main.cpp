@@ -18,6 +18,7 @@
 #include <systemc>
 
 #include "gleanmer/config/json_reader.h"
+#include "gleanmer/platform/exit_codes.h"
 #include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/power/area_model.h"
 #include "gleanmer/power/calibration.h"
@@ -55,7 +56,11 @@ int sc_main(int argc, char** argv) {
   app.add_option("--run", run_note,
                  "with --fit: how the activity file was produced (the gleanmer-vp command, the "
                  "commit), recorded in the provenance");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : gleanmer::platform::kExitBadInput;
+  }
   try {
     const Architecture arch = gleanmer::platform::architectureOfConfig(config_file, sets);
     const std::filesystem::path dir =
@@ -139,7 +144,7 @@ int sc_main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gleanmer-power-table: %s\n", e.what());
-    return 2;
+    return gleanmer::platform::kExitBadInput;
   }
   return 0;
 }

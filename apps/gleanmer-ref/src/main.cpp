@@ -21,6 +21,7 @@
 
 #include "accuracy.h"
 #include "cross_section.h"
+#include "gleanmer/apps/bad_input.h"
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/gmmap/host.h"
 #include "gleanmer/gmmap/map_file.h"
@@ -39,8 +40,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr int kExitError = 1;       // bad input, file or option value
-constexpr int kExitBufferFull = 3;  // the map does not fit --capacity-kb
+constexpr int kExitError = gleanmer::apps::kExitBadInput;  // bad input, file or option value
+constexpr int kExitBufferFull = 3;                         // the map does not fit --capacity-kb
 
 struct Options {
   gs::SourceOptions source;
@@ -622,7 +623,9 @@ int main(int argc, char** argv) {
                  "Metres per cross-section pixel (default: the map's longer side / 800)")
       ->check(CLI::Range(0.005, 10.0));
   app.add_option("--queries", o.queries,
-                 "Trajectory query coordinates for the throughput measurement (0 = none)")
+                 "Trajectory query coordinates for the throughput measurement (0 = none; at "
+                 "most 10000000, 12 bytes each)")
+      ->check(CLI::Range(std::size_t{0}, gm::kMaxQueryCoordinates))
       ->capture_default_str();
   app.add_option("--query-seed", o.query_seed, "Seed of the trajectory query workload")
       ->capture_default_str();
@@ -674,7 +677,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return gleanmer::apps::exitForParseError(app, e);
   }
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   spdlog::set_pattern("gleanmer-ref: %l: %v");

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "gleanmer/apps/bad_input.h"
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/scenarios/builtin_scenarios.h"
 #include "gleanmer/scenarios/depth_colormap.h"
@@ -371,9 +372,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --version and the like
     // One line, like every other error of the tool.
     std::fprintf(stderr, "gleanmer-scene: error: %s (see --help)\n", e.what());
-    return e.get_exit_code() != 0 ? e.get_exit_code() : 2;
+    return gleanmer::apps::kExitBadInput;
   }
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("gleanmer-scene: %l: %v");
@@ -387,7 +389,7 @@ int main(int argc, char** argv) {
     std::string msg = e.what();
     std::replace(msg.begin(), msg.end(), '\n', ' ');
     std::fprintf(stderr, "gleanmer-scene: error: %s\n", msg.c_str());
-    return 1;
+    return gleanmer::apps::kExitBadInput;
   }
   return 0;
 }

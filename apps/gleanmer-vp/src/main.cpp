@@ -17,6 +17,7 @@
 #include <iostream>
 #include <systemc>
 
+#include "gleanmer/apps/bad_input.h"
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/apps/sweep_commands.h"
 #include "gleanmer/platform/config.h"
@@ -27,6 +28,7 @@
 namespace {
 
 using namespace gleanmer::platform;
+static_assert(kExitBadInput == gleanmer::apps::kExitBadInput, "one bad-input exit code");
 
 void applyConfig(Config& config, const std::vector<std::string>& files,
                  const std::vector<std::string>& sets) {
@@ -74,8 +76,9 @@ int sc_main(int argc, char* argv[]) {
   gleanmer::apps::addSourceOptions(*run, source);
   run->add_option("--vcd", options.vcd,
                   "write a VCD waveform (CPU sleeping, interrupt lines, engine busy, FIFO levels)");
-  run->add_option("--out", options.out_dir,
-                  "write summary.json, activity_construction.json and activity_query.json into DIR");
+  run->add_option(
+      "--out", options.out_dir,
+      "write summary.json, activity_construction.json and activity_query.json into DIR");
   run->add_option("--save-map", options.save_map,
                   "save the map the accelerator built in the golden model's map file format");
   run->add_option("--fault", options.fault,
@@ -87,7 +90,12 @@ int sc_main(int argc, char* argv[]) {
   run->add_option("--memory", memories,
                   "add a plain memory region BASE:SIZE (e.g. 0x80000000:64K for riscv-tests)");
   auto* max_cycles_opt =
-      run->add_option("--max-cycles", max_cycles, "end the run after N SoC cycles (exit 121)");
+      run->add_option("--max-cycles", max_cycles,
+                      "end the run after N SoC cycles (exit 121); without it runaway firmware "
+                      "stops at the default budget of 100 million cycles per frame plus one "
+                      "and 10000 per query coordinate (sim.budget_cycles_per_frame, "
+                      "sim.budget_cycles_per_coordinate; 0 turns it off), and the CPU stops a "
+                      "trap loop or trap storm at once (exit 126)");
   auto* max_seconds_opt =
       run->add_option("--max-seconds", max_seconds, "end the run after S host seconds (exit 122)");
   auto* gdb_opt = run->add_option("--gdb", gdb_port, "wait for gdb on this TCP port")

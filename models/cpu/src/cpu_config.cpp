@@ -83,6 +83,8 @@ const char* stopReasonName(StopReason reason) {
       return "gdb-detach";
     case StopReason::kFatal:
       return "fatal";
+    case StopReason::kRunaway:
+      return "runaway";
   }
   return "?";
 }

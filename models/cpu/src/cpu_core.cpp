@@ -214,6 +214,7 @@ std::uint64_t CpuCore::limitCycle() {
   std::uint64_t limit = std::max(now + 1, next_sync_cycle_);
   if (timer_cycle_ > now) limit = std::min(limit, timer_cycle_);
   if (config_.max_cycles != 0) limit = std::min(limit, std::max(now + 1, config_.max_cycles));
+  if (config_.cycle_budget != 0) limit = std::min(limit, std::max(now + 1, config_.cycle_budget));
   return limit;
 }
 
@@ -247,10 +248,7 @@ void CpuCore::sleep() {
     updateInterruptLines();
     if (hart_->wakeupPending()) break;
     const std::uint64_t c = hart_->cycle();
-    if (config_.max_cycles != 0 && c >= config_.max_cycles) {
-      stop(StopReason::kMaxCycles, 0);
-      break;
-    }
+    if (cyclesExhausted(c)) break;
     std::optional<std::uint64_t> deadline;
     refreshTimer();
     if (clint_ != nullptr && timer_cycle_ != kNever && timer_cycle_ > c) deadline = timer_cycle_;
@@ -297,6 +295,19 @@ void CpuCore::requestStop(StopReason why, int exit_code) {
 
 void CpuCore::stop(StopReason why, int code) {
   requestStop(why, code);
+}
+
+bool CpuCore::cyclesExhausted(std::uint64_t cycle) {
+  if (config_.max_cycles != 0 && cycle >= config_.max_cycles) {
+    stop(StopReason::kMaxCycles, 0);
+    return true;
+  }
+  if (config_.cycle_budget != 0 && cycle >= config_.cycle_budget) {
+    budget_reached_ = true;
+    stop(StopReason::kMaxCycles, 0);
+    return true;
+  }
+  return false;
 }
 
 bool CpuCore::checkWallClock() {
@@ -355,16 +366,13 @@ void CpuCore::run() {
         if (gdb_ != nullptr && gdb_->connected()) {
           debuggerStop(kGdbSigSegv, false);
         } else {
-          stop(StopReason::kFatal, 0);
+          stop(hart_->runaway() ? StopReason::kRunaway : StopReason::kFatal, 0);
         }
         break;
     }
     if (stop_reason_ != StopReason::kNone) break;
     const std::uint64_t c = hart_->cycle();
-    if (config_.max_cycles != 0 && c >= config_.max_cycles) {
-      stop(StopReason::kMaxCycles, 0);
-      break;
-    }
+    if (cyclesExhausted(c)) break;
     if (c >= next_sync_cycle_ || sync_after_device_) {
       sync_after_device_ = false;
       syncTo(c);
@@ -376,7 +384,9 @@ void CpuCore::run() {
     }
   }
 
-  if (stop_reason_ == StopReason::kFatal && fatal_.empty()) fatal_ = hart_->fatalMessage();
+  if ((stop_reason_ == StopReason::kFatal || stop_reason_ == StopReason::kRunaway) &&
+      fatal_.empty())
+    fatal_ = hart_->fatalMessage();
   syncTo(hart_->cycle());
   if (gdb_ != nullptr && gdb_->connected()) gdb_->reportExit(exit_code_);
   sc_core::sc_stop();

@@ -68,6 +68,10 @@ void Hart::reset(std::uint32_t reset_pc) {
   bp_skip_pc_.reset();
   tohost_value_ = 0;
   fatal_.clear();
+  trap_depth_ = 0;
+  instret_after_mret_ = ~std::uint64_t{0};
+  storm_traps_ = 0;
+  runaway_ = false;
   pmpcfg_.fill(0);
   pmpaddr_.fill(0);
   pmpChanged();
@@ -122,31 +126,72 @@ bool Hart::takePendingInterrupt() {
 
 void Hart::enterTrap(std::uint32_t cause_value, std::uint32_t tval, std::uint32_t epc) {
   const bool is_irq = (cause_value & cause::kInterrupt) != 0;
+  std::uint32_t target = mtvec_ & ~3u;
+  if (is_irq && (mtvec_ & 1u)) target += 4u * (cause_value & ~cause::kInterrupt);
+  checkRunaway(cause_value, tval, epc & ~1u, target);
   mepc_ = epc & ~1u;
   mcause_ = cause_value;
   mtval_ = tval;
   mstatus_ =
       (mstatus_ & mstatus::kMie) ? (mstatus_ | mstatus::kMpie) : (mstatus_ & ~mstatus::kMpie);
   mstatus_ &= ~mstatus::kMie;
-  std::uint32_t target = mtvec_ & ~3u;
-  if (is_irq && (mtvec_ & 1u)) target += 4u * (cause_value & ~cause::kInterrupt);
   cycle_ += timing_.trap_entry;
   pc_ = target;
   if (is_irq) {
     ++interrupts_;
+  } else {
+    ++traps_;
+  }
+}
+
+void Hart::checkRunaway(std::uint32_t cause_value, std::uint32_t tval, std::uint32_t epc,
+                        std::uint32_t target) {
+  const bool is_irq = (cause_value & cause::kInterrupt) != 0;
+  const std::string what = std::string(is_irq ? "interrupt" : "exception") + " (mcause " +
+                           hex32(cause_value) + ", mepc " + hex32(epc) + ", mtval " + hex32(tval) +
+                           ")";
+  if (!is_irq && target == epc) {
+    // The handler's first instruction raised this exception: re-entering it would repeat the
+    // same state forever (interrupts are now disabled).
+    stopRunaway("trap loop: " + what + " at the trap vector " + hex32(target) +
+                " itself; the handler cannot execute");
     return;
   }
-  ++traps_;
-  if (target == mepc_) {
-    // The handler's first instruction raised this exception: re-entering it would repeat the
-    // same state forever (interrupts are now disabled), so report it instead of spinning.
-    fatal_ = "trap loop: exception (mcause " + std::to_string(cause_value) + ", mtval " +
-             hex32(tval) + ") at the trap vector " + hex32(target) +
-             " itself; the handler cannot execute";
-    exit_ = HartExit::kFatal;
-    exit_pending_ = true;
-    limit_ = 0;
+  if (!is_irq) {
+    for (unsigned i = 0; i < trap_depth_; ++i) {
+      if (active_traps_[i].cause == cause_value && active_traps_[i].epc == epc) {
+        stopRunaway("trap loop: " + what + " again while its handler runs (no mret since)");
+        return;
+      }
+    }
   }
+  if (trap_depth_ == kMaxTrapNesting) {
+    stopRunaway("trap loop: " + what + " nested " + std::to_string(kMaxTrapNesting) +
+                " traps deep without an mret");
+    return;
+  }
+  if (trap_depth_ == 0) {
+    storm_traps_ = instret() == instret_after_mret_ ? storm_traps_ + 1 : 0;
+    if (storm_traps_ >= kTrapStormLimit) {
+      stopRunaway("trap storm: " + std::to_string(kTrapStormLimit) +
+                  " traps in a row without an instruction retired between them; last " + what);
+      return;
+    }
+  }
+  active_traps_[trap_depth_++] = ActiveTrap{cause_value, epc};
+}
+
+void Hart::noteTrapReturn() {
+  if (trap_depth_ > 0) --trap_depth_;
+  instret_after_mret_ = instret();
+}
+
+void Hart::stopRunaway(std::string message) {
+  fatal_ = std::move(message);
+  runaway_ = true;
+  exit_ = HartExit::kFatal;
+  exit_pending_ = true;
+  limit_ = 0;
 }
 
 void Hart::addBreakpoint(std::uint32_t addr) {

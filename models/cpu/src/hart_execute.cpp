@@ -297,6 +297,7 @@ HartExit Hart::runLoop() {
         mstatus_ |= mstatus::kMpie;
         ++counts[static_cast<std::size_t>(InstrClass::kSystem)];
         cycles += s->cost;
+        noteTrapReturn();
         requestInterruptCheck();
         continue;
       }

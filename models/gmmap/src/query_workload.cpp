@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "gleanmer/gmmap/errors.h"
@@ -18,10 +19,19 @@ Vec3 uniformPoint(SplitMix64& rng, const Box3& r) {
           r.lo.z + uz * (r.hi.z - r.lo.z)};
 }
 
+// Before anything is allocated: the count sizes the output.
+void checkCount(std::size_t count) {
+  if (count > kMaxQueryCoordinates) {
+    throw InputError("query coordinates: " + std::to_string(count) + " is more than the limit " +
+                     std::to_string(kMaxQueryCoordinates));
+  }
+}
+
 }  // namespace
 
 std::vector<Vec3> trajectoryQueries(const Box3& region, std::size_t count,
                                     const TrajectoryQueryParams& params) {
+  checkCount(count);
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(region.lo[a]) || !std::isfinite(region.hi[a]) ||
         !(region.hi[a] >= region.lo[a])) {
@@ -82,6 +92,7 @@ std::uint32_t prmStarNeighbours(std::size_t n) {
 
 std::vector<Vec3> trajectoryQueries(std::span<const Vec3> waypoints, std::size_t count,
                                     const TrajectoryQueryParams& params) {
+  checkCount(count);
   if (waypoints.empty()) throw InputError("query waypoints: the list is empty");
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
     const Vec3& w = waypoints[i];

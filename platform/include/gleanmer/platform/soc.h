@@ -57,6 +57,9 @@ struct SocConfig {
   double timebase_hz = 10e6;
   bus::RouterConfig bus;
   cpu::CpuConfig cpu;  // reset_pc, quantum, DMI, timing, max_cycles (SoC cycles), max_seconds
+  // The default cycle budget of `run` when sim.max_cycles is 0 (defaultCycleBudget()).
+  std::uint64_t budget_cycles_per_frame = 100'000'000;
+  std::uint64_t budget_cycles_per_coordinate = 10'000;
   bus::MasterConfig cpu_master{"cpu", 0, 0};
   bus::SramConfig sram{32 * 1024, 1, 1, true};
   bus::GlobalBufferConfig glb;

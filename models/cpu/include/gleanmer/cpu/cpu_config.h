@@ -70,7 +70,11 @@ struct CpuConfig {
   std::uint32_t reset_pc = 0;
   std::uint32_t hart_id = 0;
   std::uint64_t max_cycles = 0;  // 0 = unlimited; reaching it ends the run (kMaxCycles)
-  double max_seconds = 0.0;      // host wall-clock limit, 0 = unlimited (kMaxSeconds)
+  // The platform's default cycle budget when max_cycles is 0 (0 = none): reaching it ends the run
+  // like max_cycles (kMaxCycles, cycleBudgetReached()), but a sleeping CPU does not wait for it
+  // (with nothing left to wake the CPU the simulation still ends at once, asleep).
+  std::uint64_t cycle_budget = 0;
+  double max_seconds = 0.0;  // host wall-clock limit, 0 = unlimited (kMaxSeconds)
 
   void validate() const;  // throws std::invalid_argument naming the field
 
@@ -87,6 +91,7 @@ enum class StopReason {
   kMaxSeconds,    // CpuConfig::max_seconds of host time elapsed
   kGdbDetach,     // the debugger killed the program or closed the connection
   kFatal,         // the CPU cannot continue (see CpuCore::fatalMessage())
+  kRunaway,       // the firmware makes no progress: a trap loop or storm (Hart::runaway())
 };
 const char* stopReasonName(StopReason reason);
 

@@ -20,11 +20,11 @@
 //   while another master shares a channel (the CPU then uses b_transport), so DMI on/off gives
 //   the same cycles on the shared bus too; the CPU books its last DMI accesses on the router
 //   before every wait, so other masters wait for them as for transactions (docs/dmi-booking.md).
-// - Stopping: on a sim-control exit (requestStop), a tohost write, max_cycles, max_seconds, a
-//   fatal CPU state or a debugger kill, the CPU syncs its local time and calls sc_stop(), so
-//   sc_time_stamp() is the exact simulated end time. If the firmware sleeps in WFI with nothing
-//   left that could wake it, the kernel runs out of events: sc_start() returns with
-//   stopReason() == kNone and asleep() == true.
+// - Stopping: on a sim-control exit (requestStop), a tohost write, max_cycles or cycle_budget,
+//   max_seconds, a fatal CPU state, the hart's runaway detector or a debugger kill, the CPU syncs
+//   its local time and calls sc_stop(), so sc_time_stamp() is the exact simulated end time. If the
+//   firmware sleeps in WFI with nothing left that could wake it, the kernel runs out of events:
+//   sc_start() returns with stopReason() == kNone and asleep() == true.
 // - GDB: enableGdb(port) makes the CPU wait for gdb before the first instruction (see
 //   GdbServer for the protocol subset).
 // - Options from CpuConfig: misaligned (trap | split: split pieces whose bytes are not a naturally
@@ -90,6 +90,8 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   int exitCode() const { return exit_code_; }
   const std::string& fatalMessage() const { return fatal_; }
   bool asleep() const { return asleep_; }
+  // kMaxCycles came from CpuConfig::cycle_budget (the platform's default), not max_cycles.
+  bool cycleBudgetReached() const { return budget_reached_; }
 
   // --- Observation ---
   const CpuStats& stats() const;  // retired instructions, cycles, per-class counts, sleep, ...
@@ -134,6 +136,7 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   void sleep();
   void stop(StopReason why, int code);
   bool checkWallClock();
+  bool cyclesExhausted(std::uint64_t cycle);  // max_cycles or cycle_budget reached: stops
   std::uint32_t latencyCycles(const sc_core::sc_time& latency) const;
   bool isMemory(std::uint32_t addr, unsigned size) const;
   void requestDmi(std::uint32_t addr, bool write);
@@ -191,6 +194,7 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   int exit_code_ = 0;
   std::string fatal_;
   bool stopped_ = false;
+  bool budget_reached_ = false;
 
   std::unique_ptr<GdbServer> gdb_;
   std::chrono::steady_clock::time_point wall_start_;

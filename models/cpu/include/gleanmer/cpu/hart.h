@@ -168,6 +168,21 @@ class Hart {
   // ebreak stops the hart (HartExit::kEbreak) instead of trapping, as with dcsr.ebreakm = 1.
   void setEbreakToDebugger(bool on) { ebreak_to_debugger_ = on; }
   const std::string& fatalMessage() const { return fatal_; }
+  // True if the last kFatal was the runaway detector (a trap loop or storm, below), not a
+  // hardware impossibility; fatalMessage() says which rule fired.
+  bool runaway() const { return runaway_; }
+
+  // Runaway detector (docs/decisions/NEW-runaway-firmware.md): the hart stops with kFatal and
+  // runaway() when the firmware can no longer make progress through its trap handler:
+  //   - an exception at the trap vector itself (mtvec points at nothing executable);
+  //   - an exception with the same mcause and mepc as one still being handled (no mret since):
+  //     the handler re-raises the trap it is handling (e.g. its stack pushes fault);
+  //   - traps nested deeper than kMaxTrapNesting without an mret;
+  //   - kTrapStormLimit traps in a row, each taken before the code the previous mret returned to
+  //     retired one instruction (an interrupt that is never cleared, a fault that is never
+  //     skipped). Polling loops and WFI retire instructions, so they are never stopped.
+  static constexpr unsigned kMaxTrapNesting = 32;
+  static constexpr std::uint32_t kTrapStormLimit = 10000;
 
   CpuStats stats() const;
   std::uint64_t instret() const;
@@ -204,6 +219,11 @@ class Hart {
   HartExit runLoop();
   bool takePendingInterrupt();
   void enterTrap(std::uint32_t cause_value, std::uint32_t tval, std::uint32_t epc);
+  // The runaway detector's view of trap entry (before the trap state is written) and of mret.
+  void checkRunaway(std::uint32_t cause_value, std::uint32_t tval, std::uint32_t epc,
+                    std::uint32_t target);
+  void noteTrapReturn();
+  void stopRunaway(std::string message);
   void requestInterruptCheck() {
     irq_check_ = true;
     limit_ = 0;
@@ -315,6 +335,17 @@ class Hart {
   std::uint64_t traps_ = 0;
   std::uint64_t interrupts_ = 0;
   std::string fatal_;
+  // Runaway detector: the traps being handled (innermost last), the instret just after the last
+  // mret and how many traps in a row came before the code returned to retired anything.
+  struct ActiveTrap {
+    std::uint32_t cause;
+    std::uint32_t epc;
+  };
+  std::array<ActiveTrap, kMaxTrapNesting> active_traps_{};
+  unsigned trap_depth_ = 0;
+  std::uint64_t instret_after_mret_ = ~std::uint64_t{0};
+  std::uint32_t storm_traps_ = 0;
+  bool runaway_ = false;
 };
 
 }  // namespace gleanmer::cpu

@@ -63,8 +63,12 @@ inline constexpr std::uint32_t kAnyWaypoint = 0xFFFFFFFFu;
 // k >= e (1 + 1/d) ln n, d = 3; at least 1.
 std::uint32_t prmStarNeighbours(std::size_t n);
 
+// The most coordinates one workload may have (120 MB of Vec3): both overloads refuse a larger
+// count with InputError before allocating.
+inline constexpr std::size_t kMaxQueryCoordinates = 10'000'000;
+
 // `count` coordinates inside `region` (a non-empty box). Throws InputError for an empty or
-// non-finite region or a step <= 0.
+// non-finite region, a step <= 0 or a count above kMaxQueryCoordinates.
 std::vector<Vec3> trajectoryQueries(const Box3& region, std::size_t count,
                                     const TrajectoryQueryParams& params = {});
 
