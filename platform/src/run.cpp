@@ -559,12 +559,16 @@ class PlatformRun {
     // between waypoints on rays the source observed, i.e. through explored free space near
     // the surfaces; box mode: uniform waypoints in the map's bounding box.
     const QueryStream& q = queries_;
+    // The simulation waits for this host work: it honours --max-seconds itself (the CPU's
+    // wall-clock checks cannot run meanwhile).
+    const gmmap::KeepGoing keep_going = [this] { return withinHostTime(); };
     const std::vector<gmmap::Vec3> xs =
         q.explored
             ? gmmap::trajectoryQueries(scenarios::sampleExploredWaypoints(
                                            *source_, q.waypoints, q.trajectory.seed, q.sampling),
-                                       q.coordinates, q.trajectory)
-            : gmmap::trajectoryQueries(region, q.coordinates, q.trajectory);
+                                       q.coordinates, q.trajectory, keep_going)
+            : gmmap::trajectoryQueries(region, q.coordinates, q.trajectory, keep_going);
+    if (!withinHostTime()) return batches;  // the CPU stops the run (max-seconds)
     for (std::size_t i = 0; i < xs.size(); i += q.host_batch) {
       io::QueryBatch b;
       b.index = static_cast<std::uint32_t>(batches.size());
@@ -574,6 +578,15 @@ class PlatformRun {
     }
     query_host_ready_ = SteadyClock::now();
     return batches;
+  }
+
+  // False once --max-seconds (sim.max_seconds) of host time have passed since the start of the
+  // simulation; then the CPU is asked to stop.
+  bool withinHostTime() {
+    const double limit = soc_config_.cpu.max_seconds;
+    if (limit <= 0.0 || secondsBetween(start_, SteadyClock::now()) < limit) return true;
+    soc_->cpu().requestStop(cpu::StopReason::kMaxSeconds, 0);
+    return false;
   }
 
   void observe() {

@@ -179,3 +179,32 @@ TEST(QueryWorkload, NearestNeighbourLegsGoToOneOfTheKNearest) {
   EXPECT_EQ(prmStarNeighbours(40), 14u);
   EXPECT_FALSE(prm == q);
 }
+
+TEST(QueryWorkload, CountsAboveTheLimitAreRefusedBeforeAllocating) {
+  const Box3 box{{0, 0, 0}, {1, 1, 1}};
+  const std::vector<Vec3> w = {{0, 0, 0}, {1, 1, 1}};
+  // 4e9 coordinates would be 48 GB: refused at once, whatever the mode.
+  EXPECT_THROW(trajectoryQueries(box, 4'000'000'000ull), InputError);
+  EXPECT_THROW(trajectoryQueries(std::span<const Vec3>(w), kMaxQueryCoordinates + 1), InputError);
+  EXPECT_EQ(trajectoryQueries(box, 1000).size(), 1000u);
+}
+
+TEST(QueryWorkload, KeepGoingStopsALongGenerationEarly) {
+  const Box3 box{{0, 0, 0}, {10, 10, 10}};
+  const std::vector<Vec3> w = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10}};
+  int calls = 0;
+  const KeepGoing stop_at_second_call = [&calls] { return ++calls < 2; };
+  const std::vector<Vec3> b = trajectoryQueries(box, kMaxQueryCoordinates, {}, stop_at_second_call);
+  EXPECT_EQ(calls, 2);
+  EXPECT_GT(b.size(), 0u);
+  EXPECT_LT(b.size(), kMaxQueryCoordinates);
+  // The prefix is the same workload as without the callback.
+  const std::vector<Vec3> full = trajectoryQueries(box, b.size());
+  ASSERT_EQ(full.size(), b.size());
+  EXPECT_EQ(full.back().x, b.back().x);
+  calls = 0;
+  const std::vector<Vec3> p =
+      trajectoryQueries(std::span<const Vec3>(w), kMaxQueryCoordinates, {}, stop_at_second_call);
+  EXPECT_EQ(calls, 2);
+  EXPECT_LT(p.size(), kMaxQueryCoordinates);
+}

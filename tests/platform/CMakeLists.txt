@@ -29,6 +29,29 @@ gleanmer_cli_test(PrintConfigJson 0 "\"bus\": {.*\"width_bytes\": 16"
 gleanmer_cli_test(UnknownKey 120 "unknown key 'cache.size_kb'" --set cache.size_kb=0 --print-config)
 gleanmer_cli_test(OutOfRange 120 "key 'memories.sram.read_latency_cycles' = 5000: out of range"
   --set memories.sram.read_latency_cycles=5000 --print-config)
+gleanmer_cli_test(QueryCoordinatesAboveTheLimitAreBadInput 120
+  "key 'query.coordinates' = 1000000000: out of range \\[0, 10000000\\]"
+  --set query.coordinates=1000000000 --print-config)
+# One bad-input exit code (120) for every tool, CLI11 parse errors included.
+foreach(tool_args IN ITEMS "gleanmer-vp|run;--no-such-option" "gleanmer-ref|--no-such-option"
+                           "gleanmer-ref|--queries;4000000000"
+                           "gleanmer-scene|info;--no-such-option"
+                           "gleanmer-power-table|--no-such-option"
+                           "gleanmer-power-estimate|--no-such-option"
+                           "gleanmer-power-estimate|--queries;4000000000"
+                           "gleanmer-cpu-tb|--no-such-option")
+  string(REPLACE "|" ";" tool_args "${tool_args}")
+  list(POP_FRONT tool_args tool)
+  if(TARGET ${tool})
+    string(REPLACE ";" "_" tag "${tool_args}")
+    string(REGEX REPLACE "[^A-Za-z0-9_]" "" tag "${tag}")
+    add_test(NAME platform.cli.BadInputExitCode.${tool}.${tag}
+      COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:${tool}>;${tool_args}" -DEXPECT_CODE=120
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+    set_tests_properties(platform.cli.BadInputExitCode.${tool}.${tag} PROPERTIES TIMEOUT 60
+      ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+  endif()
+endforeach()
 gleanmer_cli_test(BadConfigFile 120 "bad_config.json: unknown key 'bus.speed'"
   --config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_config.json --print-config)
 # Bad JSON in a --config file: one line naming the file, the configuration error exit code (the
@@ -204,6 +227,11 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
       gleanmer_cli_test(FaultFirmwareNeverAnswersWatchdog 125
         "host link: frame 0 row 4: the depth FIFO stayed full for 10000000 cycles"
         run --scenario room --frames 2 --elf ${CMAKE_CURRENT_BINARY_DIR}/spin.elf)
+      # The host's query workload generation honours --max-seconds (10 million coordinates
+      # take far longer than the limit to generate; the timeout catches a run that ignores it).
+      gleanmer_cli_test(QueryWorkloadHonoursMaxSeconds 122 "max-seconds: 1 s of host time"
+        run --scenario room --frames 2 --set query.coordinates=10000000 --max-seconds 1)
+      set_tests_properties(platform.cli.QueryWorkloadHonoursMaxSeconds PROPERTIES TIMEOUT 20)
       gleanmer_cli_test(FaultFirmwareNeverAnswersMaxCycles 121 "max-cycles"
         run --scenario room --frames 2 --max-cycles 2000000 --elf ${CMAKE_CURRENT_BINARY_DIR}/spin.elf)
       gleanmer_cli_test(FaultBusErrorTrapReported 4

@@ -19,6 +19,10 @@ Vec3 uniformPoint(SplitMix64& rng, const Box3& r) {
           r.lo.z + uz * (r.hi.z - r.lo.z)};
 }
 
+bool stillGoing(const KeepGoing& keep_going, std::uint32_t& legs) {
+  return !keep_going || (++legs & 1023u) != 0 || keep_going();
+}
+
 // Before anything is allocated: the count sizes the output.
 void checkCount(std::size_t count) {
   if (count > kMaxQueryCoordinates) {
@@ -30,7 +34,8 @@ void checkCount(std::size_t count) {
 }  // namespace
 
 std::vector<Vec3> trajectoryQueries(const Box3& region, std::size_t count,
-                                    const TrajectoryQueryParams& params) {
+                                    const TrajectoryQueryParams& params,
+                                    const KeepGoing& keep_going) {
   checkCount(count);
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(region.lo[a]) || !std::isfinite(region.hi[a]) ||
@@ -46,7 +51,9 @@ std::vector<Vec3> trajectoryQueries(const Box3& region, std::size_t count,
   SplitMix64 rng(params.seed);
   Vec3 cur = uniformPoint(rng, region);
   int degenerate = 0;
+  std::uint32_t legs = 0;
   while (out.size() < count) {
+    if (!stillGoing(keep_going, legs)) break;
     const Vec3 target = uniformPoint(rng, region);
     const Vec3 d = target - cur;
     const float len = norm(d);
@@ -91,7 +98,8 @@ std::uint32_t prmStarNeighbours(std::size_t n) {
 }
 
 std::vector<Vec3> trajectoryQueries(std::span<const Vec3> waypoints, std::size_t count,
-                                    const TrajectoryQueryParams& params) {
+                                    const TrajectoryQueryParams& params,
+                                    const KeepGoing& keep_going) {
   checkCount(count);
   if (waypoints.empty()) throw InputError("query waypoints: the list is empty");
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
@@ -117,7 +125,9 @@ std::vector<Vec3> trajectoryQueries(std::span<const Vec3> waypoints, std::size_t
   const std::size_t k_nearest = params.nearest == 0 ? prmStarNeighbours(n) : params.nearest;
   const float max_leg2 = params.max_leg_m * params.max_leg_m;
   int degenerate = 0;
+  std::uint32_t legs = 0;
   while (out.size() < count) {
+    if (!stillGoing(keep_going, legs)) break;
     // The next waypoint: another candidate (the same one only if there is no other).
     std::size_t next_i = cur_i;
     if (n > 1) {

@@ -25,6 +25,7 @@
 // between two candidates.
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -67,15 +68,21 @@ std::uint32_t prmStarNeighbours(std::size_t n);
 // count with InputError before allocating.
 inline constexpr std::size_t kMaxQueryCoordinates = 10'000'000;
 
+// Called now and then (every 1024 legs) during a long generation; returning false stops it
+// early with the coordinates made so far (a caller's host-time limit).
+using KeepGoing = std::function<bool()>;
+
 // `count` coordinates inside `region` (a non-empty box). Throws InputError for an empty or
 // non-finite region, a step <= 0 or a count above kMaxQueryCoordinates.
 std::vector<Vec3> trajectoryQueries(const Box3& region, std::size_t count,
-                                    const TrajectoryQueryParams& params = {});
+                                    const TrajectoryQueryParams& params = {},
+                                    const KeepGoing& keep_going = {});
 
 // `count` coordinates along paths between `waypoints` (at least one, all finite; a span, so a
 // braced box literal still selects the box overload). Throws
 // InputError for an empty list, a non-finite waypoint, a step <= 0 or a negative max_leg_m.
 std::vector<Vec3> trajectoryQueries(std::span<const Vec3> waypoints, std::size_t count,
-                                    const TrajectoryQueryParams& params = {});
+                                    const TrajectoryQueryParams& params = {},
+                                    const KeepGoing& keep_going = {});
 
 }  // namespace gleanmer::gmmap
