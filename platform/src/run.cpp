@@ -746,7 +746,7 @@ class PlatformRun {
         line = "gdb-detach";
         break;
       default:
-        line = "fatal: " + summary_.message;
+        line = summary_.message.empty() ? "fatal" : "fatal: " + summary_.message;
         break;
     }
     line += "; pc " + hex32(pc) + " in " + functionAt(image_, pc);
