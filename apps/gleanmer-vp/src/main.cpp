@@ -17,6 +17,7 @@
 #include <iostream>
 #include <systemc>
 
+#include "gleanmer/apps/bad_input.h"
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/apps/sweep_commands.h"
 #include "gleanmer/output_file/output_file.h"
@@ -28,6 +29,7 @@
 namespace {
 
 using namespace gleanmer::platform;
+static_assert(kExitBadInput == gleanmer::apps::kExitBadInput, "one bad-input exit code");
 
 void applyConfig(Config& config, const std::vector<std::string>& files,
                  const std::vector<std::string>& sets) {
@@ -91,7 +93,12 @@ int sc_main(int argc, char* argv[]) {
   run->add_option("--memory", memories,
                   "add a plain memory region BASE:SIZE (e.g. 0x80000000:64K for riscv-tests)");
   auto* max_cycles_opt =
-      run->add_option("--max-cycles", max_cycles, "end the run after N SoC cycles (exit 121)");
+      run->add_option("--max-cycles", max_cycles,
+                      "end the run after N SoC cycles (exit 121); without it runaway firmware "
+                      "stops at the default budget of 100 million cycles per frame plus one "
+                      "and 10000 per query coordinate (sim.budget_cycles_per_frame, "
+                      "sim.budget_cycles_per_coordinate; 0 turns it off), and the CPU stops a "
+                      "trap loop or trap storm at once (exit 126)");
   auto* max_seconds_opt =
       run->add_option("--max-seconds", max_seconds, "end the run after S host seconds (exit 122)");
   auto* gdb_opt = run->add_option("--gdb", gdb_port, "wait for gdb on this TCP port")
