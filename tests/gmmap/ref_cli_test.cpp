@@ -178,7 +178,7 @@ TEST(GleanmerRef, BadOutputPathsAreRefusedBeforeTheMapIsBuilt) {
   const fs::path d = tempDir("out_paths");
   const std::string missing = (d / "missing" / "m.glmap").string();
   CliRun r = runTool(kSmall + " --out " + (d / "out").string() + " --save-map " + missing);
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find("--save-map " + missing + ": the folder " + (d / "missing").string() +
                        " does not exist"),
             std::string::npos)
@@ -186,10 +186,10 @@ TEST(GleanmerRef, BadOutputPathsAreRefusedBeforeTheMapIsBuilt) {
   EXPECT_EQ(r.out.find("frames"), std::string::npos) << "the map was built first:\n" << r.out;
   EXPECT_FALSE(fs::exists(d / "out"));
   r = runTool(kSmall + " --out ''");
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find("--out: the path is empty"), std::string::npos) << r.out;
   r = runTool("--scenario room --frames 2 --no-accuracy --queries 0 --save-map /dev/full");
-  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
   EXPECT_NE(r.out.find("/dev/full: cannot write: No space left on device"), std::string::npos)
       << r.out;
   EXPECT_TRUE(fs::is_empty(d));
