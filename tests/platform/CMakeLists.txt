@@ -161,7 +161,7 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
     gleanmer_cli_test(MisalignedTrapsByDefault 14 "firmware exit code 14" run --elf ${misaligned})
     gleanmer_cli_test(SleepingForeverIsFatal 123 "nothing can wake it"
       run --elf ${CMAKE_CURRENT_BINARY_DIR}/sleep_forever.elf)
-    # Runaway firmware stops by default (docs/decisions/NEW-runaway-firmware.md): the
+    # Runaway firmware stops by default (docs/decisions/0064-runaway-firmware.md): the
     # detector's one stop line names the rule, the PC and its function, mcause and mtval.
     set(b ${CMAKE_CURRENT_BINARY_DIR})
     gleanmer_cli_test(RunawayIllegalInstructionWithoutHandler 126

@@ -1,6 +1,6 @@
 #pragma once
 // Process exit codes of gleanmer-vp (docs/architecture.md, "Running firmware"; the map is
-// docs/decisions/NEW-runaway-firmware.md). Failure and success never share a code, and no code
+// docs/decisions/0064-runaway-firmware.md). Failure and success never share a code, and no code
 // is 128 or above (what a shell reports for a signal).
 //   0..119  the firmware's exit code (sim-control EXIT or tohost), passed through unchanged
 //   120     bad input: command line (CLI11 errors too), configuration, ELF file (one-line

@@ -172,7 +172,7 @@ class Hart {
   // hardware impossibility; fatalMessage() says which rule fired.
   bool runaway() const { return runaway_; }
 
-  // Runaway detector (docs/decisions/NEW-runaway-firmware.md): the hart stops with kFatal and
+  // Runaway detector (docs/decisions/0064-runaway-firmware.md): the hart stops with kFatal and
   // runaway() when the firmware can no longer make progress through its trap handler:
   //   - an exception at the trap vector itself (mtvec points at nothing executable);
   //   - an exception with the same mcause and mepc as one still being handled (no mret since):
