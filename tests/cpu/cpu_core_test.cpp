@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <systemc>
 
@@ -121,18 +123,25 @@ TEST_P(CpuCoreInvariance, CyclesEqualTheKernelFreeReference) {
   cfg.cpu.quantum_cycles = quantum;
   Testbench tb("tb", cfg);
   loadProgram(tb, p);
+  std::ostringstream trace;  // the transactions that passed the router
+  tb.router().setTrace(&trace);
   sc_core::sc_start();
   ASSERT_EQ(tb.cpu().stopReason(), StopReason::kExitRegister);
   EXPECT_EQ(static_cast<std::uint32_t>(tb.cpu().exitCode()), ref.code);
   EXPECT_EQ(tb.cpu().stats().cycles, ref.cycles);
   EXPECT_EQ(tb.cpu().stats().instructions, ref.instructions);
   EXPECT_EQ(sc_core::sc_time_stamp(), tb.clock().cycles(ref.cycles));
+  const std::string lines = trace.str();
+  const auto passed = static_cast<std::uint64_t>(std::count(lines.begin(), lines.end(), '\n'));
   const auto& bus = tb.router().masterStats(0);
+  // The statistics count every SRAM and GLB data access, DMI or not: the figures do not
+  // depend on DMI.
+  EXPECT_GE(bus.transactions, 150u * 6u);
   if (dmi) {
-    // Only the first SRAM fetch/load/store and the GLB (no DMI) accesses use the bus.
-    EXPECT_LT(bus.transactions, 150u * 5u);
+    // Only the first SRAM fetch/load/store and the GLB (no DMI) accesses used the router.
+    EXPECT_LT(passed, 150u * 5u);
   } else {
-    EXPECT_GE(bus.transactions, 150u * 6u);  // every SRAM and GLB data access
+    EXPECT_EQ(passed, bus.transactions);
   }
 }
 

@@ -174,6 +174,16 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
                   -P ${CMAKE_CURRENT_SOURCE_DIR}/dataset_run.cmake)
         set_tests_properties(platform.cli.RecordedSequencesTumAndTartanAir PROPERTIES TIMEOUT 120)
       endif()
+      # The bus figures (and everything else simulated in the reports) with DMI on and off.
+      foreach(topology shared crossbar)
+        add_test(NAME platform.cli.SameBusFiguresWithAndWithoutDmi.${topology}
+          COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp>
+                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/same_bus_figures_${topology}
+                  "-DARGS=--scenario;room;--frames;3;--set;bus.topology=${topology}"
+                  -P ${CMAKE_CURRENT_SOURCE_DIR}/same_bus_figures.cmake)
+        set_tests_properties(platform.cli.SameBusFiguresWithAndWithoutDmi.${topology}
+                             PROPERTIES TIMEOUT 120)
+      endforeach()
       # DMI on/off and the quantum on the default shared bus, where the CPU's SRAM traffic and
       # the Gaussian management engine's write-back bursts share the channels (the router
       # revokes DMI while the engine uses them, decision 0049); and with one channel pair per

@@ -95,7 +95,8 @@ int sc_main(int argc, char* argv[]) {
   auto* quantum_opt = run->add_option("--quantum-cycles", quantum,
                                       "temporal decoupling quantum (cpu.quantum_cycles)")
                           ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
-  run->add_flag("--no-dmi", no_dmi, "do not use DMI (cpu.dmi=false); same simulated cycles");
+  run->add_flag("--no-dmi", no_dmi,
+                "do not use DMI (cpu.dmi=false); same simulated cycles and bus figures");
   run->add_option("--trace-bus", options.trace_bus, "write one line per bus transaction to FILE");
   run->add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));

@@ -373,11 +373,14 @@ bool AxiRouter::get_direct_mem_ptr(int port, tlm::tlm_generic_payload& gp, tlm::
     dmi.set_dmi_ptr(ptr);
     dmi.set_start_address(lo - local_lo + region->base);
     dmi.set_end_address(hi - local_lo + region->base);
+    const std::uint64_t period = clock_.period().value();
+    Target& target = targets_[region->target];
+    target.dmi_read_cycles = (dmi.get_read_latency().value() + period - 1) / period;
+    target.dmi_write_cycles = (dmi.get_write_latency().value() + period - 1) / period;
     const sc_time bus = clock_.cycles(singleBeatCycles());
     dmi.set_read_latency(dmi.get_read_latency() + bus);
     dmi.set_write_latency(dmi.get_write_latency() + bus);
     if (master_id < masters_.size()) {
-      const std::uint64_t period = clock_.period().value();
       dmi_ledger_.recordGrant(DmiGrant{master_id, region->target, channelIndex(region->target),
                                        dmi.get_start_address(), dmi.get_end_address(),
                                        (dmi.get_read_latency().value() + period - 1) / period,
@@ -404,6 +407,26 @@ void AxiRouter::bookDmiAccess(std::uint32_t master, bool write, std::uint64_t ad
   ChannelState& ch = channelFor(write, region->target);
   dmi_ledger_.book(ch.channel, *ch.arbiter, master, write, region->target, address,
                    readyCycle(issue));
+}
+
+void AxiRouter::countDmiAccesses(std::uint32_t master, bool write, std::uint64_t address,
+                                 std::uint64_t length, std::uint64_t count) {
+  const Region* region = map_.decode(address, std::max<std::uint64_t>(length, 1));
+  if (region == nullptr || count == 0 || master >= masters_.size()) return;
+  Target& target = targets_[region->target];
+  // As a plain payload through b_transport: one transfer of ceil(length / width) beats (decode).
+  const std::uint64_t beats =
+      (std::max<std::uint64_t>(length, 1) + config_.width_bytes - 1) / config_.width_bytes;
+  const std::uint64_t cost = config_.address_phase_cycles + beats +
+                             (write ? target.dmi_write_cycles : target.dmi_read_cycles);
+  for (BusStats* s : {&masters_[master].stats, &target.stats}) {
+    s->transactions += count;
+    s->bursts += count;
+    s->beats += count * beats;
+    s->bytes += count * length;
+    s->busy_cycles += count * cost;
+  }
+  channelFor(write, region->target).channel.countBusyCycles(count * cost);
 }
 
 void AxiRouter::invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::uint64 end) {

@@ -189,6 +189,14 @@ void CpuCore::bookDmiAccesses() {
       dmi_booking_->bookDmiAccess(dmi_master_, write, a, timeOf(c));
     }
   }
+  // And how many there were, so that the bus statistics do not depend on DMI.
+  hart_->takeDmiTraffic([this](const DmiTraffic& t) {
+    for (std::uint64_t length = 1; length < t.accesses.size(); ++length) {
+      if (t.accesses[length] != 0) {
+        dmi_booking_->countDmiAccesses(dmi_master_, t.write, t.base, length, t.accesses[length]);
+      }
+    }
+  });
 }
 
 void CpuCore::syncTo(std::uint64_t cycle) {

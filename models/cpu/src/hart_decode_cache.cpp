@@ -44,6 +44,7 @@ bool Hart::fetchWord(std::uint32_t addr, std::uint64_t issue, std::uint32_t& wor
     std::memcpy(&word, r->host + (addr - r->base), 4);
     latency = r->read_latency_cycles;
     last_dmi_read_.note(issue, addr);
+    ++dmiAccessCounts(*r, false)[4];
   } else {
     word = 0;
     const BusResult b = bus_.read(addr, 4, word, AccessType::kFetch, issue);

@@ -56,6 +56,7 @@ namespace gleanmer::cpu {
       std::memcpy(&t, rd_.host + off, (kBytes));                                                   \
       v = static_cast<std::uint32_t>(t);                                                           \
       last_dmi_read_.note(cycles, addr);                                                           \
+      ++rd_.accesses[(kBytes)];                                                                    \
       cycles += rd_.stall;                                                                         \
       stall_cycles_ += rd_.stall;                                                                  \
     } else {                                                                                       \
@@ -81,6 +82,7 @@ namespace gleanmer::cpu {
       const type t = static_cast<type>(v);                                                       \
       std::memcpy(wr_.host + off, &t, (kBytes));                                                 \
       last_dmi_write_.note(cycles, addr);                                                        \
+      ++wr_.accesses[(kBytes)];                                                                  \
       cycles += wr_.stall;                                                                       \
       stall_cycles_ += wr_.stall;                                                                \
       if (page_table_[addr >> kPageShift] != nullptr) [[unlikely]]                               \

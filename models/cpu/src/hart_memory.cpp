@@ -36,6 +36,23 @@ void Hart::refreshFastWindow(FastWindow& w, const DmiRegion& r, bool write) {
   w.size = static_cast<std::uint32_t>(size);
   w.host = r.host + (base - r.base);
   w.stall = write ? r.write_latency_cycles : r.read_latency_cycles;
+  w.accesses = dmiAccessCounts(r, write);
+}
+
+std::uint64_t* Hart::dmiAccessCounts(const DmiRegion& r, bool write) {
+  for (DmiTraffic& t : dmi_traffic_) {
+    if (t.base == r.base && t.write == write) return t.accesses.data();
+  }
+  DmiTraffic& t = dmi_traffic_.emplace_back();
+  t.base = r.base;
+  t.write = write;
+  return t.accesses.data();
+}
+
+// The length of the bus transaction a split piece of `n` bytes at `addr` is (loadPiece and
+// storePiece): its size if naturally aligned, else a word with byte lanes.
+static unsigned pieceTransactionBytes(std::uint32_t addr, unsigned n) {
+  return (n != 3 && (addr & (n - 1u)) == 0) ? n : 4u;
 }
 
 Hart::MemStatus Hart::loadSlow(std::uint32_t addr, unsigned size, std::uint32_t& value,
@@ -56,6 +73,7 @@ Hart::MemStatus Hart::loadSlow(std::uint32_t addr, unsigned size, std::uint32_t&
     std::memcpy(&value, r->host + (addr - r->base), size);
     stall = r->read_latency_cycles;
     last_dmi_read_.note(issue, addr);
+    ++dmiAccessCounts(*r, false)[size];
   } else {
     value = 0;
     const BusResult b = bus_.read(addr, size, value, AccessType::kLoad, issue);
@@ -85,6 +103,7 @@ Hart::MemStatus Hart::storeSlow(std::uint32_t addr, unsigned size, std::uint32_t
     std::memcpy(r->host + (addr - r->base), &value, size);
     stall = r->write_latency_cycles;
     last_dmi_write_.note(issue, addr);
+    ++dmiAccessCounts(*r, true)[size];
   } else {
     const BusResult b = bus_.write(addr, size, value, issue);
     stall = b.latency_cycles;
@@ -167,6 +186,7 @@ bool Hart::loadPiece(std::uint32_t addr, unsigned n, std::uint32_t& value, std::
     std::memcpy(&value, r->host + (addr - r->base), n);
     latency = r->read_latency_cycles;
     last_dmi_read_.note(issue, addr);
+    ++dmiAccessCounts(*r, false)[pieceTransactionBytes(addr, n)];
     return true;
   }
   const unsigned lane = addr & 3u;
@@ -191,6 +211,7 @@ bool Hart::storePiece(std::uint32_t addr, unsigned n, std::uint32_t value, std::
     std::memcpy(r->host + (addr - r->base), &value, n);
     latency = r->write_latency_cycles;
     last_dmi_write_.note(issue, addr);
+    ++dmiAccessCounts(*r, true)[pieceTransactionBytes(addr, n)];
   } else {
     const unsigned lane = addr & 3u;
     const std::uint32_t bytes = value & ((1u << (8u * n)) - 1u);

@@ -24,13 +24,15 @@
 // - transport_dbg and DMI are forwarded with address translation. DMI latencies granted by a
 //   target get the router's uncontended single-beat cost (address phase + 1 beat) added, so an
 //   initiator charging the DMI latencies charges exactly what a one-beat b_transport would.
-//   DMI accesses bypass the router (not counted in its statistics), so DMI is only handed out
-//   while it is exact: a master holds DMI to a target only while no *other* master occupies or
-//   waits for that target's channels. The DmiBookingLedger records the grants, revokes them when
-//   another master requests their channel and books the DMI user's accesses (DmiBooking, handed
-//   out with the grant in a DmiBookingExtension); a b_transport response carries the target's
-//   DMI hint, and get_direct_mem_ptr grants, only while the channels are free of other masters.
-//   The protocol and its invariant: docs/dmi-booking.md.
+//   DMI accesses bypass the router, so DMI is only handed out while it is exact: a master holds DMI
+//   to a target only while no *other* master occupies or waits for that target's channels. The
+//   DmiBookingLedger records the grants, revokes them when another master requests their channel
+//   and books the DMI user's accesses (DmiBooking, handed out with the grant in a
+//   DmiBookingExtension); a b_transport response carries the target's DMI hint, and
+//   get_direct_mem_ptr grants, only while the channels are free of other masters. The DMI user also
+//   reports how many accesses it made (countDmiAccesses), and the statistics count each as the
+//   transaction it would have been, so every bus figure is the same with DMI on and off. The
+//   protocol and its invariant: docs/dmi-booking.md.
 
 #include <tlm_utils/multi_passthrough_initiator_socket.h>
 #include <tlm_utils/multi_passthrough_target_socket.h>
@@ -132,9 +134,14 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
 
   // DmiBooking: a master's DMI access at `address` issued at `issue` occupies its channel until
   // ready + the granted DMI latency, as the same access through b_transport would (uncontended,
-  // which it is while the master holds DMI). Not counted in the statistics.
+  // which it is while the master holds DMI). The statistics count it through countDmiAccesses.
   void bookDmiAccess(std::uint32_t master, bool write, std::uint64_t address,
                      const sc_core::sc_time& issue) override;
+  // DmiBooking: counts the accesses in the master's, the target's and the channel's statistics
+  // as uncontended single transactions (one burst, ceil(length / width) beats, cost = address
+  // phase + beats + the target's DMI latency); they are not traced.
+  void countDmiAccesses(std::uint32_t master, bool write, std::uint64_t address,
+                        std::uint64_t length, std::uint64_t count) override;
 
  private:
   struct Master {
@@ -147,6 +154,9 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   struct Target {
     std::string name;
     BusStats stats;
+    // The target's own DMI latencies (router cost not included), from its last DMI grant.
+    std::uint64_t dmi_read_cycles = 0;
+    std::uint64_t dmi_write_cycles = 0;
   };
   struct Waiter {
     std::uint32_t master = 0;

@@ -76,6 +76,9 @@ class Channel {
   // (DMI accesses booked afterwards, decision 0049): other masters wait for it, the channel's
   // busy cycles do not count it.
   void occupyUntil(std::uint32_t master, std::uint64_t until);
+  // Busy cycles of transactions the channel carried without seeing them (DMI accesses counted
+  // afterwards); their occupancy is booked with occupyUntil.
+  void countBusyCycles(std::uint64_t cycles) { busy_cycles_ += cycles; }
   std::uint64_t busyCycles() const { return busy_cycles_; }
 
  private:

@@ -4,7 +4,8 @@
 // for the same accesses through b_transport. The last access of each direction before the
 // initiator yields is enough: a channel remembers until when each master occupies it, and the
 // initiator's accesses are in time order. The router implements the interface with its
-// DmiBookingLedger.
+// DmiBookingLedger. The user also hands over how many DMI accesses it made, so that the bus
+// statistics count what the bus would have carried, whether DMI is on or off.
 
 #include <cstdint>
 #include <systemc>
@@ -19,6 +20,11 @@ class DmiBooking {
   // `master`'s DMI access (a read or a write at global `address`) issued at `issue`.
   virtual void bookDmiAccess(std::uint32_t master, bool write, std::uint64_t address,
                              const sc_core::sc_time& issue) = 0;
+  // `master` made `count` DMI accesses (reads or writes) of `length` bytes each, inside the DMI
+  // window that holds global `address`, since it last reported. Each counts in the statistics as
+  // the uncontended single transaction it would have been through b_transport.
+  virtual void countDmiAccesses(std::uint32_t master, bool write, std::uint64_t address,
+                                std::uint64_t length, std::uint64_t count) = 0;
 
  protected:
   ~DmiBooking() = default;

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <set>
@@ -77,6 +78,16 @@ inline constexpr unsigned kMaxEntries = 16;
 }  // namespace pmp
 
 inline constexpr std::uint32_t kMisaValue = 0x40001104u;  // RV32 (MXL=1), I, M, C
+
+// The DMI accesses of one direction through the DMI window at `base`, by the length in bytes of
+// the bus transaction each would have been (index 1..4: a fetch or aligned load/store is its
+// size, a split piece that needs byte lanes is a 4-byte word with byte enables). The SystemC
+// shell hands them to the bus, so that its statistics count what it would have carried.
+struct DmiTraffic {
+  std::uint32_t base = 0;
+  bool write = false;
+  std::array<std::uint64_t, 5> accesses{};
+};
 
 class Hart {
  public:
@@ -142,6 +153,19 @@ class Hart {
   // The issue cycle and address of the last DMI read (write) since the previous call; false if
   // there was none. The SystemC shell books it on the bus before it yields (decision 0049).
   bool takeLastDmiAccess(bool write, std::uint64_t& cycle, std::uint32_t& addr);
+  // Calls visit(const DmiTraffic&) for every window and direction with DMI accesses since the
+  // previous call, then zeroes the counts.
+  template <typename Visit>
+  void takeDmiTraffic(Visit&& visit) {
+    for (DmiTraffic& t : dmi_traffic_) {
+      bool any = false;
+      for (const std::uint64_t n : t.accesses)
+        any = any || n != 0;
+      if (!any) continue;
+      visit(static_cast<const DmiTraffic&>(t));
+      t.accesses = {};
+    }
+  }
   // Forgets decoded instructions overlapping [addr, addr + len) (external writes into code).
   void invalidateCode(std::uint32_t addr, std::uint64_t len);
   // Inline: the interpreter's fence.i calls it, and the interpreter's code layout (and speed)
@@ -198,6 +222,7 @@ class Hart {
     std::uint32_t size = 0;  // multiple of 4, base aligned to 4
     std::uint8_t* host = nullptr;
     std::uint32_t stall = 0;
+    std::uint64_t* accesses = nullptr;  // DmiTraffic::accesses of the window's direction
   };
   enum class MemStatus : std::uint8_t { kOk, kMisaligned, kFault };
 
@@ -236,6 +261,8 @@ class Hart {
   MemStatus storeSlow(std::uint32_t addr, unsigned size, std::uint32_t value, std::uint32_t& stall);
   const DmiRegion* findDmi(std::uint32_t addr, unsigned size, bool write) const;
   void refreshFastWindow(FastWindow& w, const DmiRegion& r, bool write);
+  // The access counts of DMI window `r` in one direction (created on first use, never moved).
+  std::uint64_t* dmiAccessCounts(const DmiRegion& r, bool write);
 
   // CSR instruction; false if illegal. `next_cycle` is the cycle the next instruction starts.
   bool execCsr(const Slot& s, std::uint64_t next_cycle);
@@ -305,6 +332,7 @@ class Hart {
   std::array<std::uint32_t, pmp::kMaxEntries> pmpaddr_{};
   std::vector<std::pair<std::uint32_t, std::uint64_t>> memory_regions_;
   std::vector<DmiRegion> dmi_;
+  std::deque<DmiTraffic> dmi_traffic_;  // a deque: the fast windows point into it
   std::vector<std::unique_ptr<CodePage>> pages_;
   std::set<std::uint32_t> breakpoints_;
   std::optional<std::uint32_t> bp_skip_pc_;
