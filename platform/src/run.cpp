@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "gleanmer/cpu/elf_loader.h"
 #include "gleanmer/gmmap/map_file.h"
@@ -486,8 +487,8 @@ class PlatformRun {
   void connectSource() {
     const float scale = source_->frameCount() > 0 ? source_->frame(0).depth.scale : 1.0f;
     queries_ = QueryStream::fromConfig(config_);
-    gleanmer_config_block block = configBlockFor(
-        *source_, scale, queries_.report_every, queries_.coordinates);
+    gleanmer_config_block block =
+        configBlockFor(*source_, scale, queries_.report_every, queries_.coordinates);
     applyChipOptions(block, soc_config_.accel.options);
     fillConfigBlock(*soc_, image_, elf_, block);
     soc_->hostLink().setFrameSource(source_);
@@ -538,21 +539,48 @@ class PlatformRun {
       if (ec) throw ConfigError(options_.out_dir + ": cannot create the output folder");
     }
     run_start_ = SteadyClock::now();
-    if (source_ && report::ProgressBar::stderrIsTerminal()) showProgress();
+    if (source_ && (options_.stats_every > 0 || report::ProgressBar::stderrIsTerminal())) {
+      observeFrames();
+    }
   }
 
-  // Progress on a terminal: redrawn when the accelerator completes a frame (no polling process,
-  // so no extra events); silent when stderr is not a terminal.
-  void showProgress() {
-    progress_ = std::make_unique<report::ProgressBar>(
-        std::cerr, true, static_cast<std::uint64_t>(std::max(source_->frameCount(), 0)));
+  // Progress on a terminal and the --stats-every lines: when the accelerator completes a frame
+  // (no polling process, so no extra events). The progress bar is silent when stderr is not a
+  // terminal, and off with --stats-every (the lines would interleave).
+  void observeFrames() {
+    if (options_.stats_every == 0) {
+      progress_ = std::make_unique<report::ProgressBar>(
+          std::cerr, true, static_cast<std::uint64_t>(std::max(source_->frameCount(), 0)));
+    }
     soc_->accelerator().setRecordObserver([this](const accel::AccelFrameRecord& r) {
       if (r.kind != accel::AccelFrameRecord::Kind::kFrame || r.error != 0) return;
-      progress_->update(++progress_frames_, sc_core::sc_time_stamp().to_seconds(),
-                        secondsBetween(run_start_, SteadyClock::now()));
-      // The last frame: end the line before the firmware's final console lines.
-      if (static_cast<int>(progress_frames_) == source_->frameCount()) progress_->finish();
+      ++progress_frames_;
+      const SteadyClock::time_point now = SteadyClock::now();
+      if (progress_) {
+        progress_->update(progress_frames_, sc_core::sc_time_stamp().to_seconds(),
+                          secondsBetween(run_start_, now));
+        // The last frame: end the line before the firmware's final console lines.
+        if (static_cast<int>(progress_frames_) == source_->frameCount()) progress_->finish();
+      }
+      if (options_.stats_every > 0 && progress_frames_ % options_.stats_every == 0) {
+        const double block_s = secondsBetween(stats_block_start_.value_or(run_start_), now);
+        stats_block_start_ = now;
+        std::cerr << fmt::format(
+            "stats: {} frames, {:.3f} host ms/frame over the last {}, RSS {}\n", progress_frames_,
+            1e3 * block_s / static_cast<double>(options_.stats_every), options_.stats_every,
+            residentMemory());
+      }
     });
+  }
+
+  // The process's resident set from /proc/self/statm, "N.N MB"; "unknown" where there is none.
+  static std::string residentMemory() {
+    std::ifstream statm("/proc/self/statm");
+    std::uint64_t size_pages = 0;
+    std::uint64_t resident_pages = 0;
+    if (!(statm >> size_pages >> resident_pages)) return "unknown";
+    const auto page = static_cast<double>(::sysconf(_SC_PAGESIZE));
+    return fmt::format("{:.1f} MB", static_cast<double>(resident_pages) * page / 1e6);
   }
 
   void simulate() {
@@ -667,6 +695,7 @@ class PlatformRun {
   std::unique_ptr<VcdTracer> vcd_;
   std::unique_ptr<report::ProgressBar> progress_;
   std::uint64_t progress_frames_ = 0;
+  std::optional<SteadyClock::time_point> stats_block_start_;  // --stats-every: last line's time
   // Host time.
   SteadyClock::time_point run_start_{};
   SteadyClock::time_point start_{};

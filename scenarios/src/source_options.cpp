@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 
 #include "gleanmer/scenarios/builtin_scenarios.h"
@@ -38,7 +39,59 @@ class AdjustedSource : public FrameSource {
   gmmap::GmmapParams params_;
 };
 
+// `frames` frames walking `inner` back and forth (walkBackAndForth).
+class BackAndForthSource : public FrameSource {
+ public:
+  BackAndForthSource(std::unique_ptr<FrameSource> inner, int frames)
+      : inner_(std::move(inner)), frames_(frames) {}
+  std::string name() const override { return inner_->name(); }
+  const gmmap::CameraIntrinsics& intrinsics() const override { return inner_->intrinsics(); }
+  const gmmap::GmmapParams& params() const override { return inner_->params(); }
+  int frameCount() const override { return frames_; }
+  Frame frame(int index) const override {
+    if (index < 0 || index >= frames_) {
+      throw std::out_of_range("source '" + name() + "': frame " + std::to_string(index) +
+                              " out of range [0, " + std::to_string(frames_) + ")");
+    }
+    const int n = inner_->frameCount();
+    Frame f = inner_->frame(backAndForthIndex(index, n));
+    if (n > 1) {
+      // Leg `leg` of the walk starts at time first + leg * span; a backward leg runs the
+      // source's timestamps mirrored, so time keeps increasing.
+      std::call_once(span_once_, [this, n] {
+        first_s_ = inner_->frame(0).timestamp_s;
+        last_s_ = inner_->frame(n - 1).timestamp_s;
+      });
+      const int leg = index / (n - 1);
+      const double in_leg = leg % 2 == 0 ? f.timestamp_s - first_s_ : last_s_ - f.timestamp_s;
+      f.timestamp_s = first_s_ + leg * (last_s_ - first_s_) + in_leg;
+    }
+    f.index = index;
+    return f;
+  }
+  const Scene* scene() const override { return inner_->scene(); }
+  const FrameSource& innermost() const override { return inner_->innermost(); }
+
+ private:
+  std::unique_ptr<FrameSource> inner_;
+  int frames_;
+  mutable std::once_flag span_once_;
+  mutable double first_s_ = 0.0;
+  mutable double last_s_ = 0.0;
+};
+
 }  // namespace
+
+int backAndForthIndex(long long walked, int length) {
+  if (length <= 1 || walked < 0) return 0;
+  const long long period = 2LL * (length - 1);
+  const long long k = walked % period;
+  return static_cast<int>(k < length ? k : period - k);
+}
+
+std::unique_ptr<FrameSource> walkBackAndForth(std::unique_ptr<FrameSource> src, int frames) {
+  return std::make_unique<BackAndForthSource>(std::move(src), frames);
+}
 
 std::string describeSource(const SourceOptions& opts) {
   if (!opts.tum_dir.empty()) return "tum " + opts.tum_dir;
@@ -88,6 +141,9 @@ std::unique_ptr<FrameSource> openSource(const SourceOptions& opts) {
     }
     const int n = src->frameCount();
     src = std::make_unique<AdjustedSource>(std::move(src), n, p);
+  }
+  if (opts.back_and_forth && opts.frames > src->frameCount()) {
+    return walkBackAndForth(std::move(src), opts.frames);
   }
   if (opts.frames > src->frameCount()) {
     spdlog::warn("{} has {} frames; --frames {} uses all of them", describeSource(opts),

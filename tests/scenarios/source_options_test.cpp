@@ -62,6 +62,44 @@ TEST(SourceOptions, ScenarioAndFrameLimit) {
             gs::loadScenario("room")->frameCount());
 }
 
+TEST(SourceOptions, BackAndForthIndexWalksTheTrajectoryBothWays) {
+  // room: 1360 frames, period 2 * 1359 = 2718.
+  EXPECT_EQ(gs::backAndForthIndex(0, 1360), 0);
+  EXPECT_EQ(gs::backAndForthIndex(1359, 1360), 1359);
+  EXPECT_EQ(gs::backAndForthIndex(1360, 1360), 1358);
+  EXPECT_EQ(gs::backAndForthIndex(2717, 1360), 1);
+  EXPECT_EQ(gs::backAndForthIndex(2718, 1360), 0);
+  EXPECT_EQ(gs::backAndForthIndex(2721, 1360), 3);
+  EXPECT_EQ(gs::backAndForthIndex(9999, 1360), 873);  // 9999 = 3 * 2718 + 1845, 1845 back to 873
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(gs::backAndForthIndex(i, 2), i % 2);
+  EXPECT_EQ(gs::backAndForthIndex(5, 1), 0);
+}
+
+TEST(SourceOptions, BackAndForthYieldsTheWalkedFrames) {
+  const auto room = gs::loadScenario("room");
+  const int n = room->frameCount();
+  const auto src = gs::openSource(parse({"--frames", "2722", "--back-and-forth"}));
+  ASSERT_EQ(src->frameCount(), 2722);
+  EXPECT_NE(src->scene(), nullptr);
+  EXPECT_THROW(src->frame(2722), std::out_of_range);
+  double previous = -1.0;
+  for (const int i : {0, n - 2, n - 1, n, n + 1, 2 * n - 3, 2 * n - 2, 2721}) {
+    const gs::Frame f = src->frame(i);
+    const gs::Frame expected = room->frame(gs::backAndForthIndex(i, n));
+    EXPECT_EQ(f.index, i);
+    EXPECT_EQ(f.depth.units, expected.depth.units) << "frame " << i;
+    EXPECT_EQ(f.pose.translation, expected.pose.translation) << "frame " << i;
+    EXPECT_GT(f.timestamp_s, previous) << "frame " << i;
+    previous = f.timestamp_s;
+  }
+  // Frame n (back from the end) is frame n - 2 again; frame 2 * (n - 1) is frame 0 again.
+  EXPECT_EQ(src->frame(n).pose.translation, room->frame(n - 2).pose.translation);
+  EXPECT_EQ(src->frame(2 * n - 2).pose.translation, room->frame(0).pose.translation);
+  // Without the flag the walk stops at the end.
+  EXPECT_EQ(gs::openSource(parse({"--frames", "2722"}))->frameCount(), n);
+}
+
 TEST(SourceOptions, SourcesExcludeEachOther) {
   EXPECT_THROW(parse({"--scenario", "room", "--tum", "/tmp"}), CLI::ExcludesError);
   EXPECT_THROW(parse({"--tum", "/a", "--tartanair", "/b"}), CLI::ExcludesError);

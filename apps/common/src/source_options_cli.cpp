@@ -24,6 +24,9 @@ void addSourceOptions(CLI::App& app, scenarios::SourceOptions& opts) {
   ta->excludes(sc)->excludes(tum);
   app.add_option("--frames", opts.frames, "Use only the first N frames (default: all)")
       ->check(CLI::Range(1, 100000000));
+  app.add_flag("--back-and-forth", opts.back_and_forth,
+               "With --frames beyond the source's length: walk its frames back and forth "
+               "(0..N-1, N-2..0, 1..) up to --frames (e.g. a long soak on a short trajectory)");
   app.add_option("--depth-scale", opts.depth_scale,
                  "TartanAir: 16-bit depth units per metre (default: the sequence's gleanmer.json, "
                  "else 1000)")

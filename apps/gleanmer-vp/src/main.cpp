@@ -78,6 +78,10 @@ int sc_main(int argc, char* argv[]) {
                   "write summary.json, activity_construction.json and activity_query.json into DIR");
   run->add_option("--save-map", options.save_map,
                   "save the map the accelerator built in the golden model's map file format");
+  run->add_option("--stats-every", options.stats_every,
+                  "with a frame source: after every N completed frames, print the frame count, "
+                  "the host ms per frame of those N and the resident memory (MB) on stderr")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
   run->add_option("--fault", options.fault,
                   "inject a host link fault: short-payload, oversize-payload, double-pose or "
                   "stop-mid-frame, optionally @FRAME (default frame 0)");

@@ -26,6 +26,9 @@ struct RunOptions {
   std::string vcd;                                 // --vcd FILE
   std::string out_dir;   // --out DIR: summary.json, activity_construction/query.json
   std::string save_map;  // --save-map FILE: the accelerator's map (gmmap map file format)
+  // --stats-every N: after every N completed frames, one line on stderr with the host time of
+  // those frames and the process's resident memory (long runs: flat memory, steady speed).
+  std::uint64_t stats_every = 0;
   // Instead of `source`: a frame source object the caller owns (benchmarks, tests).
   const scenarios::FrameSource* source_object = nullptr;
   // Test seams: called with the elaborated SoC before sc_start and after the run.

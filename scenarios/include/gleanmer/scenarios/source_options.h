@@ -5,6 +5,8 @@
 //   --tum DIR                   a TUM RGB-D sequence
 //   --tartanair DIR             a TartanAir sequence
 //   --frames N                  use only the first N frames
+//   --back-and-forth            with --frames beyond the source's length: walk its frames back
+//                               and forth (0..N-1, N-2..0, 1..N-1, ...) up to --frames
 //   --depth-scale S             TartanAir depth quantisation, units per metre
 //   --dataset-preset NAME       GMMap parameter preset for --tum / --tartanair
 
@@ -19,10 +21,11 @@ struct SourceOptions {
   std::string scenario;  // built-in name or JSON path; empty = "room" unless a dataset is set
   std::string tum_dir;
   std::string tartanair_dir;
-  int frames = -1;             // -1 = all
-  float depth_scale = 0.0f;    // TartanAir: 0 = gleanmer.json's, else 1000
-  std::string dataset_preset;  // --tum / --tartanair: "" = gleanmer.json's or the layout's default
-                               // (tum: "tum", tartanair: "soulcity")
+  int frames = -1;              // -1 = all
+  bool back_and_forth = false;  // frames beyond the source's length walk it back and forth
+  float depth_scale = 0.0f;     // TartanAir: 0 = gleanmer.json's, else 1000
+  std::string dataset_preset;   // --tum / --tartanair: "" = gleanmer.json's or the layout's default
+                                // (tum: "tum", tartanair: "soulcity")
 };
 
 // Opens the selected source and applies the --frames limit. InputError on bad options or data.
@@ -32,5 +35,13 @@ std::string describeSource(const SourceOptions& opts);
 
 // A source limited to its first `frames` frames.
 std::unique_ptr<FrameSource> limitFrames(std::unique_ptr<FrameSource> src, int frames);
+
+// The index in a source of `length` frames of frame `walked` of the walk back and forth over it:
+// 0, 1, ..., length-1, length-2, ..., 0, 1, ... (period 2 * (length - 1); always 0 if length 1).
+int backAndForthIndex(long long walked, int length);
+// A source of `frames` frames walking `src` back and forth. Frame i is src's frame
+// backAndForthIndex(i, n) with index i and a timestamp that keeps increasing: each leg of the
+// walk adds the source's time span (the timestamps of a backward leg are mirrored).
+std::unique_ptr<FrameSource> walkBackAndForth(std::unique_ptr<FrameSource> src, int frames);
 
 }  // namespace gleanmer::scenarios
