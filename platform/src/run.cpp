@@ -131,6 +131,13 @@ void fillSummary(RunSummary& s, Soc& soc, const scenarios::FrameSource* source) 
     f.stall_in_cycles = r.stall_in_cycles;
     f.stall_out_cycles = r.stall_out_cycles;
     f.error = r.error;
+    if (f.error == 0 && f.pixels > 0 && f.valid_pixels == 0) {
+      // Valid input that adds nothing to the map, as in gleanmer-ref (docs/scenarios.md).
+      spdlog::warn(
+          "frame {}: no valid depth pixel (all {} pixels are 0 or beyond max_depth); it "
+          "adds nothing to the map",
+          f.index, f.pixels);
+    }
     s.frames.push_back(f);
   }
   s.link_in_bytes = host.inLink().bytes();

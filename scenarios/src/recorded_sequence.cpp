@@ -33,6 +33,14 @@ gmmap::Pose poseFromValues(const std::vector<double>& v, std::size_t offset,
   for (std::size_t i = offset; i < offset + 7; ++i) {
     if (!std::isfinite(v[i])) throw InputError(where + ": non-finite pose value");
   }
+  for (std::size_t i = offset; i < offset + 3; ++i) {
+    if (std::fabs(v[i]) > kMaxPoseTranslation) {
+      std::ostringstream s;
+      s << where << ": translation "
+        << "xyz"[i - offset] << " = " << v[i] << " m is beyond " << kMaxPoseTranslation << " m";
+      throw InputError(s.str());
+    }
+  }
   const double qx = v[offset + 3], qy = v[offset + 4], qz = v[offset + 5], qw = v[offset + 6];
   const double n = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
   if (std::fabs(n - 1.0) > kQuaternionTolerance) {

@@ -18,6 +18,9 @@ namespace gleanmer::scenarios::detail {
 
 // How far from 1 a pose quaternion's norm may be.
 inline constexpr double kQuaternionTolerance = 1e-3;
+// The largest pose translation component, in metres (as scenario coordinates): beyond it float
+// positions lose the map's resolution and the result is garbage, not a map.
+inline constexpr double kMaxPoseTranslation = 1e6;
 
 class RecordedSequence : public FrameSource {
  public:
@@ -57,8 +60,8 @@ void forEachDataLine(const std::string& path, Fn&& fn) {
 }
 
 // Camera-to-world pose from "tx ty tz qx qy qz qw" (v[offset..offset+6]); InputError at `where`
-// ("file:line") for a non-finite value or a quaternion that is not unit within
-// kQuaternionTolerance (it is normalised).
+// ("file:line") for a non-finite value, a translation component beyond kMaxPoseTranslation or a
+// quaternion that is not unit within kQuaternionTolerance (it is normalised).
 gmmap::Pose poseFromValues(const std::vector<double>& v, std::size_t offset,
                            const std::string& where);
 

@@ -1,6 +1,7 @@
 #include "sequence_sidecar.h"
 
 #include <filesystem>
+#include <sstream>
 
 #include "gleanmer/scenarios/gmmap_params_json.h"
 #include "gleanmer/scenarios/input_error.h"
@@ -50,6 +51,14 @@ std::optional<SequenceSidecar> readSidecar(const std::string& dir, const std::st
   applyGmmapParamsJson(s.params, o.raw("gmmap"), path, "gmmap");
   if (o.has("timestamps_s")) {
     const auto ts = o.numbers("timestamps_s", 0, 100000000);
+    for (std::size_t i = 1; i < ts.size(); ++i) {
+      if (!(ts[i] > ts[i - 1])) {
+        std::ostringstream m;
+        m << std::fixed << '[' << i << "] = " << ts[i] << " is not after [" << i - 1
+          << "] = " << ts[i - 1] << " (timestamps must increase strictly)";
+        o.fail("timestamps_s", m.str());
+      }
+    }
     s.timestamps_s = ts;
   }
   o.finish();

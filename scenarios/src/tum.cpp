@@ -111,6 +111,8 @@ std::unique_ptr<FrameSource> openTum(const std::string& dir, float max_dt_s) {
   const std::string depth_list = (fs::path(dir) / "depth.txt").string();
   std::vector<TumFrame> frames;
   int listed = 0;
+  double previous_t = 0.0;
+  std::string previous_where;  // empty before the first frame
   detail::forEachDataLine(depth_list, [&](const std::string& line, const std::string& where) {
     std::istringstream ss(line);
     std::string ts, file, extra;
@@ -123,6 +125,13 @@ std::unique_ptr<FrameSource> openTum(const std::string& dir, float max_dt_s) {
     if (!detail::parseNumbers(ts, v, bad) || v.size() != 1 || !std::isfinite(v[0])) {
       throw InputError(where + ": '" + ts + "' is not a timestamp");
     }
+    // Frames are streamed in list order: a duplicate or reversed timestamp is a broken list.
+    if (!previous_where.empty() && !(v[0] > previous_t)) {
+      throw InputError(where + ": timestamp " + ts + " is not after " + formatTime(previous_t) +
+                       " at " + previous_where + " (depth timestamps must increase strictly)");
+    }
+    previous_t = v[0];
+    previous_where = "line " + where.substr(where.rfind(':') + 1);
     const std::string path = (fs::path(dir) / file).string();
     if (!fs::is_regular_file(path, ec)) {
       throw InputError(where + ": " + path + ": no such file");

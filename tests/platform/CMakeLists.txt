@@ -174,6 +174,15 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
                   -P ${CMAKE_CURRENT_SOURCE_DIR}/dataset_run.cmake)
         set_tests_properties(platform.cli.RecordedSequencesTumAndTartanAir PROPERTIES TIMEOUT 120)
       endif()
+      if(TARGET gleanmer-ref)
+        add_test(NAME platform.cli.EmptyDepthFramesAddNothingInBothModels
+          COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp> -DREF=$<TARGET_FILE:gleanmer-ref>
+                  -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/empty_view.json
+                  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/empty_depth_frames
+                  -P ${CMAKE_CURRENT_SOURCE_DIR}/empty_depth_frames.cmake)
+        set_tests_properties(platform.cli.EmptyDepthFramesAddNothingInBothModels
+                             PROPERTIES TIMEOUT 120)
+      endif()
       # The bus figures (and everything else simulated in the reports) with DMI on and off.
       foreach(topology shared crossbar)
         add_test(NAME platform.cli.SameBusFiguresWithAndWithoutDmi.${topology}

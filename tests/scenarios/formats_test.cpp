@@ -263,10 +263,36 @@ TEST(Tum, BadInput) {
                      "groundtruth.txt:4: quaternion (qx qy qz qw) has norm 0.9");
   withLine("0.000000 1 2 3 0 0 0 nan");
   EXPECT_INPUT_ERROR(gs::openTum(dir.str()), "groundtruth.txt:4: non-finite pose value");
+  withLine("0.000000 1 1e38 3 0 0 0 1");
+  EXPECT_INPUT_ERROR(gs::openTum(dir.str()),
+                     "groundtruth.txt:4: translation y = 1e+38 m is beyond 1e+06 m");
+  withLine("0.000000 1 2 -1000001 0 0 0 1");
+  EXPECT_INPUT_ERROR(gs::openTum(dir.str()), "groundtruth.txt:4: translation z = -1");
+  withLine("0.000000 1 2 -1000000 0 0 0 1");  // the bound itself is allowed
+  EXPECT_NO_THROW(gs::openTum(dir.str()));
   writeAll(dir / "groundtruth.txt", gt);
 
+  // Depth timestamps must increase strictly: a duplicate or a step back names both lines (the
+  // data lines of a two-frame depth.txt are 4 and 5).
+  {
+    const auto first = depth.find('\n', depth.find("# timestamp")) + 1;
+    const auto second = depth.find('\n', first) + 1;
+    const std::string line0 = depth.substr(first, second - first);
+    const std::string ts0 = line0.substr(0, line0.find(' '));
+    const std::string line1 = depth.substr(second, depth.find('\n', second) + 1 - second);
+    const std::string file1 = line1.substr(line1.find(' '));
+    writeAll(dir / "depth.txt", depth.substr(0, second) + ts0 + file1);
+    EXPECT_INPUT_ERROR(gs::openTum(dir.str()), "depth.txt:5: timestamp " + ts0 + " is not after " +
+                                                   ts0 +
+                                                   " at line 4 (depth timestamps must increase");
+    writeAll(dir / "depth.txt", depth.substr(0, first) + line1 + line0);
+    EXPECT_INPUT_ERROR(gs::openTum(dir.str()), "depth.txt:5: timestamp " + ts0 + " is not after");
+    writeAll(dir / "depth.txt", depth);
+    EXPECT_NO_THROW(gs::openTum(dir.str()));
+  }
+
   // depth.txt naming a missing image, and a malformed line.
-  writeAll(dir / "depth.txt", depth + "123.0 depth/none.png\n");
+  writeAll(dir / "depth.txt", depth + "9999999999.0 depth/none.png\n");
   EXPECT_INPUT_ERROR(gs::openTum(dir.str()),
                      "depth.txt:6: " + (dir / "depth/none.png") + ": no such file");
   writeAll(dir / "depth.txt", depth + "just-one-token\n");
@@ -373,6 +399,21 @@ TEST(TartanAir, DepthScaleAndSky) {
   EXPECT_EQ(src->params().min_gau_len, gleanmer::gmmap::presetByName("soulcity").min_gau_len);
 }
 
+TEST(TartanAir, TimestampsMustIncreaseStrictly) {
+  TempDir dir;
+  gs::writeTartanAir(*gs::loadScenario("city"), dir.str(), 3);
+  ASSERT_NO_THROW(gs::openTartanAir(dir.str()));
+  std::string side = readAll(dir / "gleanmer.json");
+  const auto at = side.find("\"timestamps_s\"");
+  ASSERT_NE(at, std::string::npos);
+  const auto open = side.find('[', at);
+  const auto close = side.find(']', open);
+  side.replace(open, close + 1 - open, "[0.0, 0.5, 0.5]");
+  writeAll(dir / "gleanmer.json", side);
+  EXPECT_INPUT_ERROR(gs::openTartanAir(dir.str()),
+                     "gleanmer.json: timestamps_s: [2] = 0.500000 is not after [1] = 0.500000");
+}
+
 TEST(TartanAir, BadInput) {
   TempDir dir;
   fs::create_directories(dir / "depth_left");
@@ -392,6 +433,9 @@ TEST(TartanAir, BadInput) {
   writeAll(dir / "pose_left.txt", "0 0 0 0 0 0.5 0.5\n");
   EXPECT_INPUT_ERROR(gs::openTartanAir(dir.str()),
                      "pose_left.txt:1: quaternion (qx qy qz qw) has norm 0.707");
+  writeAll(dir / "pose_left.txt", "1e38 0 0 0 0 0 1\n");
+  EXPECT_INPUT_ERROR(gs::openTartanAir(dir.str()),
+                     "pose_left.txt:1: translation x = 1e+38 m is beyond 1e+06 m");
   writeAll(dir / "pose_left.txt", "0 0 0 0 0 0 1 # comment\n");
   EXPECT_INPUT_ERROR(gs::openTartanAir(dir.str()), "pose_left.txt:1: '#' is not a number");
   fs::remove(dir / "pose_left.txt");

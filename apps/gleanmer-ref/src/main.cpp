@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -71,6 +72,17 @@ struct Options {
   bool skip_bad_frames = false;
   std::string log_level = "info";
 };
+
+// Whether the decoder keeps some pixel of `depth`: d = units / scale > 0 and not beyond
+// max_depth (DepthDecoder's rule; a wrongly sized image is left to the builder's check).
+bool hasValidPixel(const gm::RawDepthImage& depth, float max_depth) {
+  if (!(depth.scale > 0.0f)) return true;
+  for (const std::uint16_t u : depth.units) {
+    const float d = static_cast<float>(u) / depth.scale;
+    if (d > 0.0f && d <= max_depth) return true;
+  }
+  return false;
+}
 
 double seconds(Clock::duration d) {
   return std::chrono::duration<double>(d).count();
@@ -230,8 +242,18 @@ class RefRun {
   }
 
   // Integrates frame i (rendering / loading is not timed); false if it was skipped as bad input.
+  // A frame without a valid depth pixel is valid input that adds nothing to the map (a warning),
+  // as in gleanmer-vp, whose accelerator decodes it to no points (docs/scenarios.md).
   bool integrateFrame(gm::HostMapBuilder& builder, int i) {
     const gs::Frame f = src_->frame(i);
+    if (!hasValidPixel(f.depth, map_->params().max_depth)) {
+      spdlog::warn(
+          "frame {}: no valid depth pixel (all {} pixels are 0 or beyond max_depth {} m); "
+          "it adds nothing to the map",
+          i, f.depth.units.size(), map_->params().max_depth);
+      ++frames_done_;
+      return true;
+    }
     const Clock::time_point t0 = Clock::now();
     try {
       builder.integrate(f.depth, f.pose);
