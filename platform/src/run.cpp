@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -572,9 +573,15 @@ class PlatformRun {
       if (options_.stats_every > 0 && progress_frames_ % options_.stats_every == 0) {
         const double block_s = secondsBetween(stats_block_start_.value_or(run_start_), now);
         stats_block_start_ = now;
+        // CPU time too: on a shared host the wall time per frame follows the load.
+        const std::clock_t cpu = std::clock();
+        const double block_cpu_s = static_cast<double>(cpu - stats_block_cpu_) / CLOCKS_PER_SEC;
+        stats_block_cpu_ = cpu;
+        const auto n = static_cast<double>(options_.stats_every);
         std::cerr << fmt::format(
-            "stats: {} frames, {:.3f} host ms/frame over the last {}, RSS {}\n", progress_frames_,
-            1e3 * block_s / static_cast<double>(options_.stats_every), options_.stats_every,
+            "stats: {} frames, {:.3f} host ms/frame ({:.3f} CPU ms/frame) over the last {}, RSS "
+            "{}\n",
+            progress_frames_, 1e3 * block_s / n, 1e3 * block_cpu_s / n, options_.stats_every,
             residentMemory());
       }
     });
@@ -597,6 +604,7 @@ class PlatformRun {
                                             sc_core::SC_DO_NOTHING);
     start_ = SteadyClock::now();
     run_start_ = start_;
+    stats_block_cpu_ = std::clock();
     sc_core::sc_start();
     end_ = SteadyClock::now();
     if (progress_) progress_->finish();
@@ -703,6 +711,7 @@ class PlatformRun {
   std::unique_ptr<report::ProgressBar> progress_;
   std::uint64_t progress_frames_ = 0;
   std::optional<SteadyClock::time_point> stats_block_start_;  // --stats-every: last line's time
+  std::clock_t stats_block_cpu_ = 0;  // --stats-every: process CPU time at the last line
   // Host time.
   SteadyClock::time_point run_start_{};
   SteadyClock::time_point start_{};

@@ -80,7 +80,8 @@ int sc_main(int argc, char* argv[]) {
                   "save the map the accelerator built in the golden model's map file format");
   run->add_option("--stats-every", options.stats_every,
                   "with a frame source: after every N completed frames, print the frame count, "
-                  "the host ms per frame of those N and the resident memory (MB) on stderr")
+                  "the host wall and CPU ms per frame of those N and the resident memory (MB) "
+                  "on stderr")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
   run->add_option("--fault", options.fault,
                   "inject a host link fault: short-payload, oversize-payload, double-pose or "
