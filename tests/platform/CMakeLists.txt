@@ -174,6 +174,10 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
                   -P ${CMAKE_CURRENT_SOURCE_DIR}/dataset_run.cmake)
         set_tests_properties(platform.cli.RecordedSequencesTumAndTartanAir PROPERTIES TIMEOUT 120)
       endif()
+      # --stats-every: one line per block of frames (wall and CPU time per frame, memory).
+      gleanmer_cli_test(StatsEveryPrintsTimeAndMemory 0
+        "stats: 4 frames, [0-9.]+ host ms/frame \\([0-9.]+ CPU ms/frame\\) over the last 2, RSS [0-9.]+ MB"
+        run --scenario room --frames 4 --stats-every 2)
       if(TARGET gleanmer-ref)
         add_test(NAME platform.cli.EmptyDepthFramesAddNothingInBothModels
           COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp> -DREF=$<TARGET_FILE:gleanmer-ref>
