@@ -397,6 +397,41 @@ TEST(AxiRouter, DmiAndDebugAreTranslated) {
   EXPECT_FALSE(probe.socket->get_direct_mem_ptr(gp, dmi));
 }
 
+TEST(AxiRouter, CountedDmiAccessesAreTheTransactionsTheyWouldHaveBeen) {
+  Clock clock("bus", 125e6);
+  RouterConfig cfg;
+  cfg.width_bytes = 2;  // a 4-byte access is 2 beats
+  AxiRouter router("router", clock, cfg);
+  Sram mem("mem", clock, SramConfig{0x8000, 3, 2, true});
+  DmiProbe probe("probe");
+  router.connectMaster(probe.socket, MasterConfig{"probe", 0, 0});
+  router.connectTarget(mem.socket, "mem", 0x80000000, 0x8000);
+  sc_core::sc_start(sc_core::SC_ZERO_TIME);
+  tlm::tlm_generic_payload gp;
+  tlm::tlm_dmi dmi;
+  gp.set_address(0x80000010);
+  gp.set_command(tlm::TLM_READ_COMMAND);
+  ASSERT_TRUE(probe.socket->get_direct_mem_ptr(gp, dmi));
+
+  // 5 word reads: 1 address phase + 2 beats + read latency 3 = 6 cycles each; 2 byte writes:
+  // 1 + 1 + 2 = 4 cycles each. Outside every region: not counted.
+  router.countDmiAccesses(0, false, 0x80000000, 4, 5);
+  router.countDmiAccesses(0, true, 0x80000000, 1, 2);
+  router.countDmiAccesses(0, false, 0x70000000, 4, 9);
+  const BusStats& m = router.masterStats(0);
+  const BusStats& t = router.targetStats(0);
+  for (const BusStats* s : {&m, &t}) {
+    EXPECT_EQ(s->transactions, 7u);
+    EXPECT_EQ(s->bursts, 7u);
+    EXPECT_EQ(s->beats, 5u * 2u + 2u);
+    EXPECT_EQ(s->bytes, 5u * 4u + 2u);
+    EXPECT_EQ(s->busy_cycles, 5u * 6u + 2u * 4u);
+    EXPECT_EQ(s->wait_cycles, 0u);
+  }
+  EXPECT_EQ(router.readChannelBusyCycles(), 5u * 6u);
+  EXPECT_EQ(router.writeChannelBusyCycles(), 2u * 4u);
+}
+
 TEST(AxiRouter, DmiLatencyEqualsOneBeatTransportCost) {
   // The CPU contract: charging the DMI latency equals the b_transport annotated delay.
   Clock clock("bus", 125e6);
