@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -167,6 +169,13 @@ void fillSummary(RunSummary& s, Soc& soc, const scenarios::FrameSource* source) 
     f.stall_in_cycles = r.stall_in_cycles;
     f.stall_out_cycles = r.stall_out_cycles;
     f.error = r.error;
+    if (f.error == 0 && f.pixels > 0 && f.valid_pixels == 0) {
+      // Valid input that adds nothing to the map, as in gleanmer-ref (docs/scenarios.md).
+      spdlog::warn(
+          "frame {}: no valid depth pixel (all {} pixels are 0 or beyond max_depth); it "
+          "adds nothing to the map",
+          f.index, f.pixels);
+    }
     s.frames.push_back(f);
   }
   s.link_in_bytes = host.inLink().bytes();
@@ -623,21 +632,54 @@ class PlatformRun {
       vcd_->start();
     }
     run_start_ = SteadyClock::now();
-    if (source_ && report::ProgressBar::stderrIsTerminal()) showProgress();
+    if (source_ && (options_.stats_every > 0 || report::ProgressBar::stderrIsTerminal())) {
+      observeFrames();
+    }
   }
 
-  // Progress on a terminal: redrawn when the accelerator completes a frame (no polling process,
-  // so no extra events); silent when stderr is not a terminal.
-  void showProgress() {
-    progress_ = std::make_unique<report::ProgressBar>(
-        std::cerr, true, static_cast<std::uint64_t>(std::max(source_->frameCount(), 0)));
+  // Progress on a terminal and the --stats-every lines: when the accelerator completes a frame
+  // (no polling process, so no extra events). The progress bar is silent when stderr is not a
+  // terminal, and off with --stats-every (the lines would interleave).
+  void observeFrames() {
+    if (options_.stats_every == 0) {
+      progress_ = std::make_unique<report::ProgressBar>(
+          std::cerr, true, static_cast<std::uint64_t>(std::max(source_->frameCount(), 0)));
+    }
     soc_->accelerator().setRecordObserver([this](const accel::AccelFrameRecord& r) {
       if (r.kind != accel::AccelFrameRecord::Kind::kFrame || r.error != 0) return;
-      progress_->update(++progress_frames_, sc_core::sc_time_stamp().to_seconds(),
-                        secondsBetween(run_start_, SteadyClock::now()));
-      // The last frame: end the line before the firmware's final console lines.
-      if (static_cast<int>(progress_frames_) == source_->frameCount()) progress_->finish();
+      ++progress_frames_;
+      const SteadyClock::time_point now = SteadyClock::now();
+      if (progress_) {
+        progress_->update(progress_frames_, sc_core::sc_time_stamp().to_seconds(),
+                          secondsBetween(run_start_, now));
+        // The last frame: end the line before the firmware's final console lines.
+        if (static_cast<int>(progress_frames_) == source_->frameCount()) progress_->finish();
+      }
+      if (options_.stats_every > 0 && progress_frames_ % options_.stats_every == 0) {
+        const double block_s = secondsBetween(stats_block_start_.value_or(run_start_), now);
+        stats_block_start_ = now;
+        // CPU time too: on a shared host the wall time per frame follows the load.
+        const std::clock_t cpu = std::clock();
+        const double block_cpu_s = static_cast<double>(cpu - stats_block_cpu_) / CLOCKS_PER_SEC;
+        stats_block_cpu_ = cpu;
+        const auto n = static_cast<double>(options_.stats_every);
+        std::cerr << fmt::format(
+            "stats: {} frames, {:.3f} host ms/frame ({:.3f} CPU ms/frame) over the last {}, RSS "
+            "{}\n",
+            progress_frames_, 1e3 * block_s / n, 1e3 * block_cpu_s / n, options_.stats_every,
+            residentMemory());
+      }
     });
+  }
+
+  // The process's resident set from /proc/self/statm, "N.N MB"; "unknown" where there is none.
+  static std::string residentMemory() {
+    std::ifstream statm("/proc/self/statm");
+    std::uint64_t size_pages = 0;
+    std::uint64_t resident_pages = 0;
+    if (!(statm >> size_pages >> resident_pages)) return "unknown";
+    const auto page = static_cast<double>(::sysconf(_SC_PAGESIZE));
+    return fmt::format("{:.1f} MB", static_cast<double>(resident_pages) * page / 1e6);
   }
 
   void simulate() {
@@ -647,6 +689,7 @@ class PlatformRun {
                                             sc_core::SC_DO_NOTHING);
     start_ = SteadyClock::now();
     run_start_ = start_;
+    stats_block_cpu_ = std::clock();
     sc_core::sc_start();
     end_ = SteadyClock::now();
     if (progress_) progress_->finish();
@@ -809,6 +852,8 @@ class PlatformRun {
   std::unique_ptr<VcdTracer> vcd_;
   std::unique_ptr<report::ProgressBar> progress_;
   std::uint64_t progress_frames_ = 0;
+  std::optional<SteadyClock::time_point> stats_block_start_;  // --stats-every: last line's time
+  std::clock_t stats_block_cpu_ = 0;  // --stats-every: process CPU time at the last line
   // Host time.
   SteadyClock::time_point run_start_{};
   SteadyClock::time_point start_{};

@@ -255,6 +255,29 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
                   -P ${CMAKE_CURRENT_SOURCE_DIR}/dataset_run.cmake)
         set_tests_properties(platform.cli.RecordedSequencesTumAndTartanAir PROPERTIES TIMEOUT 120)
       endif()
+      # --stats-every: one line per block of frames (wall and CPU time per frame, memory).
+      gleanmer_cli_test(StatsEveryPrintsTimeAndMemory 0
+        "stats: 4 frames, [0-9.]+ host ms/frame \\([0-9.]+ CPU ms/frame\\) over the last 2, RSS [0-9.]+ MB"
+        run --scenario room --frames 4 --stats-every 2)
+      if(TARGET gleanmer-ref)
+        add_test(NAME platform.cli.EmptyDepthFramesAddNothingInBothModels
+          COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp> -DREF=$<TARGET_FILE:gleanmer-ref>
+                  -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/empty_view.json
+                  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/empty_depth_frames
+                  -P ${CMAKE_CURRENT_SOURCE_DIR}/empty_depth_frames.cmake)
+        set_tests_properties(platform.cli.EmptyDepthFramesAddNothingInBothModels
+                             PROPERTIES TIMEOUT 120)
+      endif()
+      # The bus figures (and everything else simulated in the reports) with DMI on and off.
+      foreach(topology shared crossbar)
+        add_test(NAME platform.cli.SameBusFiguresWithAndWithoutDmi.${topology}
+          COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp>
+                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/same_bus_figures_${topology}
+                  "-DARGS=--scenario;room;--frames;3;--set;bus.topology=${topology}"
+                  -P ${CMAKE_CURRENT_SOURCE_DIR}/same_bus_figures.cmake)
+        set_tests_properties(platform.cli.SameBusFiguresWithAndWithoutDmi.${topology}
+                             PROPERTIES TIMEOUT 120)
+      endforeach()
       # DMI on/off and the quantum on the default shared bus, where the CPU's SRAM traffic and
       # the Gaussian management engine's write-back bursts share the channels (the router
       # revokes DMI while the engine uses them, decision 0049); and with one channel pair per

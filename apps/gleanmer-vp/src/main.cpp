@@ -84,6 +84,11 @@ int sc_main(int argc, char* argv[]) {
   auto* save_map_opt =
       run->add_option("--save-map", options.save_map,
                       "save the map the accelerator built in the golden model's map file format");
+  run->add_option("--stats-every", options.stats_every,
+                  "with a frame source: after every N completed frames, print the frame count, "
+                  "the host wall and CPU ms per frame of those N and the resident memory (MB) "
+                  "on stderr")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
   run->add_option("--fault", options.fault,
                   "inject a host link fault: short-payload, oversize-payload, double-pose or "
                   "stop-mid-frame, optionally @FRAME (default frame 0)");
@@ -106,7 +111,8 @@ int sc_main(int argc, char* argv[]) {
   auto* quantum_opt = run->add_option("--quantum-cycles", quantum,
                                       "temporal decoupling quantum (cpu.quantum_cycles)")
                           ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
-  run->add_flag("--no-dmi", no_dmi, "do not use DMI (cpu.dmi=false); same simulated cycles");
+  run->add_flag("--no-dmi", no_dmi,
+                "do not use DMI (cpu.dmi=false); same simulated cycles and bus figures");
   auto* trace_bus_opt = run->add_option("--trace-bus", options.trace_bus,
                                         "write one line per bus transaction to FILE");
   run->add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
