@@ -4,6 +4,9 @@ option(GLEANMER_WERROR "Treat compiler warnings as errors" OFF)
 option(GLEANMER_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(GLEANMER_BUILD_TESTS "Build the GoogleTest suites and benchmarks" ON)
 option(GLEANMER_BUILD_FIRMWARE "Build the RISC-V firmware with the cross compiler" ON)
+# The libFuzzer build (preset fuzz, clang only): the fuzz targets of tests/fuzz and the libraries
+# they link, with ASan + UBSan; no apps, firmware or GoogleTest suites (docs/fuzzing.md).
+option(GLEANMER_FUZZ "Build only the libFuzzer targets (clang) with ASan + UBSan" OFF)
 
 # Every target gets its warnings through this interface library, so third-party code
 # (included as -isystem by its imported targets) stays out of them.
@@ -18,6 +21,16 @@ endif()
 
 if(GLEANMER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(GLEANMER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GLEANMER_FUZZ needs clang (libFuzzer): configure with the fuzz preset")
+  endif()
+  # fuzzer-no-link: coverage instrumentation everywhere; only the fuzz targets link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -258,7 +258,8 @@ class GaussianMap {
     }
   }
 
-  void claimFreeList(ArenaClaims& claims, Handle head, std::uint32_t slot, ArenaClaims::Kind k) {
+  void claimFreeList(ArenaClaims& claims, Handle head, std::uint32_t slot,
+                     typename ArenaClaims::Kind k) {
     for (Handle h = head; h != kNullHandle;) {
       claims.claim(h, slot, k);  // a cycle reaches a claimed record: bounded
       std::uint32_t next;

@@ -8,6 +8,23 @@ namespace gleanmer::gmmap {
 typedef float Lanes4 __attribute__((vector_size(16)));
 typedef int Mask4 __attribute__((vector_size(16)));  // lane masks (-1 / 0) and lane indices
 
+#if defined(__clang__)
+// Clang (the fuzz build) has no __builtin_shuffle with a mask vector: the same lane moves, done
+// lane by lane. GCC builds the library with its own builtin.
+template <class V>
+inline V __builtin_shuffle(V a, V b, Mask4 m) {
+  V r{};
+  for (int i = 0; i < 4; ++i) r[i] = (m[i] & 7) < 4 ? a[m[i] & 3] : b[m[i] & 3];
+  return r;
+}
+template <class V>
+inline V __builtin_shuffle(V a, Mask4 m) {
+  V r{};
+  for (int i = 0; i < 4; ++i) r[i] = a[m[i] & 3];
+  return r;
+}
+#endif
+
 inline Lanes4 splat4(float v) {
   return Lanes4{v, v, v, v};
 }

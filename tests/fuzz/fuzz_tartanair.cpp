@@ -1,0 +1,45 @@
+// Fuzz target: the TartanAir sequence reader (openTartanAir, then every frame). The input is a
+// folder as parts cut at "%%" lines (fuzz_support.h): gleanmer.json (absent when empty),
+// pose_left.txt, then depth arrays written as depth_left/000000_left_depth.npy, 000001, ...
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "fuzz_support.h"
+#include "gleanmer/gmmap/errors.h"
+#include "gleanmer/scenarios/input_error.h"
+#include "gleanmer/scenarios/tartanair.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace gleanmer::scenarios;
+  const auto dir = gleanmer::fuzz::freshScratchDir() / "seq";
+  const auto parts = gleanmer::fuzz::splitParts(data, size, 5);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i == 0 && parts[i].empty()) continue;
+    std::string name;
+    if (i == 0) {
+      name = "gleanmer.json";
+    } else if (i == 1) {
+      name = "pose_left.txt";
+    } else {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "depth_left/%06zu_left_depth.npy", i - 2);
+      name = buf;
+    }
+    gleanmer::fuzz::writeFile(dir / name, parts[i]);
+  }
+  try {
+    const auto src = openTartanAir(dir.string());
+    for (int f = 0; f < src->frameCount() && f < 3; ++f) {
+      const Frame fr = src->frame(f);
+      if (fr.depth.units.size() !=
+          static_cast<std::size_t>(fr.depth.width) * static_cast<std::size_t>(fr.depth.height))
+        std::abort();
+    }
+  } catch (const InputError&) {
+  } catch (const gleanmer::gmmap::InputError&) {
+  }
+  return 0;
+}
