@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "fuzz_support.h"
@@ -10,15 +11,15 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace gleanmer::cpu;
-  const auto path = gleanmer::fuzz::freshScratchDir() / "fuzz.elf";
+  const auto path = gleanmer::fuzz::scratchDir() / "fuzz.elf";
   gleanmer::fuzz::writeFile(path, {data, size});
   constexpr std::uint64_t kBase = 0x80000000u, kSize = 1u << 20;
-  std::vector<std::uint8_t> ram(kSize);
+  static std::vector<std::uint8_t> ram(kSize);
   const LoadTarget target{"ram", kBase, kSize,
-                          [&ram](std::uint64_t addr, const std::uint8_t* src, std::size_t len) {
+                          [](std::uint64_t addr, const std::uint8_t* src, std::size_t len) {
                             if (addr < kBase || addr - kBase > kSize || len > kSize - (addr - kBase))
                               std::abort();  // placeElf wrote outside the target it checked
-                            for (std::size_t i = 0; i < len; ++i) ram[addr - kBase + i] = src[i];
+                            if (len != 0) std::memcpy(ram.data() + (addr - kBase), src, len);
                           }};
   try {
     const ElfImage image = readElf(path.string());

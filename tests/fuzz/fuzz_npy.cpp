@@ -8,7 +8,7 @@
 #include "gleanmer/scenarios/npy_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto path = gleanmer::fuzz::freshScratchDir() / "fuzz.npy";
+  const auto path = gleanmer::fuzz::scratchDir() / "fuzz.npy";
   gleanmer::fuzz::writeFile(path, {data, size});
   try {
     int rows = 0, cols = 0;

@@ -10,7 +10,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace gleanmer::scenarios;
-  const auto path = gleanmer::fuzz::freshScratchDir() / "fuzz.png";
+  const auto path = gleanmer::fuzz::scratchDir() / "fuzz.png";
   gleanmer::fuzz::writeFile(path, {data, size});
   try {
     int w = 0, h = 0;

@@ -6,16 +6,26 @@
 
 namespace gleanmer::fuzz {
 
+std::filesystem::path scratchDir() {
+  static const std::filesystem::path dir = [] {
+    const auto d =
+        std::filesystem::temp_directory_path() / ("gleanmer-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
 std::filesystem::path freshScratchDir() {
-  static const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("gleanmer-fuzz-" + std::to_string(::getpid()));
+  const std::filesystem::path& dir = scratchDir();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
 }
 
 void writeFile(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
-  std::filesystem::create_directories(path.parent_path());
+  if (!std::filesystem::is_directory(path.parent_path()))
+    std::filesystem::create_directories(path.parent_path());
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (!out) throw std::runtime_error("cannot write " + path.string());

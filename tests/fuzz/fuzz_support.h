@@ -11,8 +11,9 @@
 
 namespace gleanmer::fuzz {
 
-// A folder of this process under the system temp folder, emptied on every call (the readers see
-// only the files of the current input).
+// A folder of this process under the system temp folder (created once).
+std::filesystem::path scratchDir();
+// scratchDir(), emptied: a folder reader sees only the files of the current input.
 std::filesystem::path freshScratchDir();
 
 void writeFile(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);

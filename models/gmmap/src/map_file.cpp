@@ -67,6 +67,7 @@ class Reader {
   }
   void get(void* dst, std::size_t n, const char* what) {
     need(n, what);
+    if (n == 0) return;  // an empty arena: dst is null, and memcpy(nullptr, .., 0) is undefined
     std::memcpy(dst, b_.data() + pos_, n);
     pos_ += n;
   }
