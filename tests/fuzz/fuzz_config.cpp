@@ -44,7 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!parts[0].empty()) config.loadJson(parseJsonText(text(parts[0]), "fuzz.json"), "fuzz.json");
     if (parts.size() > 1) {
       std::istringstream lines(text(parts[1]));
-      for (std::string line; std::getline(lines, line);) config.set(line);
+      for (std::string line; std::getline(lines, line);)
+        config.set(line);
     }
   } catch (const ConfigError&) {
     return 0;

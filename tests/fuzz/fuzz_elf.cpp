@@ -15,12 +15,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   gleanmer::fuzz::writeFile(path, {data, size});
   constexpr std::uint64_t kBase = 0x80000000u, kSize = 1u << 20;
   static std::vector<std::uint8_t> ram(kSize);
-  const LoadTarget target{"ram", kBase, kSize,
-                          [](std::uint64_t addr, const std::uint8_t* src, std::size_t len) {
-                            if (addr < kBase || addr - kBase > kSize || len > kSize - (addr - kBase))
-                              std::abort();  // placeElf wrote outside the target it checked
-                            if (len != 0) std::memcpy(ram.data() + (addr - kBase), src, len);
-                          }};
+  const LoadTarget target{
+      "ram", kBase, kSize, [](std::uint64_t addr, const std::uint8_t* src, std::size_t len) {
+        if (addr < kBase || addr - kBase > kSize || len > kSize - (addr - kBase))
+          std::abort();  // placeElf wrote outside the target it checked
+        if (len != 0) std::memcpy(ram.data() + (addr - kBase), src, len);
+      }};
   try {
     const ElfImage image = readElf(path.string());
     (void)image.symbol("tohost");

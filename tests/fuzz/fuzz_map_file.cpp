@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (bytes.size() >= 8) {
     const std::uint64_t sum =
         mapFileChecksum(std::span<const std::uint8_t>(bytes.data(), bytes.size() - 8));
-    for (int i = 0; i < 8; ++i) bytes[bytes.size() - 8 + i] = static_cast<std::uint8_t>(sum >> (8 * i));
+    for (int i = 0; i < 8; ++i)
+      bytes[bytes.size() - 8 + i] = static_cast<std::uint8_t>(sum >> (8 * i));
   }
   HostByteStorage storage(1u << 24);
   try {

@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     int rows = 0, cols = 0;
     const auto v = gleanmer::scenarios::readNpyFloat32(path.string(), rows, cols);
-    if (rows < 0 || cols < 0 || v.size() != static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols))
+    if (rows < 0 || cols < 0 ||
+        v.size() != static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols))
       std::abort();
   } catch (const gleanmer::scenarios::InputError&) {
   }

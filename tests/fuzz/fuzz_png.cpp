@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     int w = 0, h = 0;
     const auto rgb = readPngRgb8(path.string(), w, h);
-    if (w <= 0 || h <= 0 || rgb.size() != 3 * static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
+    if (w <= 0 || h <= 0 ||
+        rgb.size() != 3 * static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
       std::abort();
   } catch (const InputError&) {
   }

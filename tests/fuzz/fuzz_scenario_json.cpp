@@ -1,6 +1,6 @@
 // Fuzz target: scenario files (parseScenarioDefinition: the strict JSON reader, every key's
-// checks, presets and overrides). A definition that parses and has at most 16 frames is also built into
-// a Scenario (the camera-inside-an-obstacle check walks every frame).
+// checks, presets and overrides). A definition that parses and has at most 16 frames is also built
+// into a Scenario (the camera-inside-an-obstacle check walks every frame).
 #include <cstddef>
 #include <cstdint>
 #include <string>

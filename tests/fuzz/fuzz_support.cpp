@@ -1,8 +1,9 @@
 #include "fuzz_support.h"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace gleanmer::fuzz {
 
@@ -27,12 +28,13 @@ void writeFile(const std::filesystem::path& path, std::span<const std::uint8_t> 
   if (!std::filesystem::is_directory(path.parent_path()))
     std::filesystem::create_directories(path.parent_path());
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
 std::vector<std::span<const std::uint8_t>> splitParts(const std::uint8_t* data, std::size_t size,
-                                                     std::size_t max_parts) {
+                                                      std::size_t max_parts) {
   std::vector<std::span<const std::uint8_t>> parts;
   const std::string_view all(reinterpret_cast<const char*>(data), size);
   std::size_t start = 0;

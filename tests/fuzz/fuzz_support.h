@@ -21,6 +21,6 @@ void writeFile(const std::filesystem::path& path, std::span<const std::uint8_t> 
 // The input cut at every line "%%" (the three bytes "\n%%\n" end a part), at most `max_parts`
 // parts; a multi-file input stays editable as text and lets the fuzzer grow each file on its own.
 std::vector<std::span<const std::uint8_t>> splitParts(const std::uint8_t* data, std::size_t size,
-                                                     std::size_t max_parts);
+                                                      std::size_t max_parts);
 
 }  // namespace gleanmer::fuzz

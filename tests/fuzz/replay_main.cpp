@@ -21,7 +21,8 @@ int replayFile(const std::filesystem::path& path) {
     std::cerr << "replay: cannot read " << path << "\n";
     return 1;
   }
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
   LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   return 0;
 }
@@ -51,7 +52,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   int failures = 0;
-  for (const auto& f : files) failures += replayFile(f);
+  for (const auto& f : files)
+    failures += replayFile(f);
   std::cout << "replayed " << files.size() << " input(s)\n";
   return failures == 0 ? 0 : 1;
 }
