@@ -8,13 +8,18 @@
 namespace gleanmer::fuzz {
 
 std::filesystem::path scratchDir() {
-  static const std::filesystem::path dir = [] {
-    const auto d =
+  // Removed again when the process exits (libFuzzer's fork mode starts many processes).
+  struct Scratch {
+    std::filesystem::path dir =
         std::filesystem::temp_directory_path() / ("gleanmer-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+    Scratch() { std::filesystem::create_directories(dir); }
+    ~Scratch() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
+  static const Scratch scratch;
+  return scratch.dir;
 }
 
 std::filesystem::path freshScratchDir() {

@@ -11,7 +11,7 @@
 
 namespace gleanmer::fuzz {
 
-// A folder of this process under the system temp folder (created once).
+// A folder of this process under the system temp folder (created once, removed at exit).
 std::filesystem::path scratchDir();
 // scratchDir(), emptied: a folder reader sees only the files of the current input.
 std::filesystem::path freshScratchDir();
