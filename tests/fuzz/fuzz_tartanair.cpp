@@ -4,13 +4,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "fuzz_support.h"
-#include "gleanmer/gmmap/errors.h"
-#include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/tartanair.h"
+#include "sequence_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace gleanmer::scenarios;
@@ -30,16 +28,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     gleanmer::fuzz::writeFile(dir / name, parts[i]);
   }
-  try {
-    const auto src = openTartanAir(dir.string());
-    for (int f = 0; f < src->frameCount() && f < 3; ++f) {
-      const Frame fr = src->frame(f);
-      if (fr.depth.units.size() !=
-          static_cast<std::size_t>(fr.depth.width) * static_cast<std::size_t>(fr.depth.height))
-        std::abort();
-    }
-  } catch (const InputError&) {
-  } catch (const gleanmer::gmmap::InputError&) {
-  }
+  gleanmer::fuzz::readFirstFrames([&] { return openTartanAir(dir.string()); }, 3);
   return 0;
 }

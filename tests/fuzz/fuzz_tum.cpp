@@ -3,13 +3,11 @@
 // groundtruth.txt, depth.txt, then depth images written as depth/0.png, depth/1.png, ...
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 
 #include "fuzz_support.h"
-#include "gleanmer/gmmap/errors.h"
-#include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/tum.h"
+#include "sequence_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace gleanmer::scenarios;
@@ -21,16 +19,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string name = i < 3 ? names[i] : "depth/" + std::to_string(i - 3) + ".png";
     gleanmer::fuzz::writeFile(dir / name, parts[i]);
   }
-  try {
-    const auto src = openTum(dir.string());
-    for (int f = 0; f < src->frameCount() && f < 4; ++f) {
-      const Frame fr = src->frame(f);
-      if (fr.depth.units.size() !=
-          static_cast<std::size_t>(fr.depth.width) * static_cast<std::size_t>(fr.depth.height))
-        std::abort();
-    }
-  } catch (const InputError&) {
-  } catch (const gleanmer::gmmap::InputError&) {
-  }
+  gleanmer::fuzz::readFirstFrames([&] { return openTum(dir.string()); }, 4);
   return 0;
 }
