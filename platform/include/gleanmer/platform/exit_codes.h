@@ -9,6 +9,7 @@
 //           firmware exited (sim.budget_cycles_per_frame)
 //   122     --max-seconds (or sim.max_seconds) of host time elapsed
 //   123     fatal simulation error (CPU fatal stop, SystemC error, simulation ended with no exit)
+//           or an output file (VCD, bus trace, summary, report, map) could not be written
 //   124     the debugger detached or killed the program
 //   125     host link fault: the host's watchdog fired (the firmware or the accelerator never took
 //           a frame) or an input frame could not be read
