@@ -464,6 +464,10 @@ class PlatformRun {
     setUp();
     observe();
     simulate();
+    if (!output_error_.empty()) {
+      std::cerr << "gleanmer-vp: " << output_error_ << '\n';
+      return kExitFatal;
+    }
     report();
     if (options_.after_end) options_.after_end(*soc_);
     const int code = summary_.exit_code;
@@ -695,11 +699,19 @@ class PlatformRun {
     if (progress_) progress_->finish();
     wall_ = secondsBetween(start_, end_);
     soc_->console().flush();
-    // OutputFileError (the partial file removed) if a streamed write failed.
-    if (trace_) {
-      soc_->router().setTrace(nullptr);
-      trace_->commit();
+    if (trace_) soc_->router().setTrace(nullptr);
+    // A streamed write that failed during the run ends it here, without an exception: both
+    // traces are removed and run() reports the error (exit 123). Exceptions thrown after the
+    // kernel's coroutine switches also upset AddressSanitizer's stack bookkeeping.
+    if (trace_ && trace_->failed()) output_error_ = trace_->error();
+    if (vcd_ && vcd_->failed() && output_error_.empty()) output_error_ = vcd_->error();
+    if (!output_error_.empty()) {
+      if (trace_) trace_->discard();
+      if (vcd_) vcd_->discard();
+      return;
     }
+    // OutputFileError (the partial file removed) if the final flush, close or rename fails.
+    if (trace_) trace_->commit();
     if (vcd_) vcd_->close();
   }
 
@@ -861,6 +873,7 @@ class PlatformRun {
   SteadyClock::time_point query_host_start_{};  // the query generator was called
   SteadyClock::time_point query_host_ready_{};  // the coordinates were ready
   double wall_ = 0.0;
+  std::string output_error_;  // a trace file that could not be written during the run
   RunSummary summary_;
 };
 

@@ -187,4 +187,19 @@ void VcdTracer::close() {
   file_->commit();
 }
 
+bool VcdTracer::failed() const {
+  return file_->failed();
+}
+
+const std::string& VcdTracer::error() const {
+  return file_->error();
+}
+
+void VcdTracer::discard() {
+  if (closed_) return;
+  closed_ = true;
+  if (started_) sc_core::sc_get_curr_simcontext()->remove_trace_file(hook_.get());
+  file_->discard();
+}
+
 }  // namespace gleanmer::platform

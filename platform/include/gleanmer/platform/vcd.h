@@ -62,6 +62,11 @@ class VcdTracer {
   // Samples once more at the final time and finishes the file; OutputFileError if a write
   // failed (the partial file is removed). The destructor closes too, without throwing.
   void close();
+  // A write failed during the run (error() is its one-line message naming the file).
+  bool failed() const;
+  const std::string& error() const;
+  // Stops tracing and removes the partial file, without throwing.
+  void discard();
 
  private:
   class Hook;
