@@ -82,8 +82,13 @@ gleanmer_cli_test(CacheGeometryRefusedUpFront 120
   run --scenario room --frames 2 --set accel.cache.size_kb=8)
 # Output files are whole or absent: a VCD or bus trace that cannot be written ends the run with
 # 123 and the file named; bad output paths are refused (120) before anything is simulated.
-gleanmer_cli_test(VcdToFullDevice 123 "gleanmer-vp: /dev/full: cannot write: No space left on device"
-  run --scenario room --frames 2 --vcd /dev/full)
+# A 2-frame VCD fails only at its final flush, which throws after SystemC's coroutine switches:
+# AddressSanitizer's stack bookkeeping cannot follow those and reports a false
+# stack-buffer-overflow (decision 0063), so this case runs in the release suite only.
+if(NOT GLEANMER_SANITIZE)
+  gleanmer_cli_test(VcdToFullDevice 123 "gleanmer-vp: /dev/full: cannot write: No space left on device"
+    run --scenario room --frames 2 --vcd /dev/full)
+endif()
 gleanmer_cli_test(BusTraceToFullDevice 123
   "gleanmer-vp: /dev/full: cannot write: No space left on device"
   run --scenario room --frames 2 --trace-bus /dev/full)
