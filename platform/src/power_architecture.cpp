@@ -27,6 +27,21 @@ power::Architecture architectureOf(const SocConfig& s) {
   a.glb_kb = static_cast<double>(s.glb.size_bytes) / 1024.0;
   a.cpu_sram_kb = static_cast<double>(s.sram.size_bytes) / 1024.0;
   a.bus_width_bytes = static_cast<int>(s.bus.width_bytes);
+  // The structural description: every number and flag of the engines, the bus and the
+  // memories, by key, for the area and energy rows that name one.
+  for (const config::Field<SocConfig>& f : SocConfig::fields()) {
+    const std::string& key = f.spec.key;
+    if (key.rfind("accel.", 0) != 0 && key.rfind("bus.", 0) != 0 &&
+        key.rfind("memories.", 0) != 0) {
+      continue;
+    }
+    const nlohmann::json v = f.get(s);
+    if (v.is_boolean()) {
+      a.structure[key] = v.get<bool>() ? 1 : 0;
+    } else if (v.is_number()) {
+      a.structure[key] = v.get<double>();
+    }
+  }
   return a;
 }
 

@@ -147,7 +147,16 @@ const std::vector<std::string>& Architecture::quantityNames() {
   return names;
 }
 
+bool Architecture::isStructureKey(const std::string& name) {
+  return name.find('.') != std::string::npos;
+}
+
 double Architecture::quantity(const std::string& name) const {
+  if (isStructureKey(name)) {
+    const auto it = structure.find(name);
+    if (it == structure.end()) throw std::out_of_range("unknown structure key '" + name + "'");
+    return it->second;
+  }
   const double bus_bits = bus_width_bytes * 8.0;
   if (name == "bus_bits") return bus_bits;
   // Data + write strobes + valid/ready/last/response.

@@ -108,7 +108,9 @@ AreaModel AreaModel::load(const std::filesystem::path& path) {
           throw TableError(file, dkey + ".action",
                            "no recipe " + d.name + "." + r.action + " in " + actions.string());
         }
-        if (dps[k].contains("copies")) r.copies = number(dps[k], "copies", file, dkey);
+        if (dps[k].contains("copies")) {
+          r.copies = quantity(dps[k].at("copies"), file, dkey + ".copies");
+        }
         if (dps[k].contains("when")) {
           const json& w = dps[k].at("when");
           if (!w.is_object()) throw TableError(file, dkey + ".when", "expected an object");
@@ -121,6 +123,22 @@ AreaModel AreaModel::load(const std::filesystem::path& path) {
           }
         }
         d.datapaths.push_back(r);
+      }
+    }
+    if (c.contains("units")) {
+      const json& us = c.at("units");
+      if (!us.is_array()) throw TableError(file, key + ".units", "expected an array");
+      for (std::size_t k = 0; k < us.size(); ++k) {
+        const std::string ukey = key + ".units[" + std::to_string(k) + "]";
+        UnitRef u;
+        u.unit = text(us[k], "unit", file, ukey);
+        u.count = quantity(member(us[k], "count", file, ukey), file, ukey + ".count");
+        for (auto fmt : {gmmap::NumberFormat::kFloat32, gmmap::NumberFormat::kFloat19}) {
+          if (!m.unit_um2_.count(genericToFormat(u.unit, fmt))) {
+            throw TableError(file, ukey + ".unit", "no unit area for '" + u.unit + "'");
+          }
+        }
+        d.units.push_back(u);
       }
     }
     if (d.logic_mm2 >= 0 && !d.datapaths.empty()) {
@@ -168,6 +186,21 @@ std::vector<std::string> AreaModel::components() const {
   return out;
 }
 
+namespace {
+
+// A copy count or unit count of the area table, for `arch`; an unknown structure key (an
+// Architecture the platform did not fill) names the component.
+double copiesOf(const Quantity& q, const Architecture& arch, const std::string& file,
+                const std::string& component) {
+  try {
+    return q.resolve(arch);
+  } catch (const std::out_of_range& e) {
+    throw TableError(file, "components." + component, e.what());
+  }
+}
+
+}  // namespace
+
 AreaBreakdown AreaModel::evaluate(const Architecture& arch) const {
   AreaBreakdown out;
   const nlohmann::ordered_json knobs = arch.toJson();
@@ -194,9 +227,17 @@ AreaBreakdown AreaModel::evaluate(const Architecture& arch) const {
       double um2 = 0;
       for (const auto& [op, n] : library_.expand(rec->ops, fmt, ""))
         um2 += n * unit_um2_.at(op);
-      const double mm2 = r.copies * um2 * 1e-6 * logic_factor_ * (1 + logic_overhead_);
+      const double mm2 =
+          copiesOf(r.copies, arch, source_, d.name) * um2 * 1e-6 * logic_factor_ * (1 + logic_overhead_);
       c.logic_mm2 += mm2;
       c.parts.push_back({r.action, "datapath", mm2, 0});
+    }
+    for (const UnitRef& u : d.units) {
+      const std::string op = genericToFormat(u.unit, fmt);
+      const double mm2 = copiesOf(u.count, arch, source_, d.name) * unit_um2_.at(op) * 1e-6 *
+                         logic_factor_ * (1 + logic_overhead_);
+      c.logic_mm2 += mm2;
+      c.parts.push_back({op + " units", "unit", mm2, 0});
     }
     for (const std::string& b : d.buffers) {
       const double kb = arch.bufferKb(b);
@@ -215,9 +256,14 @@ AreaBreakdown AreaModel::evaluate(const Architecture& arch) const {
   return out;
 }
 
-std::vector<AreaStep> AreaModel::fig7cSteps() const {
+std::vector<AreaStep> AreaModel::fig7cSteps(const Architecture& chip) const {
   std::vector<AreaStep> steps;
-  Architecture a = Architecture::baseline();
+  // The baseline is the chip with the three approximations undone; every other knob and the
+  // structural description stay the chip's.
+  Architecture a = chip;
+  a.fgbg_method = FgbgMethod::kSegments;
+  a.ss_interleave_rows = 4;
+  a.number_format = gmmap::NumberFormat::kFloat32;
   steps.push_back({"Baseline (free bases from segments, 4-row SS interleave, float32)", a, {}, 0});
   a.fgbg_method = FgbgMethod::kGaussians;
   steps.push_back({"+ FGBG from occupied Gaussians", a, {}, 0});

@@ -77,7 +77,8 @@ Quantity quantity(const json& v, const std::string& file, const std::string& key
   if (v.is_string()) {
     q.name = v.get<std::string>();
     const auto& names = Architecture::quantityNames();
-    if (std::find(names.begin(), names.end(), q.name) == names.end()) {
+    if (!Architecture::isStructureKey(q.name) &&
+        std::find(names.begin(), names.end(), q.name) == names.end()) {
       throw TableError(file, key, "unknown architecture quantity '" + q.name + "'");
     }
     return q;
@@ -154,12 +155,12 @@ double resolvePrimitive(const std::string& name, const json& defs, const std::st
   return pj;
 }
 
+}  // namespace
+
 std::string genericToFormat(const std::string& op, gmmap::NumberFormat format) {
   if (op.rfind("fp_", 0) != 0) return op;
   return (format == gmmap::NumberFormat::kFloat19 ? "fp19_" : "fp32_") + op.substr(3);
 }
-
-}  // namespace
 
 DatapathLibrary DatapathLibrary::load(const std::filesystem::path& path) {
   const std::string file = path.string();

@@ -117,5 +117,23 @@ TEST(PowerArchitecture, BadCombinationsNameTheKeysAndWhereTheyCameFrom) {
   EXPECT_NE(e.find("memories.glb.size_bytes = 3072 (from --set)"), std::string::npos) << e;
 }
 
+// The structural description reaches the power model: every number and flag under accel.*,
+// bus.* and memories.* by key, with the effective value; nothing else.
+TEST(PowerArchitecture, StructureHoldsTheEngineBusAndMemoryKeys) {
+  const power::Architecture a =
+      archOf({"accel.regression.batch=8", "bus.width_bytes=4", "accel.cache.write_allocate=false"});
+  EXPECT_EQ(a.structure.at("accel.regression.batch"), 8);
+  EXPECT_EQ(a.structure.at("bus.width_bytes"), 4);
+  EXPECT_EQ(a.structure.at("accel.cache.write_allocate"), 0);
+  EXPECT_EQ(a.quantity("accel.regression.batch"), 8);
+  for (const auto& [key, value] : a.structure) {
+    EXPECT_TRUE(key.rfind("accel.", 0) == 0 || key.rfind("bus.", 0) == 0 ||
+                key.rfind("memories.", 0) == 0)
+        << key;
+    ASSERT_NE(platformRegistry().find(key), nullptr) << key;
+  }
+  EXPECT_THROW(a.quantity("accel.no_such_key"), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace gleanmer::platform

@@ -2,10 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <set>
+#include <unistd.h>
 
 #include "gleanmer/power/area_model.h"
 #include "gleanmer/power/energy_table.h"
+#include "gleanmer/power/table_error.h"
 
 namespace gleanmer::power {
 namespace {
@@ -101,7 +104,7 @@ TEST(AreaModel, FullyAssociativeCacheIsOneSetOfEveryLine) {
 }
 
 TEST(AreaModel, Fig7cStepsAreComputedFromTheKnobs) {
-  const std::vector<AreaStep> steps = model().fig7cSteps();
+  const std::vector<AreaStep> steps = model().fig7cSteps(Architecture::gleanmer());
   ASSERT_EQ(steps.size(), 4u);
   EXPECT_EQ(steps[0].reduction, 0);
   // Each step is the previous architecture with one knob changed, and the accelerator shrinks.
@@ -114,6 +117,53 @@ TEST(AreaModel, Fig7cStepsAreComputedFromTheKnobs) {
   }
   EXPECT_NEAR(steps[3].area.accelerator_mm2,
               model().evaluate(Architecture::gleanmer()).accelerator_mm2, 1e-12);
+}
+
+// A table whose rtree component takes its copies and its shared units from structure keys.
+AreaModel structuralModel(const std::string& rtree_row) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("gleanmer_area_structure_" + std::to_string(::getpid()) + ".json");
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(defaultTablesDir() / "area.json"));
+  j["actions_file"] = (defaultTablesDir() / "actions.json").string();
+  for (auto& c : j["components"])
+    if (c["component"] == "rtree") c = nlohmann::json::parse(rtree_row);
+  std::ofstream(path) << j.dump();
+  AreaModel m = AreaModel::load(path);
+  std::filesystem::remove(path);
+  return m;
+}
+
+TEST(AreaModel, CopiesAndSharedUnitsFollowTheStructuralKeys) {
+  const AreaModel m = structuralModel(
+      R"({"component": "rtree", "provenance": "test",
+          "datapaths": [{"action": "entry_test", "copies": "accel.test.lanes"}],
+          "units": [{"unit": "fp_mul", "count": "accel.test.multipliers"}]})");
+  Architecture a = Architecture::gleanmer();
+  a.structure = {{"accel.test.lanes", 2}, {"accel.test.multipliers", 1}};
+  const double base = m.evaluate(a).find("rtree")->logic_mm2;
+  a.structure["accel.test.lanes"] = 4;
+  const double lanes4 = m.evaluate(a).find("rtree")->logic_mm2;
+  a.structure["accel.test.multipliers"] = 3;
+  const double muls3 = m.evaluate(a).find("rtree")->logic_mm2;
+  // Doubling the lanes doubles the lanes' part; two more multipliers add two multipliers'
+  // area (rtree's datapath is float32) with the table's scaling and overhead.
+  const AreaBreakdown b = m.evaluate(a);
+  double lane_part = 0;
+  for (const AreaPart& p : b.find("rtree")->parts)
+    if (p.name == "entry_test") lane_part = p.mm2;
+  EXPECT_NEAR(lanes4 - base, lane_part / 2, 1e-12);
+  EXPECT_GT(lane_part, 0);
+  EXPECT_NEAR(muls3 - lanes4, 2 * 7700e-6 * 0.19 * 2.0, 1e-9);
+}
+
+TEST(AreaModel, UnknownStructureKeyIsATableError) {
+  const AreaModel m = structuralModel(
+      R"({"component": "rtree", "provenance": "test",
+          "units": [{"unit": "fp_mul", "count": "accel.test.missing"}]})");
+  EXPECT_THROW(m.evaluate(Architecture::gleanmer()), TableError);
+  EXPECT_THROW(structuralModel(R"({"component": "rtree", "provenance": "test",
+          "units": [{"unit": "fp_teleport", "count": 1}]})"),
+               TableError);
 }
 
 }  // namespace

@@ -119,7 +119,7 @@ int sc_main(int argc, char** argv) {
       }
       if (fig7c) {
         std::printf("| step | accelerator mm2 | cumulative reduction |\n|---|---|---|\n");
-        for (const AreaStep& s : model.fig7cSteps()) {
+        for (const AreaStep& s : model.fig7cSteps(arch)) {
           std::printf("| %s | %.4f | %.1f%% |\n", s.label.c_str(), s.area.accelerator_mm2,
                       -100 * s.reduction);
         }

@@ -8,6 +8,7 @@
 // paper's Fig. 7c (segments-based free bases, 4-row SS interleave, float32 Gaussians).
 // The power library reads no configuration: the platform derives an Architecture from its typed
 // configuration (platform::architectureOf), whose keys are named in brackets below.
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -51,6 +52,14 @@ struct Architecture : ArchitectureAssumptions {
   double cpu_sram_kb = 32;     // CPU instruction/data SRAM           [memories.sram.size_bytes]
   int bus_width_bytes = 8;     // AXI data width                      [bus.width_bytes]
 
+  // The structural description of the engines and memories (unit counts, initiation intervals,
+  // datapath widths): every numeric or boolean configuration value under accel.*, bus.* and
+  // memories.*, by its key (true = 1). The same values set the engines' cycles, so a recipe or
+  // an area row that names a key here (a quantity "accel.rtree.box_test_lanes") makes the area
+  // and energy follow the knob that buys the speed. Empty for a default-constructed
+  // Architecture: the platform fills it (platform::architectureOf).
+  std::map<std::string, double> structure;
+
   static Architecture gleanmer();  // the chip (= default-constructed)
   static Architecture baseline();  // Fig. 7c baseline: segments, 4 rows, float32
 
@@ -74,9 +83,12 @@ struct Architecture : ArchitectureAssumptions {
   static const std::vector<std::string>& bufferNames();
 
   // Named quantities used as counts or widths in the energy recipes ("bus_bits",
-  // "segment_record_words", ...). Throws std::out_of_range for an unknown name.
+  // "segment_record_words", ...), or a configuration key of `structure` (a name with a dot).
+  // Throws std::out_of_range for an unknown name.
   double quantity(const std::string& name) const;
   static const std::vector<std::string>& quantityNames();
+  // A name with a dot is a configuration key, resolved from `structure` at evaluation.
+  static bool isStructureKey(const std::string& name);
 
   // Number format of a component's "fp" datapath: fusion and regression follow number_format,
   // everything else is float32 (the paper: 19-bit Fusion and Regression engines, covariance and

@@ -3,14 +3,19 @@
 // (power/tables/area.json, docs/power.md "Area model").
 //
 //   logic  = (sum over the component's datapaths of the primitive units its recipe uses, one
-//             unit per operation: a fully pipelined datapath, copies x) x unit area at 45 nm
+//             unit per operation: a fully pipelined datapath, copies x; plus the component's
+//             declared shared units, count x one primitive unit) x unit area at 45 nm
 //             (Horowitz ISSCC 2014) x the 45 -> 16 nm area factor x (1 + logic overhead),
 //             or a literal logic_mm2 with its provenance (CPU, interconnect, IO);
+//
+// Copies and unit counts are numbers or quantities (Architecture::quantity), including the
+// configuration keys of the structural description ("accel.rtree.box_test_lanes"): the count
+// that sets an engine's cycles sets its area.
 //   sram   = sum of the component's buffers (Architecture::bufferKb) x mm2 per KB.
 //
 // The knobs move exactly their component: cache size -> cache; number format -> fusion and
 // regression; SS interleave -> ss; free-bases method -> fgbg; batch -> regression.
-// fig7cSteps() evaluates the paper's cumulative steps (baseline -> FGBG from Gaussians -> slope
+// fig7cSteps(chip) evaluates the paper's cumulative steps (baseline -> FGBG from Gaussians -> slope
 // approximation -> 19-bit) from the knobs; nothing of Fig. 7c is written in.
 #include <filesystem>
 #include <map>
@@ -62,7 +67,9 @@ class AreaModel {
   static AreaModel load(const std::filesystem::path& area_file);
 
   AreaBreakdown evaluate(const Architecture& arch) const;
-  std::vector<AreaStep> fig7cSteps() const;
+  // The steps from `chip` with the approximations undone (segments, 4-row interleave, float32)
+  // to `chip`'s approximations applied one by one.
+  std::vector<AreaStep> fig7cSteps(const Architecture& chip) const;
 
   const DatapathLibrary& library() const { return library_; }
   const std::string& source() const { return source_; }
@@ -74,12 +81,19 @@ class AreaModel {
  private:
   struct DatapathRef {
     std::string action;
-    double copies = 1;
+    Quantity copies{1, {}};
     std::map<std::string, std::string> when;  // config key -> value (Architecture::toJson)
+  };
+  // A shared arithmetic unit: `count` copies of one primitive ("fp_mul" takes the component's
+  // datapath format), time-shared by the component's operations.
+  struct UnitRef {
+    std::string unit;
+    Quantity count{1, {}};
   };
   struct ComponentDef {
     std::string name;
     std::vector<DatapathRef> datapaths;
+    std::vector<UnitRef> units;
     std::vector<std::string> buffers;
     double logic_mm2 = -1;  // literal, < 0 = from datapaths
   };

@@ -103,6 +103,9 @@ class DatapathLibrary {
   std::string wire_provenance_;
 };
 
+// A generic "fp_*" operation in the given format ("fp_mul" -> "fp19_mul"); others unchanged.
+std::string genericToFormat(const std::string& op, gmmap::NumberFormat format);
+
 // Shared JSON helpers for the table loaders: each throws TableError(file, key, ...).
 namespace table_json {
 nlohmann::json parseFile(const std::filesystem::path& file);
