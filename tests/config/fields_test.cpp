@@ -124,11 +124,11 @@ TEST(Fields, TheReferenceTableHasOneRowPerKey) {
   std::ostringstream os;
   Config(r).printMarkdown(os);
   const std::string page = os.str();
-  EXPECT_NE(page.find("| `top.inner.lines` | integer, power of two | `8` | lines | [1, 64] | "
+  EXPECT_NE(page.find("| `top.inner.lines` | integer, power of two | `8` | lines | [1, 64] |  | "
                       "line count |"),
             std::string::npos)
       << page;
-  EXPECT_NE(page.find("| `top.inner.policy` | string | `second` |  | {first, second} | policy |"),
+  EXPECT_NE(page.find("| `top.inner.policy` | string | `second` |  | {first, second} |  | policy |"),
             std::string::npos)
       << page;
   std::size_t rows = 0;
@@ -138,4 +138,43 @@ TEST(Fields, TheReferenceTableHasOneRowPerKey) {
 }
 
 }  // namespace
+TEST(Fields, APlausibleRangeIsDeclaredWithItsReasonAndShown) {
+  struct Unit {
+    int lanes = 2;
+  };
+  const Fields<Unit> f = {number<Unit>("lanes", &Unit::lanes, "lanes", 1, 64, "box-test lanes")
+                              .plausible(1, 8, "one node's entries")};
+  ParamRegistry r;
+  r.add(specsOf(f, Unit{}, "u."));
+  const ParamSpec* s = r.find("u.lanes");
+  ASSERT_TRUE(s->hasPlausibleRange());
+  EXPECT_EQ(s->plausible_min, 1);
+  EXPECT_EQ(s->plausible_max, 8);
+  std::ostringstream text, page;
+  Config(r).print(text);
+  Config(r).printMarkdown(page);
+  EXPECT_NE(text.str().find("{plausible 1..8}"), std::string::npos) << text.str();
+  EXPECT_NE(page.str().find("| [1, 64] | 1..8: one node's entries | box-test lanes |"),
+            std::string::npos)
+      << page.str();
+  EXPECT_FALSE(r.find("u.lanes") == nullptr);
+}
+
+TEST(Fields, APlausibleRangeOutsideTheValidRangeOrMissingTheDefaultIsRefused) {
+  struct Unit {
+    int lanes = 2;
+  };
+  auto declare = [](double lo, double hi, std::string why) {
+    const Fields<Unit> f = {
+        number<Unit>("lanes", &Unit::lanes, "", 1, 64, "lanes").plausible(lo, hi, why)};
+    ParamRegistry r;
+    r.add(specsOf(f));
+  };
+  EXPECT_NO_THROW(declare(1, 8, "why"));
+  EXPECT_THROW(declare(0, 8, "why"), std::logic_error);   // below the valid range
+  EXPECT_THROW(declare(4, 8, "why"), std::logic_error);   // the default is outside
+  EXPECT_THROW(declare(8, 1, "why"), std::logic_error);   // not ordered
+  EXPECT_THROW(declare(1, 8, ""), std::logic_error);      // no reason
+}
+
 }  // namespace gleanmer::config

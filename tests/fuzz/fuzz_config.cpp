@@ -25,7 +25,12 @@ const ParamRegistry& registry() {
     reg.add(floatParam("sim.seconds", 0.5, "s", 0.0, 1e6, "a float"));
     reg.add(pow2Param("bus.width_bytes", 8, "bytes", 1, 64, "a power of two"));
     reg.add(choiceParam("run.mode", "fast", {"fast", "slow"}, "a choice"));
-    reg.add(ParamSpec{"run.label", ParamType::kString, "x", "", -1e300, 1e300, {}, "any string"});
+    ParamSpec label;
+    label.key = "run.label";
+    label.type = ParamType::kString;
+    label.default_value = "x";
+    label.description = "any string";
+    reg.add(label);
     return reg;
   }();
   return r;

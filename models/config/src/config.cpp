@@ -97,14 +97,28 @@ std::string rangeText(const ParamSpec& spec, const char* separator) {
 
 ParamSpec intParam(std::string key, std::int64_t def, std::string unit, double min, double max,
                    std::string description) {
-  return ParamSpec{std::move(key),        ParamType::kInt, def, std::move(unit), min, max, {},
-                   std::move(description)};
+  ParamSpec s;
+  s.key = std::move(key);
+  s.type = ParamType::kInt;
+  s.default_value = def;
+  s.unit = std::move(unit);
+  s.min = min;
+  s.max = max;
+  s.description = std::move(description);
+  return s;
 }
 
 ParamSpec floatParam(std::string key, double def, std::string unit, double min, double max,
                      std::string description) {
-  return ParamSpec{std::move(key),        ParamType::kFloat, def, std::move(unit), min, max, {},
-                   std::move(description)};
+  ParamSpec s;
+  s.key = std::move(key);
+  s.type = ParamType::kFloat;
+  s.default_value = def;
+  s.unit = std::move(unit);
+  s.min = min;
+  s.max = max;
+  s.description = std::move(description);
+  return s;
 }
 
 ParamSpec pow2Param(std::string key, std::int64_t def, std::string unit, double min, double max,
@@ -153,6 +167,22 @@ void ParamRegistry::add(ParamSpec spec) {
   if (!why.empty()) {
     throw std::logic_error("parameter '" + spec.key + "': default " + describe(spec.default_value) +
                            ": " + why);
+  }
+  if (spec.hasPlausibleRange()) {
+    const double lo = spec.plausible_min;
+    const double hi = spec.plausible_max;
+    const bool numeric = spec.type == ParamType::kInt || spec.type == ParamType::kFloat;
+    if (!numeric || !(lo <= hi) || lo < spec.min || hi > spec.max ||
+        spec.plausible_reason.empty()) {
+      throw std::logic_error("parameter '" + spec.key +
+                             "': a plausible range must be numeric, ordered, inside the valid "
+                             "range and give its reason");
+    }
+    const double d = spec.default_value.get<double>();
+    if (d < lo || d > hi) {
+      throw std::logic_error("parameter '" + spec.key + "': default " +
+                             describe(spec.default_value) + " outside its plausible range");
+    }
   }
   const std::string key = spec.key;
   specs_.emplace(key, std::move(spec));
@@ -350,6 +380,16 @@ const std::string& Config::sourceOf(const std::string& key) const {
   return sources_.at(key);
 }
 
+namespace {
+
+std::string plausibleText(const ParamSpec& spec) {
+  std::ostringstream os;
+  os << spec.plausible_min << ".." << spec.plausible_max;
+  return os.str();
+}
+
+}  // namespace
+
 void Config::print(std::ostream& os) const {
   std::size_t width = 0;
   for (const auto& [key, spec] : registry_.all())
@@ -360,6 +400,7 @@ void Config::print(std::ostream& os) const {
     os << std::left << std::setw(static_cast<int>(width)) << key << " = " << std::setw(14)
        << value_text << ' ' << std::setw(12) << spec.unit << ' ' << std::setw(20) << range << ' '
        << spec.description;
+    if (spec.hasPlausibleRange()) os << " {plausible " << plausibleText(spec) << "}";
     if (sources_.at(key) != "default") os << " (from " << sources_.at(key) << ")";
     os << '\n';
   }
@@ -372,14 +413,15 @@ void Config::printMarkdown(std::ostream& os) const {
       out += ch == '|' ? std::string("\\|") : std::string(1, ch);
     return out;
   };
-  os << "| key | type | default | unit | range | description |\n"
-     << "|---|---|---|---|---|---|\n";
+  os << "| key | type | default | unit | range | plausible range | description |\n"
+     << "|---|---|---|---|---|---|---|\n";
   for (const auto& [key, spec] : registry_.all()) {
     std::string type = typeName(spec.type);
     if (spec.power_of_two) type += ", power of two";
     os << "| `" << key << "` | " << type << " | `" << cell(valueText(spec.default_value)) << "` | "
-       << cell(spec.unit) << " | " << cell(rangeText(spec, ", ")) << " | " << cell(spec.description)
-       << " |\n";
+       << cell(spec.unit) << " | " << cell(rangeText(spec, ", ")) << " | "
+       << cell(spec.hasPlausibleRange() ? plausibleText(spec) + ": " + spec.plausible_reason : "")
+       << " | " << cell(spec.description) << " |\n";
   }
 }
 

@@ -35,6 +35,13 @@ struct ParamSpec {
   std::vector<std::string> choices;  // allowed strings (kString), empty = any
   std::string description;
   bool power_of_two = false;  // kInt: the value must be a power of two
+  // A structural parameter's plausible range (inside [min, max]) and the reason for it,
+  // declared before any fit: calibration moves the parameter only inside this range, and a
+  // fitted value at one of its ends is a model gap to report. NaN when not declared.
+  double plausible_min = std::numeric_limits<double>::quiet_NaN();
+  double plausible_max = std::numeric_limits<double>::quiet_NaN();
+  std::string plausible_reason;
+  bool hasPlausibleRange() const { return plausible_min == plausible_min; }
 };
 
 // One-line declarations.

@@ -37,6 +37,13 @@ struct Field {
     spec.power_of_two = true;
     return std::move(*this);
   }
+  // The plausible range of a structural parameter and why (ParamSpec::plausible_min).
+  Field plausible(double lo, double hi, std::string reason) && {
+    spec.plausible_min = lo;
+    spec.plausible_max = hi;
+    spec.plausible_reason = std::move(reason);
+    return std::move(*this);
+  }
 };
 
 template <class S>
