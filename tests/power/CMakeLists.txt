@@ -1,10 +1,12 @@
-# Tests for power (see cmake/GleanmerTesting.cmake: gleanmer_add_gtest). All kernel-free.
+# Tests for power (see cmake/GleanmerTesting.cmake: gleanmer_add_gtest). All kernel-free; those
+# that evaluate the real tables link the platform for the chip's structural description
+# (chip_architecture.h).
 if(NOT TARGET gleanmer::power)
   return()
 endif()
-gleanmer_add_gtest(test_power_energy SOURCES energy_model_test.cpp LIBS gleanmer::power TIMEOUT 30)
-gleanmer_add_gtest(test_power_tables SOURCES tables_test.cpp LIBS gleanmer::power TIMEOUT 30)
-gleanmer_add_gtest(test_power_area SOURCES area_test.cpp LIBS gleanmer::power TIMEOUT 30)
+gleanmer_add_gtest(test_power_energy SYSTEMC SOURCES energy_model_test.cpp LIBS gleanmer::power gleanmer::platform TIMEOUT 30)
+gleanmer_add_gtest(test_power_tables SYSTEMC SOURCES tables_test.cpp LIBS gleanmer::power gleanmer::platform TIMEOUT 30)
+gleanmer_add_gtest(test_power_area SYSTEMC SOURCES area_test.cpp LIBS gleanmer::power gleanmer::platform TIMEOUT 30)
 gleanmer_add_gtest(test_power_report SOURCES report_test.cpp LIBS gleanmer::power gleanmer::report
   TIMEOUT 30)
 target_compile_definitions(test_power_report PRIVATE
@@ -19,8 +21,8 @@ add_dependencies(test_power_sweep power_fake_runner)
 target_compile_definitions(test_power_sweep PRIVATE
   GLEANMER_FAKE_RUNNER="$<TARGET_FILE:power_fake_runner>"
   GLEANMER_POWER_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/power/sweeps")
-gleanmer_add_gtest(test_power_gmmap_activity SOURCES gmmap_activity_test.cpp
-  LIBS gleanmer::power gleanmer::scenarios TIMEOUT 60)
+gleanmer_add_gtest(test_power_gmmap_activity SYSTEMC SOURCES gmmap_activity_test.cpp
+  LIBS gleanmer::power gleanmer::scenarios gleanmer::platform TIMEOUT 60)
 
 # The Slurm backend against fake sbatch/squeue/scancel (fake_slurm/); the test on a real one-node
 # cluster is tests/slurm/sweep_slurm_test.sh (docs/sweeps.md).

@@ -6,6 +6,7 @@
 #include <set>
 #include <unistd.h>
 
+#include "chip_architecture.h"
 #include "gleanmer/power/area_model.h"
 #include "gleanmer/power/energy_table.h"
 #include "gleanmer/power/table_error.h"
@@ -30,7 +31,7 @@ std::set<std::string> changed(const Architecture& a, const Architecture& b) {
 }
 
 TEST(AreaModel, EachKnobMovesExactlyItsComponent) {
-  const Architecture g = Architecture::gleanmer();
+  const Architecture g = chipArchitecture();
   Architecture a = g;
   a.cache_kb = 22;
   EXPECT_EQ(changed(g, a), std::set<std::string>{"cache"});
@@ -53,7 +54,7 @@ TEST(AreaModel, EachKnobMovesExactlyItsComponent) {
 }
 
 TEST(AreaModel, KnobsMoveInTheExpectedDirection) {
-  const Architecture g = Architecture::gleanmer();
+  const Architecture g = chipArchitecture();
   Architecture a = g;
   a.cache_kb = 0;
   EXPECT_EQ(model().evaluate(a).find("cache")->sram_kb, 0);
@@ -72,7 +73,7 @@ TEST(AreaModel, KnobsMoveInTheExpectedDirection) {
 }
 
 TEST(AreaModel, PartsSumToTheComponentAndTotals) {
-  const AreaBreakdown b = model().evaluate(Architecture::gleanmer());
+  const AreaBreakdown b = model().evaluate(chipArchitecture());
   double total = 0, accel = 0;
   for (const ComponentArea& c : b.components) {
     double parts = 0;
@@ -90,7 +91,7 @@ TEST(AreaModel, PartsSumToTheComponentAndTotals) {
 
 TEST(AreaModel, FullyAssociativeCacheIsOneSetOfEveryLine) {
   // accel.cache.ways = 0 resolves to all 704 lines of the 44 KB cache as ways of one set.
-  Architecture fa = Architecture::gleanmer();
+  Architecture fa = chipArchitecture();
   fa.cache_ways = 44 * 1024 / 64;
   EXPECT_EQ(fa.cacheSets(), 1);
   Architecture set_assoc = fa;
@@ -104,7 +105,7 @@ TEST(AreaModel, FullyAssociativeCacheIsOneSetOfEveryLine) {
 }
 
 TEST(AreaModel, Fig7cStepsAreComputedFromTheKnobs) {
-  const std::vector<AreaStep> steps = model().fig7cSteps(Architecture::gleanmer());
+  const std::vector<AreaStep> steps = model().fig7cSteps(chipArchitecture());
   ASSERT_EQ(steps.size(), 4u);
   EXPECT_EQ(steps[0].reduction, 0);
   // Each step is the previous architecture with one knob changed, and the accelerator shrinks.
@@ -116,7 +117,7 @@ TEST(AreaModel, Fig7cStepsAreComputedFromTheKnobs) {
     EXPECT_GT(steps[i].reduction, steps[i - 1].reduction);
   }
   EXPECT_NEAR(steps[3].area.accelerator_mm2,
-              model().evaluate(Architecture::gleanmer()).accelerator_mm2, 1e-12);
+              model().evaluate(chipArchitecture()).accelerator_mm2, 1e-12);
 }
 
 // A table whose rtree component takes its copies and its shared units from structure keys.
@@ -138,7 +139,7 @@ TEST(AreaModel, CopiesAndSharedUnitsFollowTheStructuralKeys) {
       R"({"component": "rtree", "provenance": "test",
           "datapaths": [{"action": "entry_test", "copies": "accel.test.lanes"}],
           "units": [{"unit": "fp_mul", "count": "accel.test.multipliers"}]})");
-  Architecture a = Architecture::gleanmer();
+  Architecture a = chipArchitecture();
   a.structure = {{"accel.test.lanes", 2}, {"accel.test.multipliers", 1}};
   const double base = m.evaluate(a).find("rtree")->logic_mm2;
   a.structure["accel.test.lanes"] = 4;

@@ -1,4 +1,5 @@
 // Energy conservation and the checks of the energy model (docs/power.md "Energy model").
+#include "chip_architecture.h"
 #include "gleanmer/power/energy_model.h"
 
 #include <gtest/gtest.h>
@@ -14,7 +15,7 @@ namespace {
 
 const EnergyTable& constructionTable() {
   static const EnergyTable t =
-      loadEnergyTable(defaultCornerFile("construction"), Architecture::gleanmer());
+      loadEnergyTable(defaultCornerFile("construction"), chipArchitecture());
   return t;
 }
 

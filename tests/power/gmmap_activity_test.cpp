@@ -1,4 +1,5 @@
 // The mapping from the golden model's counters to the activity vocabulary.
+#include "chip_architecture.h"
 #include "gleanmer/power/gmmap_activity.h"
 
 #include <gtest/gtest.h>
@@ -40,7 +41,7 @@ gmmap::FrameCounters sampleCounters() {
 }
 
 TEST(GmmapActivity, CountersMapOntoTheVocabulary) {
-  const Architecture g = Architecture::gleanmer();
+  const Architecture g = chipArchitecture();
   const Activity a = constructionActivity(sampleCounters(), g);
   EXPECT_EQ(a.domain(), "construction");
   EXPECT_EQ(a.count(vocab::kDepthDecoderPixelDecoded), 1000u);
@@ -80,7 +81,7 @@ TEST(GmmapActivity, QueriesMapOntoTheVocabulary) {
   t.search_node_visits = 6;
   gmmap::StorageCounters s;
   s.bytes_read = 64;
-  const Activity a = queryActivity(q, t, s, Architecture::gleanmer());
+  const Activity a = queryActivity(q, t, s, chipArchitecture());
   EXPECT_EQ(a.domain(), "query");
   EXPECT_EQ(a.count(vocab::kRegressionEvaluation), 50u);
   EXPECT_EQ(a.count(vocab::kRegressionCoordinateBoxed), 32u);
@@ -88,10 +89,10 @@ TEST(GmmapActivity, QueriesMapOntoTheVocabulary) {
   EXPECT_EQ(a.count(vocab::kGlbReadBeat), 8u);
   q.batches = 32;  // single queries: no batch box
   EXPECT_EQ(
-      queryActivity(q, t, s, Architecture::gleanmer()).count(vocab::kRegressionCoordinateBoxed),
+      queryActivity(q, t, s, chipArchitecture()).count(vocab::kRegressionCoordinateBoxed),
       0u);
   EXPECT_NO_THROW(
-      evaluateEnergy(a, loadEnergyTable(defaultCornerFile("query"), Architecture::gleanmer())));
+      evaluateEnergy(a, loadEnergyTable(defaultCornerFile("query"), chipArchitecture())));
 }
 
 // Two frames of the room scenario through the golden model: the mapped activity has work in

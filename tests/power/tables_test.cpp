@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "chip_architecture.h"
 #include "gleanmer/power/datapath.h"
 #include "gleanmer/power/energy_table.h"
 #include "gleanmer/power/table_error.h"
@@ -22,13 +23,13 @@ using testing::writeJson;
 using testing::writeText;
 
 std::vector<Architecture> architectures() {
-  Architecture no_cache;
+  Architecture no_cache = chipArchitecture();
   no_cache.cache_kb = 0;
-  Architecture small_cache;
+  Architecture small_cache = chipArchitecture();
   small_cache.cache_kb = 22;
-  Architecture single;
+  Architecture single = chipArchitecture();
   single.query_batch = 1;
-  return {Architecture::gleanmer(), Architecture::baseline(), no_cache, small_cache, single};
+  return {chipArchitecture(), baselineArchitecture(), no_cache, small_cache, single};
 }
 
 TEST(Tables, EveryRowHasAProvenanceForEveryCornerAndArchitecture) {
@@ -90,11 +91,11 @@ TEST(Tables, ScalingFollowsStillmakerBaasAndVddSquared) {
 
 TEST(Tables, ArchitectureKnobsMoveTheirRowsOnly) {
   const EnergyTable g =
-      loadEnergyTable(defaultCornerFile("construction"), Architecture::gleanmer());
-  Architecture small;
+      loadEnergyTable(defaultCornerFile("construction"), chipArchitecture());
+  Architecture small = chipArchitecture();
   small.cache_kb = 22;
   const EnergyTable s = loadEnergyTable(defaultCornerFile("construction"), small);
-  Architecture f32;
+  Architecture f32 = chipArchitecture();
   f32.number_format = gmmap::NumberFormat::kFloat32;
   const EnergyTable f = loadEnergyTable(defaultCornerFile("construction"), f32);
   for (const auto& [k, e] : g.actions()) {
