@@ -206,6 +206,82 @@ std::string lineChartSvg(const LineChart& chart) {
   return os.str();
 }
 
+std::string tornadoChartSvg(const TornadoChart& chart) {
+  // Rows of fixed height: the chart grows with the number of rows, the label column is fixed.
+  constexpr double kRowH = 28, kLabelW = 250, kPad = 20, kTopT = 56, kBottomT = 44;
+  const double height = kTopT + kRowH * static_cast<double>(chart.rows.size()) + kBottomT;
+  std::ostringstream os;
+  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\""
+     << num(height) << "\" viewBox=\"0 0 " << kWidth << ' ' << num(height)
+     << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  os << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  os << "<text x=\"" << num(kWidth / 2) << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
+     << svgEscape(chart.title) << "</text>\n";
+  double extent = 0;
+  for (const TornadoRow& r : chart.rows) {
+    if (std::isfinite(r.low)) extent = std::max(extent, std::abs(r.low));
+    if (std::isfinite(r.high)) extent = std::max(extent, std::abs(r.high));
+  }
+  double top = 1, step = 1;
+  niceScale(extent, top, step);
+  const double x0 = kLabelW, x1 = kWidth - kPad;
+  const double zero = (x0 + x1) / 2, half = (x1 - x0) / 2;
+  const double plot_bottom = kTopT + kRowH * static_cast<double>(chart.rows.size());
+  auto px = [&](double v) { return zero + half * v / top; };
+  for (double v = -top; v <= top * (1 + 1e-9); v += step) {
+    const double x = px(std::abs(v) < step * 1e-9 ? 0 : v);
+    os << "<line x1=\"" << num(x) << "\" y1=\"" << num(kTopT) << "\" x2=\"" << num(x)
+       << "\" y2=\"" << num(plot_bottom) << "\" stroke=\"#dddddd\"/>\n";
+    os << "<text x=\"" << num(x) << "\" y=\"" << num(plot_bottom + 14)
+       << "\" text-anchor=\"middle\">" << svgEscape(general(std::abs(v) < step * 1e-9 ? 0 : v))
+       << "</text>\n";
+  }
+  os << "<text x=\"" << num(zero) << "\" y=\"" << num(plot_bottom + 32)
+     << "\" text-anchor=\"middle\">" << svgEscape(chart.x_label) << "</text>\n";
+  // Legend.
+  const char* colours[2] = {kColours[0], kColours[1]};
+  const std::string names[2] = {chart.low_name, chart.high_name};
+  double lx = x0;
+  for (int i = 0; i < 2; ++i) {
+    os << "<rect x=\"" << num(lx) << "\" y=\"32\" width=\"10\" height=\"10\" fill=\""
+       << colours[i] << "\"/>\n";
+    os << "<text x=\"" << num(lx + 14) << "\" y=\"41\">" << svgEscape(names[i]) << "</text>\n";
+    lx += 14 + 7.0 * static_cast<double>(names[i].size()) + 16;
+  }
+  for (std::size_t i = 0; i < chart.rows.size(); ++i) {
+    const TornadoRow& r = chart.rows[i];
+    const double y = kTopT + kRowH * static_cast<double>(i);
+    os << "<g class=\"tornado-row\" data-label=\"" << svgEscape(r.label) << "\">\n";
+    os << "<text x=\"" << num(x0 - 6) << "\" y=\"" << num(y + kRowH / 2 + 4)
+       << "\" text-anchor=\"end\">" << svgEscape(r.label) << "</text>\n";
+    const double values[2] = {r.low, r.high};
+    const std::string notes[2] = {r.low_note, r.high_note};
+    for (int k = 0; k < 2; ++k) {
+      const double by = y + 3 + k * (kRowH - 6) / 2;
+      const double bh = (kRowH - 6) / 2;
+      if (!std::isfinite(values[k])) {
+        os << "<text x=\"" << num(zero + 4) << "\" y=\"" << num(by + bh - 2)
+           << "\" font-size=\"9\" fill=\"#555555\">" << svgEscape(names[k] + ": " + notes[k])
+           << "</text>\n";
+        continue;
+      }
+      const double a = std::min(px(0), px(values[k])), b = std::max(px(0), px(values[k]));
+      os << "<rect x=\"" << num(a) << "\" y=\"" << num(by) << "\" width=\"" << num(b - a)
+         << "\" height=\"" << num(bh) << "\" fill=\"" << colours[k] << "\"><title>"
+         << svgEscape(r.label + " " + names[k] + ": " + digits(3, values[k])) << "</title></rect>\n";
+      const bool left = values[k] < 0;
+      os << "<text x=\"" << num(left ? a - 3 : b + 3) << "\" y=\"" << num(by + bh - 2)
+         << "\" text-anchor=\"" << (left ? "end" : "start") << "\" font-size=\"9\">"
+         << svgEscape(digits(3, values[k])) << "</text>\n";
+    }
+    os << "</g>\n";
+  }
+  os << "<line x1=\"" << num(zero) << "\" y1=\"" << num(kTopT) << "\" x2=\"" << num(zero)
+     << "\" y2=\"" << num(plot_bottom) << "\" stroke=\"black\"/>\n";
+  os << "</svg>\n";
+  return os.str();
+}
+
 std::string occupancyGridSvg(const OccupancyGrid& g) {
   if (g.columns < 0 || g.rows < 0 ||
       g.values.size() != static_cast<std::size_t>(g.columns) * static_cast<std::size_t>(g.rows)) {

@@ -8,6 +8,8 @@
 //   gleanmer-vp sweep ...    (docs/sweeps.md: runs `gleanmer-vp run` per configuration point,
 //                             locally or as a Slurm job array, then compares their reports)
 //   gleanmer-vp compare REPORT... (docs/power.md: a comparison table of report.json files)
+//   gleanmer-vp sensitivity ... (docs/sensitivity.md: each parameter at -50 % and +100 %, the
+//                             change of the headline figures, tornado charts)
 // With a frame source, run streams its frames into the SoC and runs the built-in frame-loop
 // firmware (firmware/app/frame_loop.c) unless --elf names another one.
 #include <spdlog/spdlog.h>
@@ -18,6 +20,7 @@
 #include <systemc>
 
 #include "gleanmer/apps/bad_input.h"
+#include "gleanmer/apps/sensitivity_command.h"
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/apps/sweep_commands.h"
 #include "gleanmer/output_file/output_file.h"
@@ -118,10 +121,12 @@ int sc_main(int argc, char* argv[]) {
   run->add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
-  // sweep and compare run from their CLI11 callbacks during parse() and end it with CLI::Success
-  // or CLI::RuntimeError(code): 1 = a point failed, 2 = incomplete (--resume), 120 = bad input.
+  // sweep, compare and sensitivity run from their CLI11 callbacks during parse() and end it with
+  // CLI::Success or CLI::RuntimeError(code): 1 = a point failed, 2 = incomplete (--resume),
+  // 120 = bad input.
   gleanmer::apps::addSweepCommand(app);
   gleanmer::apps::addCompareCommand(app);
+  gleanmer::apps::addSensitivityCommand(app, platformRegistry());
 
   try {
     app.parse(argc, argv);

@@ -1,5 +1,5 @@
 #pragma once
-// A small SVG writer for the report plots (bar charts and line charts). Output is deterministic:
+// A small SVG writer for the report plots (bar, line and tornado charts). Output is deterministic:
 // fixed number formatting, no timestamps, elements in input order.
 #include <string>
 #include <vector>
@@ -45,10 +45,31 @@ struct OccupancyGrid {
   std::vector<double> values;   // rows x columns, row-major; occupancy probability in [0, 1]
 };
 
+// A tornado chart: one row per item, top to bottom in the given order (sort before), each row a
+// pair of horizontal bars from 0 to the change of one figure when the item moves down (upper bar)
+// and up (lower bar); a change below 0 extends left, above 0 right. NaN = no bar (the row says
+// why in its note). Every row is a <g class="tornado-row" data-label="..."> element.
+struct TornadoRow {
+  std::string label;
+  double low = 0;        // change for the downward move; NaN = none
+  double high = 0;       // change for the upward move; NaN = none
+  std::string low_note;  // shown instead of a bar when `low` is NaN (e.g. "failed")
+  std::string high_note;
+};
+
+struct TornadoChart {
+  std::string title;
+  std::string x_label;               // e.g. "change of fps (%)"
+  std::string low_name = "-50 %";    // legend of the upper bars
+  std::string high_name = "+100 %";  // legend of the lower bars
+  std::vector<TornadoRow> rows;
+};
+
 std::string barChartSvg(const BarChart& chart);
 // Throws std::invalid_argument when values.size() != rows * columns.
 std::string occupancyGridSvg(const OccupancyGrid& grid);
 std::string lineChartSvg(const LineChart& chart);
+std::string tornadoChartSvg(const TornadoChart& chart);
 std::string svgEscape(const std::string& text);
 
 }  // namespace gleanmer::report
