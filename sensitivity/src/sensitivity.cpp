@@ -439,7 +439,11 @@ nlohmann::ordered_json sensitivityJson(const SensitivityResult& r) {
     pj["key"] = p.key;
     pj["unit"] = p.unit;
     pj["type"] = p.integer ? "int" : "float";
-    pj["default"] = p.base;
+    const auto number = [&](double v) {
+      return p.integer ? nlohmann::ordered_json(static_cast<std::int64_t>(v))
+                       : nlohmann::ordered_json(v);
+    };
+    pj["default"] = number(p.base);
     pj["valid_min"] = numberOrNull(p.valid_min);
     pj["valid_max"] = numberOrNull(p.valid_max);
     pj["plausible_min"] = p.has_plausible ? nlohmann::ordered_json(p.plausible_min) : nullptr;
@@ -450,7 +454,7 @@ nlohmann::ordered_json sensitivityJson(const SensitivityResult& r) {
       nlohmann::ordered_json mj;
       mj["requested"] = m.requested;
       mj["possible"] = m.possible;
-      mj["value"] = m.possible ? nlohmann::ordered_json(m.value) : nullptr;
+      mj["value"] = m.possible ? number(m.value) : nullptr;
       mj["clamped"] = m.clamped;
       mj["note"] = m.note;
       mj["point"] = m.possible ? plan.points[plan.pointOf(i, d)].name : "";

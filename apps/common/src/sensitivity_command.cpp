@@ -93,7 +93,7 @@ void addSensitivityCommand(CLI::App& app, const config::ParamRegistry& registry)
       ->delimiter(',');
   sub->add_option("--scenario", o->scenario, "scenario of every run")->capture_default_str();
   sub->add_option("--frames", o->frames, "--frames N passed to every run")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(1, 100000000));
   sub->add_option("--jobs,-j", o->jobs, "processes at once (default: number of cores)");
   sub->add_option("--runner", o->runner,
                   "command template instead of '<this program> run --scenario {scenario} --out "
