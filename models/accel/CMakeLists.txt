@@ -7,7 +7,8 @@
 #     that their tests link without SystemC.
 #   gleanmer::accel: the SystemC engines and the register block.
 gleanmer_library(accel_core
-  SOURCES src/engine_residency.cpp src/cost_model.cpp
+  SOURCES src/engine_residency.cpp src/cost_model.cpp src/arithmetic_units.cpp
+    src/construction_operations.cpp
   PUBLIC gleanmer::gmmap gleanmer::config)
 gleanmer_library(accel
   SOURCES

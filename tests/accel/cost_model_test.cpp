@@ -19,15 +19,9 @@ class CostModel : public ::testing::Test {
  protected:
   SsCostParams ss{.pixels_per_cycle = 1, .row_overhead_cycles = 4, .segment_out_cycles = 3};
 
-  SfCostParams sf{.row_overhead_cycles = 2,
-                  .segment_read_cycles = 3,
-                  .overlap_test_cycles = 5,
-                  .merge_test_cycles = 7,
-                  .onplane_test_cycles = 11,
-                  .merge_cycles = 13,
-                  .cluster_cycles = 17,
-                  .gaussian_cycles = 19,
-                  .cholesky_retry_cycles = 23};
+  // SF, FGBG and fusion: the default unit pools (construction_cost_test.cpp checks the unit
+  // arithmetic itself).
+  SfCostParams sf{.row_overhead_cycles = 2, .segment_read_cycles = 3, .cluster_cycles = 17};
   gmmap::SegmentFusionCounters segments{.segments_in = 1,
                                         .overlap_tests = 2,
                                         .merge_tests = 3,
@@ -43,19 +37,9 @@ class CostModel : public ::testing::Test {
                                     .regularization_steps = 10,
                                     .transformed = 8};
 
-  FgbgCostParams fgbg{.basis_cycles = 3, .ray_cycles = 2};
+  FgbgCostParams fgbg{.basis_cycles = 3};
 
-  FusionCostParams fusion{.slab_moment_cycles = 2,
-                          .box_test_cycles = 3,
-                          .candidate_cycles = 5,
-                          .point_evaluation_cycles = 7,
-                          .unscented_overhead_cycles = 11,
-                          .closed_form_cycles = 13,
-                          .eigen_cycles = 17,
-                          .cholesky_cycles = 19,
-                          .transform_cycles = 23,
-                          .moment_match_cycles = 29,
-                          .gaussian_cycles = 31};
+  FusionCostParams fusion;
   gmmap::FreeSpaceCounters free_space{.slab_moments = 1, .box_tests = 2, .candidates = 3};
   gmmap::HellingerCounters hellinger{.unscented_tests = 1,
                                      .point_evaluations = 54,
@@ -98,24 +82,47 @@ TEST_F(CostModel, SsGroupIsPixelsOfEveryRowPlusOneOverheadPlusSegments) {
 }
 
 TEST_F(CostModel, SfRowChargesEveryTest) {
-  EXPECT_EQ(sfRowCycles(sf, segments, gaussians), 2u + 1u * 3u + 2u * 5u + 3u * 7u +
-                                                      (4u + 5u) * 11u + 6u * 13u + (7u + 8u) * 17u +
-                                                      9u * 19u + 10u * 23u);
+  // Default SF pool: 4 adders, 4 multipliers, 1 divider, 1 sqrt, 2 comparators; add/mul/cmp
+  // latency 1, div/sqrt 4, all pipelined. Streamed: n x resource + (path - resource) once;
+  // chained: n x max(resource, path).
+  const std::uint64_t overlap = 2u * 1u + (4u + 1u - 1u);  // div-bound 1, path 5
+  const std::uint64_t parallel = 3u * 6u;                  // resource 2, path 2 + 3 + 1
+  const std::uint64_t single = 4u * 8u;                    // resource 2, path 1 + 2 + 4 + 1
+  const std::uint64_t plane = 5u * 13u;                    // resource 5, path 4 + 4 + 4 + 1
+  const std::uint64_t merge = 6u * 6u;                     // resource ceil(21 / 4), path 3
+  const std::uint64_t created = 9u * 6u + (14u - 6u);      // resource 6 (mul), path 14
+  const std::uint64_t chol = 16u * 6u + (29u - 6u);        // resource 6 (div), path 29
+  EXPECT_EQ(sfRowCycles(sf, segments, gaussians), 2u + 1u * 3u + (7u + 8u) * 17u + overlap +
+                                                      parallel + single + plane + merge + created +
+                                                      chol);
   EXPECT_EQ(sfRowCycles(sf, {}, {}), 2u);  // an empty row still costs its overhead
 }
 
 TEST_F(CostModel, FgbgIsPerBasisAndPerRay) {
-  EXPECT_EQ(fgbgCycles(fgbg, 10, 70), 30u + 140u);
-  EXPECT_EQ(fgbgCycles(fgbg, 10, 0), 30u);  // segments method: no rays sampled
+  // basis_created: resource 4 compares / 1 comparator = 4, path 3; ray_sampled: 39 mul / 4 = 10,
+  // path 4 + 5 + 4 + 4 + 1 = 18.
+  EXPECT_EQ(fgbgCycles(fgbg, 10, 70), 10u * 3u + 10u * 4u + 70u * 10u + (18u - 10u));
+  EXPECT_EQ(fgbgCycles(fgbg, 10, 0), 10u * 3u + 10u * 4u);  // segments method: no rays sampled
 }
 
 TEST_F(CostModel, FreeSpaceAndFusionMath) {
-  const std::uint64_t hell = 54u * 7u + 11u + 2u * 13u + 3u * 17u;
-  const std::uint64_t chol = (6u + 10u) * 19u;
+  // Default fusion pool: 8 adders, 8 multipliers, 2 dividers, 2 sqrt, 1 exp, 4 comparators;
+  // add/mul/cmp latency 1, div/sqrt/exp 4. Unscented: 54 evaluations (resource 2, path 16),
+  // the test (resource 4, path 9 + 11 + 8 + 4 + 4 + 2 = 38); 2 closed-form tests (resource 5,
+  // path 9 + 9 + 16 + 16 + 4 + 1 = 55); 3 eigen-decompositions (resource 33, path
+  // 37 + 38 + 40 + 72 = 187).
+  const std::uint64_t hell = (54u * 2u + 14u) + 38u + 2u * 55u + 3u * 187u;
+  // 16 Choleskys, chained: path 3 + 2 + 12 + 12 = 29.
+  const std::uint64_t chol = 16u * 29u;
+  // Slab moment: resource 4 (mul), path 3 + 4 + 4 + 4 = 15; box test: 2 cycles each (6 / 4),
+  // path 1; candidate: resource 4 (add), path 3 + 3 + 4 + 4 + 1 = 15; free Gaussian: resource
+  // 2, path 1 + 2 + 4 + 1 = 8.
   EXPECT_EQ(freeSpaceCycles(fusion, free_space, hellinger, gaussians),
-            2u + 2u * 3u + 3u * 5u + hell + (4u + 5u) * 31u + chol);
+            (4u + 11u) + 2u * 2u + (3u * 4u + 11u) + hell + (9u * 2u + 6u) + chol);
+  // Transform: 8 x resource 8 (mul) + (path 5 + 3 + 4 - 8) once; moment match chained: resource
+  // 9 (mul), path 4 + 6 + 4 + 4 = 18.
   EXPECT_EQ(fusionCycles(fusion, free_pass, occupied_pass, hellinger, gaussians),
-            8u * 23u + 5u * 29u + hell + chol);
+            (8u * 8u + 4u) + 5u * 18u + hell + chol);
 }
 
 TEST_F(CostModel, RtreeChargesVisitsVolumesWritesResults) {

@@ -140,7 +140,8 @@ TEST(AreaModel, CopiesAndSharedUnitsFollowTheStructuralKeys) {
           "datapaths": [{"action": "entry_test", "copies": "accel.test.lanes"}],
           "units": [{"unit": "fp_mul", "count": "accel.test.multipliers"}]})");
   Architecture a = chipArchitecture();
-  a.structure = {{"accel.test.lanes", 2}, {"accel.test.multipliers", 1}};
+  a.structure["accel.test.lanes"] = 2;  // beside the chip's keys the real rows name
+  a.structure["accel.test.multipliers"] = 1;
   const double base = m.evaluate(a).find("rtree")->logic_mm2;
   a.structure["accel.test.lanes"] = 4;
   const double lanes4 = m.evaluate(a).find("rtree")->logic_mm2;

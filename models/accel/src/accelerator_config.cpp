@@ -17,7 +17,10 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
       {
           number<A>("decoder.pixels_per_cycle",
                     at(&A::decoder, &DepthDecoderConfig::pixels_per_cycle), "pixels/cycle", 1, 64,
-                    "depth decoder throughput"),
+                    "replicated depth decoder pixel pipelines (the area table copies the decoder "
+                    "datapath as many times)")
+              .plausible(1, 4, "a 64-bit depth stream word carries 4 pixels; each copy costs a "
+                               "whole decoder datapath"),
           fifo("decoder.out_fifo_rows", &A::decoder_out_fifo_rows, "rows",
                "depth decoder -> SS FIFO capacity"),
           number<A>("decoder.input_timeout_cycles",
@@ -46,13 +49,17 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
           number<A>("ss.exact_interleave_rows", &A::ss_exact_interleave_rows, "rows", 1, 64,
                     "design: rows interleaved to hide the exact slope's 4-cycle feedback"),
           fifo("ss.out_fifo_rows", &A::ss_out_fifo_rows, "rows",
-               "SS -> SF line-segment buffer (rows of segments; first cut)"),
+               "SS -> SF line-segment buffer (rows of segments)")
+              .plausible(1, 8, "a few rows decouple SS from SF; the buffer's area grows with it"),
           fifo("sf.out_fifo_entries", &A::sf_out_fifo_entries, "rows",
-               "SF -> FGBG FIFO (rows of completed clusters; first cut)"),
+               "SF -> FGBG FIFO (rows of completed clusters)")
+              .plausible(1, 8, "a few rows of completed clusters decouple SF from FGBG"),
           fifo("fgbg.out_fifo_entries", &A::fgbg_out_fifo_entries, "batches",
-               "FGBG -> fusion FIFO (first cut)"),
+               "FGBG -> fusion FIFO")
+              .plausible(1, 8, "a few batches of bases decouple FGBG from fusion"),
           number<A>("fusion.basis_cycles", at(&A::fusion, &FusionEngineConfig::basis_cycles),
-                    "cycles", 0, 1e6, "first cut: a basis into its slab bucket"),
+                    "cycles", 0, 1e6, "control: a basis record into its slab bucket")
+              .plausible(1, 11, "one record per cycle to one 64-bit word per cycle (11 words)"),
           number<A>("gm.job_fifo_entries", &A::gm_job_fifo_entries, "jobs", 1, 64,
                     "requests queued at the Gaussian management engine"),
           number<A>("regression.batch", at(&A::regression, &RegressionEngineConfig::batch),

@@ -59,6 +59,7 @@ void FusionEngine::finishFrame(const FusionItem& eof) {
   FusionFrameRecord rec;
   rec.frame_index = eof.frame_index;
   rec.free_space_cycles = freeSpaceCycles(config_.cost, c.free_space, c.hellinger, c.gaussians);
+  rec.free_space_counters = c;
   work(rec.free_space_cycles);
   // Fusion into the map through the Gaussian management engine.
   auto job = std::make_shared<GmJob>();
@@ -85,6 +86,7 @@ void FusionEngine::finishFrame(const FusionItem& eof) {
   rec.rtree_cycles = job->rtree_cycles;
   rec.memory_cycles = job->memory_cycles;
   rec.error = job->error;
+  rec.fusion_counters = job->frame;
   gmmap::FrameCounters fused = job->frame;
   // fuseLocal's counters hold the fusion part; add the free-space part of this engine.
   fused.free_space += c.free_space;

@@ -26,12 +26,16 @@ namespace gleanmer::accel {
 
 struct FusionEngineConfig {
   FusionCostParams cost;
-  std::uint64_t basis_cycles = 1;  // first cut: a basis into its slab bucket
+  std::uint64_t basis_cycles = 1;  // a basis into its slab bucket
 };
 
 struct FusionFrameRecord {
   std::uint32_t frame_index = 0;
   gmmap::FrameCounters counters;  // free space + fuseLocal counters of the frame
+  // The counters each step's cycles were charged for (cost_model.h freeSpaceCycles with
+  // free_space_counters, fusionCycles with fusion_counters).
+  gmmap::FrameCounters free_space_counters;
+  gmmap::FrameCounters fusion_counters;
   std::uint64_t free_space_cycles = 0;
   std::uint64_t fusion_math_cycles = 0;
   std::uint64_t rtree_cycles = 0;
