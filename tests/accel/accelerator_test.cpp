@@ -42,6 +42,7 @@ struct Options {
   std::uint64_t watchdog = 0;
   std::uint64_t input_timeout = 0;
   accel::SsEngineConfig ss;
+  accel::FusionCostParams fusion;
   io::HostFault fault;
 };
 
@@ -68,6 +69,8 @@ struct Bench {
     accel::AcceleratorConfig ac;
     ac.decoder.input_timeout_cycles = o.input_timeout;
     ac.ss = o.ss;
+    ac.fusion.cost = o.fusion;
+    ac.gm.fusion = o.fusion;  // the fusion math of fuseLocal runs on the same pool
     ac.construction_hz = clock.frequencyHz();
     acc = std::make_unique<accel::Accelerator>("accel", clock, ac, depth.fifo());
     acc->ss().setRecord(true);
@@ -202,6 +205,45 @@ TEST(Accelerator, RoomFrameIsBitIdenticalToTheGoldenBackProjection) {
   expectGolden(b, 1);
   EXPECT_EQ(r.pixels, 640u * 480u);
   EXPECT_GT(r.valid, 100000u);
+}
+
+TEST(Accelerator, SharedUnitInitiationIntervalShowsInTheFusionEngineBusyCycles) {
+  // Multipliers that accept an operation every 2 cycles: the fusion engine is busy for exactly
+  // its bases (counted by FGBG), the free-space math and the fusion math the structural model gives for the
+  // frame's counters with II 2, which is more than with pipelined multipliers.
+  scenarios::SourceOptions so;
+  so.scenario = "room";
+  so.frames = 1;
+  const std::unique_ptr<scenarios::FrameSource> src = scenarios::openSource(so);
+  const scenarios::Frame f0 = src->frame(0);
+  Options o;
+  o.fusion.units[accel::UnitKind::kMul].ii = 2;
+  Bench b(*src, o);
+  FrameResult r;
+  b.fw.script = [&](ReactiveMaster& m) {
+    configure(m, src->intrinsics(), f0.depth.scale, src->params().max_depth);
+    ASSERT_TRUE(runFrame(m, r));
+  };
+  sc_core::sc_start();
+  const accel::FusionFrameRecord& rec = b.acc->fusion().lastFrame();
+  const gmmap::FrameCounters& fs = rec.free_space_counters;
+  const gmmap::FrameCounters& fu = rec.fusion_counters;
+  const accel::FusionCostParams pipelined;
+  ASSERT_GT(fs.hellinger.point_evaluations, 0u);
+  EXPECT_EQ(rec.free_space_cycles,
+            accel::freeSpaceCycles(o.fusion, fs.free_space, fs.hellinger, fs.gaussians));
+  EXPECT_GT(rec.free_space_cycles,
+            accel::freeSpaceCycles(pipelined, fs.free_space, fs.hellinger, fs.gaussians));
+  EXPECT_EQ(rec.fusion_math_cycles, accel::fusionCycles(o.fusion, fu.fusion_free,
+                                                        fu.fusion_occupied, fu.hellinger,
+                                                        fu.gaussians));
+  EXPECT_GT(rec.fusion_math_cycles, accel::fusionCycles(pipelined, fu.fusion_free,
+                                                        fu.fusion_occupied, fu.hellinger,
+                                                        fu.gaussians));
+  const std::uint64_t basis_cycles = accel::FusionEngineConfig{}.basis_cycles;
+  EXPECT_EQ(b.acc->fusion().cycles(accel::EngineState::kBusy),
+            b.acc->fgbg().totals().bases * basis_cycles + rec.free_space_cycles +
+                rec.fusion_math_cycles);
 }
 
 TEST(Accelerator, DecoderBoundFrameTakesOneCyclePerPixel) {
