@@ -22,7 +22,8 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
               .plausible(1, 4, "a 64-bit depth stream word carries 4 pixels; each copy costs a "
                                "whole decoder datapath"),
           fifo("decoder.out_fifo_rows", &A::decoder_out_fifo_rows, "rows",
-               "depth decoder -> SS FIFO capacity"),
+               "depth decoder -> SS FIFO capacity")
+              .plausible(1, 8, "SS takes up to 4 interleaved rows at once; a few more decouple it"),
           number<A>("decoder.input_timeout_cycles",
                     at(&A::decoder, &DepthDecoderConfig::input_timeout_cycles), "cycles", 0,
                     kMaxCycles,
@@ -47,7 +48,9 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
                      {"approximate", gmmap::SlopeMode::kApproximate}},
                     "SS stage-2 slope: exact (4-row interleave) or from 4 pixels earlier (paper)"),
           number<A>("ss.exact_interleave_rows", &A::ss_exact_interleave_rows, "rows", 1, 64,
-                    "design: rows interleaved to hide the exact slope's 4-cycle feedback"),
+                    "design: rows interleaved to hide the exact slope's 4-cycle feedback")
+              .plausible(4, 4, "the exact slope's feedback loop is 4 cycles: fewer rows do not "
+                               "hide it, more only add buffering"),
           fifo("ss.out_fifo_rows", &A::ss_out_fifo_rows, "rows",
                "SS -> SF line-segment buffer (rows of segments)")
               .plausible(1, 8, "a few rows decouple SS from SF; the buffer's area grows with it"),
