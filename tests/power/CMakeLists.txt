@@ -9,8 +9,8 @@ gleanmer_add_gtest(test_power_tables SYSTEMC SOURCES tables_test.cpp LIBS gleanm
 gleanmer_add_gtest(test_power_area SYSTEMC SOURCES area_test.cpp LIBS gleanmer::power gleanmer::platform TIMEOUT 30)
 gleanmer_add_gtest(test_power_construction_structure SYSTEMC SOURCES construction_structure_test.cpp
   LIBS gleanmer::power gleanmer::platform TIMEOUT 30)
-gleanmer_add_gtest(test_power_report SOURCES report_test.cpp LIBS gleanmer::power gleanmer::report
-  TIMEOUT 30)
+gleanmer_add_gtest(test_power_report SYSTEMC SOURCES report_test.cpp
+  LIBS gleanmer::power gleanmer::report gleanmer::platform TIMEOUT 30)
 target_compile_definitions(test_power_report PRIVATE
   GLEANMER_POWER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
