@@ -3,11 +3,11 @@
 # busy/stall accounting; StreamFifo between engines), the engines (depth decoder, SS, SF, FGBG,
 # fusion, Gaussian management = R-tree engine + Gaussian cache over AXI, regression;
 # docs/accelerator.md) and the RowSink test sink. The arithmetic is the golden model's.
-#   gleanmer::accel_core (kernel-free): EngineResidency and the cost models (cost_model.h), so
-#     that their tests link without SystemC.
+#   gleanmer::accel_core (kernel-free): EngineResidency and the cost models (cost_model.h,
+#     query_cost_model.h), so that their tests link without SystemC.
 #   gleanmer::accel: the SystemC engines and the register block.
 gleanmer_library(accel_core
-  SOURCES src/engine_residency.cpp src/cost_model.cpp
+  SOURCES src/engine_residency.cpp src/cost_model.cpp src/query_cost_model.cpp
   PUBLIC gleanmer::gmmap gleanmer::config)
 gleanmer_library(accel
   SOURCES

@@ -63,25 +63,6 @@ class CostModel : public ::testing::Test {
                                      .eigen_decompositions = 3};
   gmmap::FusionCounters free_pass{.moment_matches = 2};
   gmmap::FusionCounters occupied_pass{.moment_matches = 3};
-
-  RtreeCostParams rtree{
-      .node_visit_cycles = 2, .volume_eval_cycles = 3, .node_write_cycles = 5, .result_cycles = 7};
-  gmmap::RTreeCounters tree{.search_node_visits = 1,
-                            .search_results = 7,
-                            .insert_node_visits = 2,
-                            .pick_branch_evals = 4,
-                            .split_volume_evals = 5,
-                            .remove_node_visits = 3,
-                            .node_writes = 6};
-
-  RegressionCostParams regression{.batch_overhead_cycles = 4,
-                                  .coordinate_cycles = 1,
-                                  .fetch_cycles = 2,
-                                  .pair_cycles = 3,
-                                  .pipeline_latency_cycles = 20};
-  // One regression batch of 16 coordinates.
-  gmmap::QueryCounters query{
-      .coordinates = 16, .batches = 1, .gaussians_fetched = 5, .gating_tests = 80};
 };
 
 }  // namespace
@@ -116,18 +97,4 @@ TEST_F(CostModel, FreeSpaceAndFusionMath) {
             2u + 2u * 3u + 3u * 5u + hell + (4u + 5u) * 31u + chol);
   EXPECT_EQ(fusionCycles(fusion, free_pass, occupied_pass, hellinger, gaussians),
             8u * 23u + 5u * 29u + hell + chol);
-}
-
-TEST_F(CostModel, RtreeChargesVisitsVolumesWritesResults) {
-  EXPECT_EQ(rtreeCycles(rtree, tree), (1u + 2u + 3u) * 2u + (4u + 5u) * 3u + 6u * 5u + 7u * 7u);
-}
-
-TEST_F(CostModel, RegressionBatchOverheadCoordinatesFetchesPairs) {
-  EXPECT_EQ(regressionCycles(regression, query), 24u + 16u + 10u + 240u);
-  // Batch 1 for the same coordinates: 16 searches, each paying the overhead and its fetches.
-  query.batches = 16;
-  query.gaussians_fetched = 32;
-  query.gating_tests = 32;
-  EXPECT_EQ(regressionCycles(regression, query), 16u * 24u + 16u + 64u + 96u);
-  EXPECT_EQ(regressionCycles(regression, {}), 0u);
 }

@@ -5,6 +5,7 @@
 
 #include "gleanmer/gmmap/errors.h"
 #include "gleanmer/gmmap/gaussian.h"
+#include "gleanmer/gmmap/record_codec.h"
 #include "gleanmer/io_regs.h"
 
 namespace gleanmer::accel {
@@ -64,8 +65,11 @@ void Accelerator::build(io::DepthFifo& depth_input, io::QueryFifo* query_in,
   fusion_ =
       std::make_unique<FusionEngine>("fusion", clock_, r, config.fusion, *fgbg_out_, *gm_jobs_);
   gm_ = std::make_unique<GaussianManagementEngine>("gm", clock_, r, config.gm, *gm_jobs_);
-  regression_ = std::make_unique<RegressionEngine>("regression", clock_, r, config.regression,
-                                                   *query_in, *query_out, *gm_jobs_);
+  // The regression unit loads Gaussian records of the chip's number format.
+  RegressionEngineConfig regression = config.regression;
+  regression.cost.gaussian_record_bytes = gmmap::gaussianRecordBytes(config.options.number_format);
+  regression_ = std::make_unique<RegressionEngine>("regression", clock_, r, regression, *query_in,
+                                                   *query_out, *gm_jobs_);
   for (const auto& e : engines())
     const_cast<Engine*>(e.second)->setHost(this);
 

@@ -57,10 +57,15 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
                     "requests queued at the Gaussian management engine"),
           number<A>("regression.batch", at(&A::regression, &RegressionEngineConfig::batch),
                     "coordinates", 1, 64,
-                    "paper: coordinates per batch sharing one R-tree search (reset value)"),
+                    "paper: coordinates per batch sharing one R-tree search (reset value); "
+                    "the batch registers hold this many coordinates and partial sums")
+              .plausible(1, 64, "the BATCH register's range (the paper uses 16)"),
           number<A>("regression.pipeline_batches",
                     at(&A::regression, &RegressionEngineConfig::pipeline_batches), "batches", 1, 64,
-                    "first cut: answered batches between R-tree engine and evaluation"),
+                    "answered batches (Gaussian handle lists) queued between the R-tree engine "
+                    "and the evaluation: the search of the next batch overlaps this one's "
+                    "evaluation")
+              .plausible(1, 4, "no overlap (1), double buffering (2) up to a short queue"),
       },
       nest<A>("ss.", at(&A::ss, &SsEngineConfig::cost), SsCostParams::fields()),
       nest<A>("sf.", at(&A::sf, &SfEngineConfig::cost), SfCostParams::fields()),

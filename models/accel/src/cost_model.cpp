@@ -62,20 +62,6 @@ std::uint64_t fusionCycles(const FusionCostParams& p, const gmmap::FusionCounter
          hellingerCycles(p, h) + choleskyCycles(p, g);
 }
 
-std::uint64_t rtreeCycles(const RtreeCostParams& p, const gmmap::RTreeCounters& t) {
-  return (t.search_node_visits + t.insert_node_visits + t.remove_node_visits) *
-             p.node_visit_cycles +
-         (t.pick_branch_evals + t.split_volume_evals) * p.volume_eval_cycles +
-         t.node_writes * p.node_write_cycles + t.search_results * p.result_cycles;
-}
-
-std::uint64_t regressionCycles(const RegressionCostParams& p, const gmmap::QueryCounters& q) {
-  if (q.coordinates == 0) return 0;
-  return q.batches * (p.batch_overhead_cycles + p.pipeline_latency_cycles) +
-         q.coordinates * p.coordinate_cycles + q.gaussians_fetched * p.fetch_cycles +
-         q.gating_tests * p.pair_cycles;
-}
-
 namespace {
 
 // A "first cut" or design cycle count of a cost model: 0..1e6 cycles.
@@ -143,34 +129,6 @@ const config::Fields<FusionCostParams>& FusionCostParams::fields() {
       cycles("transform_cycles", &P::transform_cycles, "first cut: camera -> world transform"),
       cycles("moment_match_cycles", &P::moment_match_cycles, "first cut: fused moments"),
       cycles("gaussian_cycles", &P::gaussian_cycles, "first cut: free Gaussian from slab moments"),
-  };
-  return f;
-}
-
-const config::Fields<RtreeCostParams>& RtreeCostParams::fields() {
-  using P = RtreeCostParams;
-  static const config::Fields<P> f = {
-      cycles("node_visit_cycles", &P::node_visit_cycles,
-             "first cut: per node visit (entries compared in parallel)"),
-      cycles("volume_eval_cycles", &P::volume_eval_cycles,
-             "first cut: per sphere-volume evaluation"),
-      cycles("node_write_cycles", &P::node_write_cycles, "first cut: per node write"),
-      cycles("result_cycles", &P::result_cycles, "first cut: per search result"),
-  };
-  return f;
-}
-
-const config::Fields<RegressionCostParams>& RegressionCostParams::fields() {
-  using P = RegressionCostParams;
-  static const config::Fields<P> f = {
-      cycles("batch_overhead_cycles", &P::batch_overhead_cycles, "first cut: per batch"),
-      cycles("coordinate_cycles", &P::coordinate_cycles,
-             "first cut: per coordinate (box, final division)"),
-      cycles("fetch_cycles", &P::fetch_cycles, "first cut: per Gaussian fetched"),
-      cycles("pair_cycles", &P::pair_cycles,
-             "design: per (Gaussian, coordinate) pair, time-interleaved"),
-      cycles("pipeline_latency_cycles", &P::pipeline_latency_cycles,
-             "first cut: evaluation pipeline depth, paid once per batch"),
   };
   return f;
 }

@@ -90,31 +90,4 @@ std::uint64_t fusionCycles(const FusionCostParams& p, const gmmap::FusionCounter
                            const gmmap::FusionCounters& occupied_pass,
                            const gmmap::HellingerCounters& h, const gmmap::GaussianCounters& g);
 
-// R-tree engine (Gaussian management): the compute per node visit (all entries of a node are
-// tested in parallel), per volume evaluation and per node written; the node's memory access is
-// charged by the cache.
-struct RtreeCostParams {
-  std::uint64_t node_visit_cycles = 2;   // first cut: entry boxes compared in parallel + pick
-  std::uint64_t volume_eval_cycles = 1;  // first cut: PickBranch/PickSeeds sphere volume
-  std::uint64_t node_write_cycles = 1;   // first cut: node record assembly
-  std::uint64_t result_cycles = 1;       // first cut: one search result handed on per cycle
-
-  static const config::Fields<RtreeCostParams>& fields();
-};
-std::uint64_t rtreeCycles(const RtreeCostParams& p, const gmmap::RTreeCounters& t);
-
-// Regression unit: one Gaussian fetched per `fetch_cycles`, evaluated against the batch's
-// coordinates time-interleaved (one (Gaussian, coordinate) pair per `pair_cycles`, design: cycles
-// per pair), the batch box and the final division per coordinate.
-struct RegressionCostParams {
-  std::uint64_t batch_overhead_cycles = 4;  // first cut: batch box, search start, drain
-  std::uint64_t coordinate_cycles = 1;      // first cut: coordinate boxed and finalised (divide)
-  std::uint64_t fetch_cycles = 1;           // first cut: Gaussian record into the unit
-  std::uint64_t pair_cycles = 1;            // design: per (Gaussian, coordinate) pair, II = 1
-  std::uint64_t pipeline_latency_cycles = 20;  // first cut: solve + exp + accumulate depth
-
-  static const config::Fields<RegressionCostParams>& fields();
-};
-std::uint64_t regressionCycles(const RegressionCostParams& p, const gmmap::QueryCounters& q);
-
 }  // namespace gleanmer::accel

@@ -15,8 +15,8 @@
 //
 // Timing: the engine's local time is the cache's cycle accumulator (each access's latency as the
 // cache returns it: hit latency, and fills/write-backs as AXI bursts whose b_transport delay,
-// contention included, becomes cycles); the R-tree compute (cost_model.h rtreeCycles, per node
-// visit, volume evaluation, node write, result) is added; the thread waits until
+// contention included, becomes cycles); the R-tree compute (query_cost_model.h rtreeCycles: box-
+// test lanes per node visit, volume unit, node writes, results) is added; the thread waits until
 // start + compute + memory. Requester ids (cache counters): fusion engine (construction),
 // regression unit (queries), firmware (flush).
 #include <cstdint>
@@ -27,6 +27,7 @@
 #include "gleanmer/accel/cost_model.h"
 #include "gleanmer/accel/engine.h"
 #include "gleanmer/accel/engine_streams.h"
+#include "gleanmer/accel/query_cost_model.h"
 #include "gleanmer/cache/cache_config.h"
 #include "gleanmer/cache/cached_map.h"
 #include "gleanmer/cache/gaussian_cache.h"

@@ -5,18 +5,18 @@
 // regression batches of BATCH (1..64) coordinates and sends each to the Gaussian management
 // engine (one R-tree search of the batch box, each overlapping Gaussian fetched once, through the
 // cache); an evaluation thread takes the answered batches, charges the time-interleaved
-// evaluation (cost_model.h regressionCycles: per batch, per coordinate, per Gaussian fetched, per
-// (Gaussian, coordinate) pair) and, when a host batch is complete, pushes its occupancy results
-// into the query output FIFO (io::ResultFifo, drained by the host link: back-pressure). The
+// evaluation (query_cost_model.h regressionCycles: Gaussian register loads, gating tests and
+// evaluations as one stream on the declared units, per batch and per coordinate) and, when a
+// host batch is complete, pushes its occupancy results into the query output FIFO (io::ResultFifo, drained by the host link: back-pressure). The
 // R-tree search of batch i + 1 overlaps the evaluation of batch i (a FIFO of `pipeline_batches`
 // answered batches between them). The results are the golden Regressor's, bit for bit.
 #include <cstdint>
 #include <deque>
 #include <systemc>
 
-#include "gleanmer/accel/cost_model.h"
 #include "gleanmer/accel/engine.h"
 #include "gleanmer/accel/engine_streams.h"
+#include "gleanmer/accel/query_cost_model.h"
 #include "gleanmer/io/streams.h"
 
 namespace gleanmer::accel {
@@ -24,7 +24,7 @@ namespace gleanmer::accel {
 struct RegressionEngineConfig {
   RegressionCostParams cost;
   std::uint32_t batch = 16;             // paper: batches of 16 coordinates (reset value)
-  std::size_t pipeline_batches = 2;     // first cut: answered batches waiting for evaluation
+  std::size_t pipeline_batches = 2;     // answered batches waiting for evaluation (double buffer)
 };
 
 struct QueryPhaseRecord {

@@ -245,6 +245,27 @@ struct RTreeCounters {
   Count reinserted_entries = 0;  // entries of eliminated nodes inserted again
   Count root_collapses = 0;
   Count node_writes = 0;  // node records written
+  // Search visits by the entries the visited node held (1..8, the node fan-out): a datapath that
+  // tests L entries per cycle needs ceil(entries / L) cycles per visit, which the total
+  // search_entry_tests cannot give.
+  Count search_visits_1_entry = 0;
+  Count search_visits_2_entries = 0;
+  Count search_visits_3_entries = 0;
+  Count search_visits_4_entries = 0;
+  Count search_visits_5_entries = 0;
+  Count search_visits_6_entries = 0;
+  Count search_visits_7_entries = 0;
+  Count search_visits_8_entries = 0;
+  static constexpr int kMaxVisitEntries = 8;
+  // The search_visits_*_entries counter of a node of `entries` entries (1..kMaxVisitEntries).
+  static Count RTreeCounters::*searchVisitsWith(int entries) {
+    static constexpr Count RTreeCounters::*kByEntries[kMaxVisitEntries] = {
+        &RTreeCounters::search_visits_1_entry,   &RTreeCounters::search_visits_2_entries,
+        &RTreeCounters::search_visits_3_entries, &RTreeCounters::search_visits_4_entries,
+        &RTreeCounters::search_visits_5_entries, &RTreeCounters::search_visits_6_entries,
+        &RTreeCounters::search_visits_7_entries, &RTreeCounters::search_visits_8_entries};
+    return kByEntries[entries - 1];
+  }
   template <class F>
   static void fields(F&& f) {
     using C = RTreeCounters;
@@ -257,6 +278,14 @@ struct RTreeCounters {
     f("remove_entry_tests", &C::remove_entry_tests), f("eliminated_nodes", &C::eliminated_nodes);
     f("reinserted_entries", &C::reinserted_entries), f("root_collapses", &C::root_collapses);
     f("node_writes", &C::node_writes);
+    f("search_visits_1_entry", &C::search_visits_1_entry);
+    f("search_visits_2_entries", &C::search_visits_2_entries);
+    f("search_visits_3_entries", &C::search_visits_3_entries);
+    f("search_visits_4_entries", &C::search_visits_4_entries);
+    f("search_visits_5_entries", &C::search_visits_5_entries);
+    f("search_visits_6_entries", &C::search_visits_6_entries);
+    f("search_visits_7_entries", &C::search_visits_7_entries);
+    f("search_visits_8_entries", &C::search_visits_8_entries);
   }
   template <class F>
   void forEach(F&& f) const {

@@ -21,6 +21,9 @@
 
 namespace gleanmer::gmmap {
 
+// The search-visit counters have one count per possible node fill.
+static_assert(RTreeCounters::kMaxVisitEntries == kNodeMaxEntries);
+
 // Volume of the sphere circumscribing the box: (|hi - lo| / 2)^3 * V_unit
 // (RTREE_USE_SPHERICAL_VOLUME).
 inline float rtreeSphereVolume(const Box3& b) {
@@ -395,6 +398,7 @@ class RTree {
     const Node node = loadNode(nh);
     c_->search_node_visits += 1;
     c_->search_entry_tests += static_cast<Count>(node.count);
+    if (node.count > 0) c_->*RTreeCounters::searchVisitsWith(node.count) += 1;
     if (!node.isLeaf()) {
       for (int i = 0; i < node.count; ++i) {
         if (boxesIntersect(box, node.entries[i].box)) searchRec(node.entries[i].handle, box, visit);
