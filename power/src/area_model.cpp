@@ -48,6 +48,49 @@ double resolveUnit(const std::string& name, const json& defs, const std::string&
   return um2;
 }
 
+// A row's "when": every key an Architecture::toJson key or a structure key (a configuration key
+// with a dot that Architecture::structure holds at evaluation), every value a string.
+std::map<std::string, std::string> conditions(const json& row, const std::string& file,
+                                              const std::string& key) {
+  std::map<std::string, std::string> out;
+  if (!row.contains("when")) return out;
+  const json& w = row.at("when");
+  if (!w.is_object()) throw TableError(file, key + ".when", "expected an object");
+  const nlohmann::ordered_json knobs = Architecture{}.toJson();
+  for (const auto& [wk, wv] : w.items()) {
+    if (!wv.is_string()) throw TableError(file, key + ".when." + wk, "expected a string");
+    if (!knobs.contains(wk) && wk.find('.') == std::string::npos) {
+      throw TableError(file, key + ".when." + wk, "unknown architecture key");
+    }
+    out[wk] = wv.get<std::string>();
+  }
+  return out;
+}
+
+// Whether `key` has `value` in `arch`: an Architecture::toJson knob by its text, a structure
+// key by its number ("true"/"false" for flags, stored as 1/0).
+bool conditionHolds(const std::string& key, const std::string& value,
+                    const nlohmann::ordered_json& knobs, const Architecture& arch,
+                    const std::string& file, const std::string& component) {
+  if (knobs.contains(key)) {
+    const auto& v = knobs.at(key);
+    return (v.is_string() ? v.get<std::string>() : v.dump()) == value;
+  }
+  const auto it = arch.structure.find(key);
+  if (it == arch.structure.end()) {
+    throw TableError(file, "components." + component,
+                     "unknown structure key '" + key + "' in a condition");
+  }
+  if (value == "true") return it->second != 0;
+  if (value == "false") return it->second == 0;
+  const json number = json::parse(value, nullptr, false);
+  if (!number.is_number()) {
+    throw TableError(file, "components." + component,
+                     "condition on '" + key + "': expected true, false or a number");
+  }
+  return number.get<double>() == it->second;
+}
+
 }  // namespace
 
 AreaModel AreaModel::load(const std::filesystem::path& path) {
@@ -111,17 +154,7 @@ AreaModel AreaModel::load(const std::filesystem::path& path) {
         if (dps[k].contains("copies")) {
           r.copies = quantity(dps[k].at("copies"), file, dkey + ".copies");
         }
-        if (dps[k].contains("when")) {
-          const json& w = dps[k].at("when");
-          if (!w.is_object()) throw TableError(file, dkey + ".when", "expected an object");
-          for (const auto& [wk, wv] : w.items()) {
-            if (!wv.is_string()) throw TableError(file, dkey + ".when." + wk, "expected a string");
-            if (!Architecture{}.toJson().contains(wk)) {
-              throw TableError(file, dkey + ".when." + wk, "unknown architecture key");
-            }
-            r.when[wk] = wv.get<std::string>();
-          }
-        }
+        r.when = conditions(dps[k], file, dkey);
         d.datapaths.push_back(r);
       }
     }
@@ -133,6 +166,7 @@ AreaModel AreaModel::load(const std::filesystem::path& path) {
         UnitRef u;
         u.unit = text(us[k], "unit", file, ukey);
         u.count = quantity(member(us[k], "count", file, ukey), file, ukey + ".count");
+        u.when = conditions(us[k], file, ukey);
         for (auto fmt : {gmmap::NumberFormat::kFloat32, gmmap::NumberFormat::kFloat19}) {
           if (!m.unit_um2_.count(genericToFormat(u.unit, fmt))) {
             throw TableError(file, ukey + ".unit", "no unit area for '" + u.unit + "'");
@@ -204,10 +238,6 @@ double copiesOf(const Quantity& q, const Architecture& arch, const std::string& 
 AreaBreakdown AreaModel::evaluate(const Architecture& arch) const {
   AreaBreakdown out;
   const nlohmann::ordered_json knobs = arch.toJson();
-  auto knobText = [&](const std::string& key) {
-    const auto& v = knobs.at(key);
-    return v.is_string() ? v.get<std::string>() : v.dump();
-  };
   for (const ComponentDef& d : components_) {
     ComponentArea c;
     c.component = d.name;
@@ -218,11 +248,14 @@ AreaBreakdown AreaModel::evaluate(const Architecture& arch) const {
       c.parts.push_back({"logic", "literal", d.logic_mm2, 0});
     }
     const gmmap::NumberFormat fmt = arch.datapathFormat(d.name);
+    auto holds = [&](const std::map<std::string, std::string>& when) {
+      for (const auto& [k, v] : when) {
+        if (!conditionHolds(k, v, knobs, arch, source_, d.name)) return false;
+      }
+      return true;
+    };
     for (const DatapathRef& r : d.datapaths) {
-      bool on = true;
-      for (const auto& [k, v] : r.when)
-        on = on && knobText(k) == v;
-      if (!on) continue;
+      if (!holds(r.when)) continue;
       const ActionRecipe* rec = library_.findAction(d.name, r.action);
       double um2 = 0;
       for (const auto& [op, n] : library_.expand(rec->ops, fmt, ""))
@@ -233,6 +266,7 @@ AreaBreakdown AreaModel::evaluate(const Architecture& arch) const {
       c.parts.push_back({r.action, "datapath", mm2, 0});
     }
     for (const UnitRef& u : d.units) {
+      if (!holds(u.when)) continue;
       const std::string op = genericToFormat(u.unit, fmt);
       const double mm2 = copiesOf(u.count, arch, source_, d.name) * unit_um2_.at(op) * 1e-6 *
                          logic_factor_ * (1 + logic_overhead_);

@@ -17,7 +17,8 @@ RtreeCostParams rtreeParams(std::uint32_t lanes) {
   return RtreeCostParams{.box_test_lanes = lanes,
                          .box_test_latency_cycles = 2,
                          .pick_cycles = 3,
-                         .volume_eval_ii_cycles = 5,
+                         .volume_pipelined = false,
+                         .volume_eval_latency_cycles = 5,
                          .node_write_cycles = 7,
                          .result_cycles = 11};
 }
@@ -89,13 +90,20 @@ TEST(RtreeCost, InsertionsAndRemovalsChargeTheVolumeUnitPickAndLanes) {
   t.remove_node_visits = 3;
   t.remove_entry_tests = 9;
   t.node_writes = 17;
+  t.inserts = 1;  // one insertion: 2 visits, a branch picked at the first
+  // Iterative volume unit: II = latency 5, nothing left to drain.
   const std::uint64_t insert = 2u * 3u + (4u + 6u) * 5u;
   const std::uint64_t remove = 3u * (2u + 3u) + 3u;  // ceil(9 / 4) = 3 on 4 lanes
   EXPECT_EQ(rtreeCycles(rtreeParams(4), t), insert + remove + 17u * 7u + 13u * 11u);
-  // The volume unit's initiation interval scales the volume evaluations only.
+  // A longer latency of the iterative unit scales the volume evaluations only.
   RtreeCostParams slow = rtreeParams(4);
-  slow.volume_eval_ii_cycles = 20;
+  slow.volume_eval_latency_cycles = 20;
   EXPECT_EQ(rtreeCycles(slow, t) - rtreeCycles(rtreeParams(4), t), (4u + 6u) * 15u);
+  // Pipelined: an evaluation per cycle and the latency drained once per branch picked.
+  RtreeCostParams pipelined = slow;
+  pipelined.volume_pipelined = true;
+  EXPECT_EQ(rtreeCycles(pipelined, t),
+            2u * 3u + (4u + 6u) * 1u + 1u * 19u + remove + 17u * 7u + 13u * 11u);
 }
 
 TEST(RegressionCost, AnIterativeUnitAcceptsAPairPerLatency) {
@@ -108,7 +116,7 @@ TEST(RegressionCost, AnIterativeUnitAcceptsAPairPerLatency) {
   EXPECT_EQ(regressionCycles(slower, batchOf16()) -
                 regressionCycles(regressionParams(false), batchOf16()),
             30u);
-  // Two units halve the evaluation stream.
+  // Two units (each with its gate) halve the evaluation stream.
   RegressionCostParams two = regressionParams(false);
   two.units = 2;
   EXPECT_EQ(regressionCycles(two, batchOf16()), 4u + 32u + 5u + 15u * 40u);
@@ -141,7 +149,8 @@ TEST(QueryCostKeys, OutOfRangeValuesAreRefusedAndDefaultsArePlausible) {
   ASSERT_NO_THROW(r.add(config::specsOf(RegressionCostParams::fields(), RegressionCostParams{},
                                         "accel.regression.")));
   for (const char* key : {"accel.rtree.box_test_lanes", "accel.rtree.box_test_latency_cycles",
-                          "accel.regression.units", "accel.regression.evaluation_latency_cycles",
+                          "accel.rtree.volume_eval_latency_cycles", "accel.regression.units",
+                          "accel.regression.evaluation_latency_cycles",
                           "accel.regression.register_load_bytes"}) {
     const config::ParamSpec* s = r.find(key);
     ASSERT_NE(s, nullptr) << key;

@@ -7,8 +7,8 @@ endif()
 gleanmer_add_gtest(test_power_energy SYSTEMC SOURCES energy_model_test.cpp LIBS gleanmer::power gleanmer::platform TIMEOUT 30)
 gleanmer_add_gtest(test_power_tables SYSTEMC SOURCES tables_test.cpp LIBS gleanmer::power gleanmer::platform TIMEOUT 30)
 gleanmer_add_gtest(test_power_area SYSTEMC SOURCES area_test.cpp LIBS gleanmer::power gleanmer::platform TIMEOUT 30)
-gleanmer_add_gtest(test_power_report SOURCES report_test.cpp LIBS gleanmer::power gleanmer::report
-  TIMEOUT 30)
+gleanmer_add_gtest(test_power_report SYSTEMC SOURCES report_test.cpp
+  LIBS gleanmer::power gleanmer::report gleanmer::platform TIMEOUT 30)
 target_compile_definitions(test_power_report PRIVATE
   GLEANMER_POWER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 

@@ -140,7 +140,8 @@ TEST(AreaModel, CopiesAndSharedUnitsFollowTheStructuralKeys) {
           "datapaths": [{"action": "entry_test", "copies": "accel.test.lanes"}],
           "units": [{"unit": "fp_mul", "count": "accel.test.multipliers"}]})");
   Architecture a = chipArchitecture();
-  a.structure = {{"accel.test.lanes", 2}, {"accel.test.multipliers", 1}};
+  a.structure["accel.test.lanes"] = 2;
+  a.structure["accel.test.multipliers"] = 1;
   const double base = m.evaluate(a).find("rtree")->logic_mm2;
   a.structure["accel.test.lanes"] = 4;
   const double lanes4 = m.evaluate(a).find("rtree")->logic_mm2;
@@ -164,6 +165,95 @@ TEST(AreaModel, UnknownStructureKeyIsATableError) {
   EXPECT_THROW(m.evaluate(Architecture::gleanmer()), TableError);
   EXPECT_THROW(structuralModel(R"({"component": "rtree", "provenance": "test",
           "units": [{"unit": "fp_teleport", "count": 1}]})"),
+               TableError);
+}
+
+double partMm2(const AreaBreakdown& b, const std::string& component, const std::string& part) {
+  double mm2 = 0;
+  for (const AreaPart& p : b.find(component)->parts)
+    if (p.name == part) mm2 += p.mm2;
+  return mm2;
+}
+
+TEST(AreaModel, TheRtreeEntryTestLanesFollowTheirKey) {
+  Architecture a = chipArchitecture();
+  a.structure["accel.rtree.box_test_lanes"] = 4;
+  const double lanes4 = partMm2(model().evaluate(a), "rtree", "entry_test");
+  a.structure["accel.rtree.box_test_lanes"] = 2;
+  const double lanes2 = partMm2(model().evaluate(a), "rtree", "entry_test");
+  EXPECT_GT(lanes2, 0);
+  EXPECT_NEAR(lanes4, 2 * lanes2, 1e-15);
+  // One lane: six fp32 compares (32b add area) with the table's scaling and overhead.
+  a.structure["accel.rtree.box_test_lanes"] = 1;
+  EXPECT_NEAR(partMm2(model().evaluate(a), "rtree", "entry_test"), 6 * 137e-6 * 0.19 * 2.0, 1e-12);
+}
+
+TEST(AreaModel, AnIterativeVolumeUnitSharesOneUnitPerOperationType) {
+  Architecture a = chipArchitecture();
+  a.structure["accel.rtree.volume_pipelined"] = 1;
+  const AreaBreakdown pipelined = model().evaluate(a);
+  a.structure["accel.rtree.volume_pipelined"] = 0;
+  const AreaBreakdown iterative = model().evaluate(a);
+  EXPECT_GT(partMm2(pipelined, "rtree", "volume_eval"), 0);
+  EXPECT_EQ(partMm2(iterative, "rtree", "volume_eval"), 0);
+  EXPECT_GT(partMm2(iterative, "rtree", "fp32_sqrt units"), 0);
+  EXPECT_LT(iterative.find("rtree")->logic_mm2, pipelined.find("rtree")->logic_mm2);
+}
+
+TEST(AreaModel, TheRegressionDatapathFollowsUnitsAndPipelining) {
+  Architecture a = chipArchitecture();
+  auto logic = [&](double units, bool pipelined) {
+    a.structure["accel.regression.units"] = units;
+    a.structure["accel.regression.pipelined"] = pipelined ? 1 : 0;
+    return model().evaluate(a).find("regression")->logic_mm2;
+  };
+  // The units' part (evaluation datapath or shared units, and the gates) scales with the count;
+  // the per-coordinate box and finalisation do not.
+  const double p1 = logic(1, true), p2 = logic(2, true), p4 = logic(4, true);
+  EXPECT_GT(p2, p1);
+  EXPECT_NEAR(p4 - p2, 2 * (p2 - p1), 1e-12);
+  const double i1 = logic(1, false), i2 = logic(2, false);
+  EXPECT_GT(i2, i1);
+  // An iterative unit (one unit per operation type) is smaller than a pipelined one.
+  EXPECT_LT(i1, p1);
+  EXPECT_LT(i2 - i1, p2 - p1);
+  a.structure["accel.regression.pipelined"] = 0;
+  a.structure["accel.regression.units"] = 1;
+  const AreaBreakdown b = model().evaluate(a);
+  EXPECT_EQ(partMm2(b, "regression", "evaluation"), 0);
+  // The generic fp ops take the regression's datapath format (19-bit on the chip).
+  EXPECT_GT(partMm2(b, "regression", "fp19_mul units"), 0);
+  EXPECT_GT(partMm2(b, "regression", "fp32_mul units"), 0);
+}
+
+TEST(AreaModel, TheBatchRegistersFollowTheBatch) {
+  Architecture a = chipArchitecture();
+  a.query_batch = 1;
+  const AreaBreakdown b1 = model().evaluate(a);
+  a.query_batch = 16;
+  const AreaBreakdown b16 = model().evaluate(a);
+  a.query_batch = 64;
+  const AreaBreakdown b64 = model().evaluate(a);
+  // 8 bytes (the two partial sums) per batch slot.
+  EXPECT_NEAR(b16.find("regression")->sram_kb - b1.find("regression")->sram_kb, 15 * 8 / 1024.0,
+              1e-12);
+  EXPECT_GT(b64.find("regression")->sram_mm2, b16.find("regression")->sram_mm2);
+  EXPECT_EQ(b16.find("regression")->logic_mm2, b1.find("regression")->logic_mm2);
+}
+
+TEST(AreaModel, AConditionOnAStructureKeyNeedsTheKey) {
+  const AreaModel m = structuralModel(
+      R"({"component": "rtree", "provenance": "test",
+          "units": [{"unit": "fp_mul", "count": 1, "when": {"accel.test.flag": "true"}}]})");
+  Architecture a = chipArchitecture();
+  a.structure["accel.test.flag"] = 1;
+  EXPECT_GT(m.evaluate(a).find("rtree")->logic_mm2, 0);
+  a.structure["accel.test.flag"] = 0;
+  EXPECT_EQ(m.evaluate(a).find("rtree")->logic_mm2, 0);
+  a.structure.erase("accel.test.flag");
+  EXPECT_THROW(m.evaluate(a), TableError);
+  EXPECT_THROW(structuralModel(R"({"component": "rtree", "provenance": "test",
+          "units": [{"unit": "fp_mul", "count": 1, "when": {"nodot": "true"}}]})"),
                TableError);
 }
 

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "chip_architecture.h"
 #include "gleanmer/power/report_writer.h"
 #include "gleanmer/report/progress_bar.h"
 #include "gleanmer/report/svg.h"
@@ -285,7 +286,7 @@ TEST(ProgressBar, RedrawsAtMostEveryInterval) {
 
 TEST(ReportWriter, TableVersionsNameTheFiles) {
   RunReport r;
-  addTableVersions(r, loadEnergyTable(defaultCornerFile("construction"), {}));
+  addTableVersions(r, loadEnergyTable(defaultCornerFile("construction"), chipArchitecture()));
   EXPECT_EQ(r.versions.size(), 3u);
   EXPECT_EQ(r.versions.count("power.construction.json"), 1u);
   EXPECT_EQ(r.versions.at("power.actions.json").size(), 16u);

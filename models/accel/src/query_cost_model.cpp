@@ -34,9 +34,14 @@ std::uint64_t rtreeCycles(const RtreeCostParams& p, const gmmap::RTreeCounters& 
   // total, not per visit: the lanes' rounding is taken over the whole job).
   const std::uint64_t remove = t.remove_node_visits * rtreeVisitCycles(p, 0) +
                                ceilDiv(t.remove_entry_tests, p.box_test_lanes);
-  // Insertions: the descent picks a branch per level from the volume unit's evaluations.
+  // Insertions: the descent picks a branch per level above the target one (every visit but the
+  // last of each insertion) from the volume unit's evaluations, and waits for the last of them.
+  const std::uint64_t ii = p.volumeIi();
+  const Count final_visits = t.inserts + t.reinserted_entries;
+  const Count picks = t.insert_node_visits - std::min(final_visits, t.insert_node_visits);
   const std::uint64_t insert = t.insert_node_visits * p.pick_cycles +
-                               (t.pick_branch_evals + t.split_volume_evals) * p.volume_eval_ii_cycles;
+                               (t.pick_branch_evals + t.split_volume_evals) * ii +
+                               picks * (p.volume_eval_latency_cycles - ii);
   return search + remove + insert + t.node_writes * p.node_write_cycles +
          t.search_results * p.result_cycles;
 }
@@ -50,10 +55,10 @@ std::uint64_t regressionCycles(const RegressionCostParams& p, const gmmap::Query
   const std::uint64_t load = p.gaussianLoadCycles();
   const std::uint64_t ii = p.evaluationIi();
   const std::uint64_t units = std::max<std::uint64_t>(p.units, 1);
-  // The three stages of the stream; the Gaussian registers are double-buffered, so the next
-  // record loads while the current one is gated and evaluated.
+  // The three stages of the stream (each unit has its gate); the Gaussian registers are
+  // double-buffered, so the next record loads while the current one is gated and evaluated.
   const std::uint64_t loading = q.gaussians_fetched * load;
-  const std::uint64_t gating = q.gating_tests * p.gating_test_cycles;
+  const std::uint64_t gating = ceilDiv(q.gating_tests, units) * p.gating_test_cycles;
   const std::uint64_t evaluating = ceilDiv(q.evaluations, units) * ii;
   const std::uint64_t stream = std::max({loading, gating, evaluating});
   // Fill (the first record) and drain (the last evaluation's remaining latency).
@@ -82,12 +87,17 @@ const config::Fields<RtreeCostParams>& RtreeCostParams::fields() {
                         "per node visit: count/level decode and the choice of the next child "
                         "(its address goes to the cache)")
           .plausible(1, 4, "a priority encoder over the lanes' results and an address add"),
-      config::number<P>("volume_eval_ii_cycles", &P::volume_eval_ii_cycles, "cycles", 1, 64,
-                        "initiation interval of the sphere-volume unit (PickBranch, PickSeeds, "
-                        "ChoosePartition): cycles per volume evaluation")
-          .plausible(1, 24,
-                     "pipelined (1) up to an iterative unit that runs the union, the diagonal's "
-                     "square root and the cube in sequence (about 20 cycles)"),
+      config::flag<P>("volume_pipelined", &P::volume_pipelined,
+                      "sphere-volume unit (PickBranch, PickSeeds, ChoosePartition): true, one "
+                      "unit per operation, an evaluation accepted per cycle; false, one unit per "
+                      "operation type, II = its latency. Both are plausible"),
+      config::number<P>("volume_eval_latency_cycles", &P::volume_eval_latency_cycles, "cycles", 1,
+                        1000,
+                        "latency of one volume evaluation: union box, diagonal (3 sub, 3 mult, 2 "
+                        "add, sqrt), cube, x unit-sphere volume, growth")
+          .plausible(8, 60,
+                     "about 12 dependent fp32 operations of 1-4 cycles and a square root of "
+                     "4-20 cycles at 250 MHz in 16 nm"),
       config::number<P>("node_write_cycles", &P::node_write_cycles, "cycles", 0, 64,
                         "per node record written: count/level encode and record assembly")
           .plausible(1, 4, "a register copy and an encode, one or a few cycles"),

@@ -82,13 +82,16 @@ class AreaModel {
   struct DatapathRef {
     std::string action;
     Quantity copies{1, {}};
-    std::map<std::string, std::string> when;  // config key -> value (Architecture::toJson)
+    // config key -> value: an Architecture::toJson key, or a structure key (a number or flag
+    // of Architecture::structure: "true"/"false" or the number).
+    std::map<std::string, std::string> when;
   };
   // A shared arithmetic unit: `count` copies of one primitive ("fp_mul" takes the component's
   // datapath format), time-shared by the component's operations.
   struct UnitRef {
     std::string unit;
     Quantity count{1, {}};
+    std::map<std::string, std::string> when;  // as DatapathRef::when
   };
   struct ComponentDef {
     std::string name;

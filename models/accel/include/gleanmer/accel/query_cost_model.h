@@ -17,16 +17,19 @@ namespace gleanmer::accel {
 // at a time on box-test lanes (6 compares each) whose result takes `box_test_latency_cycles`,
 // then the pick/compare step chooses the children to follow (`pick_cycles`); the next visit
 // depends on it, so visits do not overlap. Insertions evaluate sphere volumes (PickBranch,
-// PickSeeds, ChoosePartition) on one volume unit that accepts one evaluation per
-// `volume_eval_ii_cycles`.
+// PickSeeds, ChoosePartition) on one volume unit: pipelined (one evaluation per cycle, its
+// latency drained once per branch picked) or iterative (one unit per operation type, II = its
+// latency).
 struct RtreeCostParams {
   std::uint32_t box_test_lanes = 2;            // entries of a node tested per cycle
   std::uint64_t box_test_latency_cycles = 2;   // compare + AND-reduce of the overlap result
   std::uint64_t pick_cycles = 1;               // next child / count-level decode per visit
-  std::uint64_t volume_eval_ii_cycles = 1;     // pipelined volume unit
+  bool volume_pipelined = true;                // volume unit: II 1 (true) or II = latency
+  std::uint64_t volume_eval_latency_cycles = 24;  // union, diagonal, sqrt, cube, growth
   std::uint64_t node_write_cycles = 1;         // node record assembly
   std::uint64_t result_cycles = 1;             // one search result handed on per cycle
 
+  std::uint64_t volumeIi() const { return volume_pipelined ? 1 : volume_eval_latency_cycles; }
   static const config::Fields<RtreeCostParams>& fields();
 };
 // Cycles of one search visit of a node of `entries` entries.
@@ -36,7 +39,8 @@ std::uint64_t rtreeCycles(const RtreeCostParams& p, const gmmap::RTreeCounters& 
 // Regression unit: each Gaussian of the batch's search is loaded into the unit's (double-
 // buffered) Gaussian registers, `register_load_bytes` per cycle, gated against every coordinate
 // of the batch (`gating_test_cycles` per (Gaussian, coordinate) pair) and evaluated for the
-// pairs that pass, time-interleaved over the batch's coordinates on `units` evaluation units.
+// pairs that pass, time-interleaved over the batch's coordinates on `units` evaluation units
+// (each with its gate).
 // A pipelined unit accepts a pair per cycle (II 1) and drains its latency once per batch; an
 // iterative unit (one arithmetic unit per operation type, shared by the steps) accepts the next
 // pair when the previous one is done (II = latency). Load, gate and evaluation are stages of one
