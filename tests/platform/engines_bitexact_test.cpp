@@ -197,7 +197,47 @@ INSTANTIATE_TEST_SUITE_P(
                                                "accel.cache.write_policy=write_through"},
                       std::vector<std::string>{"bus.width_bytes=32", "cpu.quantum_cycles=1"},
                       std::vector<std::string>{"io.link.bytes_per_second=50e6",
-                                               "clocks.query_hz=100e6"}));
+                                               "clocks.query_hz=100e6"},
+                      std::vector<std::string>{"accel.regression.pipelined=true",
+                                               "accel.regression.units=3",
+                                               "accel.rtree.box_test_lanes=1"}));
+
+// The regression unit's structure shows in its busy cycles: an iterative unit (II = latency)
+// charges at least the latency per evaluation, a pipelined one (II 1) far less (one SoC per
+// process: one TEST per variant).
+class EnginesRegressionStructure : public ::testing::TestWithParam<bool> {};
+
+TEST_P(EnginesRegressionStructure, TheEvaluationIiShowsInTheBusyCycles) {
+  const bool pipelined = GetParam();
+  constexpr std::uint64_t kLatency = 100;
+  Config config;
+  config.set("query.coordinates=" + std::to_string(kQueries));
+  config.set("firmware.report_every=0");
+  config.set(std::string("accel.regression.pipelined=") + (pipelined ? "true" : "false"));
+  config.set("accel.regression.evaluation_latency_cycles=" + std::to_string(kLatency));
+  RunOptions o;
+  scenarios::SourceOptions so;
+  so.scenario = "room";
+  so.frames = kFrames;
+  o.source = so;
+  accel::QueryPhaseRecord phase;
+  o.after_end = [&phase](Soc& soc) { phase = soc.accelerator().regression().phase(); };
+  RunSummary summary;
+  ASSERT_EQ(run(config, o, &summary), 0) << summary.message;
+  const std::uint64_t evaluations = phase.counters.evaluations;
+  ASSERT_GT(evaluations, 0u);
+  if (pipelined) {
+    // A pair per cycle plus one drain of the latency per batch.
+    EXPECT_LT(phase.evaluation_cycles, evaluations * kLatency / 2);
+  } else {
+    EXPECT_GE(phase.evaluation_cycles, evaluations * kLatency);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Units, EnginesRegressionStructure, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return i.param ? std::string("pipelined") : std::string("iterative");
+                         });
 
 // A map that outgrows the global buffer (memories.glb.size_bytes): the frame that does not fit
 // ends with BUFFER_FULL on the error interrupt, the firmware reports it, writes the cache back and
