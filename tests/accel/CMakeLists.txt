@@ -6,5 +6,7 @@ target_include_directories(test_accel_accelerator PRIVATE ${CMAKE_CURRENT_SOURCE
 gleanmer_add_gtest(test_accel_cost_model SOURCES cost_model_test.cpp LIBS gleanmer::accel_core)
 gleanmer_add_gtest(test_accel_construction_cost SOURCES construction_cost_test.cpp
   LIBS gleanmer::accel_core)
+gleanmer_add_gtest(test_accel_query_cost_model SOURCES query_cost_model_test.cpp
+  LIBS gleanmer::accel_core)
 gleanmer_add_gtest(test_accel_epoch_kernel SYSTEMC SOURCES epoch_kernel_test.cpp
   LIBS gleanmer::accel)
