@@ -29,7 +29,7 @@ if(TARGET gleanmer-vp)
   if(gleanmer_sens_fw_dir AND TARGET gleanmer_firmware)
     add_test(NAME sensitivity.cli.RealRunsOfOneKey
       COMMAND ${CMAKE_COMMAND}
-              "-DCMD=$<TARGET_FILE:gleanmer-vp>;sensitivity;--out;${CMAKE_CURRENT_BINARY_DIR}/real;--keys;accel.regression.pair_cycles;--frames;2;-j;2"
+              "-DCMD=$<TARGET_FILE:gleanmer-vp>;sensitivity;--out;${CMAKE_CURRENT_BINARY_DIR}/real;--keys;accel.regression.evaluation_latency_cycles;--frames;2;-j;2"
               -DEXPECT_CODE=0 "-DEXPECT_OUTPUT=1 parameters, 3 points, 0 failed" -P ${expect})
     set_tests_properties(sensitivity.cli.RealRunsOfOneKey PROPERTIES TIMEOUT 120)
   endif()
