@@ -8,6 +8,8 @@
 //   gleanmer-vp sweep ...    (docs/sweeps.md: runs `gleanmer-vp run` per configuration point,
 //                             locally or as a Slurm job array, then compares their reports)
 //   gleanmer-vp compare REPORT... (docs/power.md: a comparison table of report.json files)
+//   gleanmer-vp calibrate --spec F --out DIR, gleanmer-vp validate --out DIR
+//                            (docs/calibration.md: structural fit on Room, the paper-figure table)
 // With a frame source, run streams its frames into the SoC and runs the built-in frame-loop
 // firmware (firmware/app/frame_loop.c) unless --elf names another one.
 #include <spdlog/spdlog.h>
@@ -17,6 +19,7 @@
 #include <iostream>
 #include <systemc>
 
+#include "calibration_commands.h"
 #include "gleanmer/apps/bad_input.h"
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/apps/sweep_commands.h"
@@ -118,10 +121,12 @@ int sc_main(int argc, char* argv[]) {
   run->add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
-  // sweep and compare run from their CLI11 callbacks during parse() and end it with CLI::Success
+  // sweep, compare, calibrate and validate run from their CLI11 callbacks during parse() and end it with CLI::Success
   // or CLI::RuntimeError(code): 1 = a point failed, 2 = incomplete (--resume), 120 = bad input.
   gleanmer::apps::addSweepCommand(app);
   gleanmer::apps::addCompareCommand(app);
+  gleanmer::vp::addCalibrateCommand(app);
+  gleanmer::vp::addValidateCommand(app);
 
   try {
     app.parse(argc, argv);

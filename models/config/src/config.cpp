@@ -265,6 +265,9 @@ void Config::setValue(const std::string& key, const json& v, const std::string& 
 
 void Config::flatten(const json& j, const std::string& prefix, const std::string& source) {
   for (auto it = j.begin(); it != j.end(); ++it) {
+    // A top-level "$..." member is a note about the file (e.g. "$provenance" of a fitted
+    // layer), not a parameter.
+    if (prefix.empty() && !it.key().empty() && it.key()[0] == '$') continue;
     const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
     if (it->is_object()) {
       flatten(*it, key, source);
