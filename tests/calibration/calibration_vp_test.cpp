@@ -25,6 +25,7 @@ TEST(CalibrateVp, FitsOneParameterOfTheRealModel) {
                                          "per (Gaussian, coordinate) pair");
   p.plausible_min = 1;
   p.plausible_max = 8;
+  p.plausible_reason = "a time-interleaved pair unit";
   reg.add(p);
   std::ofstream(dir / "spec.json") << R"({"format": "gleanmer-calibration-spec/1",
     "parameters": ["accel.regression.pair_cycles"], "targets": ["room.cps"], "frames": 2,
