@@ -24,7 +24,7 @@ foreach(f lib/cmake/GleanmerVP/GleanmerVPConfig.cmake lib/cmake/GleanmerVP/Glean
           lib/cmake/GleanmerVP/GleanmerVPTargets.cmake bin/gleanmer-vp bin/gleanmer-ref
           include/gleanmer/memory_map.h include/gleanmer/driver/gleanmer_driver.h
           include/gleanmer/core/clock.h include/gleanmer/platform/soc.h
-          share/gleanmer-vp/power/tables)
+          share/gleanmer-vp/power/tables share/gleanmer-vp/calibration/paper_figures.json)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "not installed: ${PREFIX}/${f}")
   endif()
@@ -74,6 +74,13 @@ run("installed gleanmer-power-table --help" ${CMAKE_COMMAND} -E env --unset=GLEA
 if(NOT run_output MATCHES "default: ${PREFIX}/share/gleanmer-vp/power/tables\\)")
   message(FATAL_ERROR "installed gleanmer-power-table does not default to the installed tables:\n"
           "${run_output}")
+endif()
+
+run("installed gleanmer-vp validate --help" ${CMAKE_COMMAND} -E env --unset=GLEANMER_PAPER_FIGURES
+    ${PREFIX}/bin/gleanmer-vp validate --help)
+if(NOT run_output MATCHES "default: ${PREFIX}/share/gleanmer-vp/calibration/paper_figures.json\)")
+  message(FATAL_ERROR "installed gleanmer-vp validate does not default to the installed paper "
+          "figures:\n${run_output}")
 endif()
 
 # The consumer's own SoC runs one frame of the room on the installed frame-loop firmware.

@@ -72,8 +72,8 @@ void addCalibrateCommand(CLI::App& app) {
   sub->add_option("--out", o->out, "output folder (calibration.json, calibration.md, runs/)")
       ->required();
   sub->add_option("--figures", o->figures,
-                  "paper-figures file (default: the spec's, else the installed "
-                  "calibration/paper_figures.json)")
+                  "paper-figures file (default: the spec's, else " +
+                      calibration::defaultPaperFiguresFile().string() + ")")
       ->check(CLI::ExistingFile);
   sub->add_option("--write", o->write,
                   "also write the fitted values as a configuration file (load it with --config)");
@@ -103,7 +103,8 @@ void addValidateCommand(CLI::App& app) {
   sub->add_option("--out", o->out, "output folder")->required();
   sub->add_option("--scenes", *scenes, "comma-separated scenes")->capture_default_str();
   sub->add_option("--figures", o->figures,
-                  "paper-figures file (default: the installed calibration/paper_figures.json)")
+                  "paper-figures file (default: " +
+                      calibration::defaultPaperFiguresFile().string() + ")")
       ->check(CLI::ExistingFile);
   sub->add_option("--calibration", o->calibration,
                   "calibration.json of `gleanmer-vp calibrate`: its targets are marked fitted")
