@@ -78,7 +78,7 @@ endif()
 
 run("installed gleanmer-vp validate --help" ${CMAKE_COMMAND} -E env --unset=GLEANMER_PAPER_FIGURES
     ${PREFIX}/bin/gleanmer-vp validate --help)
-if(NOT run_output MATCHES "default: ${PREFIX}/share/gleanmer-vp/calibration/paper_figures.json\)")
+if(NOT run_output MATCHES "default: ${PREFIX}/share/gleanmer-vp/calibration/paper_figures.json\\)")
   message(FATAL_ERROR "installed gleanmer-vp validate does not default to the installed paper "
           "figures:\n${run_output}")
 endif()
