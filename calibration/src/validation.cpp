@@ -30,7 +30,28 @@ nlohmann::ordered_json optionalNumber(const std::optional<double>& v) {
   return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
 }
 
+// The power corner a figure's metric reads ("" for other metrics).
+std::string powerCorner(const PaperFigure& f) {
+  if (f.ratio) return "";
+  if (f.metric.key == "construction_mw") return "construction";
+  if (f.metric.key == "query_mw") return "query";
+  return "";
+}
+
+bool energyFactorFitted(const PaperFigure& f, const RunSpec& run,
+                        const std::map<RunSpec, const nlohmann::json*>& reports) {
+  const std::string corner = powerCorner(f);
+  auto it = reports.find(run);
+  if (corner.empty() || it == reports.end() || it->second == nullptr) return false;
+  const nlohmann::json::json_pointer p("/power/" + corner + "/calibration/status");
+  return it->second->contains(p) && it->second->at(p) == "calibrated";
+}
+
 }  // namespace
+
+std::string ValidationRow::status() const {
+  return fitted ? "fitted" : energy_factor ? "fitted (energy factor)" : "predicted";
+}
 
 std::set<std::string> fittedFigures(const std::filesystem::path& path) {
   const std::string file = path.string();
@@ -94,6 +115,7 @@ Validation validate(const PaperFigures& figures, const std::vector<std::string>&
   }
   for (ValidationRow& row : v.rows) {
     row.model = figureValue(*row.figure, reports, row.error);
+    row.energy_factor = energyFactorFitted(*row.figure, row.figure->runs()[0], reports);
     if (with_tum && row.figure->scene == kCalibrationScene) {
       PaperFigure tum = *row.figure;
       tum.scene = kTumScene;
@@ -111,8 +133,9 @@ std::string validationMarkdown(const Validation& v, const std::string& figures_f
   os << "# Validation against the paper\n\n";
   os << "Figures from `" << figures_file << "`; " << v.runs_executed + v.runs_cached << " runs ("
      << v.runs_cached << " from an earlier validation, " << v.runs_failed
-     << " failed). *fitted*: a target of the calibration; *predicted*: not fitted. Error: to the "
-        "nearer end of a published range (0 inside it).";
+     << " failed). *fitted*: a target of the calibration; *fitted (energy factor)*: a power "
+        "figure of the scene its energy factor was fitted on (power/tables/calibration.json); "
+        "*predicted*: neither. Error: to the nearer end of a published range (0 inside it).";
   if (v.with_tum) {
     os << " TUM fr1: a real sequence (a different one from the paper's Room), compared with "
           "Room's figures.";
@@ -126,7 +149,7 @@ std::string validationMarkdown(const Validation& v, const std::string& figures_f
     const PaperFigure& f = *r.figure;
     os << "| " << f.id << " (" << f.description << ") | " << f.scene << " | "
        << cell(r.model, f.unit, r.error) << " | " << f.paperText() << " | " << errorCell(r.model, f)
-       << " | " << (r.fitted ? "fitted" : "predicted") << " | " << f.source << " |";
+       << " | " << r.status() << " | " << f.source << " |";
     if (v.with_tum) {
       if (f.scene == kCalibrationScene) {
         os << " " << cell(r.tum, f.unit, r.tum_error) << " | " << errorCell(r.tum, f) << " |";
@@ -163,7 +186,7 @@ nlohmann::ordered_json validationJson(const Validation& v, const std::string& fi
     q["error_percent"] = r.model ? nlohmann::ordered_json(
                                        percentError(*r.model, f.paper_min, f.paper_max))
                                  : nlohmann::ordered_json(nullptr);
-    q["status"] = r.fitted ? "fitted" : "predicted";
+    q["status"] = r.status();
     q["source"] = f.source;
     if (!r.error.empty()) q["error"] = r.error;
     if (v.with_tum && f.scene == kCalibrationScene) {

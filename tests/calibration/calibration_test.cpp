@@ -270,6 +270,7 @@ TEST(Validate, MarksFittedAndPredictedAndComputesRatios) {
   EXPECT_EQ(rows["room.fps"]["status"], "fitted");
   EXPECT_EQ(rows["room.batch_cps"]["status"], "predicted");
   EXPECT_EQ(rows["city.fps"]["status"], "predicted");
+  EXPECT_EQ(rows["room.construction_mw"]["status"], "fitted (energy factor)");
   // The --config layer reached every run (fake.lanes 3, fake model: fps 100 * lanes * s).
   EXPECT_NEAR(rows["room.fps"]["model"].get<double>(), 300, 1e-9);
   EXPECT_NEAR(rows["room.fps"]["error_percent"].get<double>(), -25, 1e-9);

@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   r["throughput"]["energy_per_query_nj"] = batch >= 16 ? 0.2 : 1.0;
   r["throughput"]["energy_per_frame_uj"] = segments ? 20.0 : 10.0;
   r["power"]["construction"]["average_mw"] = 1 + latency;
+  // As the VP's report: the construction energy factor is fitted on room.
+  r["power"]["construction"]["calibration"]["status"] = scene == "room" ? "calibrated" : "predicted";
   r["power"]["query"]["average_mw"] = 5.7;
   r["map"]["buffer_bytes"] = 66 * 1024;
   r["accuracy"]["auc_ray"] = 0.96;

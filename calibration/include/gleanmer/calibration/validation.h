@@ -21,6 +21,10 @@ struct ValidationRow {
   std::optional<double> model;
   std::string error;  // why there is no model value
   bool fitted = false;
+  // A power figure whose run's report says its corner's energy factor was fitted on this very
+  // scene (report power.<corner>.calibration.status "calibrated", power/tables/calibration.json).
+  bool energy_factor = false;
+  std::string status() const;  // "fitted", "fitted (energy factor)" or "predicted"
   std::optional<double> tum;  // the real sequence's value (Room figures, with --tum)
   std::string tum_error;
 };
