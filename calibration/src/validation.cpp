@@ -16,7 +16,7 @@ constexpr const char* kTumScene = "tum";
 
 std::string cell(const std::optional<double>& v, const std::string& unit,
                  const std::string& error) {
-  if (!v) return "failed: " + error;
+  if (!v) return "n/a: " + error;
   return formatNumber(*v) + (unit.empty() ? "" : " " + unit);
 }
 
@@ -239,10 +239,9 @@ int runValidateCommand(const ValidateCommandOptions& o, std::ostream& out, std::
     return 1;
   }
   out << md;
-  const bool failed = std::any_of(v.rows.begin(), v.rows.end(), [&](const ValidationRow& r) {
-    return !r.model || (with_tum && r.figure->scene == kCalibrationScene && !r.tum);
-  });
-  if (failed || v.runs_failed > 0) {
+  // A metric a successful run does not report (the ROC-AUC of a sequence without ground truth)
+  // is shown as n/a; only failed runs fail the command.
+  if (v.runs_failed > 0) {
     err << "gleanmer-vp validate: " << v.runs_failed
         << " runs failed; the table marks the figures without a value\n";
     return 1;

@@ -99,7 +99,7 @@ void addValidateCommand(CLI::App& app) {
       "(cache, batch, FGBG, Fig. 7c) run both settings; area figures come from the report's "
       "area section. --tum adds a column of Room's figures on a real TUM RGB-D sequence "
       "(a different sequence from the paper's Room). Runs are cached in DIR/runs. Exit 0, "
-      "1 when a figure has no value (failed runs are listed), 120 bad input.");
+      "1 when runs failed (their figures show n/a with the reason), 120 bad input.");
   sub->add_option("--out", o->out, "output folder")->required();
   sub->add_option("--scenes", *scenes, "comma-separated scenes")->capture_default_str();
   sub->add_option("--figures", o->figures,

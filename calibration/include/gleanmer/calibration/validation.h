@@ -54,7 +54,8 @@ struct ValidateCommandOptions {
   RunnerSetup runner;       // tum_path set: the TUM column
 };
 
-// 0: all figures have a value; 1: some runs failed (the table says which); 120: bad input.
+// 0: every run succeeded (a metric a run does not report shows as n/a); 1: some runs failed
+// (the table says which figures lack a value); 120: bad input.
 int runValidateCommand(const ValidateCommandOptions& options, std::ostream& out,
                        std::ostream& err);
 
