@@ -51,8 +51,8 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
   if (!j.is_object() || !j.contains("format") || j["format"] != "gleanmer-calibration-spec/1") {
     throw InputError(file, "format", "expected \"gleanmer-calibration-spec/1\"");
   }
-  static const std::set<std::string> known = {"format",     "description", "parameters", "targets",
-                                              "frames",     "max_points",  "figures"};
+  static const std::set<std::string> known = {"format", "description", "parameters", "targets",
+                                              "frames", "max_points",  "figures"};
   for (const auto& [k, v] : j.items())
     if (!known.count(k)) throw InputError(file, k, "unknown key");
   CalibrationSpec s;
@@ -91,8 +91,9 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
     }
     if (!p->hasPlausibleRange()) {
       throw InputError(file, where,
-                       "'" + key + "' has no declared plausible range (only structural "
-                                   "parameters with one can be fitted)");
+                       "'" + key +
+                           "' has no declared plausible range (only structural "
+                           "parameters with one can be fitted)");
     }
     for (const FitParameter& q : s.parameters)
       if (q.key == key) throw InputError(file, where, "'" + key + "' given twice");
@@ -108,8 +109,8 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
       }
       fp.start = *start;
     } else {
-      fp.start = clampTo(fp, p->default_value.is_number() ? p->default_value.get<double>()
-                                                          : fp.min);
+      fp.start =
+          clampTo(fp, p->default_value.is_number() ? p->default_value.get<double>() : fp.min);
     }
     s.parameters.push_back(fp);
   }
@@ -165,9 +166,9 @@ void CalibrationSpec::check(const PaperFigures& figures) const {
     const std::string where = "targets[" + std::to_string(i) + "]";
     const PaperFigure* f = figures.find(targets[i].figure);
     if (f == nullptr) {
-      throw InputError(path, where,
-                       "unknown figure id '" + targets[i].figure + "' (not in " + figures.path +
-                           ")");
+      throw InputError(
+          path, where,
+          "unknown figure id '" + targets[i].figure + "' (not in " + figures.path + ")");
     }
     if (f->scene != kCalibrationScene) {
       throw InputError(path, where,
@@ -179,8 +180,7 @@ void CalibrationSpec::check(const PaperFigures& figures) const {
       for (const sweep::Setting& s : r.settings) {
         for (const FitParameter& p : parameters) {
           if (p.key == s.key) {
-            throw InputError(path, where,
-                             "'" + f->id + "' sets " + s.key + ", a fitted parameter");
+            throw InputError(path, where, "'" + f->id + "' sets " + s.key + ", a fitted parameter");
           }
         }
       }
@@ -367,10 +367,9 @@ nlohmann::ordered_json calibrationJson(const CalibrationSpec& spec, const PaperF
     q["paper_max"] = t.figure->paper_max;
     q["unit"] = t.figure->unit;
     q["residual"] = t.model ? nlohmann::ordered_json(t.residual) : nlohmann::ordered_json(nullptr);
-    q["error_percent"] =
-        t.model ? nlohmann::ordered_json(
-                      percentError(*t.model, t.figure->paper_min, t.figure->paper_max))
-                : nlohmann::ordered_json(nullptr);
+    q["error_percent"] = t.model ? nlohmann::ordered_json(percentError(
+                                       *t.model, t.figure->paper_min, t.figure->paper_max))
+                                 : nlohmann::ordered_json(nullptr);
     if (!t.error.empty()) q["error"] = t.error;
     targets.push_back(q);
   }
@@ -397,7 +396,11 @@ std::string calibrationMarkdown(const CalibrationSpec& spec, const CalibrationRe
     const FitParameter& p = spec.parameters[i];
     os << "| " << p.key << " | " << parameterText(p, r.values[i]) << " | "
        << parameterText(p, p.start) << " | " << formatNumber(p.min) << "–" << formatNumber(p.max)
-       << " | " << (r.at_min[i] ? "yes (at min)" : r.at_max[i] ? "yes (at max)" : "no") << " |\n";
+       << " | "
+       << (r.at_min[i]   ? "yes (at min)"
+           : r.at_max[i] ? "yes (at max)"
+                         : "no")
+       << " |\n";
   }
   os << "\n| figure | weight | model | paper | residual (log) | error | source |\n"
         "|---|---|---|---|---|---|---|\n";
@@ -406,10 +409,10 @@ std::string calibrationMarkdown(const CalibrationSpec& spec, const CalibrationRe
     os << "| " << t.figure->id << " | " << formatNumber(t.weight) << " | "
        << (t.model ? formatNumber(*t.model) + u : "failed: " + t.error) << " | "
        << t.figure->paperText() << " | " << (t.model ? formatNumber(t.residual) : "") << " | "
-       << (t.model ? formatNumber(percentError(*t.model, t.figure->paper_min,
-                                               t.figure->paper_max)) +
-                         " %"
-                   : "")
+       << (t.model
+               ? formatNumber(percentError(*t.model, t.figure->paper_min, t.figure->paper_max)) +
+                     " %"
+               : "")
        << " | " << t.figure->source << " |\n";
   }
   if (!r.failures.empty()) {
@@ -452,9 +455,10 @@ int runCalibrateCommand(const CalibrateCommandOptions& o, const config::ParamReg
   try {
     if (o.spec.empty()) throw InputError("calibrate", "--spec", "a spec file is required");
     spec = CalibrationSpec::load(o.spec, registry);
-    const std::string figures_file = !o.figures.empty()            ? o.figures
-                                     : !spec.figures_file.empty() ? spec.figures_file
-                                                                  : defaultPaperFiguresFile().string();
+    const std::string figures_file = !o.figures.empty() ? o.figures
+                                     : !spec.figures_file.empty()
+                                         ? spec.figures_file
+                                         : defaultPaperFiguresFile().string();
     figures = PaperFigures::load(figures_file);
     spec.check(figures);
   } catch (const InputError& e) {

@@ -24,19 +24,18 @@ std::string RunSpec::name() const {
 
 bool RunSpec::operator<(const RunSpec& o) const {
   if (scene != o.scene) return scene < o.scene;
-  return std::lexicographical_compare(
-      settings.begin(), settings.end(), o.settings.begin(), o.settings.end(),
-      [](const sweep::Setting& a, const sweep::Setting& b) {
-        return a.key != b.key ? a.key < b.key : a.value < b.value;
-      });
+  return std::lexicographical_compare(settings.begin(), settings.end(), o.settings.begin(),
+                                      o.settings.end(),
+                                      [](const sweep::Setting& a, const sweep::Setting& b) {
+                                        return a.key != b.key ? a.key < b.key : a.value < b.value;
+                                      });
 }
 
 namespace {
 
 std::vector<sweep::Setting> sorted(std::vector<sweep::Setting> s) {
-  std::sort(s.begin(), s.end(), [](const sweep::Setting& a, const sweep::Setting& b) {
-    return a.key < b.key;
-  });
+  std::sort(s.begin(), s.end(),
+            [](const sweep::Setting& a, const sweep::Setting& b) { return a.key < b.key; });
   return s;
 }
 

@@ -183,9 +183,9 @@ nlohmann::ordered_json validationJson(const Validation& v, const std::string& fi
     q["paper_min"] = f.paper_min;
     q["paper_max"] = f.paper_max;
     q["unit"] = f.unit;
-    q["error_percent"] = r.model ? nlohmann::ordered_json(
-                                       percentError(*r.model, f.paper_min, f.paper_max))
-                                 : nlohmann::ordered_json(nullptr);
+    q["error_percent"] =
+        r.model ? nlohmann::ordered_json(percentError(*r.model, f.paper_min, f.paper_max))
+                : nlohmann::ordered_json(nullptr);
     q["status"] = r.status();
     q["source"] = f.source;
     if (!r.error.empty()) q["error"] = r.error;
@@ -203,8 +203,8 @@ int runValidateCommand(const ValidateCommandOptions& o, std::ostream& out, std::
   PaperFigures figures;
   std::set<std::string> fitted;
   try {
-    figures = PaperFigures::load(o.figures.empty() ? defaultPaperFiguresFile().string()
-                                                   : o.figures);
+    figures =
+        PaperFigures::load(o.figures.empty() ? defaultPaperFiguresFile().string() : o.figures);
     if (o.scenes.empty()) throw InputError("validate", "--scenes", "no scene given");
     for (const std::string& s : o.scenes) {
       const bool known = std::any_of(figures.figures.begin(), figures.figures.end(),

@@ -3,6 +3,8 @@
 // stops at a range end (flagged) when a target is out of reach, keeps integers integers, resumes
 // from its cached runs; bad specs are refused with one line naming the file and the key; the
 // validation table marks fitted and predicted figures and computes ratios.
+#include "gleanmer/calibration/calibration.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +12,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "gleanmer/calibration/calibration.h"
 #include "gleanmer/calibration/validation.h"
 #include "gleanmer/config/config.h"
 
@@ -21,9 +22,9 @@ namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = fs::temp_directory_path() /
-                   ("gleanmer_calibration_" + std::string(info->name()) + "_" + name + "_" +
-                    std::to_string(::getpid()));
+  const auto dir =
+      fs::temp_directory_path() / ("gleanmer_calibration_" + std::string(info->name()) + "_" +
+                                   name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -73,15 +74,33 @@ const config::ParamRegistry& registry() {
 nlohmann::json figures(double fps_target) {
   return {{"format", "gleanmer-paper-figures/1"},
           {"figures",
-           {{{"id", "room.fps"}, {"scene", "room"}, {"metric", "fps"}, {"value", fps_target},
-             {"unit", "fps"}, {"source", "Fig. 8"}},
-            {{"id", "room.construction_mw"}, {"scene", "room"}, {"metric", "construction_mw"},
-             {"value", 2.5}, {"unit", "mW"}, {"source", "Fig. 8"}},
-            {{"id", "room.batch_cps"}, {"scene", "room"}, {"kind", "ratio"}, {"metric", "cps"},
-             {"set", nlohmann::json::object()}, {"over", {{"accel.regression.batch", 1}}},
-             {"range", {4, 10}}, {"unit", "x"}, {"source", "Fig. 7b"}},
-            {{"id", "city.fps"}, {"scene", "city"}, {"metric", "fps"}, {"value", 88},
-             {"unit", "fps"}, {"source", "Fig. 8"}}}}};
+           {{{"id", "room.fps"},
+             {"scene", "room"},
+             {"metric", "fps"},
+             {"value", fps_target},
+             {"unit", "fps"},
+             {"source", "Fig. 8"}},
+            {{"id", "room.construction_mw"},
+             {"scene", "room"},
+             {"metric", "construction_mw"},
+             {"value", 2.5},
+             {"unit", "mW"},
+             {"source", "Fig. 8"}},
+            {{"id", "room.batch_cps"},
+             {"scene", "room"},
+             {"kind", "ratio"},
+             {"metric", "cps"},
+             {"set", nlohmann::json::object()},
+             {"over", {{"accel.regression.batch", 1}}},
+             {"range", {4, 10}},
+             {"unit", "x"},
+             {"source", "Fig. 7b"}},
+            {{"id", "city.fps"},
+             {"scene", "city"},
+             {"metric", "fps"},
+             {"value", 88},
+             {"unit", "fps"},
+             {"source", "Fig. 8"}}}}};
 }
 
 struct Fixture {
@@ -294,8 +313,8 @@ TEST(Validate, FailedRunsShowInTheTable) {
   v.out = dir / "validation";
   v.figures = writeJson(dir / "figures.json", figures(400)).string();
   v.scenes = {"room"};
-  v.runner.command = {GLEANMER_FAKE_MODEL, "--scenario", "{scenario}", "--out", "{out}",
-                      "--set",             "fake.fail=1"};
+  v.runner.command = {GLEANMER_FAKE_MODEL, "--scenario", "{scenario}", "--out", "{out}", "--set",
+                      "fake.fail=1"};
   std::ostringstream out, err;
   EXPECT_EQ(runValidateCommand(v, out, err), 1);
   const auto j = readJson(v.out / "validation.json");
@@ -324,8 +343,9 @@ TEST(PaperFigures, BadFileNamesTheKey) {
     PaperFigures::load(file);
     FAIL() << "accepted a ratio without over";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), file.string() + ": figures.room.batch_cps.over: missing (a "
-                                                      "ratio needs it)");
+    EXPECT_EQ(std::string(e.what()), file.string() +
+                                         ": figures.room.batch_cps.over: missing (a "
+                                         "ratio needs it)");
   }
 }
 

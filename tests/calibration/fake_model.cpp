@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
   std::map<std::string, std::string> sets, configured;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if ((a == "--out" || a == "--scenario" || a == "--tum" || a == "--frames" ||
-         a == "--config" || a == "--set") &&
+    if ((a == "--out" || a == "--scenario" || a == "--tum" || a == "--frames" || a == "--config" ||
+         a == "--set") &&
         i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--out") out = v;
@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
   r["throughput"]["energy_per_frame_uj"] = segments ? 20.0 : 10.0;
   r["power"]["construction"]["average_mw"] = 1 + latency;
   // As the VP's report: the construction energy factor is fitted on room.
-  r["power"]["construction"]["calibration"]["status"] = scene == "room" ? "calibrated" : "predicted";
+  r["power"]["construction"]["calibration"]["status"] =
+      scene == "room" ? "calibrated" : "predicted";
   r["power"]["query"]["average_mw"] = 5.7;
   r["map"]["buffer_bytes"] = 66 * 1024;
   r["accuracy"]["auc_ray"] = 0.96;

@@ -80,8 +80,8 @@ void addCalibrateCommand(CLI::App& app) {
   addRunnerOptions(*sub, *r);
   sub->callback([o, r] {
     o->runner = r->resolve();
-    finish(calibration::runCalibrateCommand(*o, platform::platformRegistry(), std::cout,
-                                            std::cerr));
+    finish(
+        calibration::runCalibrateCommand(*o, platform::platformRegistry(), std::cout, std::cerr));
   });
 }
 
@@ -102,14 +102,15 @@ void addValidateCommand(CLI::App& app) {
       "1 when runs failed (their figures show n/a with the reason), 120 bad input.");
   sub->add_option("--out", o->out, "output folder")->required();
   sub->add_option("--scenes", *scenes, "comma-separated scenes")->capture_default_str();
-  sub->add_option("--figures", o->figures,
-                  "paper-figures file (default: " +
-                      calibration::defaultPaperFiguresFile().string() + ")")
+  sub->add_option(
+         "--figures", o->figures,
+         "paper-figures file (default: " + calibration::defaultPaperFiguresFile().string() + ")")
       ->check(CLI::ExistingFile);
   sub->add_option("--calibration", o->calibration,
                   "calibration.json of `gleanmer-vp calibrate`: its targets are marked fitted")
       ->check(CLI::ExistingFile);
-  sub->add_option("--tum", r->setup.tum_path, "TUM RGB-D sequence folder (e.g. fr1): an extra column")
+  sub->add_option("--tum", r->setup.tum_path,
+                  "TUM RGB-D sequence folder (e.g. fr1): an extra column")
       ->check(CLI::ExistingDirectory);
   sub->add_option("--frames", r->setup.frames, "frames per run (default: each scene's)")
       ->check(CLI::PositiveNumber);

@@ -25,7 +25,7 @@ struct ValidationRow {
   // scene (report power.<corner>.calibration.status "calibrated", power/tables/calibration.json).
   bool energy_factor = false;
   std::string status() const;  // "fitted", "fitted (energy factor)" or "predicted"
-  std::optional<double> tum;  // the real sequence's value (Room figures, with --tum)
+  std::optional<double> tum;   // the real sequence's value (Room figures, with --tum)
   std::string tum_error;
 };
 
@@ -56,7 +56,6 @@ struct ValidateCommandOptions {
 
 // 0: every run succeeded (a metric a run does not report shows as n/a); 1: some runs failed
 // (the table says which figures lack a value); 120: bad input.
-int runValidateCommand(const ValidateCommandOptions& options, std::ostream& out,
-                       std::ostream& err);
+int runValidateCommand(const ValidateCommandOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace gleanmer::calibration
