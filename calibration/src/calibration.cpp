@@ -22,7 +22,7 @@ nlohmann::json readSpec(const std::filesystem::path& path) {
   try {
     return config::readJsonFile(path, "calibration spec");
   } catch (const config::JsonInputError& e) {
-    throw InputError(path.string(), "", e.what());
+    throw InputError(e.what());
   }
 }
 

@@ -84,7 +84,7 @@ PaperFigures PaperFigures::load(const std::filesystem::path& path) {
   try {
     j = config::readJsonFile(path, "paper figures file");
   } catch (const config::JsonInputError& e) {
-    throw InputError(file, "", e.what());
+    throw InputError(e.what());
   }
   if (!j.is_object() || !j.contains("format") || j["format"] != "gleanmer-paper-figures/1") {
     throw InputError(file, "format", "expected \"gleanmer-paper-figures/1\"");

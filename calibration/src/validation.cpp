@@ -59,7 +59,7 @@ std::set<std::string> fittedFigures(const std::filesystem::path& path) {
   try {
     j = config::readJsonFile(path, "calibration file");
   } catch (const config::JsonInputError& e) {
-    throw InputError(file, "", e.what());
+    throw InputError(e.what());
   }
   if (!j.is_object() || j.value("calibration_format", "") != "gleanmer-calibration/1") {
     throw InputError(file, "calibration_format", "expected \"gleanmer-calibration/1\"");

@@ -23,6 +23,8 @@ class InputError : public std::runtime_error {
  public:
   InputError(const std::string& file, const std::string& key, const std::string& message)
       : std::runtime_error(file + ": " + (key.empty() ? std::string() : key + ": ") + message) {}
+  // A message that already names the file (the JSON reader's).
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 
 // One run a figure needs: a scene and the settings on top of the configuration under test,
