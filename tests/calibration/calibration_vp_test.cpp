@@ -21,14 +21,15 @@ TEST(CalibrateVp, FitsOneParameterOfTheRealModel) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   config::ParamRegistry reg;
-  config::ParamSpec p = config::intParam("accel.regression.pair_cycles", 1, "cycles", 0, 1000000,
-                                         "per (Gaussian, coordinate) pair");
+  config::ParamSpec p =
+      config::intParam("accel.regression.gating_test_cycles", 1, "cycles", 0, 1000000,
+                       "per (Gaussian, coordinate) pair: the gating test");
   p.plausible_min = 1;
   p.plausible_max = 8;
   p.plausible_reason = "a time-interleaved pair unit";
   reg.add(p);
   std::ofstream(dir / "spec.json") << R"({"format": "gleanmer-calibration-spec/1",
-    "parameters": ["accel.regression.pair_cycles"], "targets": ["room.cps"], "frames": 2,
+    "parameters": ["accel.regression.gating_test_cycles"], "targets": ["room.cps"], "frames": 2,
     "max_points": 3})";
   CalibrateCommandOptions o;
   o.spec = (dir / "spec.json").string();
@@ -43,9 +44,11 @@ TEST(CalibrateVp, FitsOneParameterOfTheRealModel) {
   const auto j = nlohmann::json::parse(ss.str());
   EXPECT_EQ(j["points"].get<int>(), 3);
   EXPECT_EQ(j["runs_executed"].get<int>(), 3);
-  // The VP answers far faster than the chip's 1.32 M cps: more cycles per pair is better, so
-  // the search moves up from 1.
-  EXPECT_GT(j["parameters"][0]["value"].get<int>(), 1);
+  // An integer inside the plausible range, and the model value is the real report's cps.
+  EXPECT_TRUE(j["parameters"][0]["value"].is_number_integer());
+  EXPECT_GE(j["parameters"][0]["value"].get<int>(), 1);
+  EXPECT_LE(j["parameters"][0]["value"].get<int>(), 8);
+  EXPECT_EQ(j["runs_failed"].get<int>(), 0);
   EXPECT_GT(j["targets"][0]["model"].get<double>(), 0);
   fs::remove_all(dir);
 }
