@@ -60,6 +60,14 @@ const config::Fields<SocConfig>& SocConfig::fields() {
                     256, "0 = unlimited"),
           number<S>("bus.cpu.qos", at(&S::cpu_master, &bus::MasterConfig::qos), "", 0, 15,
                     "AxQOS of CPU transactions"),
+          number<S>("bus.gm.outstanding_limit",
+                    at(&S::gm_master, &bus::MasterConfig::outstanding_limit), "transactions", 0,
+                    256,
+                    "transactions in flight of the accelerator's memory master (the Gaussian "
+                    "cache), 0 = unlimited")
+              .plausible(1, 4,
+                         "the cache waits for each fill or word it needs before it goes on, so "
+                         "one is in flight; a write buffer would allow a few more"),
           // Memories (windows fixed by memory_map.h).
           number<S>("memories.sram.size_bytes", at(&S::sram, &bus::SramConfig::size_bytes), "bytes",
                     1024, GLEANMER_SRAM_SIZE, "CPU SRAM size (window fixed by memory_map.h)"),
@@ -71,10 +79,22 @@ const config::Fields<SocConfig>& SocConfig::fields() {
                     "bytes", 1024, GLEANMER_GLB_SIZE,
                     "global buffer size (window fixed by memory_map.h)"),
           latency("memories.glb.read_latency_cycles",
-                  at(&S::glb, &bus::GlobalBufferConfig::read_latency_cycles), "global buffer read"),
+                  at(&S::glb, &bus::GlobalBufferConfig::read_latency_cycles), "global buffer read")
+              .plausible(1, 2,
+                         "a 32 KB 16 nm SRAM macro reads in one cycle at the chip's clock; two "
+                         "with a registered output"),
           latency("memories.glb.write_latency_cycles",
                   at(&S::glb, &bus::GlobalBufferConfig::write_latency_cycles),
-                  "global buffer write"),
+                  "global buffer write")
+              .plausible(1, 2, "as the read: one macro write cycle, two if registered"),
+          number<S>("memories.glb.word_bytes", at(&S::glb, &bus::GlobalBufferConfig::word_bytes),
+                    "bytes", 1, 64,
+                    "global buffer SRAM word (power of two): a bus beat wider than the word "
+                    "takes ceil(bus.width_bytes / word) cycles")
+              .pow2()
+              .plausible(4, 32,
+                         "16 nm SRAM macros come 32 to 256 bits wide; a 32 KB bank behind a "
+                         "64-bit bus is built 64 bits wide"),
           latency("memories.extra.read_latency_cycles", &S::extra_read_latency_cycles,
                   "latency of --memory regions (test programs)"),
           latency("memories.extra.write_latency_cycles", &S::extra_write_latency_cycles,

@@ -30,7 +30,9 @@ void checkCombinations(const config::Config& c, const SocConfig& s) {
   const accel::AcceleratorConfig& a = s.accel;
   const std::string why = cache::checkCacheConfig(a.gm.cache);
   if (!why.empty()) {
-    throw combinationError(c, {"accel.cache.size_kb", "accel.cache.line_bytes", "accel.cache.ways"},
+    throw combinationError(c,
+                           {"accel.cache.size_kb", "accel.cache.line_bytes", "accel.cache.ways",
+                            "accel.cache.data_width_bytes", "accel.cache.banks"},
                            why);
   }
   if (a.gm.cache.capacity_bytes != 0 && a.gm.capacity_bytes % a.gm.cache.line_bytes != 0) {
@@ -58,6 +60,8 @@ SocConfig SocConfig::fromConfig(const config::Config& c) {
   a.gm.fusion = a.fusion.cost;
   a.gm.glb_base = GLEANMER_GLB_BASE;
   a.gm.capacity_bytes = static_cast<std::uint32_t>(s.glb.size_bytes);
+  a.gm.bus_width_bytes = s.bus.width_bytes;
+  s.glb.bus_width_bytes = s.bus.width_bytes;
   checkCombinations(c, s);
   return s;
 }
@@ -128,7 +132,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& config, const SocOptions
 
   // Targets at the memory map (memory_map.h is the single source of truth).
   // The Gaussian management engine reaches the global buffer as bus master "gm" (after the CPU).
-  router_->connectMaster(accel_->gm().memory().socket, bus::MasterConfig{"gm", 0, 0});
+  router_->connectMaster(accel_->gm().memory().socket, config_.gm_master);
   router_->connectTarget(sram_->socket, "sram", GLEANMER_SRAM_BASE, config_.sram.size_bytes);
   if (clint_) {
     router_->connectTarget(clint_->socket, "clint", GLEANMER_CLINT_BASE, GLEANMER_CLINT_SIZE);

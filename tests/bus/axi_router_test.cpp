@@ -8,7 +8,9 @@
 #include <memory>
 #include <numeric>
 
+#include "gleanmer/bus/global_buffer.h"
 #include "gleanmer/bus/sram.h"
+#include "gleanmer/cache/backing_memory.h"
 #include "traffic_generator.h"
 
 using namespace gleanmer::bus;
@@ -16,6 +18,16 @@ using gleanmer::testing::TrafficGenerator;
 using gleanmer::testing::Transfer;
 
 namespace {
+
+// The hand-worked cycle counts of these tests are for a bus without arbitration and response
+// cycles (cost = address phase + beats + latency); the phases themselves are tested in
+// AxiRouter.ArbitrationAndResponsePhases.
+RouterConfig addressAndBeatsOnly() {
+  RouterConfig c;
+  c.arbitration_cycles = 0;
+  c.response_cycles = 0;
+  return c;
+}
 
 constexpr std::uint32_t kReadLatency = 2;
 constexpr std::uint32_t kWriteLatency = 1;
@@ -40,7 +52,7 @@ struct Bench {
   ErrorTarget err{"err"};
   std::vector<std::unique_ptr<TrafficGenerator>> masters;
 
-  explicit Bench(int num_masters, RouterConfig cfg = {}, std::vector<MasterConfig> mcfg = {})
+  explicit Bench(int num_masters, RouterConfig cfg = addressAndBeatsOnly(), std::vector<MasterConfig> mcfg = {})
       : router("router", clock, cfg),
         mem("mem", clock, SramConfig{0x10000, kReadLatency, kWriteLatency, true}),
         mem2("mem2", clock, SramConfig{0x10000, kReadLatency, kWriteLatency, true}) {
@@ -266,7 +278,7 @@ TEST(AxiRouter, ReadAndWriteChannelsAreIndependent) {
 }
 
 TEST(AxiRouter, CrossbarSeparatesTargets) {
-  RouterConfig cfg;
+  RouterConfig cfg = addressAndBeatsOnly();
   cfg.topology = BusTopology::kCrossbar;
   Bench b(2, cfg);
   auto r0 = read(0, kMemBase, 64);
@@ -287,7 +299,7 @@ namespace {
 // One long burst by m0 occupies the bus from cycle 0 to 1 + 64 + 2 = 67; m1..m3 all become
 // ready at cycle 1 and are arbitrated together.
 std::vector<std::uint64_t> arbitrate(ArbitrationPolicy policy, std::vector<std::uint8_t> qos) {
-  RouterConfig cfg;
+  RouterConfig cfg = addressAndBeatsOnly();
   cfg.arbitration = policy;
   Bench b(4, cfg);
   auto hog = read(0, kMemBase, 512);
@@ -320,7 +332,7 @@ TEST(AxiRouter, QosArbitrationOrder) {
 }
 
 TEST(AxiRouter, OutstandingLimitHoldsBackDecoupledTransactions) {
-  RouterConfig cfg;
+  RouterConfig cfg = addressAndBeatsOnly();
   cfg.topology = BusTopology::kCrossbar;
   Bench b(1, cfg, {MasterConfig{"m0", 1, 0}});
   // Two reads issued for the same cycle to different targets (no channel contention): with one
@@ -363,7 +375,10 @@ struct DmiProbe : sc_core::sc_module {
 
 TEST(AxiRouter, DmiAndDebugAreTranslated) {
   Clock clock("bus", 125e6);
-  AxiRouter router("router", clock, RouterConfig{});
+  RouterConfig cfg;  // with arbitration and response cycles: DMI must charge them too
+  cfg.arbitration_cycles = 2;
+  cfg.response_cycles = 1;
+  AxiRouter router("router", clock, cfg);
   Sram mem("mem", clock, SramConfig{0x8000, 3, 2, true});
   DmiProbe probe("probe");
   router.connectMaster(probe.socket, MasterConfig{"probe", 0, 0});
@@ -378,9 +393,10 @@ TEST(AxiRouter, DmiAndDebugAreTranslated) {
   EXPECT_EQ(dmi.get_start_address(), 0x80000000u);
   EXPECT_EQ(dmi.get_end_address(), 0x80007FFFu);
   EXPECT_EQ(dmi.get_dmi_ptr(), mem.data());
-  // Target latency + the router's single-beat cost (1 address phase + 1 beat).
-  EXPECT_EQ(dmi.get_read_latency(), clock.cycles(3 + 2));
-  EXPECT_EQ(dmi.get_write_latency(), clock.cycles(2 + 2));
+  // Target latency + the router's single-beat cost (2 arbitration + 1 address phase + 1 beat +
+  // 1 response).
+  EXPECT_EQ(dmi.get_read_latency(), clock.cycles(3 + 5));
+  EXPECT_EQ(dmi.get_write_latency(), clock.cycles(2 + 5));
 
   std::uint32_t value = 0xCAFEF00D;
   gp.set_command(tlm::TLM_WRITE_COMMAND);
@@ -399,7 +415,7 @@ TEST(AxiRouter, DmiAndDebugAreTranslated) {
 
 TEST(AxiRouter, CountedDmiAccessesAreTheTransactionsTheyWouldHaveBeen) {
   Clock clock("bus", 125e6);
-  RouterConfig cfg;
+  RouterConfig cfg = addressAndBeatsOnly();
   cfg.width_bytes = 2;  // a 4-byte access is 2 beats
   AxiRouter router("router", clock, cfg);
   Sram mem("mem", clock, SramConfig{0x8000, 3, 2, true});
@@ -435,7 +451,10 @@ TEST(AxiRouter, CountedDmiAccessesAreTheTransactionsTheyWouldHaveBeen) {
 TEST(AxiRouter, DmiLatencyEqualsOneBeatTransportCost) {
   // The CPU contract: charging the DMI latency equals the b_transport annotated delay.
   Clock clock("bus", 125e6);
-  AxiRouter router("router", clock, RouterConfig{});
+  RouterConfig cfg;  // with arbitration and response cycles: DMI must charge them too
+  cfg.arbitration_cycles = 2;
+  cfg.response_cycles = 1;
+  AxiRouter router("router", clock, cfg);
   Sram mem("mem", clock, SramConfig{0x8000, 3, 2, true});
   DmiProbe probe("probe");
   router.connectMaster(probe.socket, MasterConfig{"probe", 0, 0});
@@ -470,6 +489,7 @@ TEST(AxiRouter, DmiLatencyEqualsOneBeatTransportCost) {
   sc_core::sc_start();
   EXPECT_EQ(runner.read_delay, runner.dmi_read);
   EXPECT_EQ(runner.write_delay, runner.dmi_write);
+  EXPECT_EQ(runner.read_delay, clock.cycles(2 + 1 + 1 + 1 + 3));  // arb + addr + beat + resp + lat
 }
 
 namespace {
@@ -489,7 +509,7 @@ struct Invalidator : sc_core::sc_module {
 
 TEST(AxiRouter, DmiInvalidationIsForwardedWithGlobalAddresses) {
   Clock clock("bus", 125e6);
-  AxiRouter router("router", clock, RouterConfig{});
+  AxiRouter router("router", clock, addressAndBeatsOnly());
   TrafficGenerator gen("gen", clock);
   Invalidator inv("inv");
   router.connectMaster(gen.socket, MasterConfig{"gen", 0, 0});
@@ -503,7 +523,7 @@ TEST(AxiRouter, DmiInvalidationIsForwardedWithGlobalAddresses) {
 
 TEST(AxiRouter, OverlappingTargetsRejectedAtConstruction) {
   Clock clock("bus", 125e6);
-  AxiRouter router("router", clock, RouterConfig{});
+  AxiRouter router("router", clock, addressAndBeatsOnly());
   Sram a("a", clock, SramConfig{0x1000, 1, 1, true});
   Sram c("c", clock, SramConfig{0x1000, 1, 1, true});
   router.connectTarget(a.socket, "a", 0x1000, 0x1000);
@@ -519,4 +539,86 @@ TEST(AxiRouter, MasterIdIsStampedForTargets) {
   EXPECT_EQ(b.router.targetStats(0).bytes, 4u);
   EXPECT_EQ(b.router.targetStats(1).bytes, 8u);
   EXPECT_EQ(b.router.masterStats(1).bytes, 8u);
+}
+
+// Arbitration once per transaction (before the address phase), a response handshake per AXI
+// burst: cost = arbitration + sum over bursts of (address + beats + response) + latency.
+TEST(AxiRouter, ArbitrationAndResponsePhases) {
+  RouterConfig cfg;
+  cfg.arbitration_cycles = 2;
+  cfg.response_cycles = 1;
+  ASSERT_EQ(cfg.address_phase_cycles, 1u);
+  Bench b(1, cfg);
+  auto w = write(0, kMemBase + 0x100, {1, 2, 3, 4});
+  w.expect_done_cycle = 2 + 1 + 1 + 1 + kWriteLatency;
+  auto r = read(10, kMemBase + 0x100, 4);
+  r.expect_done_cycle = 10 + 2 + 1 + 1 + 1 + kReadLatency;
+  r.expect_data = {1, 2, 3, 4};
+  auto split = read(30, kMemBase + 0xFE0, 64);  // two bursts of 4 beats across 4 KB
+  split.axi = axi(BurstType::kIncr, 8);
+  split.expect_done_cycle = 30 + 2 + 2 * (1 + 1) + 8 + kReadLatency;
+  b.masters[0]->transfers = {w, r, split};
+  b.run();
+  EXPECT_EQ(b.router.masterStats(0).busy_cycles, 6u + 7u + 16u);
+  EXPECT_EQ(b.router.singleBeatCycles(), 2u + 1u + 1u + 1u);
+}
+
+// The global buffer's SRAM word narrower than the bus beat: every beat takes ceil(beat / word)
+// array cycles. The router + GlobalBuffer and the kernel-free HostBackingMemory model
+// (models/cache/backing_memory.h) give the same cycles for every width, word and alignment.
+TEST(AxiRouter, GlobalBufferWordStallMatchesTheHostMemoryModel) {
+  struct Case {
+    std::uint32_t width, word, arbitration, response;
+    std::uint64_t offset, length;
+  };
+  const std::vector<Case> cases = {
+      {8, 8, 1, 1, 0, 64},   {8, 4, 1, 1, 0, 64},     {8, 4, 1, 1, 4, 88},  {16, 4, 0, 2, 12, 200},
+      {4, 8, 1, 0, 2, 30},   {8, 4, 2, 1, 0xFE0, 64}, {8, 2, 1, 1, 6, 3},   {16, 8, 1, 1, 8, 8},
+      {8, 8, 1, 1, 0, 4096}, {32, 8, 1, 1, 16, 100},
+  };
+  std::uint64_t cycle = 0;
+  RouterConfig cfg;
+  Clock clock("bus", 125e6);
+  // One simulation, one router per case (a fresh bus for each: no contention).
+  std::vector<std::unique_ptr<AxiRouter>> routers;
+  std::vector<std::unique_ptr<GlobalBuffer>> glbs;
+  std::vector<std::unique_ptr<TrafficGenerator>> gens;
+  std::vector<std::uint64_t> expected;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    cfg.width_bytes = c.width;
+    cfg.arbitration_cycles = c.arbitration;
+    cfg.response_cycles = c.response;
+    routers.push_back(
+        std::make_unique<AxiRouter>(("r" + std::to_string(i)).c_str(), clock, cfg));
+    GlobalBufferConfig g;
+    g.size_bytes = 0x4000;
+    g.read_latency_cycles = 2;
+    g.word_bytes = c.word;
+    g.bus_width_bytes = c.width;
+    glbs.push_back(std::make_unique<GlobalBuffer>(("g" + std::to_string(i)).c_str(), clock, g));
+    gens.push_back(std::make_unique<TrafficGenerator>(("t" + std::to_string(i)).c_str(), clock));
+    routers.back()->connectMaster(gens.back()->socket, MasterConfig{"t", 0, 0});
+    routers.back()->connectTarget(glbs.back()->socket, "glb", 0, 0x4000);
+    gleanmer::cache::HostMemoryTiming t;
+    t.bus_width_bytes = c.width;
+    t.arbitration_cycles = c.arbitration;
+    t.response_cycles = c.response;
+    t.read_latency_cycles = 2;
+    t.memory_word_bytes = c.word;
+    const gleanmer::cache::HostBackingMemory host(0x4000, t);
+    auto r = read(cycle, c.offset, c.length);
+    r.axi = axi(BurstType::kIncr, static_cast<std::uint16_t>(c.width));
+    expected.push_back(host.burstCycles(static_cast<std::uint32_t>(c.offset),
+                                        static_cast<std::uint32_t>(c.length), false));
+    r.expect_done_cycle = cycle + expected.back();
+    gens.back()->transfers = {r};
+  }
+  sc_core::sc_start();
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE("case " + std::to_string(i));
+    EXPECT_EQ(gens[i]->check(), "");
+  }
+  // The stall itself: 64 bytes on an 8-byte bus from 4-byte words take 8 more cycles.
+  EXPECT_EQ(expected[1], expected[0] + 8u);
 }

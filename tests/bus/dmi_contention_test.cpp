@@ -22,6 +22,16 @@ using gleanmer::testing::Transfer;
 
 namespace {
 
+// The hand-worked cycle counts of these tests are for a bus without arbitration and response
+// cycles (cost = address phase + beats + latency); the phases themselves are tested in
+// AxiRouter.ArbitrationAndResponsePhases.
+RouterConfig addressAndBeatsOnly() {
+  RouterConfig c;
+  c.arbitration_cycles = 0;
+  c.response_cycles = 0;
+  return c;
+}
+
 constexpr std::uint32_t kReadLatency = 2;
 constexpr std::uint32_t kWriteLatency = 1;
 constexpr std::uint64_t kMemBase = 0x10000000;
@@ -153,7 +163,7 @@ struct SharedBus {
   TrafficGenerator engine;
 
   SharedBus(const std::string& tag, const Clock& clock, bool use_dmi)
-      : router(("router_" + tag).c_str(), clock, RouterConfig{}),
+      : router(("router_" + tag).c_str(), clock, addressAndBeatsOnly()),
         mem(("mem_" + tag).c_str(), clock, SramConfig{0x10000, kReadLatency, kWriteLatency, true}),
         mem2(("mem2_" + tag).c_str(), clock,
              SramConfig{0x10000, kReadLatency, kWriteLatency, true}),

@@ -6,6 +6,7 @@ gleanmer_add_gtest(test_cache_units
     config_test.cpp
     policy_test.cpp
     reference_test.cpp
+    timing_test.cpp
   LIBS gleanmer::cache)
 
 # CachedStorage bit-exact against HostByteStorage on frames of the built-in room scenario.

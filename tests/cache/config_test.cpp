@@ -39,8 +39,11 @@ TEST(CacheConfig, TheDefaultIsTheChips44KbCacheAs11WaysOf4Kb) {
   EXPECT_EQ(g.ways, 11u);
   EXPECT_EQ(g.sets, 64u);
   EXPECT_EQ(g.line_shift, 6u);
+  EXPECT_EQ(g.word_shift, 3u);  // 64-bit data-array words
+  EXPECT_EQ(g.bank_shift, 0u);  // one word per cycle
   EXPECT_EQ(gc::describe(c),
-            "44 KB, 64 B lines, 11-way, 64 sets, lru, write_back, write allocate, hit 1 cycle");
+            "44 KB, 64 B lines, 11-way, 64 sets, lru, write_back, write allocate, 8 B x 1 bank "
+            "data words, tag 1 + data 1 cycles");
 }
 
 TEST(CacheConfig, NonPowerOfTwoSetsFullAssociativityAndNoCache) {
@@ -50,19 +53,21 @@ TEST(CacheConfig, NonPowerOfTwoSetsFullAssociativityAndNoCache) {
   EXPECT_EQ(full.sets, 1u);
   EXPECT_EQ(full.ways, 704u);
   EXPECT_EQ(gc::describe(cfg(1024, 64, gc::kFullyAssociative)),
-            "1 KB, 64 B lines, fully associative (16 ways), lru, write_back, write allocate, hit "
-            "1 cycle");
+            "1 KB, 64 B lines, fully associative (16 ways), lru, write_back, write allocate, 8 B x "
+            "1 bank data words, tag 1 + data 1 cycles");
   const gc::CacheGeometry none = gc::cacheGeometry(cfg(0, 64, 11));
   EXPECT_EQ(none.lines, 0u);
-  EXPECT_EQ(gc::describe(cfg(0, 64, 11)), "no cache");
+  EXPECT_EQ(gc::describe(cfg(0, 64, 11)), "no cache, single");
   gc::CacheConfig odd = cfg(960, 32, 5);
   odd.replacement = gc::Replacement::kTreePlru;
   odd.write_policy = gc::WritePolicy::kWriteThrough;
   odd.write_allocate = false;
-  odd.hit_latency_cycles = 2;
+  odd.tag_latency_cycles = 2;
+  odd.data_width_bytes = 16;
+  odd.banks = 2;
   EXPECT_EQ(gc::describe(odd),
-            "960 B, 32 B lines, 5-way, 6 sets, plru, write_through, no write allocate, hit 2 "
-            "cycles");
+            "960 B, 32 B lines, 5-way, 6 sets, plru, write_through, no write allocate, 16 B x 2 "
+            "banks data words, tag 2 + data 1 cycles");
 }
 
 TEST(CacheConfig, BadConfigurationsGiveOneLineErrors) {
@@ -81,6 +86,24 @@ TEST(CacheConfig, BadConfigurationsGiveOneLineErrors) {
   EXPECT_EQ(errorOf(cfg(1000, 64, gc::kFullyAssociative)),
             "cache.capacity_bytes = 1000 is not a multiple of the 64-byte line size");
   EXPECT_EQ(errorOf(cfg(0, 48, 1)), "cache.line_bytes = 48 is not a power of two");
+  // The data array: power-of-two words no wider than a line, power-of-two banks that fit in it.
+  gc::CacheConfig w = cfg(44 * 1024, 64, 11);
+  w.data_width_bytes = 12;
+  EXPECT_EQ(errorOf(w),
+            "cache.data_width_bytes = 12 is not a power of two of at most the 64-byte line");
+  w.data_width_bytes = 128;
+  EXPECT_EQ(errorOf(w),
+            "cache.data_width_bytes = 128 is not a power of two of at most the 64-byte line");
+  w.data_width_bytes = 0;
+  EXPECT_NE(errorOf(w).find("cache.data_width_bytes = 0"), std::string::npos);
+  w.data_width_bytes = 16;
+  w.banks = 3;
+  EXPECT_EQ(errorOf(w), "cache.banks = 3 is not a power of two in [1, 64]");
+  w.banks = 8;
+  EXPECT_EQ(errorOf(w),
+            "cache.banks x cache.data_width_bytes = 8 x 16 B is wider than the 64-byte line");
+  w.banks = 4;
+  EXPECT_EQ(errorOf(w), "");
   for (const std::string& e : {errorOf(cfg(45000, 64, 11)), errorOf(cfg(1, 3, 0))})
     EXPECT_EQ(e.find('\n'), std::string::npos);
   EXPECT_EQ(gc::checkCacheConfig(gc::CacheConfig{}), "");
@@ -113,23 +136,51 @@ TEST(CacheConfig, PolicyNames) {
   EXPECT_THROW(gc::parseWritePolicy("writeback"), gc::CacheConfigError);
 }
 
-// cycles = sum over AXI bursts (4 KB pages, <= 256 beats) of (address phase + beats) + latency.
-TEST(HostBackingMemory, LatencyIsAddressPhasePlusBeatsPlusLatency) {
+// cycles = arbitration + sum over AXI bursts (4 KB pages, <= 256 beats) of (address phase +
+// beats + response) + latency (+ the memory's words beyond one per beat). Defaults: 1 each.
+TEST(HostBackingMemory, LatencyIsArbitrationAddressBeatsResponseAndLatency) {
   gc::HostBackingMemory m(1u << 20);
-  EXPECT_EQ(m.burstCycles(0, 64, false), 1u + 8u + 1u);
-  EXPECT_EQ(m.burstCycles(4, 8, false), 1u + 2u + 1u);    // unaligned: two beats
-  EXPECT_EQ(m.burstCycles(4092, 8, true), 2u + 2u + 1u);  // crosses 4 KB: two bursts
-  EXPECT_EQ(m.burstCycles(0, 2048, false), 1u + 256u + 1u);
-  EXPECT_EQ(m.burstCycles(0, 4096, false), 2u + 512u + 1u);  // 512 beats: two bursts
+  EXPECT_EQ(m.burstCycles(0, 64, false), 1u + (1u + 8u + 1u) + 1u);
+  EXPECT_EQ(m.burstCycles(4, 8, false), 1u + (1u + 2u + 1u) + 1u);  // unaligned: two beats
+  EXPECT_EQ(m.burstCycles(4092, 8, true), 1u + 2u * (1u + 1u) + 2u + 1u);  // two 4 KB pages
+  EXPECT_EQ(m.burstCycles(0, 2048, false), 1u + (1u + 256u + 1u) + 1u);
+  EXPECT_EQ(m.burstCycles(0, 4096, false), 1u + 2u * (1u + 1u) + 512u + 1u);  // two bursts
   EXPECT_EQ(m.burstCycles(0, 0, false), 0u);
   gc::HostMemoryTiming t;
   t.bus_width_bytes = 16;
   t.address_phase_cycles = 3;
+  t.arbitration_cycles = 2;
+  t.response_cycles = 0;
   t.read_latency_cycles = 5;
   t.write_latency_cycles = 2;
+  t.memory_word_bytes = 16;
   gc::HostBackingMemory w(4096, t);
-  EXPECT_EQ(w.burstCycles(0, 64, false), 3u + 4u + 5u);
-  EXPECT_EQ(w.burstCycles(8, 64, true), 3u + 5u + 2u);
+  EXPECT_EQ(w.burstCycles(0, 64, false), 2u + 3u + 4u + 5u);
+  EXPECT_EQ(w.burstCycles(8, 64, true), 2u + 3u + 5u + 2u);
+}
+
+// A memory word narrower than the bus beat: each 16-byte beat needs two 8-byte words, so the
+// stall is one cycle per beat (the words beyond the beats).
+TEST(HostBackingMemory, AWordNarrowerThanTheBusStallsEveryBeat) {
+  gc::HostMemoryTiming t;
+  t.bus_width_bytes = 16;
+  t.memory_word_bytes = 16;
+  const gc::Cycles wide = gc::HostBackingMemory(4096, t).burstCycles(0, 64, false);
+  t.memory_word_bytes = 8;
+  const gc::HostBackingMemory narrow(4096, t);
+  EXPECT_EQ(narrow.burstCycles(0, 64, false), wide + (8u - 4u));
+  EXPECT_EQ(narrow.burstCycles(8, 8, false), 1u + (1u + 1u + 1u) + 1u);  // one word, one beat
+  t.memory_word_bytes = 0;  // as wide as the bus
+  EXPECT_EQ(gc::HostBackingMemory(4096, t).burstCycles(0, 64, false), wide);
+  t.memory_word_bytes = 32;  // wider than the bus: the bus is the limit
+  EXPECT_EQ(gc::HostBackingMemory(4096, t).burstCycles(0, 64, false), wide);
+  t.memory_word_bytes = 6;
+  try {
+    gc::HostBackingMemory bad(4096, t);
+    FAIL();
+  } catch (const gc::CacheConfigError& e) {
+    EXPECT_STREQ(e.what(), "memory.word_bytes = 6 is not a power of two (or 0)");
+  }
 }
 
 TEST(HostBackingMemory, BytesNeverWrittenReadAsZeroAndStatsCountBursts) {
@@ -139,15 +190,15 @@ TEST(HostBackingMemory, BytesNeverWrittenReadAsZeroAndStatsCountBursts) {
   EXPECT_EQ(b, std::vector<std::uint8_t>(16, 0));
   EXPECT_TRUE(m.bytes().empty());  // nothing committed by reading
   const std::uint8_t v[3] = {1, 2, 3};
-  EXPECT_EQ(m.writeBurst(7, v, 3, {}), 1u + 2u + 1u);
+  EXPECT_EQ(m.writeBurst(7, v, 3, {}), 1u + (1u + 2u + 1u) + 1u);
   std::uint8_t r[4];
-  EXPECT_EQ(m.readBurst(6, r, 4, {}), 1u + 2u + 1u);  // bytes 6..9: two beats
+  EXPECT_EQ(m.readBurst(6, r, 4, {}), 1u + (1u + 2u + 1u) + 1u);  // bytes 6..9: two beats
   EXPECT_EQ(r[0], 0);
   EXPECT_EQ(r[1], 1);
   EXPECT_EQ(r[3], 3);
   EXPECT_EQ(m.stats().read_bursts, 1u);
   EXPECT_EQ(m.stats().write_bytes, 3u);
-  EXPECT_EQ(m.stats().write_cycles, 4u);
+  EXPECT_EQ(m.stats().write_cycles, 6u);
   m.poke(8, v, 1);
   EXPECT_EQ(m.stats().write_bursts, 1u);  // debug accesses are not counted
 }

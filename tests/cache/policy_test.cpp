@@ -31,11 +31,21 @@ std::ostream& operator<<(std::ostream& os, const Burst& b) {
             << b.issue;
 }
 
+// The hand-worked timings below use a bus of 8-byte beats with an address phase and a latency
+// of 1 cycle and no arbitration or response cycles: a burst of b beats costs 1 + b + 1.
+gc::HostMemoryTiming plainBus() {
+  gc::HostMemoryTiming t;
+  t.arbitration_cycles = 0;
+  t.response_cycles = 0;
+  return t;
+}
+
 // A host memory that logs every burst (and can be told to fail).
 class LoggingMemory final : public gc::BackingMemory {
  public:
-  explicit LoggingMemory(std::uint32_t bytes) : mem(bytes) {}
+  explicit LoggingMemory(std::uint32_t bytes) : mem(bytes, plainBus()) {}
   std::uint32_t capacity() const override { return mem.capacity(); }
+  std::uint32_t busWidthBytes() const override { return mem.busWidthBytes(); }
   gc::Cycles readBurst(std::uint32_t off, void* dst, std::uint32_t n,
                        const gc::BurstInfo& info) override {
     if (fail_reads) throw std::runtime_error("bus error");
@@ -59,11 +69,17 @@ class LoggingMemory final : public gc::BackingMemory {
   bool fail_reads = false;
 };
 
+// A cache whose data-array word is the whole line and whose access costs the tag cycle only
+// (data latency 0): an access costs 1 + 1 per further line it touches, a line moved into or out
+// of the data array 1 cycle.
 gc::CacheConfig smallCache(std::uint32_t capacity, std::uint32_t line, std::uint32_t ways) {
   gc::CacheConfig c;
   c.capacity_bytes = capacity;
   c.line_bytes = line;
   c.ways = ways;
+  c.data_width_bytes = line;
+  c.tag_latency_cycles = 1;
+  c.data_latency_cycles = 0;
   return c;
 }
 
@@ -129,27 +145,28 @@ TEST(WritePolicies, WriteBackKeepsTheMemoryStaleUntilEvictionOrFlush) {
   gc::GaussianCache cache(smallCache(32, 16, 1), mem);
   const std::uint32_t v = 0xdeadbeef;
   std::uint32_t got = 0;
-  EXPECT_EQ(cache.write(0, &v, 4, 0, 100), 1u + 4u);  // miss: lookup + fill
+  EXPECT_EQ(cache.write(0, &v, 4, 0, 100), 1u + 4u + 1u);  // miss: lookup + fill + array write
   EXPECT_EQ(mem.word(0), 0u);                         // stale
   EXPECT_TRUE(cache.isDirty(0));
   EXPECT_EQ(cache.read(0, &got, 4, 0, 105), 1u);  // hit
   EXPECT_EQ(got, v);
   cache.peek(0, &got, 4);
   EXPECT_EQ(got, v);                               // the debug view sees the line
-  EXPECT_EQ(cache.read(32, &got, 4, 0, 106), 9u);  // lookup + write-back + fill
+  // lookup + (victim array read + write-back) + (fill + array write)
+  EXPECT_EQ(cache.read(32, &got, 4, 0, 106), 1u + (1u + 4u) + (4u + 1u));
   EXPECT_EQ(mem.word(0), v);
   EXPECT_FALSE(cache.contains(0));
-  EXPECT_EQ(cache.write(16, &v, 4, 0, 115), 5u);
+  EXPECT_EQ(cache.write(16, &v, 4, 0, 117), 6u);
   EXPECT_EQ(mem.word(16), 0u);
-  EXPECT_EQ(cache.flush(0, 120), 4u);
+  EXPECT_EQ(cache.flush(0, 123), 1u + 4u);  // array read + write-back
   EXPECT_EQ(mem.word(16), v);
   EXPECT_TRUE(cache.contains(16));
   EXPECT_FALSE(cache.isDirty(16));
-  EXPECT_EQ(cache.flush(0, 124), 0u);  // nothing dirty any more
+  EXPECT_EQ(cache.flush(0, 128), 0u);  // nothing dirty any more
   using K = gc::BurstKind;
   const std::vector<Burst> want = {
-      {K::kFill, 0, 16, 0, 101},  {K::kWriteBack, 0, 16, 0, 107},  {K::kFill, 32, 16, 0, 111},
-      {K::kFill, 16, 16, 0, 116}, {K::kWriteBack, 16, 16, 0, 120},
+      {K::kFill, 0, 16, 0, 101},  {K::kWriteBack, 0, 16, 0, 108},  {K::kFill, 32, 16, 0, 112},
+      {K::kFill, 16, 16, 0, 118}, {K::kWriteBack, 16, 16, 0, 124},
   };
   EXPECT_EQ(mem.log, want);
   const gc::CacheCounters& c = cache.counters(0);
@@ -161,7 +178,7 @@ TEST(WritePolicies, WriteBackKeepsTheMemoryStaleUntilEvictionOrFlush) {
   EXPECT_EQ(c.write_backs, 2u);
   EXPECT_EQ(c.bytes_from_memory, 48u);
   EXPECT_EQ(c.bytes_to_memory, 32u);
-  EXPECT_EQ(c.cycles, 5u + 1u + 9u + 5u + 4u);
+  EXPECT_EQ(c.cycles, 6u + 1u + 11u + 6u + 5u);
   EXPECT_EQ(c.memory_cycles, 5u * 4u);
 }
 
@@ -172,20 +189,20 @@ TEST(WritePolicies, WriteThroughWritesEveryWriteAndNeverWritesBack) {
   gc::GaussianCache cache(cfg, mem);
   const std::uint32_t v = 0x01020304;
   std::uint32_t got = 0;
-  // lookup 1 + fill 4 + write-through of 4 bytes in one beat (1 + 1 + 1).
-  EXPECT_EQ(cache.write(0, &v, 4, 0, 0), 8u);
+  // lookup 1 + fill 4 + array write 1 + write-through of 4 bytes in one beat (1 + 1 + 1).
+  EXPECT_EQ(cache.write(0, &v, 4, 0, 0), 9u);
   EXPECT_EQ(mem.word(0), v);
   EXPECT_FALSE(cache.isDirty(0));
-  EXPECT_EQ(cache.read(32, &got, 4, 0, 8), 5u);  // the clean victim is dropped
+  EXPECT_EQ(cache.read(32, &got, 4, 0, 9), 6u);  // the clean victim is dropped
   // Line 0 was evicted: allocate (evicting 32, clean) then write through 4 bytes at 6, which
   // straddle two 8-byte beats: 1 + 2 + 1.
-  EXPECT_EQ(cache.write(6, &v, 4, 0, 13), 1u + 4u + 4u);
-  EXPECT_EQ(cache.write(6, &v, 4, 0, 22), 1u + 4u);  // hit + write-through
-  EXPECT_EQ(cache.flush(0, 27), 0u);
+  EXPECT_EQ(cache.write(6, &v, 4, 0, 15), 1u + 4u + 1u + 4u);
+  EXPECT_EQ(cache.write(6, &v, 4, 0, 25), 1u + 4u);  // hit + write-through
+  EXPECT_EQ(cache.flush(0, 30), 0u);
   using K = gc::BurstKind;
   const std::vector<Burst> want = {
-      {K::kFill, 0, 16, 0, 1},  {K::kWriteThrough, 0, 4, 0, 5},  {K::kFill, 32, 16, 0, 9},
-      {K::kFill, 0, 16, 0, 14}, {K::kWriteThrough, 6, 4, 0, 18}, {K::kWriteThrough, 6, 4, 0, 23},
+      {K::kFill, 0, 16, 0, 1},  {K::kWriteThrough, 0, 4, 0, 6},  {K::kFill, 32, 16, 0, 10},
+      {K::kFill, 0, 16, 0, 16}, {K::kWriteThrough, 6, 4, 0, 21}, {K::kWriteThrough, 6, 4, 0, 26},
   };
   EXPECT_EQ(mem.log, want);
   EXPECT_EQ(cache.counters(0).write_throughs, 3u);
@@ -206,10 +223,10 @@ TEST(WritePolicies, WriteAroundMissesGoStraightToMemory) {
     EXPECT_EQ(cache.write(0, &v, 4, 0, 0), 1u + 3u);  // lookup + 4-byte write burst
     EXPECT_FALSE(cache.contains(0));
     EXPECT_EQ(mem.word(0), v);
-    EXPECT_EQ(cache.read(0, &got, 4, 0, 4), 5u);
+    EXPECT_EQ(cache.read(0, &got, 4, 0, 4), 6u);
     EXPECT_EQ(got, v);
     // Now resident: a hit. Write-back: dirty, memory stale; write-through: memory updated.
-    EXPECT_EQ(cache.write(0, &v2, 4, 0, 9), w == gc::WritePolicy::kWriteBack ? 1u : 4u);
+    EXPECT_EQ(cache.write(0, &v2, 4, 0, 10), w == gc::WritePolicy::kWriteBack ? 1u : 4u);
     EXPECT_EQ(mem.word(0), w == gc::WritePolicy::kWriteBack ? v : v2);
     EXPECT_EQ(cache.isDirty(0), w == gc::WritePolicy::kWriteBack);
     EXPECT_EQ(cache.counters(0).uncached_writes, 1u);
@@ -222,6 +239,7 @@ TEST(WritePolicies, WriteAroundMissesGoStraightToMemory) {
 TEST(NoCache, EveryAccessIsOneBurstAtItsOwnSize) {
   LoggingMemory mem(4096);
   gc::CacheConfig cfg = smallCache(0, 64, 11);
+  cfg.uncached_access = gc::UncachedAccess::kBurst;
   gc::GaussianCache cache(cfg, mem);
   EXPECT_FALSE(cache.enabled());
   std::vector<std::uint8_t> node(228, 5), got(228, 0);
@@ -249,8 +267,9 @@ TEST(Splitting, AnAccessSpanningLinesIsOneAccessPerLine) {
   LoggingMemory mem(1024);
   gc::GaussianCache cache(smallCache(128, 16, 2), mem);
   std::vector<std::uint8_t> b(40, 1);
-  // [10, 50) touches lines 0, 16, 32, 48: four misses, each lookup + fill.
-  EXPECT_EQ(cache.write(10, b.data(), 40, 0, 0), 4u * 5u);
+  // [10, 50) touches lines 0, 16, 32, 48: four misses, one lookup, each fill + array write + 1
+  // cycle for the line's word, less the first word's cycle (in the data latency, 0 here).
+  EXPECT_EQ(cache.write(10, b.data(), 40, 0, 0), 1u + 4u * (4u + 1u + 1u) - 1u);
   EXPECT_EQ(cache.counters(0).writes, 1u);
   EXPECT_EQ(cache.counters(0).write_misses, 4u);
   EXPECT_EQ(cache.counters(0).write_bytes, 40u);
@@ -259,7 +278,7 @@ TEST(Splitting, AnAccessSpanningLinesIsOneAccessPerLine) {
   const std::vector<std::uint32_t> lines = {0, 16, 32, 48};
   EXPECT_EQ(cache.residentLines(), lines);
   ASSERT_EQ(mem.log.size(), 4u);
-  EXPECT_EQ(mem.log[3].issue, 3u * 5u + 1u);  // the 4th fill follows three line accesses
+  EXPECT_EQ(mem.log[3].issue, 1u + 3u * 6u);  // the 4th fill follows three line accesses
 }
 
 // peek/poke see the same bytes as read/write and leave everything else as it was: a twin cache
@@ -335,14 +354,14 @@ TEST(Requesters, VictimWriteBacksAreChargedToTheRequesterWhoseMissEvictedThem) {
 }
 
 TEST(Errors, AccessesBeyondTheMemoryAndBadRequesterIdsThrow) {
-  gc::HostBackingMemory mem(1024);
+  gc::HostBackingMemory mem(1024, plainBus());
   gc::GaussianCache cache(smallCache(64, 16, 2), mem);
   std::uint8_t b[8];
   EXPECT_THROW(cache.read(1020, b, 8), std::out_of_range);
   EXPECT_THROW(cache.write(1024, b, 1), std::out_of_range);
   EXPECT_THROW(cache.peek(0xfffffffcu, b, 8), std::out_of_range);
   EXPECT_THROW(cache.read(0, b, 1, gc::kMaxRequesters), std::out_of_range);
-  EXPECT_EQ(cache.read(1020, b, 4), 5u);  // the last bytes are fine
+  EXPECT_EQ(cache.read(1020, b, 4), 6u);  // the last bytes are fine
   EXPECT_EQ(cache.read(5000, b, 0), 0u);  // empty accesses are no-ops
   try {
     cache.read(1020, b, 8, 0);
@@ -365,7 +384,7 @@ TEST(Errors, AFailingFillLeavesTheCacheConsistent) {
   EXPECT_FALSE(cache.contains(32));
   EXPECT_EQ(mem.word(0), v);
   mem.fail_reads = false;
-  EXPECT_EQ(cache.read(0, &got, 4), 5u);
+  EXPECT_EQ(cache.read(0, &got, 4), 6u);
   EXPECT_EQ(got, v);
 }
 

@@ -7,7 +7,10 @@
 //
 // Definition (the model under test must agree event by event):
 // - set of a line = line number mod sets; an access is split into one access per line touched,
-//   in address order; each costs the hit latency.
+//   in address order. An access costs tag latency + data latency - 1 + for each line touched
+//   the data-array words it touches (word = data_width_bytes, counted one by one) divided by
+//   banks, rounded up. A line moved into or out of the data array (fill, dirty victim, flush)
+//   costs line words / banks.
 // - miss: if the set has a way that was never filled, the lowest such way; else the victim
 //   (LRU: least recent; PLRU: follow the node bits from the root, 1 = right half, but a half
 //   without ways is never chosen). A dirty victim is written back (one burst of a line) before
@@ -17,7 +20,8 @@
 // - write hit: the line takes the bytes; write-back marks it dirty, write-through writes the
 //   bytes of that line to memory (one burst). write miss: allocate = as a read miss then as a
 //   hit; no-allocate = the bytes of that line go to memory (one burst), nothing is installed.
-// - capacity 0: each access is one burst of its own size, counted as one miss.
+// - capacity 0: each access is one burst of its own size (uncached_access burst) or one burst
+//   per bus word it touches (single), counted as one miss.
 
 #include <cstdint>
 #include <cstring>
@@ -44,8 +48,9 @@ class ReferenceCache {
  public:
   using CostFn = std::function<Cycles(std::uint32_t off, std::uint32_t n, bool write)>;
 
-  ReferenceCache(const CacheConfig& cfg, std::uint32_t memory_bytes, CostFn cost)
-      : cfg_(cfg), memory_(memory_bytes, 0), cost_(std::move(cost)) {
+  ReferenceCache(const CacheConfig& cfg, std::uint32_t memory_bytes, CostFn cost,
+                 std::uint32_t bus_width_bytes = 8)
+      : cfg_(cfg), memory_(memory_bytes, 0), cost_(std::move(cost)), bus_(bus_width_bytes) {
     lines_ = cfg.capacity_bytes / cfg.line_bytes;
     if (lines_ > 0) {
       ways_ = cfg.ways == kFullyAssociative ? lines_ : cfg.ways;
@@ -61,12 +66,11 @@ class ReferenceCache {
     if (lines_ == 0) {
       c.read_misses++;
       std::memcpy(dst, memory_.data() + off, n);
-      return burst(c, off, n, false, &CacheCounters::uncached_reads);
+      return uncached(c, off, n, false, &CacheCounters::uncached_reads);
     }
-    Cycles t = 0;
+    Cycles t = cfg_.tag_latency_cycles;
     forEachPiece(off, n,
                  [&](std::uint32_t line, std::uint32_t at, std::uint32_t len, std::uint32_t done) {
-                   t += cfg_.hit_latency_cycles;
                    Line* l = find(line);
                    if (l) {
                      c.read_hits++;
@@ -75,7 +79,9 @@ class ReferenceCache {
                      l = install(line, who, c, t);
                    }
                    std::memcpy(dst + done, l->data.data() + at, len);
+                   t += groups(at, len);
                  });
+    t = t + cfg_.data_latency_cycles - 1;
     c.cycles += t;
     return t;
   }
@@ -86,12 +92,11 @@ class ReferenceCache {
     if (lines_ == 0) {
       c.write_misses++;
       std::memcpy(memory_.data() + off, src, n);
-      return burst(c, off, n, true, &CacheCounters::uncached_writes);
+      return uncached(c, off, n, true, &CacheCounters::uncached_writes);
     }
-    Cycles t = 0;
+    Cycles t = cfg_.tag_latency_cycles;
     forEachPiece(off, n,
                  [&](std::uint32_t line, std::uint32_t at, std::uint32_t len, std::uint32_t done) {
-                   t += cfg_.hit_latency_cycles;
                    const std::uint32_t piece = line * cfg_.line_bytes + at;
                    Line* l = find(line);
                    if (l) {
@@ -103,6 +108,7 @@ class ReferenceCache {
                      } else {
                        std::memcpy(memory_.data() + piece, src + done, len);
                        t += burstNoCycles(c, piece, len, true, &CacheCounters::uncached_writes);
+                       t += groups(at, len);
                        return;
                      }
                    }
@@ -113,7 +119,9 @@ class ReferenceCache {
                      std::memcpy(memory_.data() + piece, src + done, len);
                      t += burstNoCycles(c, piece, len, true, &CacheCounters::write_throughs);
                    }
+                   t += groups(at, len);
                  });
+    t = t + cfg_.data_latency_cycles - 1;
     c.cycles += t;
     return t;
   }
@@ -126,6 +134,7 @@ class ReferenceCache {
         if (w && w->dirty) {
           const std::uint32_t off = w->line * cfg_.line_bytes;
           std::memcpy(memory_.data() + off, w->data.data(), cfg_.line_bytes);
+          t += groups(0, cfg_.line_bytes);
           t += burstNoCycles(c, off, cfg_.line_bytes, true, &CacheCounters::write_backs);
           w->dirty = false;
           events_.push_back({RefEvent::kFlush, off, false, who});
@@ -200,9 +209,27 @@ class ReferenceCache {
     return counters_[who];
   }
 
-  Cycles burst(CacheCounters& c, std::uint32_t off, std::uint32_t n, bool write,
-               std::uint64_t CacheCounters::*kind) {
-    const Cycles t = burstNoCycles(c, off, n, write, kind);
+  // Data-array cycles of the bytes [at, at + len) of a line: its words counted one by one.
+  Cycles groups(std::uint32_t at, std::uint32_t len) const {
+    std::uint32_t words = 0;
+    for (std::uint32_t w = at / cfg_.data_width_bytes; w * cfg_.data_width_bytes < at + len; ++w)
+      ++words;
+    return (words + cfg_.banks - 1) / cfg_.banks;
+  }
+
+  Cycles uncached(CacheCounters& c, std::uint32_t off, std::uint32_t n, bool write,
+                  std::uint64_t CacheCounters::*kind) {
+    Cycles t = 0;
+    if (cfg_.uncached_access == UncachedAccess::kBurst) {
+      t = burstNoCycles(c, off, n, write, kind);
+    } else {
+      for (std::uint32_t pos = off; pos < off + n;) {
+        const std::uint32_t word_end = (pos / bus_ + 1) * bus_;
+        const std::uint32_t len = std::min(off + n, word_end) - pos;
+        t += burstNoCycles(c, pos, len, write, kind);
+        pos += len;
+      }
+    }
     c.cycles += t;
     return t;
   }
@@ -283,6 +310,7 @@ class ReferenceCache {
       const std::uint32_t voff = v.line * cfg_.line_bytes;
       if (v.dirty) {
         std::memcpy(memory_.data() + voff, v.data.data(), cfg_.line_bytes);
+        t += groups(0, cfg_.line_bytes);
         t += burstNoCycles(c, voff, cfg_.line_bytes, true, &CacheCounters::write_backs);
       }
       c.evictions++;
@@ -293,6 +321,7 @@ class ReferenceCache {
         line, false,
         std::vector<std::uint8_t>(memory_.begin() + off, memory_.begin() + off + cfg_.line_bytes)};
     t += burstNoCycles(c, off, cfg_.line_bytes, false, &CacheCounters::fills);
+    t += groups(0, cfg_.line_bytes);
     s.ways[*way] = std::move(fresh);
     events_.push_back({RefEvent::kFill, off, false, who});
     used(s, *way);
@@ -305,6 +334,7 @@ class ReferenceCache {
   std::vector<Set> sets_;
   std::vector<std::uint8_t> memory_;
   CostFn cost_;
+  std::uint32_t bus_;
   std::vector<CacheCounters> counters_;
   std::vector<RefEvent> events_;
 };

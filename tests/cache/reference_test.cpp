@@ -28,7 +28,8 @@ struct Geometry {
 
 gc::CacheConfig make(std::uint32_t capacity, std::uint32_t line, std::uint32_t ways,
                      gc::Replacement r, gc::WritePolicy w, bool allocate,
-                     std::uint32_t hit_latency = 1) {
+                     std::uint32_t tag_latency = 1, std::uint32_t data_width = 8,
+                     std::uint32_t banks = 1, std::uint32_t data_latency = 1) {
   gc::CacheConfig c;
   c.capacity_bytes = capacity;
   c.line_bytes = line;
@@ -36,7 +37,10 @@ gc::CacheConfig make(std::uint32_t capacity, std::uint32_t line, std::uint32_t w
   c.replacement = r;
   c.write_policy = w;
   c.write_allocate = allocate;
-  c.hit_latency_cycles = hit_latency;
+  c.tag_latency_cycles = tag_latency;
+  c.data_width_bytes = std::min(data_width, line);
+  c.banks = banks;
+  c.data_latency_cycles = data_latency;
   return c;
 }
 
@@ -52,14 +56,25 @@ const std::vector<Geometry>& geometries() {
       {"44k_4way_176sets_plru_wt", make(44 * 1024, 64, 4, kPlru, kWt, true), 256 * 1024},
       {"44k_4way_176sets_lru_wb_noalloc", make(44 * 1024, 64, 4, kLru, kWb, false), 256 * 1024},
       {"1k_direct_lru_wb_noalloc", make(1024, 16, 1, kLru, kWb, false, 2), 16 * 1024},
+      {"44k_11way_4B_words_2_banks_lru_wb", make(44 * 1024, 64, 11, kLru, kWb, true, 1, 4, 2, 2),
+       512 * 1024},
+      {"1536_3way_32B_words_data_latency_0_plru_wt", make(1536, 32, 3, kPlru, kWt, true, 2, 32, 1, 0),
+       16 * 1024},
       {"1536_3way_16sets_plru_wb", make(1536, 32, 3, kPlru, kWb, true), 16 * 1024},
       {"960_5way_6sets_plru_wt_noalloc", make(960, 32, 5, kPlru, kWt, false), 8 * 1024},
-      {"672_6way_7sets_plru_wt", make(672, 16, 6, kPlru, kWt, true, 0), 8 * 1024},
+      {"672_6way_7sets_plru_wt", make(672, 16, 6, kPlru, kWt, true, 0, 4, 4, 0), 8 * 1024},
       {"224_7way_8sets_4B_lines_plru_wb", make(224, 4, 7, kPlru, kWb, true), 2 * 1024},
       {"512_full_16way_lru_wb", make(512, 32, gc::kFullyAssociative, kLru, kWb, true), 4 * 1024},
       {"704_full_11way_plru_wb", make(704, 64, gc::kFullyAssociative, kPlru, kWb, true), 8 * 1024},
       {"16k_4k_lines_2way_lru_wb", make(16 * 1024, 4096, 2, kLru, kWb, true), 64 * 1024},
-      {"no_cache", make(0, 64, 11, kLru, kWb, true), 64 * 1024},
+      {"no_cache_single", make(0, 64, 11, kLru, kWb, true), 64 * 1024},
+      {"no_cache_burst",
+       [] {
+         gc::CacheConfig c = make(0, 64, 11, kLru, kWb, true);
+         c.uncached_access = gc::UncachedAccess::kBurst;
+         return c;
+       }(),
+       64 * 1024},
   };
   return g;
 }

@@ -5,12 +5,14 @@
 namespace gleanmer::accel {
 
 AxiBackingMemory::AxiBackingMemory(sc_core::sc_module_name name, const bus::Clock& clock,
-                                   std::uint64_t base_address, std::uint32_t capacity)
+                                   std::uint64_t base_address, std::uint32_t capacity,
+                                   std::uint32_t bus_width_bytes)
     : sc_module(name),
       socket("socket"),
       clock_(clock),
       base_address_(base_address),
-      capacity_(capacity) {
+      capacity_(capacity),
+      bus_width_bytes_(bus_width_bytes) {
   ext_.burst = bus::BurstType::kIncr;
   gp_.set_extension(&ext_);
 }

@@ -10,8 +10,8 @@ GaussianManagementEngine::GaussianManagementEngine(sc_core::sc_module_name name,
                                                    const GaussianManagementConfig& config,
                                                    GmJobFifo& jobs)
     : Engine(name, clock, regs, GLEANMER_ACCEL_PAGE_GMGMT), config_(config), jobs_(jobs) {
-  memory_ =
-      std::make_unique<AxiBackingMemory>("axi", clock, config_.glb_base, config_.capacity_bytes);
+  memory_ = std::make_unique<AxiBackingMemory>("axi", clock, config_.glb_base,
+                                               config_.capacity_bytes, config_.bus_width_bytes);
   cache_ = std::make_unique<cache::GaussianCache>(config_.cache, *memory_);
   storage_ = std::make_unique<cache::CachedStorage>(*cache_);
   setFifoProbes([this] { return jobs_.size(); }, [] { return std::size_t{0}; });

@@ -171,7 +171,8 @@ bool AxiRouter::decode(Master& master, tlm::tlm_generic_payload& gp, sc_time& de
     for (const Burst& b : parts)
       t.beats += b.beats;
   }
-  t.bus_cycles = t.num_bursts * config_.address_phase_cycles + t.beats;
+  t.bus_cycles = config_.arbitration_cycles +
+                 t.num_bursts * (config_.address_phase_cycles + config_.response_cycles) + t.beats;
   return true;
 }
 
@@ -258,7 +259,8 @@ void AxiRouter::forward(Master& master, tlm::tlm_generic_payload& gp, Transactio
   }
   stamped->master_id = t.master_id;
   const sc_time start_time = sc_time_stamp();
-  const sc_time data_at = clock_.cycles(t.grant + config_.address_phase_cycles);
+  const sc_time data_at =
+      clock_.cycles(t.grant + config_.arbitration_cycles + config_.address_phase_cycles);
   sc_time target_delay = data_at - start_time;
   const sc_time target_delay_in = target_delay;
   // A WRAP burst's data is in beat order from its start address; targets see a linear access
@@ -417,7 +419,8 @@ void AxiRouter::countDmiAccesses(std::uint32_t master, bool write, std::uint64_t
   // As a plain payload through b_transport: one transfer of ceil(length / width) beats (decode).
   const std::uint64_t beats =
       (std::max<std::uint64_t>(length, 1) + config_.width_bytes - 1) / config_.width_bytes;
-  const std::uint64_t cost = config_.address_phase_cycles + beats +
+  const std::uint64_t cost = std::uint64_t{config_.arbitration_cycles} +
+                             config_.address_phase_cycles + beats + config_.response_cycles +
                              (write ? target.dmi_write_cycles : target.dmi_read_cycles);
   for (BusStats* s : {&masters_[master].stats, &target.stats}) {
     s->transactions += count;
@@ -478,9 +481,25 @@ const config::Fields<RouterConfig>& RouterConfig::fields() {
   static const config::Fields<R> f = {
       config::number<R>("width_bytes", &R::width_bytes, "bytes", 1, 64,
                         "data bus width (power of two)")
-          .pow2(),
+          .pow2()
+          .plausible(4, 16,
+                     "AXI-4 data buses of small SoCs are 32 to 128 bits; the CPU is 32-bit "
+                     "and the records are 64-bit aligned"),
       config::number<R>("address_phase_cycles", &R::address_phase_cycles, "cycles", 0, 64,
-                        "address phase per AXI burst"),
+                        "AR/AW address handshake per AXI burst")
+          .plausible(1, 2,
+                     "one AxVALID/AxREADY handshake; a second cycle with a register slice "
+                     "on the address channel"),
+      config::number<R>("response_cycles", &R::response_cycles, "cycles", 0, 64,
+                        "R-last / B response handshake back to the master, per AXI burst")
+          .plausible(0, 2,
+                     "0 when the master takes RLAST with the last beat unregistered; 1-2 "
+                     "through the interconnect's response register slice"),
+      config::number<R>("arbitration_cycles", &R::arbitration_cycles, "cycles", 0, 64,
+                        "arbitration per transaction granted (before its address phase)")
+          .plausible(0, 2,
+                     "a combinational arbiter grants in the address cycle (0); a registered "
+                     "grant takes 1, a two-level crossbar 2"),
       config::choice<R>(
           "arbitration", &R::arbitration,
           {{"round_robin", ArbitrationPolicy::kRoundRobin}, {"qos", ArbitrationPolicy::kQos}},

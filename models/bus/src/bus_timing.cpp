@@ -8,10 +8,11 @@
 namespace gleanmer::bus {
 
 std::uint64_t burstCostCycles(const std::vector<Burst>& bursts, std::uint32_t address_phase_cycles,
-                              std::uint64_t target_latency_cycles) {
-  std::uint64_t cycles = target_latency_cycles;
+                              std::uint64_t target_latency_cycles, std::uint32_t response_cycles,
+                              std::uint32_t arbitration_cycles) {
+  std::uint64_t cycles = target_latency_cycles + arbitration_cycles;
   for (const Burst& b : bursts)
-    cycles += address_phase_cycles + b.beats;
+    cycles += std::uint64_t{address_phase_cycles} + b.beats + response_cycles;
   return cycles;
 }
 

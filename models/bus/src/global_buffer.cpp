@@ -8,7 +8,7 @@ GlobalBuffer::GlobalBuffer(sc_core::sc_module_name name, const Clock& clock,
                            const GlobalBufferConfig& config)
     : Sram(name, clock,
            SramConfig{config.size_bytes, config.read_latency_cycles, config.write_latency_cycles,
-                      /*dmi=*/false}) {}
+                      /*dmi=*/false, config.word_bytes, config.bus_width_bytes}) {}
 
 RequesterCounters GlobalBuffer::total() const {
   RequesterCounters t;

@@ -10,6 +10,15 @@ Sram::Sram(sc_core::sc_module_name name, const Clock& clock, const SramConfig& c
   if (config.size_bytes == 0) {
     throw std::invalid_argument(std::string("memory '") + this->name() + "' has size 0");
   }
+  const std::uint32_t w = config.word_bytes;
+  if ((w & (w - 1)) != 0 || (config.bus_width_bytes & (config.bus_width_bytes - 1)) != 0 ||
+      config.bus_width_bytes == 0) {
+    throw std::invalid_argument(std::string("memory '") + this->name() + "': word " +
+                                std::to_string(w) + " B / bus beat " +
+                                std::to_string(config.bus_width_bytes) +
+                                " B is not a power of two");
+  }
+  if (w != 0 && w < config.bus_width_bytes) config_.dmi = false;  // the stall is per access
   socket.register_b_transport(this, &Sram::b_transport);
   socket.register_transport_dbg(this, &Sram::transport_dbg);
   socket.register_get_direct_mem_ptr(this, &Sram::get_direct_mem_ptr);
@@ -63,6 +72,15 @@ bool Sram::access(tlm::tlm_generic_payload& gp, bool honour_byte_enables) {
   return true;
 }
 
+std::uint64_t Sram::wordStallCycles(std::uint64_t address, std::uint64_t length) const {
+  const std::uint64_t word = config_.word_bytes;
+  const std::uint64_t beat = config_.bus_width_bytes;
+  if (word == 0 || word >= beat || length == 0) return 0;
+  const std::uint64_t words = (address % word + length + word - 1) / word;
+  const std::uint64_t beats = (address % beat + length + beat - 1) / beat;
+  return words > beats ? words - beats : 0;
+}
+
 void Sram::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
   bool ok = true;
   if (gp.get_command() == tlm::TLM_IGNORE_COMMAND) {
@@ -73,8 +91,11 @@ void Sram::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
   } else {
     gp.set_response_status(tlm::TLM_OK_RESPONSE);
   }
-  delay +=
-      clock_.cycles(gp.is_write() ? config_.write_latency_cycles : config_.read_latency_cycles);
+  const std::uint64_t stall = gp.get_command() == tlm::TLM_IGNORE_COMMAND
+                                  ? 0
+                                  : wordStallCycles(gp.get_address(), gp.get_data_length());
+  delay += clock_.cycles(
+      (gp.is_write() ? config_.write_latency_cycles : config_.read_latency_cycles) + stall);
   gp.set_dmi_allowed(config_.dmi);
   onTransport(gp, ok);
 }

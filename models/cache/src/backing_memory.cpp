@@ -37,6 +37,11 @@ HostBackingMemory::HostBackingMemory(std::uint32_t capacity_bytes, const HostMem
     throw CacheConfigError("memory.bus_width_bytes = " + std::to_string(w) +
                            " is not a power of two in [1, 64]");
   }
+  const std::uint32_t word = timing.memory_word_bytes;
+  if ((word & (word - 1)) != 0) {
+    throw CacheConfigError("memory.word_bytes = " + std::to_string(word) +
+                           " is not a power of two (or 0)");
+  }
   width_shift_ = 0;
   while ((1u << width_shift_) < w)
     ++width_shift_;
@@ -47,13 +52,20 @@ Cycles HostBackingMemory::burstCycles(std::uint32_t off, std::uint32_t n, bool w
   const std::uint64_t w = timing_.bus_width_bytes;
   std::uint64_t pos = off;
   const std::uint64_t end = static_cast<std::uint64_t>(off) + n;
-  Cycles cycles = 0;
+  Cycles cycles = timing_.arbitration_cycles;
+  std::uint64_t all_beats = 0;
   while (pos < end) {
     const std::uint64_t page_end = std::min(end, (pos / kPageBytes + 1) * kPageBytes);
     const std::uint64_t beats = ((pos % w) + (page_end - pos) + w - 1) >> width_shift_;
     const std::uint64_t bursts = (beats + kMaxBeats - 1) / kMaxBeats;
-    cycles += bursts * timing_.address_phase_cycles + beats;
+    cycles += bursts * (timing_.address_phase_cycles + timing_.response_cycles) + beats;
+    all_beats += beats;
     pos = page_end;
+  }
+  const std::uint64_t word = timing_.memory_word_bytes;
+  if (word != 0 && word < w) {
+    const std::uint64_t words = (off % word + n + word - 1) / word;
+    if (words > all_beats) cycles += words - all_beats;
   }
   return cycles + (write ? timing_.write_latency_cycles : timing_.read_latency_cycles);
 }

@@ -42,8 +42,38 @@ const config::Fields<CacheConfig>& CacheConfig::fields() {
           {{"write_back", WritePolicy::kWriteBack}, {"write_through", WritePolicy::kWriteThrough}},
           "write policy"),
       config::flag<C>("write_allocate", &C::write_allocate, "a write miss fills the line"),
-      config::number<C>("hit_latency_cycles", &C::hit_latency_cycles, "cycles", 0, 1000,
-                        "first cut: tag check + data array"),
+      config::number<C>("data_width_bytes", &C::data_width_bytes, "bytes", kMinDataWidthBytes,
+                        kMaxDataWidthBytes,
+                        "bytes per data-array word (power of two, at most a line): a hit of n "
+                        "bytes reads ceil(n / width) words")
+          .pow2()
+          .plausible(4, 32,
+                     "16 nm SRAM macros of a 4 KB way come 32 to 256 bits wide; 64 bits "
+                     "(512 x 64) is the usual aspect for a 4 KB bank"),
+      config::number<C>("banks", &C::banks, "words", 1, kMaxBanks,
+                        "data-array words moved per cycle in parallel (power of two; banks x "
+                        "width at most a line)")
+          .pow2()
+          .plausible(1, 4,
+                     "a 6 mW chip reads one word of the hit way per cycle; 2-4 sub-banks "
+                     "would double or quadruple the array's ports and periphery"),
+      config::number<C>("tag_latency_cycles", &C::tag_latency_cycles, "cycles", 0, 1000,
+                        "tag-array read and compare before the data array is read (phased "
+                        "access)")
+          .plausible(1, 2,
+                     "an 11-way tag read and compare is one cycle at the chip's clock; a "
+                     "second cycle if the compare is registered"),
+      config::number<C>("data_latency_cycles", &C::data_latency_cycles, "cycles", 0, 1000,
+                        "data-array access to the first word; further words stream one group "
+                        "of banks per cycle")
+          .plausible(1, 2,
+                     "a 4 KB 16 nm SRAM macro reads in one cycle; two if its output is "
+                     "registered"),
+      config::choice<C>("uncached_access", &C::uncached_access,
+                        {{"single", UncachedAccess::kSingle}, {"burst", UncachedAccess::kBurst}},
+                        "with size_kb = 0: single = every bus word of a record is its own "
+                        "single-beat transaction (an engine without a line buffer), burst = one "
+                        "burst per access"),
   };
   return f;
 }
@@ -55,6 +85,14 @@ std::string checkCacheConfig(const CacheConfig& c) {
   } else if (c.line_bytes < kMinLineBytes || c.line_bytes > kMaxLineBytes) {
     os << "cache.line_bytes = " << c.line_bytes << " is outside [" << kMinLineBytes << ", "
        << kMaxLineBytes << "]";
+  } else if (!isPowerOfTwo(c.data_width_bytes) || c.data_width_bytes > c.line_bytes) {
+    os << "cache.data_width_bytes = " << c.data_width_bytes
+       << " is not a power of two of at most the " << c.line_bytes << "-byte line";
+  } else if (!isPowerOfTwo(c.banks) || c.banks > kMaxBanks) {
+    os << "cache.banks = " << c.banks << " is not a power of two in [1, " << kMaxBanks << "]";
+  } else if (static_cast<std::uint64_t>(c.banks) * c.data_width_bytes > c.line_bytes) {
+    os << "cache.banks x cache.data_width_bytes = " << c.banks << " x " << c.data_width_bytes
+       << " B is wider than the " << c.line_bytes << "-byte line";
   } else if (c.ways == 0) {
     os << "cache.ways = 0: the associativity must be at least 1 (or fully associative)";
   } else if (c.ways == kFullyAssociative) {
@@ -84,6 +122,10 @@ CacheGeometry cacheGeometry(const CacheConfig& config) {
   g.line_bytes = config.line_bytes;
   while ((1u << g.line_shift) < config.line_bytes)
     ++g.line_shift;
+  while ((1u << g.word_shift) < config.data_width_bytes)
+    ++g.word_shift;
+  while ((1u << g.bank_shift) < config.banks)
+    ++g.bank_shift;
   g.lines = config.capacity_bytes / config.line_bytes;
   if (g.lines == 0) return g;
   g.ways = config.ways == kFullyAssociative ? g.lines : config.ways;
@@ -112,11 +154,15 @@ const char* writePolicyName(WritePolicy w) {
   return w == WritePolicy::kWriteBack ? "write_back" : "write_through";
 }
 
+const char* uncachedAccessName(UncachedAccess a) {
+  return a == UncachedAccess::kSingle ? "single" : "burst";
+}
+
 std::string describe(const CacheConfig& config) {
   const std::string err = checkCacheConfig(config);
   if (!err.empty()) return "invalid cache: " + err;
   const CacheGeometry g = cacheGeometry(config);
-  if (g.lines == 0) return "no cache";
+  if (g.lines == 0) return std::string("no cache, ") + uncachedAccessName(config.uncached_access);
   std::ostringstream os;
   if (config.capacity_bytes % 1024 == 0) {
     os << config.capacity_bytes / 1024 << " KB";
@@ -130,8 +176,10 @@ std::string describe(const CacheConfig& config) {
     os << g.ways << "-way, " << g.sets << " sets";
   }
   os << ", " << replacementName(config.replacement) << ", " << writePolicyName(config.write_policy)
-     << ", " << (config.write_allocate ? "write allocate" : "no write allocate") << ", hit "
-     << config.hit_latency_cycles << (config.hit_latency_cycles == 1 ? " cycle" : " cycles");
+     << ", " << (config.write_allocate ? "write allocate" : "no write allocate") << ", "
+     << config.data_width_bytes << " B x " << config.banks
+     << (config.banks == 1 ? " bank" : " banks") << " data words, tag "
+     << config.tag_latency_cycles << " + data " << config.data_latency_cycles << " cycles";
   return os.str();
 }
 

@@ -39,6 +39,7 @@ GaussianCache::GaussianCache(const CacheConfig& config, BackingMemory& memory)
     : config_(config), geo_(cacheGeometry(config)), mem_(&memory) {
   mem_capacity_ = memory.capacity();
   line_mask_ = geo_.line_bytes - 1;
+  line_array_cycles_ = arrayCycles(geo_, 0, geo_.line_bytes);
   if (geo_.lines == 0) return;
   if (mem_capacity_ % geo_.line_bytes != 0) {
     throw CacheConfigError("backing memory capacity " + std::to_string(mem_capacity_) +
@@ -124,6 +125,41 @@ Cycles GaussianCache::memWrite(std::uint32_t off, const void* src, std::uint32_t
   return t;
 }
 
+Cycles GaussianCache::uncachedRead(std::uint32_t off, std::uint8_t* dst, std::uint32_t n,
+                                   RequesterId who, Cycles now, CacheCounters& c) {
+  if (config_.uncached_access == UncachedAccess::kBurst) {
+    return memRead(off, dst, n, who, now, BurstKind::kUncachedRead, c);
+  }
+  // One transaction per bus word, each issued when the previous one has returned.
+  const std::uint32_t w = mem_->busWidthBytes();
+  Cycles t = 0;
+  std::uint32_t pos = off;
+  const std::uint32_t end = off + n;
+  while (pos < end) {
+    const std::uint32_t take = std::min(end - pos, w - pos % w);
+    t += memRead(pos, dst + (pos - off), take, who, now + t, BurstKind::kUncachedRead, c);
+    pos += take;
+  }
+  return t;
+}
+
+Cycles GaussianCache::uncachedWrite(std::uint32_t off, const std::uint8_t* src, std::uint32_t n,
+                                    RequesterId who, Cycles now, CacheCounters& c) {
+  if (config_.uncached_access == UncachedAccess::kBurst) {
+    return memWrite(off, src, n, who, now, BurstKind::kUncachedWrite, c);
+  }
+  const std::uint32_t w = mem_->busWidthBytes();
+  Cycles t = 0;
+  std::uint32_t pos = off;
+  const std::uint32_t end = off + n;
+  while (pos < end) {
+    const std::uint32_t take = std::min(end - pos, w - pos % w);
+    t += memWrite(pos, src + (pos - off), take, who, now + t, BurstKind::kUncachedWrite, c);
+    pos += take;
+  }
+  return t;
+}
+
 void GaussianCache::touchAlways(std::int32_t slot) {
   last_slot_ = slot;
   const auto s = static_cast<std::size_t>(slot);
@@ -190,7 +226,9 @@ std::int32_t GaussianCache::allocate(std::uint32_t line, RequesterId who, CacheC
   if (old != kNoLine) {
     const bool was_dirty = dirty_[s] != 0;
     if (was_dirty) {
-      // May throw (bus error): the victim is then still resident and dirty.
+      // The victim is read out of the data array, then written back. May throw (bus error): the
+      // victim is then still resident and dirty.
+      t += line_array_cycles_;
       t += memWrite(old << geo_.line_shift, line_data, geo_.line_bytes, who, now + t,
                     BurstKind::kWriteBack, c);
     }
@@ -204,6 +242,7 @@ std::int32_t GaussianCache::allocate(std::uint32_t line, RequesterId who, CacheC
   // May throw: the slot then stays invalid and the line is not resident.
   t += memRead(line << geo_.line_shift, line_data, geo_.line_bytes, who, now + t, BurstKind::kFill,
                c);
+  t += line_array_cycles_;  // the fill written into the data array
   tag_[s] = line;
   if (line >= line_slot_.size()) {
     // Doubling, capped at the memory's line count (the table never outgrows the memory).
@@ -272,6 +311,7 @@ Cycles GaussianCache::flush(RequesterId who, Cycles now) {
   for (std::size_t s = 0; s < dirty_.size(); ++s) {
     if (!dirty_[s]) continue;
     const std::uint32_t off = tag_[s] << geo_.line_shift;
+    t += line_array_cycles_;  // read out of the data array
     t += memWrite(off, data_.data() + (s << geo_.line_shift), geo_.line_bytes, who, now + t,
                   BurstKind::kWriteBack, c);
     dirty_[s] = 0;

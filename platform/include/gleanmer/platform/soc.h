@@ -61,6 +61,8 @@ struct SocConfig {
   std::uint64_t budget_cycles_per_frame = 100'000'000;
   std::uint64_t budget_cycles_per_coordinate = 10'000;
   bus::MasterConfig cpu_master{"cpu", 0, 0};
+  // The Gaussian management engine's cache (or its uncached accesses) as bus master "gm".
+  bus::MasterConfig gm_master{"gm", 1, 0};
   bus::SramConfig sram{32 * 1024, 1, 1, true};
   bus::GlobalBufferConfig glb;
   std::uint32_t extra_read_latency_cycles = 1;

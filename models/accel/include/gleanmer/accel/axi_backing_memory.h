@@ -50,9 +50,11 @@ class AxiBackingMemory : public sc_core::sc_module, public cache::BackingMemory 
   tlm_utils::simple_initiator_socket<AxiBackingMemory> socket;
 
   // `clock`: the engine's clock (its period converts the delays); `base_address`: the global
-  // buffer's bus address; `capacity`: its size in bytes.
+  // buffer's bus address; `capacity`: its size in bytes; `bus_width_bytes`: the bus beat (the
+  // cache's single-beat uncached accesses are this wide).
   AxiBackingMemory(sc_core::sc_module_name name, const bus::Clock& clock,
-                   std::uint64_t base_address, std::uint32_t capacity);
+                   std::uint64_t base_address, std::uint32_t capacity,
+                   std::uint32_t bus_width_bytes = 8);
   ~AxiBackingMemory() override { gp_.clear_extension(&ext_); }
 
   // The time local cycle 0 of the current unit of work refers to (an edge of the engine clock).
@@ -60,6 +62,7 @@ class AxiBackingMemory : public sc_core::sc_module, public cache::BackingMemory 
   const sc_core::sc_time& base() const { return base_; }
 
   std::uint32_t capacity() const override { return capacity_; }
+  std::uint32_t busWidthBytes() const override { return bus_width_bytes_; }
   cache::Cycles readBurst(std::uint32_t off, void* dst, std::uint32_t n,
                           const cache::BurstInfo& info) override;
   cache::Cycles writeBurst(std::uint32_t off, const void* src, std::uint32_t n,
@@ -77,6 +80,7 @@ class AxiBackingMemory : public sc_core::sc_module, public cache::BackingMemory 
   const bus::Clock& clock_;
   std::uint64_t base_address_;
   std::uint32_t capacity_;
+  std::uint32_t bus_width_bytes_;
   sc_core::sc_time base_ = sc_core::SC_ZERO_TIME;
   AxiBackingStats stats_;
   tlm::tlm_generic_payload gp_;

@@ -39,6 +39,7 @@ struct GaussianManagementConfig {
   FusionCostParams fusion;  // the fusion math of fuseLocal (reported to the fusion engine)
   std::uint64_t glb_base = 0x10000000;       // bus address of the global buffer
   std::uint32_t capacity_bytes = 512 * 1024;  // global buffer bytes the map may use
+  std::uint32_t bus_width_bytes = 8;          // the bus beat (single-beat uncached accesses)
 };
 
 // Work of one phase (construction or query), for the run summary and the energy model.

@@ -11,8 +11,8 @@
 //   first bus edge at or after sc_time_stamp() + delay; the master's outstanding window may hold
 //   it back; its channel (read or write path of the shared bus, or of the target's port in the
 //   crossbar topology) grants it at max(ready, busy-until); it then costs
-//   sum(address phase + beats) over its AXI bursts + the target's latency. The annotated delay
-//   returned is the completion time minus sc_time_stamp().
+//   arbitration + sum(address phase + beats + response) over its AXI bursts + the target's
+//   latency. The annotated delay returned is the completion time minus sc_time_stamp().
 // - Arbitration: requests that find their channel busy sync to their ready time and wait one
 //   delta cycle; all requests for the same channel gathered in that cycle are ordered by the
 //   Arbiter (round-robin or QoS) and then granted one after the other. Uncontended requests
@@ -23,7 +23,8 @@
 //   errors (TLM_GENERIC_ERROR_RESPONSE = SLVERR) pass through.
 // - transport_dbg and DMI are forwarded with address translation. DMI latencies granted by a
 //   target get the router's uncontended single-beat cost (address phase + 1 beat) added, so an
-//   initiator charging the DMI latencies charges exactly what a one-beat b_transport would.
+//   initiator charging the DMI latencies charges exactly what a one-beat b_transport would
+//   (arbitration + address phase + 1 beat + response).
 //   DMI accesses bypass the router, so DMI is only handed out while it is exact: a master holds DMI
 //   to a target only while no *other* master occupies or waits for that target's channels. The
 //   DmiBookingLedger records the grants, revokes them when another master requests their channel
@@ -63,6 +64,8 @@ const char* busTopologyName(BusTopology topology);
 struct RouterConfig {
   std::uint32_t width_bytes = 8;           // data bus width (bytes per beat at full size)
   std::uint32_t address_phase_cycles = 1;  // AR/AW handshake per AXI burst
+  std::uint32_t response_cycles = 1;       // R-last / B handshake back to the master, per burst
+  std::uint32_t arbitration_cycles = 1;    // the arbiter's grant, per transaction
   ArbitrationPolicy arbitration = ArbitrationPolicy::kRoundRobin;
   BusTopology topology = BusTopology::kShared;
 
@@ -123,8 +126,12 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   // Busy cycles of each channel (read/write per shared bus or per target port).
   std::uint64_t readChannelBusyCycles(std::size_t target = 0) const;
   std::uint64_t writeChannelBusyCycles(std::size_t target = 0) const;
-  // Uncontended cost the router adds to a one-beat transaction (address phase + 1 beat).
-  std::uint64_t singleBeatCycles() const { return config_.address_phase_cycles + 1u; }
+  // Uncontended cost the router adds to a one-beat transaction (arbitration + address phase +
+  // 1 beat + response).
+  std::uint64_t singleBeatCycles() const {
+    return std::uint64_t{config_.arbitration_cycles} + config_.address_phase_cycles + 1u +
+           config_.response_cycles;
+  }
 
   // One line per transaction (time, master, command, address, length, bursts, beats, ready,
   // grant, cost, response) is written to `trace` when set (--trace-bus); nullptr switches off.
@@ -138,8 +145,9 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   void bookDmiAccess(std::uint32_t master, bool write, std::uint64_t address,
                      const sc_core::sc_time& issue) override;
   // DmiBooking: counts the accesses in the master's, the target's and the channel's statistics
-  // as uncontended single transactions (one burst, ceil(length / width) beats, cost = address
-  // phase + beats + the target's DMI latency); they are not traced.
+  // as uncontended single transactions (one burst, ceil(length / width) beats, cost =
+  // arbitration + address phase + beats + response + the target's DMI latency); they are not
+  // traced.
   void countDmiAccesses(std::uint32_t master, bool write, std::uint64_t address,
                         std::uint64_t length, std::uint64_t count) override;
 
@@ -189,7 +197,7 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
     Burst burst;
     std::size_t num_bursts = 1;  // AXI bursts after 4 KB / 256-beat splitting
     std::uint64_t beats = 0;
-    std::uint64_t bus_cycles = 0;  // address phases + beats
+    std::uint64_t bus_cycles = 0;  // arbitration + address phases + beats + responses
     std::uint64_t ready = 0;       // after the outstanding window
     std::uint64_t grant = 0;       // the channel's grant
     bool contended = false;        // waited for its turn (served from the channel's queue)

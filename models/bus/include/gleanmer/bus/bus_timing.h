@@ -3,7 +3,8 @@
 // without sc_start). All quantities are cycles of the router's Clock, counted from time zero.
 //
 // Cost of one transaction (a GP, possibly split into several AXI bursts):
-//   sum over its bursts of (address_phase_cycles + beats) + target latency
+//   arbitration_cycles + sum over its bursts of (address_phase_cycles + beats + response_cycles)
+//   + target latency
 // A channel is busy for that whole cost (the model's interconnect is not pipelined: the next
 // burst on the same channel starts when the previous one has completed). See
 // docs/decisions/0033-bus-timing-and-arbitration.md.
@@ -19,7 +20,9 @@ namespace gleanmer::bus {
 
 // Cycles a transaction made of `bursts` occupies the bus, plus the target's latency.
 std::uint64_t burstCostCycles(const std::vector<Burst>& bursts, std::uint32_t address_phase_cycles,
-                              std::uint64_t target_latency_cycles);
+                              std::uint64_t target_latency_cycles,
+                              std::uint32_t response_cycles = 0,
+                              std::uint32_t arbitration_cycles = 0);
 
 enum class ArbitrationPolicy { kRoundRobin, kQos };
 

@@ -12,10 +12,15 @@
 
 namespace gleanmer::bus {
 
+// The 512 KB are 16 macros of 32 KB (power.arch.glb_banks) selected by the address's high bits:
+// one access reads one macro, so the banks set the energy per access and the area, not the
+// bandwidth; the word of one macro (word_bytes) is what a beat is read from.
 struct GlobalBufferConfig {
   std::uint64_t size_bytes = 512 * 1024;
   std::uint32_t read_latency_cycles = 1;
   std::uint32_t write_latency_cycles = 1;
+  std::uint32_t word_bytes = 8;       // SRAM word; a wider bus beat takes ceil(beat / word) cycles
+  std::uint32_t bus_width_bytes = 8;  // the bus beat (the platform sets bus.width_bytes)
 };
 
 struct RequesterCounters {

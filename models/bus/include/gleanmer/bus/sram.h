@@ -4,6 +4,12 @@
 //
 // DMI contract (decision 0025): the tlm_dmi read/write latencies it grants are exactly the
 // latencies its b_transport adds, so an initiator's DMI path charges the same time.
+//
+// Word width: an SRAM word narrower than the bus beat makes every beat take ceil(beat / word)
+// array cycles; b_transport adds the array's words beyond one per beat,
+//   max(0, ceil((address % word + n) / word) - ceil((address % beat + n) / beat)),
+// to the latency. word_bytes = 0 (the default) is an array at least as wide as the bus. DMI is
+// granted only without that stall (word_bytes 0), so the DMI latencies stay exact.
 
 #include <tlm_utils/simple_target_socket.h>
 
@@ -23,6 +29,8 @@ struct SramConfig {
   std::uint32_t read_latency_cycles = 1;
   std::uint32_t write_latency_cycles = 1;
   bool dmi = true;  // grant DMI (read and write) over the whole memory
+  std::uint32_t word_bytes = 0;       // SRAM word (power of two), 0 = at least a bus beat
+  std::uint32_t bus_width_bytes = 8;  // the bus beat the word is compared with
 };
 
 class Sram : public sc_core::sc_module {
@@ -50,6 +58,8 @@ class Sram : public sc_core::sc_module {
   // Copies between the payload and memory; false if out of range.
   bool access(tlm::tlm_generic_payload& gp, bool honour_byte_enables);
   void checkRange(std::uint64_t offset, std::size_t length, const char* what) const;
+  // Array cycles beyond one per bus beat (word narrower than the beat), 0 otherwise.
+  std::uint64_t wordStallCycles(std::uint64_t address, std::uint64_t length) const;
 
   const Clock& clock_;
   SramConfig config_;

@@ -37,6 +37,8 @@ class BackingMemory {
   virtual ~BackingMemory() = default;
   // Bytes addressable from offset 0.
   virtual std::uint32_t capacity() const = 0;
+  // Bytes of one bus beat: the size of a single-beat transaction (UncachedAccess::kSingle).
+  virtual std::uint32_t busWidthBytes() const = 0;
   // One burst of n > 0 bytes at [off, off + n) (the cache never passes a range beyond capacity).
   // Returns its latency in cycles of the requester's clock.
   virtual Cycles readBurst(std::uint32_t off, void* dst, std::uint32_t n,
@@ -49,16 +51,23 @@ class BackingMemory {
 };
 
 // Fixed latency model of HostBackingMemory, the same arithmetic as the AXI router
-// (models/bus/bus_timing.h) for an uncontended bus:
-//   cycles = sum over AXI bursts of (address_phase_cycles + beats) + read/write latency
-// where the transfer is cut at 4 KB boundaries and into bursts of at most 256 beats, and a burst
-// of n bytes at `off` has ceil((off % bus_width + n) / bus_width) beats. The defaults are the
-// platform's router (8-byte bus, 1-cycle address phase) and global buffer (1-cycle latency).
+// (models/bus/bus_timing.h) and the global buffer (models/bus/sram.h) for an uncontended bus:
+//   cycles = arbitration_cycles
+//          + sum over AXI bursts of (address_phase_cycles + beats + response_cycles)
+//          + read/write latency + SRAM word stall
+// where the transfer is cut at 4 KB boundaries and into bursts of at most 256 beats, a burst of
+// n bytes at `off` has ceil((off % bus_width + n) / bus_width) beats, and the stall is the
+// memory's words beyond one per beat: max(0, ceil((off % word + n) / word) - beats) when the
+// memory's word is narrower than the bus. The defaults are the platform's router and global
+// buffer.
 struct HostMemoryTiming {
   std::uint32_t bus_width_bytes = 8;  // power of two, 1..64
   std::uint32_t address_phase_cycles = 1;
+  std::uint32_t arbitration_cycles = 1;
+  std::uint32_t response_cycles = 1;
   std::uint32_t read_latency_cycles = 1;
   std::uint32_t write_latency_cycles = 1;
+  std::uint32_t memory_word_bytes = 8;  // power of two; 0 = as wide as the bus
 };
 
 struct HostMemoryStats {
@@ -74,11 +83,13 @@ struct HostMemoryStats {
 // not an allocation); bytes never written read as 0.
 class HostBackingMemory final : public BackingMemory {
  public:
-  // Throws CacheConfigError for an invalid timing (bus width not a power of two in 1..64).
+  // Throws CacheConfigError for an invalid timing (bus width not a power of two in 1..64,
+  // memory word not 0 or a power of two).
   explicit HostBackingMemory(std::uint32_t capacity_bytes = 512u * 1024u,
                              const HostMemoryTiming& timing = {});
 
   std::uint32_t capacity() const override { return capacity_; }
+  std::uint32_t busWidthBytes() const override { return timing_.bus_width_bytes; }
   Cycles readBurst(std::uint32_t off, void* dst, std::uint32_t n, const BurstInfo& info) override;
   Cycles writeBurst(std::uint32_t off, const void* src, std::uint32_t n,
                     const BurstInfo& info) override;

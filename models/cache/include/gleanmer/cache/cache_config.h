@@ -45,6 +45,15 @@ inline constexpr std::uint32_t kFullyAssociative = std::numeric_limits<std::uint
 
 inline constexpr std::uint32_t kMinLineBytes = 4;
 inline constexpr std::uint32_t kMaxLineBytes = 4096;  // a line fill is one AXI burst: <= 4 KB
+inline constexpr std::uint32_t kMinDataWidthBytes = 1;
+inline constexpr std::uint32_t kMaxDataWidthBytes = 512;
+inline constexpr std::uint32_t kMaxBanks = 64;
+
+// How a disabled cache (capacity 0) reaches the backing memory.
+enum class UncachedAccess {
+  kBurst,   // each access is one burst at its own size
+  kSingle,  // each bus word of an access is its own single-beat transaction
+};
 
 struct CacheConfig {
   std::uint32_t capacity_bytes = 44u * 1024u;  // data capacity; 0 = no cache
@@ -52,11 +61,20 @@ struct CacheConfig {
   std::uint32_t ways = 11;  // associativity (1 = direct mapped), or kFullyAssociative
   Replacement replacement = Replacement::kLru;
   WritePolicy write_policy = WritePolicy::kWriteBack;
-  bool write_allocate = true;            // a write miss fills the line (else: writes around it)
-  std::uint32_t hit_latency_cycles = 1;  // tag check + data array, charged to every cached access
+  bool write_allocate = true;  // a write miss fills the line (else: writes around it)
+  // Data and tag arrays (docs/cache.md "Timing"). The data array of a way is read and written in
+  // words of data_width_bytes; `banks` words move per cycle in parallel. A phased access: the
+  // tag array first (tag_latency_cycles), then the hit way's data array (data_latency_cycles to
+  // the first word, then one cycle per further group of `banks` words).
+  std::uint32_t data_width_bytes = 8;     // power of two, <= line_bytes
+  std::uint32_t banks = 1;                // power of two
+  std::uint32_t tag_latency_cycles = 1;   // tag read and compare
+  std::uint32_t data_latency_cycles = 1;  // data-array access to the first word
+  UncachedAccess uncached_access = UncachedAccess::kSingle;
 
   // size_kb (capacity in KB), line_bytes, ways (0 = fully associative), replacement,
-  // write_policy, write_allocate, hit_latency_cycles.
+  // write_policy, write_allocate, data_width_bytes, banks, tag_latency_cycles,
+  // data_latency_cycles, uncached_access.
   static const config::Fields<CacheConfig>& fields();
 };
 
@@ -67,6 +85,8 @@ struct CacheGeometry {
   std::uint32_t ways = 0;   // resolved associativity (kFullyAssociative -> lines)
   std::uint32_t line_bytes = 0;
   std::uint32_t line_shift = 0;  // log2(line_bytes)
+  std::uint32_t word_shift = 0;  // log2(data_width_bytes)
+  std::uint32_t bank_shift = 0;  // log2(banks)
 };
 
 // A configuration that cannot be built. what() is one line naming the field.
@@ -89,9 +109,18 @@ Replacement parseReplacement(const std::string& name);
 const char* replacementName(Replacement r);
 WritePolicy parseWritePolicy(const std::string& name);
 const char* writePolicyName(WritePolicy w);
+const char* uncachedAccessName(UncachedAccess a);  // "burst" | "single"
+
+// Data-array cycles of the words [in_line, in_line + n) of one line (n > 0): the words touched,
+// in groups of `banks` per cycle.
+inline std::uint32_t arrayCycles(const CacheGeometry& g, std::uint32_t in_line, std::uint32_t n) {
+  const std::uint32_t word_mask = (1u << g.word_shift) - 1;
+  const std::uint32_t words = ((in_line & word_mask) + n + word_mask) >> g.word_shift;
+  return (words + (1u << g.bank_shift) - 1) >> g.bank_shift;
+}
 
 // One-line description, e.g. "44 KB, 64 B lines, 11-way, 64 sets, lru, write_back, write
-// allocate, hit 1 cycle" (or "no cache").
+// allocate, 8 B x 1 bank data words, tag 1 + data 1 cycles" (or "no cache, single").
 std::string describe(const CacheConfig& config);
 
 }  // namespace gleanmer::cache

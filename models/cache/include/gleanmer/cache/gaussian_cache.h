@@ -12,12 +12,17 @@
 // - Write-back or write-through; write-allocate or write-around (no-allocate).
 // - Accesses that span lines are split into one access per line, in address order; counters
 //   count those line accesses (hits/misses) and the caller's requests (reads/writes) separately.
-// - Capacity 0 = no cache: every access is one burst at its own size (counted as a miss).
-// - Timing: each line access costs hit_latency_cycles (tag check + data array); a miss adds the
-//   write-back's and the fill's burst latencies, as the backing memory returns them, in that
-//   order; a write-through adds the write burst. The functions return the cycles of the access;
-//   BurstInfo::issue tells the backing memory the requester-local time of each burst
-//   (decision 0042).
+// - Capacity 0 = no cache: every access is one burst at its own size (uncached_access = burst) or
+//   one single-beat transaction per bus word it touches (single); counted as one miss.
+// - Timing (docs/cache.md "Timing"): an access of n bytes costs
+//     tag_latency + data_latency - 1 + sum over the lines it touches of ceil(words / banks)
+//   where `words` are the data-array words of the line it touches (a phased, pipelined array:
+//   the first group of words after tag + data latency, then one group per cycle). A miss adds, in
+//   this order, the victim's array read (line words / banks) and write-back burst if it is dirty,
+//   the fill burst and the fill's array write (line words / banks); a write-through adds the
+//   write burst. Burst latencies are what the backing memory returns. The functions return the
+//   cycles of the access; BurstInfo::issue tells the backing memory the requester-local time of
+//   each burst (decision 0042).
 // - peek/poke are untimed debug accesses that see the same bytes as read/write (cache first,
 //   then memory) and never change the cache state or counters.
 //
@@ -148,9 +153,10 @@ class GaussianCache {
   std::int32_t lookup(std::uint32_t line) const {
     return line < line_slot_.size() ? line_slot_[line] : -1;
   }
-  // The walk of a cached access [off, off + n) (n > 0) line by line: for each piece of one line
-  // (`take` bytes at `in_line` of `line`) charges the hit latency to t, then calls
-  // piece(line, in_line, take, slot, t) with the line's slot (-1 = not resident). Returns t.
+  // The walk of a cached access [off, off + n) (n > 0) line by line: starts at the tag latency;
+  // for each piece of one line (`take` bytes at `in_line` of `line`) calls
+  // piece(line, in_line, take, slot, t) with the line's slot (-1 = not resident), then charges
+  // the piece's data-array cycles. Returns t + data latency - 1 (the timing formula above).
   template <class Piece>
   Cycles walkLines(std::uint32_t off, std::uint32_t n, Piece&& piece);
   CacheCounters& countersFor(RequesterId who) {
@@ -183,12 +189,18 @@ class GaussianCache {
                   Cycles issue, BurstKind kind, CacheCounters& c);
   Cycles memRead(std::uint32_t off, void* dst, std::uint32_t n, RequesterId who, Cycles issue,
                  BurstKind kind, CacheCounters& c);
+  // A disabled cache's access: one burst, or one single-beat transaction per bus word.
+  Cycles uncachedRead(std::uint32_t off, std::uint8_t* dst, std::uint32_t n, RequesterId who,
+                      Cycles now, CacheCounters& c);
+  Cycles uncachedWrite(std::uint32_t off, const std::uint8_t* src, std::uint32_t n,
+                       RequesterId who, Cycles now, CacheCounters& c);
 
   CacheConfig config_;
   CacheGeometry geo_;
   BackingMemory* mem_;
   std::uint32_t mem_capacity_ = 0;
   std::uint32_t line_mask_ = 0;
+  Cycles line_array_cycles_ = 0;  // a whole line into or out of the data array
   std::uint32_t plru_nodes_ = 0;  // internal nodes per set (pow2ceil(ways) - 1)
   std::uint32_t plru_leaves_ = 1;
 
@@ -219,21 +231,23 @@ class GaussianCache {
 
 template <class Piece>
 inline Cycles GaussianCache::walkLines(std::uint32_t off, std::uint32_t n, Piece&& piece) {
-  Cycles t = 0;
+  Cycles t = config_.tag_latency_cycles;
   std::uint32_t line = off >> geo_.line_shift;
   std::uint32_t in_line = off & line_mask_;
   for (;;) {
     const std::uint32_t room = geo_.line_bytes - in_line;
     const std::uint32_t take = n < room ? n : room;
     const std::int32_t slot = lookup(line);
-    t += config_.hit_latency_cycles;
     piece(line, in_line, take, slot, t);
+    t += arrayCycles(geo_, in_line, take);
     n -= take;
     if (n == 0) break;
     ++line;
     in_line = 0;
   }
-  return t;
+  // Every piece charged at least one group, so t >= 1: the first group's cycle is in the data
+  // latency.
+  return t + config_.data_latency_cycles - 1;
 }
 
 inline Cycles GaussianCache::read(std::uint32_t off, void* dst, std::uint32_t n, RequesterId who,
@@ -246,7 +260,7 @@ inline Cycles GaussianCache::read(std::uint32_t off, void* dst, std::uint32_t n,
   auto* out = static_cast<std::uint8_t*>(dst);
   if (geo_.lines == 0) {
     c.read_misses += 1;
-    const Cycles t = memRead(off, out, n, who, now, BurstKind::kUncachedRead, c);
+    const Cycles t = uncachedRead(off, out, n, who, now, c);
     c.cycles += t;
     return t;
   }
@@ -280,7 +294,7 @@ inline Cycles GaussianCache::write(std::uint32_t off, const void* src, std::uint
   const auto* in = static_cast<const std::uint8_t*>(src);
   if (geo_.lines == 0) {
     c.write_misses += 1;
-    const Cycles t = memWrite(off, in, n, who, now, BurstKind::kUncachedWrite, c);
+    const Cycles t = uncachedWrite(off, in, n, who, now, c);
     c.cycles += t;
     return t;
   }
