@@ -243,8 +243,9 @@ gmmap::FrameCounters constructionCounters(const accel::Accelerator& acc_const) {
 // Cache, buffer and bus actions from the real cache counters (instead of the golden model's
 // no-cache traffic).
 void addCacheTraffic(power::Activity& a, const cache::CacheCounters& c, std::uint32_t line_bytes,
-                     std::uint32_t bus_bytes) {
-  auto words = [](std::uint64_t bytes) { return (bytes + 7) / 8; };
+                     std::uint32_t bus_bytes, std::uint32_t word_bytes) {
+  // Data-array words of accel.cache.data_width_bytes (the energy table's word).
+  auto words = [word_bytes](std::uint64_t bytes) { return (bytes + word_bytes - 1) / word_bytes; };
   a.add(power::vocab::kCacheReadHit, c.read_hits);
   a.add(power::vocab::kCacheReadMiss, c.read_misses);
   a.add(power::vocab::kCacheWriteHit, c.write_hits);
@@ -371,17 +372,18 @@ PhaseActivities phaseActivities(Soc& soc, const Config& config) {
   const power::Architecture arch = architectureOf(SocConfig::fromConfig(config));
   const accel::AcceleratorConfig& ac = acc.config();
   const std::uint32_t line = ac.gm.cache.line_bytes;
+  const std::uint32_t word = ac.gm.cache.data_width_bytes;
   const std::uint32_t bus_bytes = soc.router().config().width_bytes;
   const cache::GaussianCache& gc = acc.gm().cache();
   power::Activity cons =
       withoutMemoryTraffic(power::constructionActivity(constructionCounters(acc), arch));
-  addCacheTraffic(cons, gc.counters(cache::requester::kFusionEngine), line, bus_bytes);
-  addCacheTraffic(cons, gc.counters(cache::requester::kFirmware), line, bus_bytes);
+  addCacheTraffic(cons, gc.counters(cache::requester::kFusionEngine), line, bus_bytes, word);
+  addCacheTraffic(cons, gc.counters(cache::requester::kFirmware), line, bus_bytes, word);
   addResidency(cons, acc, accel::AccelPhase::kConstruction);
   const accel::GaussianManagementEngine& gm = acc.gm();
   power::Activity qry = withoutMemoryTraffic(power::queryActivity(
       acc.regression().totals(), acc.regression().rtreeTotals(), gm.query().storage, arch));
-  addCacheTraffic(qry, gc.counters(cache::requester::kRegressionUnit), line, bus_bytes);
+  addCacheTraffic(qry, gc.counters(cache::requester::kRegressionUnit), line, bus_bytes, word);
   addResidency(qry, acc, accel::AccelPhase::kQuery);
   return PhaseActivities{std::move(cons), std::move(qry)};
 }

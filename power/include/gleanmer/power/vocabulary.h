@@ -176,13 +176,13 @@ inline constexpr ActionName kCacheReadMiss{"cache", "read_miss"};
 inline constexpr ActionName kCacheWriteHit{"cache", "write_hit"};
 // per write access that misses (tag lookup + tag update)
 inline constexpr ActionName kCacheWriteMiss{"cache", "write_miss"};
-// per 64-bit data-array word read on a hit
+// per data-array word (accel.cache.data_width_bytes) read on a hit
 inline constexpr ActionName kCacheReadWord{"cache", "read_word"};
-// per 64-bit data-array word written on a hit
+// per data-array word (accel.cache.data_width_bytes) written on a hit
 inline constexpr ActionName kCacheWriteWord{"cache", "write_word"};
-// per 64-bit word written into the data array by a line fill
+// per data-array word (accel.cache.data_width_bytes) written by a line fill
 inline constexpr ActionName kCacheFillWord{"cache", "fill_word"};
-// per 64-bit word read from the data array for a dirty-line writeback
+// per data-array word (accel.cache.data_width_bytes) read for a dirty-line writeback
 inline constexpr ActionName kCacheWritebackWord{"cache", "writeback_word"};
 
 // glb
