@@ -134,13 +134,55 @@ AreaModel structuralModel(const std::string& rtree_row) {
   return m;
 }
 
+// The interconnect's register slices and multiplexers follow the bus width, and the cache's read
+// path its data-array word and banks; nothing else moves.
+TEST(AreaModel, BusWidthAndCacheWordMoveTheirComponents) {
+  const Architecture g = chipArchitecture();
+  ASSERT_EQ(g.bus_width_bytes, 8);
+  Architecture narrow = g;
+  narrow.bus_width_bytes = 4;
+  EXPECT_EQ(changed(g, narrow), std::set<std::string>{"interconnect"});
+  EXPECT_LT(model().evaluate(narrow).find("interconnect")->logic_mm2,
+            model().evaluate(g).find("interconnect")->logic_mm2);
+  // 8 -> 4 bytes: bus_wire_bits 64 + 8 + 4 = 76 -> 32 + 4 + 4 = 40, two slices and two muxes
+  // per bit at 45 nm, scaled 0.19, with the logic overhead (x 2).
+  const double per_bit = (2 * 4.522 + 2 * 1.862) * 1e-6 * 0.19 * 2.0;
+  EXPECT_NEAR(model().evaluate(g).find("interconnect")->logic_mm2 -
+                  model().evaluate(narrow).find("interconnect")->logic_mm2,
+              36 * per_bit, 1e-12);
+  Architecture word = g;
+  word.structure["accel.cache.data_width_bytes"] = 16;
+  EXPECT_EQ(changed(g, word), std::set<std::string>{"cache"});
+  EXPECT_GT(model().evaluate(word).find("cache")->logic_mm2,
+            model().evaluate(g).find("cache")->logic_mm2);
+  Architecture banks = g;
+  banks.structure["accel.cache.banks"] = 2;
+  EXPECT_EQ(changed(g, banks), std::set<std::string>{"cache"});
+}
+
+// The cache's data-array word energy follows accel.cache.data_width_bytes (bytes x 8 bits of
+// the way's SRAM).
+TEST(AreaModel, CacheWordEnergyFollowsTheDataWidth) {
+  const Architecture g = chipArchitecture();
+  Architecture half = g;
+  half.structure["accel.cache.data_width_bytes"] = 4;
+  const EnergyTable a = loadEnergyTable(defaultCornerFile("construction"), g);
+  const EnergyTable b = loadEnergyTable(defaultCornerFile("construction"), half);
+  for (const char* action : {"read_word", "write_word", "fill_word", "writeback_word"}) {
+    SCOPED_TRACE(action);
+    EXPECT_NEAR(b.findAction("cache", action)->pj, a.findAction("cache", action)->pj / 2, 1e-12);
+    EXPECT_GT(a.findAction("cache", action)->pj, 0);
+  }
+}
+
 TEST(AreaModel, CopiesAndSharedUnitsFollowTheStructuralKeys) {
   const AreaModel m = structuralModel(
       R"({"component": "rtree", "provenance": "test",
           "datapaths": [{"action": "entry_test", "copies": "accel.test.lanes"}],
           "units": [{"unit": "fp_mul", "count": "accel.test.multipliers"}]})");
   Architecture a = chipArchitecture();
-  a.structure = {{"accel.test.lanes", 2}, {"accel.test.multipliers", 1}};
+  a.structure["accel.test.lanes"] = 2;
+  a.structure["accel.test.multipliers"] = 1;
   const double base = m.evaluate(a).find("rtree")->logic_mm2;
   a.structure["accel.test.lanes"] = 4;
   const double lanes4 = m.evaluate(a).find("rtree")->logic_mm2;

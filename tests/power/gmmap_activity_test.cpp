@@ -113,7 +113,7 @@ TEST(GmmapActivity, GoldenModelFramesGiveEnergyInEveryEngine) {
       const scenarios::Frame f = src->frame(i);
       builder.integrate(f.depth, f.pose);
     }
-    Architecture arch;
+    Architecture arch = chipArchitecture();
     arch.fgbg_method = m;
     return evaluateEnergy(constructionActivity(builder.totals(), arch),
                           loadEnergyTable(defaultCornerFile("construction"), arch));

@@ -285,7 +285,9 @@ TEST(ProgressBar, RedrawsAtMostEveryInterval) {
 
 TEST(ReportWriter, TableVersionsNameTheFiles) {
   RunReport r;
-  addTableVersions(r, loadEnergyTable(defaultCornerFile("construction"), {}));
+  Architecture arch;  // the structural keys the tables name (this test has no platform)
+  arch.structure = {{"accel.cache.data_width_bytes", 8}, {"accel.cache.banks", 1}};
+  addTableVersions(r, loadEnergyTable(defaultCornerFile("construction"), arch));
   EXPECT_EQ(r.versions.size(), 3u);
   EXPECT_EQ(r.versions.count("power.construction.json"), 1u);
   EXPECT_EQ(r.versions.at("power.actions.json").size(), 16u);

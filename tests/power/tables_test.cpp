@@ -58,8 +58,8 @@ TEST(Tables, EveryRowHasAProvenanceForEveryCornerAndArchitecture) {
 }
 
 TEST(Tables, CornersArePaperFiguresAndPeripheralIdleIsSeparate) {
-  const EnergyTable c = loadEnergyTable(defaultCornerFile("construction"), {});
-  const EnergyTable q = loadEnergyTable(defaultCornerFile("query"), {});
+  const EnergyTable c = loadEnergyTable(defaultCornerFile("construction"), chipArchitecture());
+  const EnergyTable q = loadEnergyTable(defaultCornerFile("query"), chipArchitecture());
   EXPECT_EQ(c.corner.vdd_v, 0.85);
   EXPECT_EQ(c.corner.freq_hz, 125e6);
   EXPECT_EQ(q.corner.vdd_v, 0.95);
@@ -69,8 +69,8 @@ TEST(Tables, CornersArePaperFiguresAndPeripheralIdleIsSeparate) {
 }
 
 TEST(Tables, ScalingFollowsStillmakerBaasAndVddSquared) {
-  const EnergyTable c = loadEnergyTable(defaultCornerFile("construction"), {});
-  const EnergyTable q = loadEnergyTable(defaultCornerFile("query"), {});
+  const EnergyTable c = loadEnergyTable(defaultCornerFile("construction"), chipArchitecture());
+  const EnergyTable q = loadEnergyTable(defaultCornerFile("query"), chipArchitecture());
   const double p45 = 1.103 * 0.81 - 0.362 * 0.9 + 0.2767;
   EXPECT_NEAR(c.node_factor, (0.2958 * 0.85 * 0.85 - 0.1241 * 0.85 + 0.03024) / p45, 1e-12);
   EXPECT_NEAR(q.node_factor, (0.2958 * 0.95 * 0.95 - 0.1241 * 0.95 + 0.03024) / p45, 1e-12);
@@ -125,7 +125,7 @@ TEST(Tables, OverridesReplaceARowWithTheirProvenance) {
   c["overrides"] = nlohmann::json::array(
       {{{"component", "ss"}, {"action", "accept"}, {"pj", 4.25}, {"provenance", "synthesis X"}}});
   writeJson(dir / "construction.json", c);
-  const EnergyTable t = loadEnergyTable(dir / "construction.json", {});
+  const EnergyTable t = loadEnergyTable(dir / "construction.json", chipArchitecture());
   EXPECT_EQ(t.findAction("ss", "accept")->pj, 4.25);
   EXPECT_EQ(t.findAction("ss", "accept")->provenance, "synthesis X");
 }
@@ -148,7 +148,7 @@ TEST(Vocabulary, HeaderAndActionsFileAgree) {
 
 std::string loadError(const std::filesystem::path& corner) {
   try {
-    loadEnergyTable(corner, {});
+    loadEnergyTable(corner, chipArchitecture());
   } catch (const TableError& e) {
     return e.what();
   }
