@@ -30,9 +30,12 @@ void checkCombinations(const config::Config& c, const SocConfig& s) {
   const accel::AcceleratorConfig& a = s.accel;
   const std::string why = cache::checkCacheConfig(a.gm.cache);
   if (!why.empty()) {
-    throw combinationError(c,
-                           {"accel.cache.size_kb", "accel.cache.line_bytes", "accel.cache.ways",
-                            "accel.cache.data_width_bytes", "accel.cache.banks"},
+    // The keys the message is about: the data array's, or the geometry's.
+    if (why.rfind("cache.data_width_bytes", 0) == 0 || why.rfind("cache.banks", 0) == 0) {
+      throw combinationError(
+          c, {"accel.cache.line_bytes", "accel.cache.data_width_bytes", "accel.cache.banks"}, why);
+    }
+    throw combinationError(c, {"accel.cache.size_kb", "accel.cache.line_bytes", "accel.cache.ways"},
                            why);
   }
   if (a.gm.cache.capacity_bytes != 0 && a.gm.capacity_bytes % a.gm.cache.line_bytes != 0) {

@@ -89,10 +89,14 @@ struct Reference {
   std::uint32_t code;
 };
 
+// One access through the default router and a 1-cycle memory: arbitration 1 + address phase 1
+// + beat 1 + response 1 + latency 1.
+constexpr std::uint32_t kBusAccessCycles = 5;
+
 Reference runReference(const Program& p, MisalignedMode mode = MisalignedMode::kTrap) {
   FlatMemory mem;
-  mem.addRam("sram", GLEANMER_SRAM_BASE, GLEANMER_SRAM_SIZE, 3);
-  mem.addRam("glb", GLEANMER_GLB_BASE, GLEANMER_GLB_SIZE, 3);
+  mem.addRam("sram", GLEANMER_SRAM_BASE, GLEANMER_SRAM_SIZE, kBusAccessCycles);
+  mem.addRam("glb", GLEANMER_GLB_BASE, GLEANMER_GLB_SIZE, kBusAccessCycles);
   std::unique_ptr<Hart> hart;
   std::uint32_t code = 0xFFFFFFFF;
   mem.addDevice(
@@ -102,7 +106,7 @@ Reference runReference(const Program& p, MisalignedMode mode = MisalignedMode::k
         hart->requestBreak();
         return true;
       },
-      3);
+      kBusAccessCycles);
   mem.write(p.base(), p.bytes().data(), p.bytes().size());
   hart = std::make_unique<Hart>(CpuTiming{}, mem);
   hart->setMisalignedMode(mode);
@@ -358,6 +362,9 @@ class CpuCoreWfi : public ::testing::TestWithParam<std::uint64_t> {};
 TEST_P(CpuCoreWfi, SleepsUntilTheExternalInterruptWhateverTheQuantum) {
   TestbenchConfig cfg;
   cfg.cpu.quantum_cycles = GetParam();
+  // The count below is worked for a bus without arbitration and response cycles.
+  cfg.bus.arbitration_cycles = 0;
+  cfg.bus.response_cycles = 0;
   Testbench tb("tb", cfg);
   loadWfi(tb, 5000);
   sc_core::sc_start();

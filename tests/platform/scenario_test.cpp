@@ -67,8 +67,9 @@ TEST(Scenario, RoomTwentyFramesAreDecoderBound) {
     // drains it: no input stall; the decoder's part is one cycle per pixel (+ output stalls).
     EXPECT_EQ(fr.stall_in_cycles, 0u);
     ASSERT_GT(fr.cycles, kW * kH + fr.stall_out_cycles) << f;
-    // The tail is a small part of the frame: the pipeline overlaps the engines with the decoder.
-    EXPECT_LT(tailCycles(fr), kW * kH / 4) << f;
+    // The tail is a minor part of the frame: the pipeline overlaps the engines with the decoder
+    // (the fusion's record accesses through the cache arrays and the bus make up most of it).
+    EXPECT_LT(tailCycles(fr), kW * kH / 2) << f;
     if (f > 0) {
       // Frame period = the frame + the firmware's handshake (DONE -> next START), which is a
       // few dozen register accesses: bounded by 1% of the decoder's time.
