@@ -112,7 +112,9 @@ const config::Fields<SocConfig>& SocConfig::fields() {
           // Assumptions of the energy and area model (docs/power.md).
           number<S>("power.arch.glb_banks",
                     at(&S::power_arch, &power::ArchitectureAssumptions::glb_banks), "banks", 1,
-                    1024, "global buffer SRAM banks (512 KB as 16 x 32 KB)"),
+                    1024,
+                    "global buffer SRAM banks (512 KB as 16 x 32 KB), selected by address: "
+                    "they set the energy per access and the area, not the bandwidth"),
           number<S>("power.arch.bus_route_mm",
                     at(&S::power_arch, &power::ArchitectureAssumptions::bus_route_mm), "mm", 0, 100,
                     "average AXI route length"),

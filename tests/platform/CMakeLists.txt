@@ -80,6 +80,13 @@ gleanmer_cli_test(PmpEntriesOutOfRange 120 "cpu.pmp.entries" --set cpu.pmp.entri
 gleanmer_cli_test(CacheGeometryRefusedUpFront 120
   "accel.cache.size_kb = 8 \\(from --set\\), accel.cache.line_bytes = 64 \\(default\\), accel.cache.ways = 11 \\(default\\): cache.capacity_bytes = 8192 is not a multiple"
   run --scenario room --frames 2 --set accel.cache.size_kb=8)
+# The memory structure's widths: powers of two, a cache word no wider than its line.
+gleanmer_cli_test(CacheWordWiderThanTheLineRefused 120
+  "accel.cache.data_width_bytes = 8 \\(default\\).*cache.data_width_bytes = 8 is not a power of two of at most the 4-byte line"
+  run --scenario room --frames 1 --set accel.cache.line_bytes=4)
+gleanmer_cli_test(GlbWordNotAPowerOfTwoRefused 120
+  "key 'memories.glb.word_bytes' = 6: expected a power of two"
+  --set memories.glb.word_bytes=6 --print-config)
 # Output files are whole or absent: a VCD or bus trace that cannot be written ends the run with
 # 123 and the file named; bad output paths are refused (120) before anything is simulated.
 # A 2-frame VCD fails only at its final flush, which throws after SystemC's coroutine switches:
