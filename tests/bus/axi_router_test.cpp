@@ -52,7 +52,8 @@ struct Bench {
   ErrorTarget err{"err"};
   std::vector<std::unique_ptr<TrafficGenerator>> masters;
 
-  explicit Bench(int num_masters, RouterConfig cfg = addressAndBeatsOnly(), std::vector<MasterConfig> mcfg = {})
+  explicit Bench(int num_masters, RouterConfig cfg = addressAndBeatsOnly(),
+                 std::vector<MasterConfig> mcfg = {})
       : router("router", clock, cfg),
         mem("mem", clock, SramConfig{0x10000, kReadLatency, kWriteLatency, true}),
         mem2("mem2", clock, SramConfig{0x10000, kReadLatency, kWriteLatency, true}) {
@@ -572,8 +573,8 @@ TEST(AxiRouter, GlobalBufferWordStallMatchesTheHostMemoryModel) {
     std::uint64_t offset, length;
   };
   const std::vector<Case> cases = {
-      {8, 8, 1, 1, 0, 64},   {8, 4, 1, 1, 0, 64},     {8, 4, 1, 1, 4, 88},  {16, 4, 0, 2, 12, 200},
-      {4, 8, 1, 0, 2, 30},   {8, 4, 2, 1, 0xFE0, 64}, {8, 2, 1, 1, 6, 3},   {16, 8, 1, 1, 8, 8},
+      {8, 8, 1, 1, 0, 64},   {8, 4, 1, 1, 0, 64},     {8, 4, 1, 1, 4, 88}, {16, 4, 0, 2, 12, 200},
+      {4, 8, 1, 0, 2, 30},   {8, 4, 2, 1, 0xFE0, 64}, {8, 2, 1, 1, 6, 3},  {16, 8, 1, 1, 8, 8},
       {8, 8, 1, 1, 0, 4096}, {32, 8, 1, 1, 16, 100},
   };
   std::uint64_t cycle = 0;
@@ -589,8 +590,7 @@ TEST(AxiRouter, GlobalBufferWordStallMatchesTheHostMemoryModel) {
     cfg.width_bytes = c.width;
     cfg.arbitration_cycles = c.arbitration;
     cfg.response_cycles = c.response;
-    routers.push_back(
-        std::make_unique<AxiRouter>(("r" + std::to_string(i)).c_str(), clock, cfg));
+    routers.push_back(std::make_unique<AxiRouter>(("r" + std::to_string(i)).c_str(), clock, cfg));
     GlobalBufferConfig g;
     g.size_bytes = 0x4000;
     g.read_latency_cycles = 2;

@@ -141,7 +141,7 @@ TEST(CacheConfig, PolicyNames) {
 TEST(HostBackingMemory, LatencyIsArbitrationAddressBeatsResponseAndLatency) {
   gc::HostBackingMemory m(1u << 20);
   EXPECT_EQ(m.burstCycles(0, 64, false), 1u + (1u + 8u + 1u) + 1u);
-  EXPECT_EQ(m.burstCycles(4, 8, false), 1u + (1u + 2u + 1u) + 1u);  // unaligned: two beats
+  EXPECT_EQ(m.burstCycles(4, 8, false), 1u + (1u + 2u + 1u) + 1u);         // unaligned: two beats
   EXPECT_EQ(m.burstCycles(4092, 8, true), 1u + 2u * (1u + 1u) + 2u + 1u);  // two 4 KB pages
   EXPECT_EQ(m.burstCycles(0, 2048, false), 1u + (1u + 256u + 1u) + 1u);
   EXPECT_EQ(m.burstCycles(0, 4096, false), 1u + 2u * (1u + 1u) + 512u + 1u);  // two bursts
@@ -170,7 +170,7 @@ TEST(HostBackingMemory, AWordNarrowerThanTheBusStallsEveryBeat) {
   const gc::HostBackingMemory narrow(4096, t);
   EXPECT_EQ(narrow.burstCycles(0, 64, false), wide + (8u - 4u));
   EXPECT_EQ(narrow.burstCycles(8, 8, false), 1u + (1u + 1u + 1u) + 1u);  // one word, one beat
-  t.memory_word_bytes = 0;  // as wide as the bus
+  t.memory_word_bytes = 0;                                               // as wide as the bus
   EXPECT_EQ(gc::HostBackingMemory(4096, t).burstCycles(0, 64, false), wide);
   t.memory_word_bytes = 32;  // wider than the bus: the bus is the limit
   EXPECT_EQ(gc::HostBackingMemory(4096, t).burstCycles(0, 64, false), wide);

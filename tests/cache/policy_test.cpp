@@ -146,12 +146,12 @@ TEST(WritePolicies, WriteBackKeepsTheMemoryStaleUntilEvictionOrFlush) {
   const std::uint32_t v = 0xdeadbeef;
   std::uint32_t got = 0;
   EXPECT_EQ(cache.write(0, &v, 4, 0, 100), 1u + 4u + 1u);  // miss: lookup + fill + array write
-  EXPECT_EQ(mem.word(0), 0u);                         // stale
+  EXPECT_EQ(mem.word(0), 0u);                              // stale
   EXPECT_TRUE(cache.isDirty(0));
   EXPECT_EQ(cache.read(0, &got, 4, 0, 105), 1u);  // hit
   EXPECT_EQ(got, v);
   cache.peek(0, &got, 4);
-  EXPECT_EQ(got, v);                               // the debug view sees the line
+  EXPECT_EQ(got, v);  // the debug view sees the line
   // lookup + (victim array read + write-back) + (fill + array write)
   EXPECT_EQ(cache.read(32, &got, 4, 0, 106), 1u + (1u + 4u) + (4u + 1u));
   EXPECT_EQ(mem.word(0), v);

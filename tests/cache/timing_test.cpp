@@ -88,8 +88,8 @@ TEST(CacheTiming, FillsAndWriteBacksMoveTheLineThroughTheArray) {
 TEST(CacheTiming, SingleBeatUncachedAccessesCostOneTransactionPerBusWord) {
   gc::HostBackingMemory mem(64 * 1024);
   const gc::HostMemoryTiming& t = mem.timing();
-  const gc::Cycles each = t.arbitration_cycles + t.address_phase_cycles + 1u +
-                          t.response_cycles + t.read_latency_cycles;
+  const gc::Cycles each = t.arbitration_cycles + t.address_phase_cycles + 1u + t.response_cycles +
+                          t.read_latency_cycles;
   EXPECT_EQ(each, 5u);
   gc::CacheConfig none;
   none.capacity_bytes = 0;

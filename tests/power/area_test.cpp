@@ -1,10 +1,10 @@
 // Area model: each knob moves exactly its component; Fig. 7c steps come from the knobs.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
 #include <set>
-#include <unistd.h>
 
 #include "chip_architecture.h"
 #include "gleanmer/power/area_model.h"
@@ -116,8 +116,8 @@ TEST(AreaModel, Fig7cStepsAreComputedFromTheKnobs) {
     EXPECT_LT(steps[i].area.accelerator_mm2, steps[i - 1].area.accelerator_mm2);
     EXPECT_GT(steps[i].reduction, steps[i - 1].reduction);
   }
-  EXPECT_NEAR(steps[3].area.accelerator_mm2,
-              model().evaluate(chipArchitecture()).accelerator_mm2, 1e-12);
+  EXPECT_NEAR(steps[3].area.accelerator_mm2, model().evaluate(chipArchitecture()).accelerator_mm2,
+              1e-12);
 }
 
 // A table whose rtree component takes its copies and its shared units from structure keys.

@@ -13,10 +13,9 @@ Sram::Sram(sc_core::sc_module_name name, const Clock& clock, const SramConfig& c
   const std::uint32_t w = config.word_bytes;
   if ((w & (w - 1)) != 0 || (config.bus_width_bytes & (config.bus_width_bytes - 1)) != 0 ||
       config.bus_width_bytes == 0) {
-    throw std::invalid_argument(std::string("memory '") + this->name() + "': word " +
-                                std::to_string(w) + " B / bus beat " +
-                                std::to_string(config.bus_width_bytes) +
-                                " B is not a power of two");
+    throw std::invalid_argument(
+        std::string("memory '") + this->name() + "': word " + std::to_string(w) + " B / bus beat " +
+        std::to_string(config.bus_width_bytes) + " B is not a power of two");
   }
   if (w != 0 && w < config.bus_width_bytes) config_.dmi = false;  // the stall is per access
   socket.register_b_transport(this, &Sram::b_transport);

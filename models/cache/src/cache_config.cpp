@@ -178,8 +178,8 @@ std::string describe(const CacheConfig& config) {
   os << ", " << replacementName(config.replacement) << ", " << writePolicyName(config.write_policy)
      << ", " << (config.write_allocate ? "write allocate" : "no write allocate") << ", "
      << config.data_width_bytes << " B x " << config.banks
-     << (config.banks == 1 ? " bank" : " banks") << " data words, tag "
-     << config.tag_latency_cycles << " + data " << config.data_latency_cycles << " cycles";
+     << (config.banks == 1 ? " bank" : " banks") << " data words, tag " << config.tag_latency_cycles
+     << " + data " << config.data_latency_cycles << " cycles";
   return os.str();
 }
 

@@ -28,7 +28,7 @@ struct SramConfig {
   std::uint64_t size_bytes = 32 * 1024;
   std::uint32_t read_latency_cycles = 1;
   std::uint32_t write_latency_cycles = 1;
-  bool dmi = true;  // grant DMI (read and write) over the whole memory
+  bool dmi = true;                    // grant DMI (read and write) over the whole memory
   std::uint32_t word_bytes = 0;       // SRAM word (power of two), 0 = at least a bus beat
   std::uint32_t bus_width_bytes = 8;  // the bus beat the word is compared with
 };

@@ -192,8 +192,8 @@ class GaussianCache {
   // A disabled cache's access: one burst, or one single-beat transaction per bus word.
   Cycles uncachedRead(std::uint32_t off, std::uint8_t* dst, std::uint32_t n, RequesterId who,
                       Cycles now, CacheCounters& c);
-  Cycles uncachedWrite(std::uint32_t off, const std::uint8_t* src, std::uint32_t n,
-                       RequesterId who, Cycles now, CacheCounters& c);
+  Cycles uncachedWrite(std::uint32_t off, const std::uint8_t* src, std::uint32_t n, RequesterId who,
+                       Cycles now, CacheCounters& c);
 
   CacheConfig config_;
   CacheGeometry geo_;
