@@ -69,7 +69,7 @@ TEST(Scenario, RoomTwentyFramesAreDecoderBound) {
     ASSERT_GT(fr.cycles, kW * kH + fr.stall_out_cycles) << f;
     // The tail is a minor part of the frame: the pipeline overlaps the engines with the decoder
     // (what remains is the frame's free-space build and fusion on the fusion engine's shared
-    // units, about a third of the decoder's time in Room at the default unit pool).
+    // units and the fusion's record accesses through the cache arrays and the bus).
     EXPECT_LT(tailCycles(fr), kW * kH / 2) << f;
     if (f > 0) {
       // Frame period = the frame + the firmware's handshake (DONE -> next START), which is a
