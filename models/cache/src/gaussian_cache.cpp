@@ -125,22 +125,36 @@ Cycles GaussianCache::memWrite(std::uint32_t off, const void* src, std::uint32_t
   return t;
 }
 
+namespace {
+
+// The single-beat uncached path: one transaction per bus word of [off, off + n), each issued when
+// the previous one has returned; `beat(pos, take, issue)` performs one and returns its cycles.
+template <class Beat>
+Cycles singleBeats(std::uint32_t off, std::uint32_t n, std::uint32_t bus_width, Cycles now,
+                   Beat&& beat) {
+  Cycles t = 0;
+  std::uint32_t pos = off;
+  const std::uint32_t end = off + n;
+  while (pos < end) {
+    const std::uint32_t take = std::min(end - pos, bus_width - pos % bus_width);
+    t += beat(pos, take, now + t);
+    pos += take;
+  }
+  return t;
+}
+
+}  // namespace
+
 Cycles GaussianCache::uncachedRead(std::uint32_t off, std::uint8_t* dst, std::uint32_t n,
                                    RequesterId who, Cycles now, CacheCounters& c) {
   if (config_.uncached_access == UncachedAccess::kBurst) {
     return memRead(off, dst, n, who, now, BurstKind::kUncachedRead, c);
   }
-  // One transaction per bus word, each issued when the previous one has returned.
-  const std::uint32_t w = mem_->busWidthBytes();
-  Cycles t = 0;
-  std::uint32_t pos = off;
-  const std::uint32_t end = off + n;
-  while (pos < end) {
-    const std::uint32_t take = std::min(end - pos, w - pos % w);
-    t += memRead(pos, dst + (pos - off), take, who, now + t, BurstKind::kUncachedRead, c);
-    pos += take;
-  }
-  return t;
+  return singleBeats(off, n, mem_->busWidthBytes(), now,
+                     [&](std::uint32_t pos, std::uint32_t take, Cycles issue) {
+                       return memRead(pos, dst + (pos - off), take, who, issue,
+                                      BurstKind::kUncachedRead, c);
+                     });
 }
 
 Cycles GaussianCache::uncachedWrite(std::uint32_t off, const std::uint8_t* src, std::uint32_t n,
@@ -148,16 +162,11 @@ Cycles GaussianCache::uncachedWrite(std::uint32_t off, const std::uint8_t* src, 
   if (config_.uncached_access == UncachedAccess::kBurst) {
     return memWrite(off, src, n, who, now, BurstKind::kUncachedWrite, c);
   }
-  const std::uint32_t w = mem_->busWidthBytes();
-  Cycles t = 0;
-  std::uint32_t pos = off;
-  const std::uint32_t end = off + n;
-  while (pos < end) {
-    const std::uint32_t take = std::min(end - pos, w - pos % w);
-    t += memWrite(pos, src + (pos - off), take, who, now + t, BurstKind::kUncachedWrite, c);
-    pos += take;
-  }
-  return t;
+  return singleBeats(off, n, mem_->busWidthBytes(), now,
+                     [&](std::uint32_t pos, std::uint32_t take, Cycles issue) {
+                       return memWrite(pos, src + (pos - off), take, who, issue,
+                                       BurstKind::kUncachedWrite, c);
+                     });
 }
 
 void GaussianCache::touchAlways(std::int32_t slot) {

@@ -95,12 +95,14 @@ std::string rangeText(const ParamSpec& spec, const char* separator) {
 
 }  // namespace
 
-ParamSpec intParam(std::string key, std::int64_t def, std::string unit, double min, double max,
-                   std::string description) {
+namespace {
+
+ParamSpec numberParam(std::string key, ParamType type, nlohmann::json def, std::string unit,
+                      double min, double max, std::string description) {
   ParamSpec s;
   s.key = std::move(key);
-  s.type = ParamType::kInt;
-  s.default_value = def;
+  s.type = type;
+  s.default_value = std::move(def);
   s.unit = std::move(unit);
   s.min = min;
   s.max = max;
@@ -108,17 +110,18 @@ ParamSpec intParam(std::string key, std::int64_t def, std::string unit, double m
   return s;
 }
 
+}  // namespace
+
+ParamSpec intParam(std::string key, std::int64_t def, std::string unit, double min, double max,
+                   std::string description) {
+  return numberParam(std::move(key), ParamType::kInt, def, std::move(unit), min, max,
+                     std::move(description));
+}
+
 ParamSpec floatParam(std::string key, double def, std::string unit, double min, double max,
                      std::string description) {
-  ParamSpec s;
-  s.key = std::move(key);
-  s.type = ParamType::kFloat;
-  s.default_value = def;
-  s.unit = std::move(unit);
-  s.min = min;
-  s.max = max;
-  s.description = std::move(description);
-  return s;
+  return numberParam(std::move(key), ParamType::kFloat, def, std::move(unit), min, max,
+                     std::move(description));
 }
 
 ParamSpec pow2Param(std::string key, std::int64_t def, std::string unit, double min, double max,
