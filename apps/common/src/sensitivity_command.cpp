@@ -3,7 +3,6 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "gleanmer/apps/sweep_commands.h"
 #include "gleanmer/output_file/output_file.h"
@@ -14,21 +13,13 @@ namespace gleanmer::apps {
 
 namespace {
 
-std::vector<std::string> splitWords(const std::string& s) {
-  std::istringstream is(s);
-  std::vector<std::string> out;
-  for (std::string w; is >> w;)
-    out.push_back(w);
-  return out;
-}
-
 int runChecked(const SensitivityCommandOptions& o, const config::ParamRegistry& registry,
                std::ostream& out, std::ostream& err) {
   using namespace gleanmer::sensitivity;
   if (o.out.empty()) throw SensitivityError("--out DIR is required");
   SensitivityPlan plan = makePlan(registry, o.keys, o.sets, o.scenario, o.frames);
   sweep::RunnerOptions ro;
-  ro.command = o.runner.empty() ? defaultRunnerCommand() : splitWords(o.runner);
+  ro.command = runnerCommand(o.runner);
   if (ro.command.empty()) throw SensitivityError("empty --runner");
   if (o.frames >= 0) {
     ro.command.push_back("--frames");

@@ -20,6 +20,18 @@ namespace gleanmer::apps {
 
 using namespace gleanmer::sweep;  // the commands drive the sweep and comparison library
 
+std::vector<std::string> splitWords(const std::string& s) {
+  std::istringstream is(s);
+  std::vector<std::string> out;
+  for (std::string w; is >> w;)
+    out.push_back(w);
+  return out;
+}
+
+std::vector<std::string> runnerCommand(const std::string& runner) {
+  return runner.empty() ? defaultRunnerCommand() : splitWords(runner);
+}
+
 std::vector<std::string> defaultRunnerCommand() {
   std::string self = "gleanmer-vp";
   std::error_code ec;
@@ -29,14 +41,6 @@ std::vector<std::string> defaultRunnerCommand() {
 }
 
 namespace {
-
-std::vector<std::string> splitWords(const std::string& s) {
-  std::istringstream is(s);
-  std::vector<std::string> out;
-  for (std::string w; is >> w;)
-    out.push_back(w);
-  return out;
-}
 
 bool allDigits(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
@@ -151,7 +155,7 @@ class SweepCommand {
   }
 
   void setUpRunner() {
-    ro_.command = o_.runner.empty() ? defaultRunnerCommand() : splitWords(o_.runner);
+    ro_.command = runnerCommand(o_.runner);
     if (ro_.command.empty()) throw SweepError("empty --runner");
     for (const std::string& c : o_.configs) {
       ro_.command.push_back("--config");

@@ -3,7 +3,6 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "gleanmer/apps/sweep_commands.h"
 #include "gleanmer/calibration/calibration.h"
@@ -19,21 +18,13 @@ namespace {
   throw CLI::RuntimeError(rc);
 }
 
-std::vector<std::string> words(const std::string& s) {
-  std::istringstream is(s);
-  std::vector<std::string> out;
-  for (std::string w; is >> w;)
-    out.push_back(w);
-  return out;
-}
-
 // The options both commands share: how the runs run.
 struct RunnerCli {
   std::string runner;
   calibration::RunnerSetup setup;
   calibration::RunnerSetup resolve() const {
     calibration::RunnerSetup s = setup;
-    s.command = runner.empty() ? apps::defaultRunnerCommand() : words(runner);
+    s.command = apps::runnerCommand(runner);
     return s;
   }
 };

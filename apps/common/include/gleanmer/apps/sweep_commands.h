@@ -63,6 +63,10 @@ struct CompareCommandOptions {
 
 // {<this executable>, "run", "--scenario", "{scenario}", "--out", "{out}"}
 std::vector<std::string> defaultRunnerCommand();
+// The words of a --runner option (split at white space), or defaultRunnerCommand() when empty.
+std::vector<std::string> runnerCommand(const std::string& runner);
+// A text split at white space.
+std::vector<std::string> splitWords(const std::string& s);
 
 int runSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::ostream& err);
 int runCompareCommand(const CompareCommandOptions& options, std::ostream& out, std::ostream& err);
