@@ -4,13 +4,14 @@
 #include "gleanmer/sensitivity/sensitivity.h"
 
 #include <gtest/gtest.h>
+
+#include <optional>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,6 +20,26 @@
 #include "gleanmer/report/svg.h"
 
 namespace {
+
+// Hand-written matching instead of std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized in
+// the sanitizer build.
+// The text between `open` and the next `close` after position p, or nullopt; p moves past it.
+std::optional<std::string> between(const std::string& text, const std::string& open,
+                                   const std::string& close, std::size_t& p) {
+  const std::size_t a = text.find(open, p);
+  if (a == std::string::npos) return std::nullopt;
+  const std::size_t b = text.find(close, a + open.size());
+  if (b == std::string::npos) return std::nullopt;
+  p = b + close.size();
+  return text.substr(a + open.size(), b - a - open.size());
+}
+
+// The value of attribute `name` in the tag starting at `tag` (e.g. x="1.5" -> "1.5").
+std::string attribute(const std::string& tag, const std::string& name) {
+  std::size_t p = 0;
+  return between(tag, " " + name + "=\"", "\"", p).value_or("");
+}
+
 
 using namespace gleanmer::sensitivity;
 using gleanmer::config::boolParam;
@@ -253,10 +274,8 @@ TEST_F(SensitivityRun, SortedByTheLargestEffectPerFigure) {
   const std::string md = readFile(dir_ / "sensitivity.md");
   const std::string table = section(md, "construction power (mW)");
   std::vector<std::string> rows;
-  const std::regex row("\\n\\| `([a-z.]+)` \\|");
-  for (auto it = std::sregex_iterator(table.begin(), table.end(), row);
-       it != std::sregex_iterator(); ++it)
-    rows.push_back((*it)[1]);
+  for (std::size_t p = 0; const auto key = between(table, "\n| `", "` |", p);)
+    rows.push_back(*key);
   EXPECT_EQ(rows, cmw);
   EXPECT_NE(table.find("| `t.c` | 5 | 15 | -25.00 % | 15 | 25 | +25.00 % |"), std::string::npos)
       << table;
@@ -299,18 +318,16 @@ TEST_F(SensitivityRun, SameInputsSameBytes) {
 
 TEST_F(SensitivityRun, TornadoHasOneBarPairPerKeyInSortedOrder) {
   const std::string svg = readFile(dir_ / "tornado_query_mw.svg");
-  const std::regex group("<g class=\"tornado-row\" data-label=\"([a-z.]+)\">([^]*?)</g>");
   std::vector<std::string> labels;
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), group);
-       it != std::sregex_iterator(); ++it) {
-    labels.push_back((*it)[1]);
-    const std::string body = (*it)[2];
+  for (std::size_t p = 0;
+       const auto key = between(svg, "<g class=\"tornado-row\" data-label=\"", "\">", p);) {
+    labels.push_back(*key);
+    const std::string body = between(svg, "", "</g>", p).value_or("");
     std::size_t bars = 0;
-    for (std::size_t p = body.find("<rect"); p != std::string::npos; p = body.find("<rect", p + 1))
+    for (std::size_t q = body.find("<rect"); q != std::string::npos; q = body.find("<rect", q + 1))
       ++bars;
-    const std::string key = (*it)[1];
     // t.e's -50 % is impossible and t.f's +100 % failed: one bar and a note each.
-    EXPECT_EQ(bars, key == "t.e" || key == "t.f" ? 1u : 2u) << key;
+    EXPECT_EQ(bars, *key == "t.e" || *key == "t.f" ? 1u : 2u) << *key;
   }
   EXPECT_EQ(labels, (std::vector<std::string>{"t.b", "t.a", "t.c", "t.e", "t.f"}));
   EXPECT_NE(svg.find("+100 %: failed"), std::string::npos);
@@ -334,11 +351,12 @@ TEST(TornadoChart, BarsLeftAndRightOfZero) {
   c.rows = {{"k", -50, 100, "", ""}};
   const std::string svg = gleanmer::report::tornadoChartSvg(c);
   // The zero line is in the middle of the plot (x 475); -50 ends left of it, +100 right.
-  const std::regex rect("<rect x=\"([0-9.]+)\" y=\"[0-9.]+\" width=\"([0-9.]+)\"[^>]*><title>");
+  // The bars are the rects that carry a <title> (the frame and the grid have none).
   std::vector<std::pair<double, double>> bars;
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), rect);
-       it != std::sregex_iterator(); ++it)
-    bars.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
+  for (std::size_t p = 0; const auto tag = between(svg, "<rect", ">", p);) {
+    if (svg.compare(p, 7, "<title>") != 0) continue;
+    bars.emplace_back(std::stod(attribute(*tag, "x")), std::stod(attribute(*tag, "width")));
+  }
   ASSERT_EQ(bars.size(), 2u);
   EXPECT_NEAR(bars[0].first + bars[0].second, 475, 0.01);  // ends at 0
   EXPECT_NEAR(bars[1].first, 475, 0.01);                    // starts at 0
