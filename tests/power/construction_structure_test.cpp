@@ -104,7 +104,8 @@ TEST(ConstructionStructure, PixelPipelinesAreCopies) {
               2 * logicOf(chip, "depth_decoder"), 1e-12);
   // SS: every datapath but the one segment writer is copied.
   double writer = 0;
-  for (const AreaPart& p : area().evaluate(chip).find("ss")->parts)
+  const AreaBreakdown breakdown = area().evaluate(chip);
+  for (const AreaPart& p : breakdown.find("ss")->parts)
     if (p.name == "segment_emitted") writer = p.mm2;
   const double ss1 = logicOf(chip, "ss");
   EXPECT_NEAR(logicOf(archWith("accel.ss.pixels_per_cycle=3"), "ss"), writer + 3 * (ss1 - writer),
