@@ -121,6 +121,54 @@ static int report_map(const char* what) {
   return 0;
 }
 
+/* Frames between START_FRAME and their end, and what the loop has seen of them. */
+#define MAX_IN_FLIGHT 4u                  /* accel.frame_pipeline_depth at most */
+static uint32_t in_flight[MAX_IN_FLIGHT]; /* header frame indices, by start order */
+static struct {
+  uint32_t started;
+  uint32_t done;
+  uint64_t cycles;
+  uint32_t max_cycles;
+  struct gleanmer_frame_counters last;
+  int report_pending;
+} loop;
+
+/* The accelerator's DONE or ERROR event (or an IO error): a frame ended. 0 to go on, else the
+ * exit code. An error names the frame it belongs to: the map's errors the oldest frame in flight
+ * (the one being fused), the others the frame started last. */
+static int on_accel_event(uint32_t ev) {
+  if (ev == GLEANMER_INTC_SRC_IO_ERROR) io_error_exit();
+  const uint32_t status = gleanmer_accel_status();
+  if (status & GLEANMER_ACCEL_STATUS_ERROR) {
+    /* The accelerator's error may be the consequence of an IO error (an aborted stream). */
+    if (io_error_pending()) io_error_exit();
+    const uint32_t code = gleanmer_accel_error(status);
+    const uint32_t page = gleanmer_accel_error_page(status);
+    const uint32_t oldest = in_flight[loop.done % MAX_IN_FLIGHT];
+    const uint32_t newest = in_flight[(loop.started - 1u) % MAX_IN_FLIGHT];
+    const int map_error = page == GLEANMER_ACCEL_PAGE_GMGMT || page == GLEANMER_ACCEL_PAGE_FUSION;
+    printf("frame %lu: accelerator error %lu (%s) in engine page %lu, info %lu\n",
+           (ul)(map_error ? oldest : newest), (ul)code, gleanmer_accel_error_name(code), (ul)page,
+           (ul)gleanmer_accel_error_info());
+    if (code == GLEANMER_ACCEL_ERR_BUFFER_FULL) {
+      /* The frame was rolled back: the map of the frames before it is intact. Write the cache
+       * back so the host finds that map in the global buffer, then stop. */
+      gleanmer_accel_ack(GLEANMER_ACCEL_IRQ_ERROR);
+      report_map("map kept");
+    }
+    return EXIT_ACCEL_ERROR;
+  }
+  if ((gleanmer_accel_irq_status() & GLEANMER_ACCEL_IRQ_DONE) == 0) return 0; /* nothing ended */
+  gleanmer_accel_frame_counters(&loop.last); /* the counters of the frame that ended last */
+  gleanmer_accel_ack(GLEANMER_ACCEL_IRQ_DONE);
+  loop.done = gleanmer_accel_frames_done();
+  loop.cycles += loop.last.cycles;
+  if (loop.last.cycles > loop.max_cycles) loop.max_cycles = loop.last.cycles;
+  loop.report_pending = gleanmer_config_block.report_every != 0 &&
+                        loop.done % gleanmer_config_block.report_every == 0;
+  return 0;
+}
+
 int main(void) {
   gleanmer_set_trap_handler(on_trap);
   const struct gleanmer_config_block* cfg = &gleanmer_config_block;
@@ -139,13 +187,16 @@ int main(void) {
   printf("frame loop: %lux%lu, %lu frames, summary every %lu\n", (ul)cfg->width, (ul)cfg->height,
          (ul)cfg->frames, (ul)cfg->report_every);
 
-  uint32_t frames = 0;
-  uint64_t cycles = 0;
-  uint32_t max_cycles = 0;
-  struct gleanmer_frame_counters last;
-  int report_pending = 0;
+  uint32_t pose[GLEANMER_POSE_WORDS];
   for (;;) {
-    if (gleanmer_wait_event(EV_FRAME | EV_IO) == GLEANMER_INTC_SRC_IO_ERROR) io_error_exit();
+    /* Sleep until the next frame's header; a frame in flight may end meanwhile. */
+    const uint32_t ev = gleanmer_wait_event(EV_FRAME | EV_DONE | EV_ERROR | EV_IO);
+    if (ev == GLEANMER_INTC_SRC_IO_ERROR) io_error_exit();
+    if (ev != GLEANMER_INTC_SRC_FRAME_READY) {
+      const int rc = on_accel_event(ev);
+      if (rc != 0) return rc;
+      continue;
+    }
     const uint32_t st = gleanmer_depth_status();
     if (st & GLEANMER_DEPTH_STATUS_ERROR) io_error_exit();
     if ((st & GLEANMER_DEPTH_STATUS_FRAME_VALID) == 0) {
@@ -165,49 +216,40 @@ int main(void) {
       printf("frame %lu: no pose in the mailbox for it\n", (ul)h.frame_index);
       return EXIT_BAD_FRAME;
     }
-    uint32_t pose[GLEANMER_POSE_WORDS];
     gleanmer_pose_read(pose);
     gleanmer_accel_set_pose(pose);
     gleanmer_pose_ack();
     gleanmer_depth_ack();
     gleanmer_accel_start_frame();
+    in_flight[loop.started % MAX_IN_FLIGHT] = h.frame_index;
+    loop.started++;
 #ifdef GLEANMER_FRAME_LOOP_INJECT_BUS_ERROR
     /* Test build (frame_loop_bus_error.elf): a firmware bug writing a read-only register of the
      * accelerator answers SLVERR, i.e. a store access fault, in the second frame. */
-    if (frames == 1)
+    if (loop.started == 2)
       gleanmer_write32(GLEANMER_ACCEL_PAGE_ADDR(GLEANMER_ACCEL_PAGE_TOP) + GLEANMER_ACCEL_STATUS,
                        0);
 #endif
-    if (report_pending) { /* the previous frame's line, while this one runs */
-      report(&last);
-      report_pending = 0;
+    if (loop.report_pending) { /* the previous frame's line, while this one runs */
+      report(&loop.last);
+      loop.report_pending = 0;
     }
-
-    const uint32_t ev = gleanmer_wait_event(EV_DONE | EV_ERROR | EV_IO);
-    if (ev == GLEANMER_INTC_SRC_IO_ERROR) io_error_exit();
-    const uint32_t status = gleanmer_accel_status();
-    if (status & GLEANMER_ACCEL_STATUS_ERROR) {
-      /* The accelerator's error may be the consequence of an IO error (an aborted stream). */
-      if (io_error_pending()) io_error_exit();
-      const uint32_t code = gleanmer_accel_error(status);
-      printf("frame %lu: accelerator error %lu (%s) in engine page %lu, info %lu\n",
-             (ul)h.frame_index, (ul)code, gleanmer_accel_error_name(code),
-             (ul)gleanmer_accel_error_page(status), (ul)gleanmer_accel_error_info());
-      if (code == GLEANMER_ACCEL_ERR_BUFFER_FULL) {
-        /* The frame was rolled back: the map of the frames before it is intact. Write the cache
-         * back so the host finds that map in the global buffer, then stop. */
-        gleanmer_accel_ack(GLEANMER_ACCEL_IRQ_ERROR);
-        report_map("map kept");
-      }
-      return EXIT_ACCEL_ERROR;
+    /* With every frame slot taken (one slot: this frame), wait for a frame's end before the
+     * next header; with a free slot (accel.frame_pipeline_depth 2) go on to the next frame. */
+    while ((gleanmer_accel_status() & GLEANMER_ACCEL_STATUS_READY) == 0) {
+      const int rc = on_accel_event(gleanmer_wait_event(EV_DONE | EV_ERROR | EV_IO));
+      if (rc != 0) return rc;
     }
-    gleanmer_accel_frame_counters(&last);
-    gleanmer_accel_ack(GLEANMER_ACCEL_IRQ_DONE);
-    frames++;
-    cycles += last.cycles;
-    if (last.cycles > max_cycles) max_cycles = last.cycles;
-    report_pending = cfg->report_every != 0 && frames % cfg->report_every == 0;
   }
+  while (loop.done < loop.started) { /* the frames still in flight */
+    const int rc = on_accel_event(gleanmer_wait_event(EV_DONE | EV_ERROR | EV_IO));
+    if (rc != 0) return rc;
+  }
+  const uint32_t frames = loop.done;
+  const uint64_t cycles = loop.cycles;
+  const uint32_t max_cycles = loop.max_cycles;
+  const int report_pending = loop.report_pending;
+  struct gleanmer_frame_counters last = loop.last;
   if (report_pending) report(&last);
   if (io_error_pending()) io_error_exit();
   if (cfg->frames != 0 && frames != cfg->frames) {

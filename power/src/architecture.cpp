@@ -120,7 +120,12 @@ double Architecture::bufferKb(const std::string& name) const {
     if (fgbg_method == FgbgMethod::kGaussians) return 0;
     return (rows * ss_segments_per_row + sf_max_clusters) * basisRecordBytes() / 1024;
   }
-  if (name == "local_gaussians") return fusion_local_gaussians * gaussianRecordBytes() / 1024;
+  if (name == "local_gaussians") {
+    // One local buffer per frame the fusion engine holds (accel.frame_pipeline_depth).
+    const auto depth = structure.find("accel.frame_pipeline_depth");
+    const double frames = depth != structure.end() ? depth->second : 1.0;
+    return frames * fusion_local_gaussians * gaussianRecordBytes() / 1024;
+  }
   if (name == "local_nodes") return fusion_local_nodes * nodeRecordBytes() / 1024;
   if (name == "depth_fifo") return image_width * 2.0 / 1024;
   if (name == "query_fifo") return io_fifo_entries * 12.0 / 1024;

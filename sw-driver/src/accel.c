@@ -76,6 +76,14 @@ void gleanmer_accel_ack(uint32_t irq_bits) {
   gleanmer_write32(TOP(GLEANMER_ACCEL_IRQ_STATUS), irq_bits);
 }
 
+uint32_t gleanmer_accel_irq_status(void) {
+  return gleanmer_read32(TOP(GLEANMER_ACCEL_IRQ_STATUS));
+}
+
+uint32_t gleanmer_accel_frames_done(void) {
+  return gleanmer_read32(TOP(GLEANMER_ACCEL_FRAMES_DONE));
+}
+
 const char* gleanmer_accel_error_name(uint32_t code) {
   switch (code) {
     case GLEANMER_ACCEL_ERR_NONE:

@@ -44,6 +44,8 @@ struct Options {
   accel::SsEngineConfig ss;
   accel::FusionCostParams fusion;
   io::HostFault fault;
+  std::uint32_t frame_pipeline_depth = 1;
+  std::uint32_t glb_capacity_bytes = 0;  // 0: the default
 };
 
 struct Bench {
@@ -72,6 +74,8 @@ struct Bench {
     ac.fusion.cost = o.fusion;
     ac.gm.fusion = o.fusion;  // the fusion math of fuseLocal runs on the same pool
     ac.construction_hz = clock.frequencyHz();
+    ac.frame_pipeline_depth = o.frame_pipeline_depth;
+    if (o.glb_capacity_bytes != 0) ac.gm.capacity_bytes = o.glb_capacity_bytes;
     acc = std::make_unique<accel::Accelerator>("accel", clock, ac, depth.fifo());
     acc->ss().setRecord(true);
     router.connectMaster(acc->gm().memory().socket, bus::MasterConfig{"gm", 0, 0});
@@ -173,7 +177,7 @@ TEST(Accelerator, DecodedPointsAreTheGoldenBackProjection) {
   expectGolden(b, 3);
   for (int f = 0; f < 3; ++f) {
     const FrameResult& r = results[static_cast<std::size_t>(f)];
-    EXPECT_EQ(r.status, GLEANMER_ACCEL_STATUS_DONE);
+    EXPECT_EQ(r.status, GLEANMER_ACCEL_STATUS_DONE | GLEANMER_ACCEL_STATUS_READY);
     EXPECT_EQ(r.pixels, 48u * 20u);
     gmmap::DecodeCounters c;
     gmmap::DepthDecoder golden(src.intrinsics(), src.params().max_depth);
@@ -209,8 +213,8 @@ TEST(Accelerator, RoomFrameIsBitIdenticalToTheGoldenBackProjection) {
 
 TEST(Accelerator, SharedUnitInitiationIntervalShowsInTheFusionEngineBusyCycles) {
   // Multipliers that accept an operation every 2 cycles: the fusion engine is busy for exactly
-  // its bases (counted by FGBG), the free-space math and the fusion math the structural model gives for the
-  // frame's counters with II 2, which is more than with pipelined multipliers.
+  // its bases (counted by FGBG), the free-space math and the fusion math the structural model gives
+  // for the frame's counters with II 2, which is more than with pipelined multipliers.
   scenarios::SourceOptions so;
   so.scenario = "room";
   so.frames = 1;
@@ -234,16 +238,16 @@ TEST(Accelerator, SharedUnitInitiationIntervalShowsInTheFusionEngineBusyCycles) 
             accel::freeSpaceCycles(o.fusion, fs.free_space, fs.hellinger, fs.gaussians));
   EXPECT_GT(rec.free_space_cycles,
             accel::freeSpaceCycles(pipelined, fs.free_space, fs.hellinger, fs.gaussians));
-  EXPECT_EQ(rec.fusion_math_cycles, accel::fusionCycles(o.fusion, fu.fusion_free,
-                                                        fu.fusion_occupied, fu.hellinger,
-                                                        fu.gaussians));
-  EXPECT_GT(rec.fusion_math_cycles, accel::fusionCycles(pipelined, fu.fusion_free,
-                                                        fu.fusion_occupied, fu.hellinger,
-                                                        fu.gaussians));
+  EXPECT_EQ(rec.fusion_math_cycles,
+            accel::fusionCycles(o.fusion, fu.fusion_free, fu.fusion_occupied, fu.hellinger,
+                                fu.gaussians));
+  EXPECT_GT(rec.fusion_math_cycles,
+            accel::fusionCycles(pipelined, fu.fusion_free, fu.fusion_occupied, fu.hellinger,
+                                fu.gaussians));
   const std::uint64_t basis_cycles = accel::FusionEngineConfig{}.basis_cycles;
-  EXPECT_EQ(b.acc->fusion().cycles(accel::EngineState::kBusy),
-            b.acc->fgbg().totals().bases * basis_cycles + rec.free_space_cycles +
-                rec.fusion_math_cycles);
+  EXPECT_EQ(
+      b.acc->fusion().cycles(accel::EngineState::kBusy),
+      b.acc->fgbg().totals().bases * basis_cycles + rec.free_space_cycles + rec.fusion_math_cycles);
 }
 
 TEST(Accelerator, DecoderBoundFrameTakesOneCyclePerPixel) {
@@ -321,11 +325,12 @@ TEST(Accelerator, BadConfigIsAnErrorNamingTheRegister) {
     info = m.read32(kTop + GLEANMER_ACCEL_ERROR_INFO);
     error_line = b.acc->errorLine().level();
     m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_RESET);
-    EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS), 0u);
+    EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS), GLEANMER_ACCEL_STATUS_READY);
     EXPECT_FALSE(b.acc->errorLine().level());
   };
   sc_core::sc_start(sc_core::sc_time(1, sc_core::SC_MS));
-  EXPECT_EQ(status, GLEANMER_ACCEL_STATUS_ERROR | (GLEANMER_ACCEL_ERR_BAD_CONFIG << 8));
+  EXPECT_EQ(status, GLEANMER_ACCEL_STATUS_ERROR | GLEANMER_ACCEL_STATUS_READY |
+                        (GLEANMER_ACCEL_ERR_BAD_CONFIG << 8));
   EXPECT_EQ(info, GLEANMER_ACCEL_FY);
   EXPECT_TRUE(error_line);
 }
@@ -393,9 +398,9 @@ TEST(Accelerator, ControlRulesAndUnmappedPages) {
     // START_QUERY before any frame: there is no map to query.
     EXPECT_EQ(m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_START_QUERY),
               tlm::TLM_OK_RESPONSE);
-    EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS), GLEANMER_ACCEL_STATUS_ERROR |
-                                                          (GLEANMER_ACCEL_ERR_NO_MAP << 8) |
-                                                          (GLEANMER_ACCEL_PAGE_REGRESSION << 16));
+    EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS),
+              GLEANMER_ACCEL_STATUS_ERROR | GLEANMER_ACCEL_STATUS_READY |
+                  (GLEANMER_ACCEL_ERR_NO_MAP << 8) | (GLEANMER_ACCEL_PAGE_REGRESSION << 16));
     m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_RESET);
     // Two commands at once, unknown bits, status writes: SLVERR.
     EXPECT_EQ(m.write32(kTop + GLEANMER_ACCEL_CONTROL, 3), tlm::TLM_GENERIC_ERROR_RESPONSE);
@@ -411,8 +416,9 @@ TEST(Accelerator, ControlRulesAndUnmappedPages) {
     m.waitFor([&] { return (m.read32(kDepth + GLEANMER_DEPTH_STATUS) & 1u) != 0; });
     EXPECT_EQ(m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_START_FRAME),
               tlm::TLM_OK_RESPONSE);
-    EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS),
-              GLEANMER_ACCEL_STATUS_ERROR | (GLEANMER_ACCEL_ERR_BAD_CONFIG << 8));
+    EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS), GLEANMER_ACCEL_STATUS_ERROR |
+                                                          GLEANMER_ACCEL_STATUS_READY |
+                                                          (GLEANMER_ACCEL_ERR_BAD_CONFIG << 8));
     EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_ERROR_INFO), GLEANMER_ACCEL_POSE);
     m.write32(kTop + GLEANMER_ACCEL_IRQ_STATUS, GLEANMER_ACCEL_IRQ_ERROR);
     // Start with the frame's pose, then START again while busy: refused.
@@ -428,7 +434,8 @@ TEST(Accelerator, ControlRulesAndUnmappedPages) {
     EXPECT_EQ(m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_RESET),
               tlm::TLM_GENERIC_ERROR_RESPONSE);
     m.waitFor([&] { return m.read32(kTop + GLEANMER_ACCEL_IRQ_STATUS) != 0; });
-    EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS), GLEANMER_ACCEL_STATUS_DONE);
+    EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS),
+              GLEANMER_ACCEL_STATUS_DONE | GLEANMER_ACCEL_STATUS_READY);
     EXPECT_EQ(m.read32(kDec + GLEANMER_DECODER_ROWS), 16u);
     EXPECT_EQ(m.read32(kDec + GLEANMER_DECODER_PIXELS), 16u * 64u);
     EXPECT_EQ(m.read32(kDec + GLEANMER_ENGINE_FRAMES), 1u);
@@ -455,4 +462,125 @@ TEST(Accelerator, ControlRulesAndUnmappedPages) {
   // The frame went through every engine into the map.
   EXPECT_TRUE(b.acc->gm().hasMap());
   EXPECT_EQ(b.acc->ss().totals().points, b.acc->frames()[2].decode.valid_pixels);
+}
+
+TEST(Accelerator, TwoFramesInFlightOverlapAFramesFusionWithTheNextFramesPixels) {
+  // Two frame slots: START_FRAME of frame 1 is taken while frame 0 is in flight, a third START
+  // is refused until a frame ends; frame 1's pixels are decoded while frame 0 is fused, and the
+  // frames still end in order and go into the map one after the other.
+  scenarios::SourceOptions so;
+  so.scenario = "room";
+  so.frames = 3;
+  const std::unique_ptr<scenarios::FrameSource> src = scenarios::openSource(so);
+  const scenarios::Frame f0 = src->frame(0);
+  Options o;
+  o.frame_pipeline_depth = 2;
+  Bench b(*src, o);
+  std::vector<std::uint32_t> status_after_start;
+  tlm::tlm_response_status third_start = tlm::TLM_INCOMPLETE_RESPONSE;
+  std::uint32_t frames_done = 0;
+  b.fw.script = [&](ReactiveMaster& m) {
+    configure(m, src->intrinsics(), f0.depth.scale, src->params().max_depth);
+    EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS), GLEANMER_ACCEL_STATUS_READY);
+    auto start = [&] {
+      EXPECT_TRUE(m.waitFor([&] { return (m.read32(kDepth + GLEANMER_DEPTH_STATUS) & 1u) != 0; }, 5,
+                            100000000));
+      for (std::uint32_t i = 0; i < GLEANMER_POSE_WORDS; ++i) {
+        m.write32(kTop + GLEANMER_ACCEL_POSE + 4 * i, m.read32(kPose + GLEANMER_POSE_DATA + 4 * i));
+      }
+      m.write32(kPose + GLEANMER_POSE_CONTROL, GLEANMER_POSE_CONTROL_ACK);
+      m.write32(kDepth + GLEANMER_DEPTH_CONTROL, GLEANMER_DEPTH_CONTROL_ACK);
+      EXPECT_EQ(m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_START_FRAME),
+                tlm::TLM_OK_RESPONSE);
+      status_after_start.push_back(m.read32(kTop + GLEANMER_ACCEL_STATUS));
+    };
+    start();
+    start();
+    third_start = m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_START_FRAME);
+    // Frame 0 ends: a slot is free again.
+    m.waitFor([&] { return m.read32(kTop + GLEANMER_ACCEL_IRQ_STATUS) != 0; }, 1, 100000000);
+    EXPECT_NE(m.read32(kTop + GLEANMER_ACCEL_STATUS) & GLEANMER_ACCEL_STATUS_READY, 0u);
+    m.write32(kTop + GLEANMER_ACCEL_IRQ_STATUS, GLEANMER_ACCEL_IRQ_DONE);
+    start();
+    m.waitFor([&] { return m.read32(kTop + GLEANMER_ACCEL_FRAMES_DONE) == 3u; }, 1, 100000000);
+    frames_done = m.read32(kTop + GLEANMER_ACCEL_FRAMES_DONE);
+    m.waitFor([&] { return (m.read32(kTop + GLEANMER_ACCEL_STATUS) & 1u) == 0; }, 1, 1000);
+  };
+  sc_core::sc_start();
+  ASSERT_EQ(status_after_start.size(), 3u);
+  EXPECT_EQ(status_after_start[0], GLEANMER_ACCEL_STATUS_BUSY | GLEANMER_ACCEL_STATUS_READY);
+  EXPECT_EQ(status_after_start[1], GLEANMER_ACCEL_STATUS_BUSY);
+  EXPECT_EQ(third_start, tlm::TLM_GENERIC_ERROR_RESPONSE);
+  EXPECT_EQ(frames_done, 3u);
+  const std::vector<accel::AccelFrameRecord>& f = b.acc->frames();
+  ASSERT_EQ(f.size(), 3u);
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(f[i].error, 0u);
+    EXPECT_EQ(f[i].frame_index, i);  // in order, with each frame's own decoder counters
+    EXPECT_EQ(f[i].decode.pixels, 640u * 480u);
+  }
+  // Frame 1 started before frame 0 ended; its FRAME_CYCLES are what it added to the busy time.
+  EXPECT_LT(f[1].start_cycle, f[0].end_cycle);
+  EXPECT_EQ(f[1].cycles, f[1].end_cycle - f[0].end_cycle);
+  EXPECT_EQ(f[1].latency_cycles, f[1].end_cycle - f[1].start_cycle);
+  EXPECT_LT(f[1].cycles, f[1].latency_cycles);
+  // Frame 1's pixels streamed under frame 0's fusion: it ends less than a whole frame of pixels
+  // after frame 0 (the decoder needs 640 x 480 cycles for it alone).
+  EXPECT_LT(f[1].end_cycle - f[0].end_cycle, f[1].latency_cycles);
+  EXPECT_EQ(b.acc->fusion().framesDone(), 3u);
+}
+
+TEST(Accelerator, AnErrorCancelsTheOtherFrameInFlightAndTheMapKeepsItsFrames) {
+  // Two frames in flight and a global buffer too small for the first frame's map: frame 0 ends
+  // with BUFFER_FULL, frame 1 (already started) is cancelled: it still streams through the
+  // engines, is dropped before its fusion, and never reaches the map. A FLUSH is taken while it
+  // streams; nothing else is until it has gone.
+  scenarios::SourceOptions so;
+  so.scenario = "room";
+  so.frames = 2;
+  const std::unique_ptr<scenarios::FrameSource> src = scenarios::openSource(so);
+  const scenarios::Frame f0 = src->frame(0);
+  Options o;
+  o.frame_pipeline_depth = 2;
+  o.glb_capacity_bytes = 2048;
+  Bench b(*src, o);
+  std::uint32_t status = 0, flush = 0, reset_while_cancelled = 0, done_after = 0;
+  bool busy_after_flush = false;
+  b.fw.script = [&](ReactiveMaster& m) {
+    configure(m, src->intrinsics(), f0.depth.scale, src->params().max_depth);
+    for (int f = 0; f < 2; ++f) {
+      EXPECT_TRUE(m.waitFor([&] { return (m.read32(kDepth + GLEANMER_DEPTH_STATUS) & 1u) != 0; }, 5,
+                            100000000));
+      for (std::uint32_t i = 0; i < GLEANMER_POSE_WORDS; ++i) {
+        m.write32(kTop + GLEANMER_ACCEL_POSE + 4 * i, m.read32(kPose + GLEANMER_POSE_DATA + 4 * i));
+      }
+      m.write32(kPose + GLEANMER_POSE_CONTROL, GLEANMER_POSE_CONTROL_ACK);
+      m.write32(kDepth + GLEANMER_DEPTH_CONTROL, GLEANMER_DEPTH_CONTROL_ACK);
+      m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_START_FRAME);
+    }
+    m.waitFor([&] { return m.read32(kTop + GLEANMER_ACCEL_IRQ_STATUS) != 0; }, 1, 100000000);
+    status = m.read32(kTop + GLEANMER_ACCEL_STATUS);
+    m.write32(kTop + GLEANMER_ACCEL_IRQ_STATUS, GLEANMER_ACCEL_IRQ_ERROR);
+    reset_while_cancelled = m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_RESET);
+    flush = m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_FLUSH);
+    busy_after_flush = (m.read32(kTop + GLEANMER_ACCEL_STATUS) & GLEANMER_ACCEL_STATUS_BUSY) != 0;
+    m.waitFor([&] { return (m.read32(kTop + GLEANMER_ACCEL_STATUS) & 1u) == 0; }, 10, 100000000);
+    done_after = m.read32(kTop + GLEANMER_ACCEL_FRAMES_DONE);
+  };
+  sc_core::sc_start();
+  EXPECT_TRUE(b.fw.finished);
+  EXPECT_EQ((status >> GLEANMER_ACCEL_STATUS_ERROR_SHIFT) & GLEANMER_ACCEL_STATUS_ERROR_MASK,
+            GLEANMER_ACCEL_ERR_BUFFER_FULL);
+  EXPECT_EQ(reset_while_cancelled, static_cast<std::uint32_t>(tlm::TLM_GENERIC_ERROR_RESPONSE));
+  EXPECT_EQ(flush, static_cast<std::uint32_t>(tlm::TLM_OK_RESPONSE));
+  EXPECT_TRUE(busy_after_flush);
+  EXPECT_EQ(done_after, 0u);
+  // Frame 1 was decoded whole (the stream stays aligned) and dropped: the fusion engine fused
+  // no frame, and the records are frame 0's error and the flush.
+  EXPECT_EQ(b.acc->decoder().framesDone(), 2u);
+  EXPECT_EQ(b.acc->fusion().framesDone(), 0u);
+  ASSERT_EQ(b.acc->frames().size(), 2u);
+  EXPECT_EQ(b.acc->frames()[0].error, GLEANMER_ACCEL_ERR_BUFFER_FULL);
+  EXPECT_EQ(b.acc->frames()[0].frame_index, 0u);
+  EXPECT_EQ(b.acc->frames()[1].kind, accel::AccelFrameRecord::Kind::kFlush);
 }

@@ -112,11 +112,24 @@ TEST(ConstructionStructure, PixelPipelinesAreCopies) {
               1e-12);
 }
 
+TEST(ConstructionStructure, ASecondFrameInFlightCostsASecondLocalGaussianBuffer) {
+  const Architecture chip = chipArchitecture();
+  const Architecture two = archWith("accel.frame_pipeline_depth=2");
+  EXPECT_DOUBLE_EQ(two.bufferKb("local_gaussians"), 2 * chip.bufferKb("local_gaussians"));
+  EXPECT_DOUBLE_EQ(two.bufferKb("local_nodes"), chip.bufferKb("local_nodes"));
+  const AreaBreakdown one_area = area().evaluate(chip);
+  const AreaBreakdown two_area = area().evaluate(two);
+  EXPECT_NEAR(two_area.find("fusion")->sram_kb - one_area.find("fusion")->sram_kb,
+              chip.bufferKb("local_gaussians"), 1e-9);
+  EXPECT_DOUBLE_EQ(two_area.find("fusion")->logic_mm2, one_area.find("fusion")->logic_mm2);
+}
+
 TEST(ConstructionStructure, ImpossibleStructuresAreRefused) {
   platform::Config c;
   for (const char* bad : {"accel.fusion.multipliers=0", "accel.fusion.divider_latency=0",
                           "accel.fusion.exp_ii=0", "accel.sf.adders=0", "accel.fgbg.comparators=0",
-                          "accel.ss.pixels_per_cycle=0", "accel.fusion.adders=1.5"}) {
+                          "accel.ss.pixels_per_cycle=0", "accel.fusion.adders=1.5",
+                          "accel.frame_pipeline_depth=0", "accel.frame_pipeline_depth=5"}) {
     EXPECT_THROW(c.set(bad), platform::ConfigError) << bad;
   }
   EXPECT_THROW(c.set("accel.sf.exp_units=1"), platform::ConfigError);  // SF has no exp unit

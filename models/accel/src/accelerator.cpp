@@ -1,5 +1,6 @@
 #include "gleanmer/accel/accelerator.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 
@@ -62,8 +63,9 @@ void Accelerator::build(io::DepthFifo& depth_input, io::QueryFifo* query_in,
   ss_ = std::make_unique<SsEngine>("ss", clock_, r, config.ss, *decoder_out_, *ss_out_);
   sf_ = std::make_unique<SfEngine>("sf", clock_, r, config.sf, *ss_out_, *sf_out_);
   fgbg_ = std::make_unique<FgbgEngine>("fgbg", clock_, r, config.fgbg, *sf_out_, *fgbg_out_);
-  fusion_ =
-      std::make_unique<FusionEngine>("fusion", clock_, r, config.fusion, *fgbg_out_, *gm_jobs_);
+  FusionEngineConfig fusion = config.fusion;
+  fusion.frame_buffers = config.frame_pipeline_depth;
+  fusion_ = std::make_unique<FusionEngine>("fusion", clock_, r, fusion, *fgbg_out_, *gm_jobs_);
   gm_ = std::make_unique<GaussianManagementEngine>("gm", clock_, r, config.gm, *gm_jobs_);
   // The regression unit loads Gaussian records of the chip's number format.
   RegressionEngineConfig regression = config.regression;
@@ -163,9 +165,14 @@ void Accelerator::addTopRegister(std::uint32_t offset, const char* name, std::ui
                                   nullptr, bus::kWidth4});
 }
 
+bool Accelerator::readyForFrame() const {
+  return !busy_ && in_flight_.size() < std::max<std::uint32_t>(config_.frame_pipeline_depth, 1);
+}
+
 std::uint32_t Accelerator::status() const {
   std::uint32_t s = 0;
-  if (busy_) s |= GLEANMER_ACCEL_STATUS_BUSY;
+  if (busy()) s |= GLEANMER_ACCEL_STATUS_BUSY;
+  if (readyForFrame()) s |= GLEANMER_ACCEL_STATUS_READY;
   if (done_) s |= GLEANMER_ACCEL_STATUS_DONE;
   if (error_code_ != 0) s |= GLEANMER_ACCEL_STATUS_ERROR;
   s |= (error_code_ & GLEANMER_ACCEL_STATUS_ERROR_MASK) << GLEANMER_ACCEL_STATUS_ERROR_SHIFT;
@@ -183,13 +190,23 @@ bool Accelerator::control(std::uint32_t value) {
                                    GLEANMER_ACCEL_CONTROL_START_QUERY |
                                    GLEANMER_ACCEL_CONTROL_RESET | GLEANMER_ACCEL_CONTROL_FLUSH;
   if ((value & ~kKnown) != 0 || std::popcount(value) != 1) return false;  // one command a write
-  if (busy_) return false;  // refused while a frame, a query phase or a flush is in flight
+  if ((value & GLEANMER_ACCEL_CONTROL_START_FRAME) != 0) {
+    return readyForFrame() && startFrame();  // refused while every frame slot is taken
+  }
+  // A flush only needs the map: frames an error cancelled may still stream through.
+  const bool only_cancelled = std::all_of(in_flight_.begin(), in_flight_.end(),
+                                          [](const InFlightFrame& f) { return f.cancelled; });
+  if ((value & GLEANMER_ACCEL_CONTROL_FLUSH) != 0 && !busy_ && only_cancelled) {
+    return startFlush();
+  }
+  if (busy()) return false;  // refused while a frame, a query phase or a flush is in flight
   if ((value & GLEANMER_ACCEL_CONTROL_RESET) != 0) {
     done_ = false;
     error_code_ = error_page_ = error_info_ = 0;
     irq_status_ = 0;
     frames_done_ = 0;
     last_ = AccelFrameRecord{};
+    last_frame_end_ = clock_.now();
     decoder_out_->clear();
     ss_out_->clear();
     sf_out_->clear();
@@ -204,8 +221,7 @@ bool Accelerator::control(std::uint32_t value) {
     return true;
   }
   if ((value & GLEANMER_ACCEL_CONTROL_START_QUERY) != 0) return startQuery();
-  if ((value & GLEANMER_ACCEL_CONTROL_FLUSH) != 0) return startFlush();
-  return startFrame();
+  return startFlush();
 }
 
 void Accelerator::snapshotPhase() {
@@ -257,12 +273,12 @@ std::vector<std::pair<const char*, const Engine*>> Accelerator::engines() const 
 }
 
 bool Accelerator::startFrame() {
-  switchPhase(AccelPhase::kConstruction);
+  switchPhase(AccelPhase::kConstruction);  // frames in flight: already there
   done_ = false;
   error_code_ = error_page_ = error_info_ = 0;
   running_ = AccelFrameRecord::Kind::kFrame;
-  current_ = AccelFrameRecord{};
-  current_.start_cycle = clock_.now();
+  AccelFrameRecord rec;
+  rec.start_cycle = clock_.now();
   // Check the configuration; the first bad register is named in ERROR_INFO.
   auto finite_positive = [](std::uint32_t bits) {
     const float f = asFloat(bits);
@@ -287,7 +303,7 @@ bool Accelerator::startFrame() {
     bad = GLEANMER_ACCEL_MAX_DEPTH;
   }
   if (bad != ~0u) {
-    finish(GLEANMER_ACCEL_ERR_BAD_CONFIG, kTop, bad);
+    failFrame(rec, decoder_->frameCounters(), GLEANMER_ACCEL_ERR_BAD_CONFIG, kTop, bad);
     return true;  // the write is legal; the frame fails with a status
   }
   auto setup = std::make_shared<FrameSetup>();
@@ -307,13 +323,15 @@ bool Accelerator::startFrame() {
   try {
     gmmap::validateParams(setup->params);
   } catch (const gmmap::InputError&) {
-    finish(GLEANMER_ACCEL_ERR_BAD_CONFIG, kTop, GLEANMER_ACCEL_THRESHOLDS);
+    failFrame(rec, decoder_->frameCounters(), GLEANMER_ACCEL_ERR_BAD_CONFIG, kTop,
+              GLEANMER_ACCEL_THRESHOLDS);
     return true;
   }
   try {
     gmmap::validatePose(setup->pose, "pose");
   } catch (const gmmap::InputError&) {
-    finish(GLEANMER_ACCEL_ERR_BAD_CONFIG, kTop, GLEANMER_ACCEL_POSE);
+    failFrame(rec, decoder_->frameCounters(), GLEANMER_ACCEL_ERR_BAD_CONFIG, kTop,
+              GLEANMER_ACCEL_POSE);
     return true;
   }
   // The kernels are rebuilt only when what they are built from changes.
@@ -328,7 +346,7 @@ bool Accelerator::startFrame() {
   if (!same) ++kernel_epoch_;
   setup->kernel_epoch = kernel_epoch_;
   last_setup_ = setup;
-  busy_ = true;
+  in_flight_.push_back(InFlightFrame{setup, rec, false});
   decoder_->start(cfg, setup);
   return true;
 }
@@ -379,28 +397,33 @@ bool Accelerator::startFlush() {
 void Accelerator::finish(std::uint32_t error, unsigned page, std::uint32_t info) {
   busy_ = false;
   current_.end_cycle = clock_.now();
-  current_.cycles = current_.end_cycle - current_.start_cycle;
-  if (current_.kind == AccelFrameRecord::Kind::kFrame) {
-    const DecoderFrameCounters& d = decoder_->frameCounters();
-    current_.frame_index = d.frame_index;
-    current_.decode = d.decode;
-    current_.stall_in_cycles = d.stall_in_cycles;
-    current_.stall_out_cycles = d.stall_out_cycles;
-  } else if (current_.kind == AccelFrameRecord::Kind::kQuery) {
+  current_.cycles = current_.latency_cycles = current_.end_cycle - current_.start_cycle;
+  if (current_.kind == AccelFrameRecord::Kind::kQuery) {
     current_.frame_index = static_cast<std::uint32_t>(regression_->phase().coordinates);
   }
-  if (gm_->hasMap()) {
-    current_.map_occupied = gm_->map().occupiedCount();
-    current_.map_free = gm_->map().freeCount();
-    current_.map_high_water = gm_->map().store().highWaterBytes();
+  close(current_, error, page, info);
+}
+
+void Accelerator::close(AccelFrameRecord& rec, std::uint32_t error, unsigned page,
+                        std::uint32_t info) {
+  if (rec.kind == AccelFrameRecord::Kind::kFrame) {
+    rec.end_cycle = clock_.now();
+    rec.latency_cycles = rec.end_cycle - rec.start_cycle;
+    rec.cycles = rec.end_cycle - std::max(rec.start_cycle, last_frame_end_);
+    last_frame_end_ = rec.end_cycle;
   }
-  current_.error = error;
-  last_ = current_;
-  frames_.push_back(current_);
+  if (gm_->hasMap()) {
+    rec.map_occupied = gm_->map().occupiedCount();
+    rec.map_free = gm_->map().freeCount();
+    rec.map_high_water = gm_->map().store().highWaterBytes();
+  }
+  rec.error = error;
+  last_ = rec;
+  frames_.push_back(rec);
   if (observer_) observer_(frames_.back());
   if (error == 0) {
     done_ = true;
-    if (current_.kind == AccelFrameRecord::Kind::kFrame) frames_done_++;
+    if (rec.kind == AccelFrameRecord::Kind::kFrame) frames_done_++;
     irq_status_ |= GLEANMER_ACCEL_IRQ_DONE;
   } else {
     error_code_ = error;
@@ -411,17 +434,69 @@ void Accelerator::finish(std::uint32_t error, unsigned page, std::uint32_t info)
   updateLines();
 }
 
+void Accelerator::failFrame(AccelFrameRecord rec, const DecoderFrameCounters& d,
+                            std::uint32_t error, unsigned page, std::uint32_t info) {
+  for (InFlightFrame& f : in_flight_) {
+    f.cancelled = true;
+    f.setup->progress->cancelled = true;
+  }
+  rec.frame_index = d.frame_index;
+  rec.decode = d.decode;
+  rec.stall_in_cycles = d.stall_in_cycles;
+  rec.stall_out_cycles = d.stall_out_cycles;
+  frame_index_ = d.frame_index;
+  close(rec, error, page, info);
+}
+
 void Accelerator::engineError(unsigned page, std::uint32_t code, std::uint32_t info) {
-  if (!busy_) return;
-  if (running_ == AccelFrameRecord::Kind::kFrame)
-    frame_index_ = decoder_->frameCounters().frame_index;
-  finish(code, page, info);
+  if (busy_) {  // a query phase or a flush
+    finish(code, page, info);
+    return;
+  }
+  if (in_flight_.empty()) return;
+  // The decoder's errors are of the frame it decodes; the map's (fusion, Gaussian management)
+  // of the oldest frame, the one being fused.
+  auto it = in_flight_.begin();
+  if (page == GLEANMER_ACCEL_PAGE_DECODER) {
+    it = std::find_if(in_flight_.begin(), in_flight_.end(), [this](const InFlightFrame& f) {
+      return f.setup == decoder_->currentSetup();
+    });
+    if (it == in_flight_.end()) it = in_flight_.begin();
+  }
+  const InFlightFrame failed = *it;
+  in_flight_.erase(it);
+  if (failed.cancelled) return;  // already ended by an earlier error
+  // The decoder's counters: of the frame it decodes (its own errors) or of the frame fused.
+  failFrame(failed.record,
+            page == GLEANMER_ACCEL_PAGE_DECODER ? decoder_->frameCounters()
+                                                : failed.setup->progress->decoded,
+            code, page, info);
 }
 
 void Accelerator::engineFrameDone(unsigned /*page*/, std::uint32_t frame_index) {
-  if (!busy_) return;
-  if (running_ == AccelFrameRecord::Kind::kFrame) frame_index_ = frame_index;
-  finish(0, kTop, 0);
+  if (busy_) {  // the regression unit's end of a query phase
+    finish(0, kTop, 0);
+    return;
+  }
+  if (in_flight_.empty()) return;
+  const InFlightFrame f = in_flight_.front();  // frames are fused in order
+  in_flight_.pop_front();
+  if (f.cancelled) {  // its fusion had begun before the error: committed, counted, not signalled
+    frames_done_++;
+    return;
+  }
+  AccelFrameRecord rec = f.record;
+  const DecoderFrameCounters& d = f.setup->progress->decoded;
+  rec.frame_index = d.frame_index;
+  rec.decode = d.decode;
+  rec.stall_in_cycles = d.stall_in_cycles;
+  rec.stall_out_cycles = d.stall_out_cycles;
+  frame_index_ = frame_index;
+  close(rec, 0, kTop, 0);
+}
+
+void Accelerator::engineFrameDropped(unsigned /*page*/) {
+  if (!in_flight_.empty() && in_flight_.front().cancelled) in_flight_.pop_front();
 }
 
 void Accelerator::forEachActivity(

@@ -19,8 +19,9 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
                     at(&A::decoder, &DepthDecoderConfig::pixels_per_cycle), "pixels/cycle", 1, 64,
                     "replicated depth decoder pixel pipelines (the area table copies the decoder "
                     "datapath as many times)")
-              .plausible(1, 4, "a 64-bit depth stream word carries 4 pixels; each copy costs a "
-                               "whole decoder datapath"),
+              .plausible(1, 4,
+                         "a 64-bit depth stream word carries 4 pixels; each copy costs a "
+                         "whole decoder datapath"),
           fifo("decoder.out_fifo_rows", &A::decoder_out_fifo_rows, "rows",
                "depth decoder -> SS FIFO capacity")
               .plausible(1, 8, "SS takes up to 4 interleaved rows at once; a few more decouple it"),
@@ -49,22 +50,30 @@ const config::Fields<AcceleratorConfig>& AcceleratorConfig::fields() {
                     "SS stage-2 slope: exact (4-row interleave) or from 4 pixels earlier (paper)"),
           number<A>("ss.exact_interleave_rows", &A::ss_exact_interleave_rows, "rows", 1, 64,
                     "design: rows interleaved to hide the exact slope's 4-cycle feedback")
-              .plausible(4, 4, "the exact slope's feedback loop is 4 cycles: fewer rows do not "
-                               "hide it, more only add buffering"),
+              .plausible(4, 4,
+                         "the exact slope's feedback loop is 4 cycles: fewer rows do not "
+                         "hide it, more only add buffering"),
           fifo("ss.out_fifo_rows", &A::ss_out_fifo_rows, "rows",
                "SS -> SF line-segment buffer (rows of segments)")
               .plausible(1, 8, "a few rows decouple SS from SF; the buffer's area grows with it"),
           fifo("sf.out_fifo_entries", &A::sf_out_fifo_entries, "rows",
                "SF -> FGBG FIFO (rows of completed clusters)")
               .plausible(1, 8, "a few rows of completed clusters decouple SF from FGBG"),
-          fifo("fgbg.out_fifo_entries", &A::fgbg_out_fifo_entries, "batches",
-               "FGBG -> fusion FIFO")
+          fifo("fgbg.out_fifo_entries", &A::fgbg_out_fifo_entries, "batches", "FGBG -> fusion FIFO")
               .plausible(1, 8, "a few batches of bases decouple FGBG from fusion"),
           number<A>("fusion.basis_cycles", at(&A::fusion, &FusionEngineConfig::basis_cycles),
                     "cycles", 0, 1e6, "control: a basis record into its slab bucket")
               .plausible(1, 11, "one record per cycle to one 64-bit word per cycle (11 words)"),
           number<A>("gm.job_fifo_entries", &A::gm_job_fifo_entries, "jobs", 1, 64,
                     "requests queued at the Gaussian management engine"),
+          number<A>("frame_pipeline_depth", &A::frame_pipeline_depth, "frames", 1, 4,
+                    "frames in flight at once: 1 fuses each frame before the next frame's pixels "
+                    "are decoded; 2 decodes frame N+1 while frame N is fused (the fusion engine "
+                    "holds one local-Gaussian frame buffer per frame; the area counts them)")
+              .plausible(1, 2,
+                         "no overlap, or double buffering of the local Gaussians; a "
+                         "third buffer only helps when consecutive frames' fusion times "
+                         "vary"),
           number<A>("regression.batch", at(&A::regression, &RegressionEngineConfig::batch),
                     "coordinates", 1, 64,
                     "paper: coordinates per batch sharing one R-tree search (reset value); "

@@ -18,18 +18,20 @@ DepthDecoderEngine::DepthDecoderEngine(sc_core::sc_module_name name, const bus::
 }
 
 void DepthDecoderEngine::start(const FrameConfig& frame, FrameSetupPtr setup) {
-  pending_ = frame;
-  setup_ = std::move(setup);
-  running_ = true;
-  frame_ = DecoderFrameCounters{};
+  pending_.emplace_back(frame, std::move(setup));
   start_event_.notify(sc_core::SC_ZERO_TIME);
 }
 
 void DepthDecoderEngine::run() {
   for (;;) {
     enter(EngineState::kIdle);
-    while (!running_)
+    while (pending_.empty())
       wait(start_event_);
+    frame_config_ = pending_.front().first;
+    setup_ = std::move(pending_.front().second);
+    pending_.pop_front();
+    running_ = true;
+    frame_ = DecoderFrameCounters{};
     const bool ok = decodeFrame();
     running_ = false;
     if (ok) countFrame();
@@ -37,7 +39,7 @@ void DepthDecoderEngine::run() {
 }
 
 bool DepthDecoderEngine::decodeFrame() {
-  const FrameConfig& cfg = pending_;
+  const FrameConfig& cfg = frame_config_;
   const gmmap::CameraIntrinsics& k = cfg.intrinsics;
   // The golden kernel, rebuilt only when the intrinsics or the range change (its per-column ray
   // slopes are a function of them).
@@ -62,7 +64,9 @@ bool DepthDecoderEngine::decodeFrame() {
     frame_.stall_in_cycles = cycles(EngineState::kStallIn) - stall_in0;
     frame_.stall_out_cycles = cycles(EngineState::kStallOut) - stall_out0;
     frame_.busy_cycles = cycles(EngineState::kBusy) - busy0;
+    if (setup_) setup_->progress->decoded = frame_;
   };
+
   metres_.resize(width);
   for (std::uint32_t v = 0; v < height; ++v) {
     io::DepthRow row;

@@ -82,4 +82,8 @@ void Engine::reportFrameDone(std::uint32_t frame_index) {
   if (host_ != nullptr) host_->engineFrameDone(page_, frame_index);
 }
 
+void Engine::reportFrameDropped() {
+  if (host_ != nullptr) host_->engineFrameDropped(page_);
+}
+
 }  // namespace gleanmer::accel

@@ -1,5 +1,7 @@
 #include "gleanmer/accel/fusion_engine.h"
 
+#include <algorithm>
+
 namespace gleanmer::accel {
 
 FusionEngine::FusionEngine(sc_core::sc_module_name name, const bus::Clock& clock,
@@ -9,6 +11,9 @@ FusionEngine::FusionEngine(sc_core::sc_module_name name, const bus::Clock& clock
       config_(config),
       input_(input),
       map_jobs_(map_jobs) {
+  buffers_.resize(std::max<std::uint32_t>(config_.frame_buffers, 1));
+  for (std::size_t i = 0; i < buffers_.size(); ++i)
+    free_buffers_.push_back(i);
   setFifoProbes([this] { return input_.size(); }, [this] { return map_jobs_.size(); });
   addCounter(GLEANMER_FUSION_LOCAL_OCC, "LOCAL_OCC",
              [this] { return last_.counters.fusion_occupied.local; });
@@ -19,43 +24,106 @@ FusionEngine::FusionEngine(sc_core::sc_module_name name, const bus::Clock& clock
   addCounter(GLEANMER_FUSION_TESTS, "TESTS", [this] {
     return totals_.hellinger.unscented_tests + totals_.hellinger.closed_form_tests;
   });
-  SC_THREAD(run);
+  SC_THREAD(intake);
+  SC_THREAD(tail);
 }
 
-void FusionEngine::run() {
+void FusionEngine::reset() {
+  // Only while the accelerator is idle: no tail runs, so every buffer is free again.
+  in_frame_ = false;
+  completed_.clear();
+  free_buffers_.clear();
+  for (std::size_t i = 0; i < buffers_.size(); ++i) {
+    buffers_[i].local.reset();
+    free_buffers_.push_back(i);
+  }
+}
+
+void FusionEngine::intakeEnter(EngineState s) {
+  if (!tail_active_) enter(s);
+}
+
+void FusionEngine::intakeWork(std::uint64_t n) {
+  if (!tail_active_) {
+    work(n);
+  } else if (n != 0) {
+    wait(clock().cycles(n));
+  }
+}
+
+void FusionEngine::intake() {
   for (;;) {
-    enter(in_frame_ ? EngineState::kStallIn : EngineState::kIdle);
+    if (!in_frame_) {
+      // A new frame needs a free buffer: with all of them full the stages before this one
+      // stall (the FIFO from FGBG fills), as on the chip.
+      intakeEnter(EngineState::kIdle);
+      while (free_buffers_.empty())
+        wait(buffer_freed_);
+    }
+    intakeEnter(in_frame_ ? EngineState::kStallIn : EngineState::kIdle);
     FusionItem item = input_.pop();
     syncToEdge();
     const FrameSetup& s = *item.setup;
     if (!in_frame_) {
-      if (s.kernel_epoch != epoch_) {
-        slabs_.emplace(s.config.intrinsics, s.params);
-        fsb_.emplace(s.params, *slabs_);
+      if (s.kernel_epoch != epoch_ || !slabs_) {
+        slabs_ = std::make_shared<const gmmap::SlabTable>(s.config.intrinsics, s.params);
         epoch_ = s.kernel_epoch;
       }
-      fsb_->begin();
-      local_ = std::make_shared<gmmap::FrameGaussians>();
-      frame_ = gmmap::FrameCounters{};
+      filling_ = free_buffers_.front();
+      free_buffers_.pop_front();
+      FrameBuffer& b = buffers_[filling_];
+      if (b.epoch != epoch_ || b.slabs != slabs_) {
+        b.slabs = slabs_;
+        b.fsb.emplace(s.params, *b.slabs);
+        b.epoch = epoch_;
+      }
+      b.fsb->begin();
+      b.local = std::make_shared<gmmap::FrameGaussians>();
+      b.counters = gmmap::FrameCounters{};
       in_frame_ = true;
     }
+    FrameBuffer& b = buffers_[filling_];
     if (item.kind == FusionItem::Kind::kEndOfFrame) {
       in_frame_ = false;
-      finishFrame(item);
+      b.eof = item;
+      completed_.push_back(filling_);
+      frame_completed_.notify(sc_core::SC_ZERO_TIME);
       continue;
     }
     for (std::size_t i = 0; i < item.occupied.size(); ++i) {
-      local_->occupied.push_back(item.occupied[i]);
-      fsb_->addBasis(item.bases[i]);
+      b.local->occupied.push_back(item.occupied[i]);
+      b.fsb->addBasis(item.bases[i]);
     }
-    work(item.bases.size() * config_.basis_cycles);
+    intakeWork(item.bases.size() * config_.basis_cycles);
   }
 }
 
-void FusionEngine::finishFrame(const FusionItem& eof) {
+void FusionEngine::tail() {
+  for (;;) {
+    while (completed_.empty())
+      wait(frame_completed_);
+    const std::size_t i = completed_.front();
+    completed_.pop_front();
+    tail_active_ = true;
+    finishFrame(buffers_[i]);
+    tail_active_ = false;
+    buffers_[i].local.reset();
+    free_buffers_.push_back(i);
+    buffer_freed_.notify(sc_core::SC_ZERO_TIME);
+    // The intake's state stands again (it was waiting for its input or for this buffer).
+    enter(in_frame_ ? EngineState::kStallIn : EngineState::kIdle);
+  }
+}
+
+void FusionEngine::finishFrame(FrameBuffer& b) {
+  const FusionItem& eof = b.eof;
+  if (eof.setup->progress->cancelled) {  // an error ended it: the map never sees it
+    reportFrameDropped();
+    return;
+  }
   // Slab free-space Gaussians (camera frame).
-  gmmap::FrameCounters& c = frame_;
-  fsb_->finish(local_->free, c.free_space, c.hellinger, c.gaussians);
+  gmmap::FrameCounters& c = b.counters;
+  b.fsb->finish(b.local->free, c.free_space, c.hellinger, c.gaussians);
   FusionFrameRecord rec;
   rec.frame_index = eof.frame_index;
   rec.free_space_cycles = freeSpaceCycles(config_.cost, c.free_space, c.hellinger, c.gaussians);
@@ -66,7 +134,7 @@ void FusionEngine::finishFrame(const FusionItem& eof) {
   job->kind = GmJob::Kind::kFuse;
   job->id = eof.frame_index;
   job->setup = eof.setup;
-  job->local = local_;
+  job->local = b.local;
   job_returned_ = false;
   job->done = [this](const GmJobPtr&) {
     job_returned_ = true;
@@ -95,7 +163,6 @@ void FusionEngine::finishFrame(const FusionItem& eof) {
   rec.counters = fused;
   totals_ += fused;
   last_ = rec;
-  local_.reset();
   if (job->error != 0) {
     reportError(job->error, job->error_info, GLEANMER_ACCEL_PAGE_GMGMT);
     return;

@@ -54,6 +54,7 @@
 #define GLEANMER_ACCEL_STATUS_BUSY 0x1u
 #define GLEANMER_ACCEL_STATUS_DONE 0x2u  /* the last frame completed */
 #define GLEANMER_ACCEL_STATUS_ERROR 0x4u /* the last frame ended with an error */
+#define GLEANMER_ACCEL_STATUS_READY 0x8u /* START_FRAME is taken now (a frame slot is free) */
 #define GLEANMER_ACCEL_STATUS_ERROR_SHIFT 8u
 #define GLEANMER_ACCEL_STATUS_ERROR_MASK 0xFFu
 #define GLEANMER_ACCEL_STATUS_PAGE_SHIFT 16u

@@ -87,6 +87,10 @@ uint32_t gleanmer_accel_status(void);
 uint32_t gleanmer_accel_error_info(void);
 void gleanmer_accel_frame_counters(struct gleanmer_frame_counters* counters);
 void gleanmer_accel_ack(uint32_t irq_bits); /* clears GLEANMER_ACCEL_IRQ_* bits of IRQ_STATUS */
+uint32_t gleanmer_accel_irq_status(void);   /* the GLEANMER_ACCEL_IRQ_* bits raised, not acked */
+/* Frames committed to the map since RESET (FRAMES_DONE). With frames in flight at once
+ * (STATUS.READY after a START_FRAME) two may end between two looks at DONE. */
+uint32_t gleanmer_accel_frames_done(void);
 
 /* ---- Map and queries ------------------------------------------------------------------------- */
 struct gleanmer_map_info {

@@ -12,10 +12,15 @@
 //       map in the global buffer over AXI)  <- regression unit (query input/output FIFOs)
 //     joined by bounded StreamFifos sized like the chip's buffers.
 // START_FRAME checks the configuration (BAD_CONFIG with the offending register offset in
-// ERROR_INFO: camera, pose, thresholds), snapshots it into a FrameSetup and starts the decoder;
-// the frame is DONE when the fusion engine has committed it to the map, or ends in ERROR when an
-// engine reports one (BUFFER_FULL: the map did not fit, the frame is rolled back). START_QUERY
-// answers REGRESSION_COUNT coordinates from the query input FIFO. FLUSH writes the cache back.
+// ERROR_INFO: camera, pose, thresholds), snapshots it into a FrameSetup and queues it at the
+// decoder; the frame is DONE when the fusion engine has committed it to the map, or ends in
+// ERROR when an engine reports one (BUFFER_FULL: the map did not fit, the frame is rolled back).
+// Up to `frame_pipeline_depth` frames are in flight at once (STATUS.READY: START_FRAME is taken
+// now): with 2, frame N+1's pixels stream while frame N is fused. An error cancels every other
+// frame in flight: they still stream through (the depth stream stays aligned) and are dropped
+// before their fusion; one whose fusion had begun is committed and counted in FRAMES_DONE.
+// START_QUERY answers REGRESSION_COUNT coordinates from the query input FIFO. FLUSH writes the
+// cache back.
 //
 // Clock and corner per phase: the accelerator clock runs at the construction frequency
 // (125 MHz) for frames and flushes and at the query frequency (250 MHz) for START_QUERY; the
@@ -23,6 +28,7 @@
 // phase (phaseResidency) for the energy model.
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <systemc>
@@ -62,6 +68,9 @@ struct AcceleratorConfig {
   FusionEngineConfig fusion;
   GaussianManagementConfig gm;
   std::size_t gm_job_fifo_entries = 2;  // requests queued at the Gaussian management engine
+  // Frames in flight at once: 1 fuses a frame before the next frame's pixels; 2 decodes frame
+  // N+1 while frame N is fused (the fusion engine has as many local-Gaussian frame buffers).
+  std::uint32_t frame_pipeline_depth = 1;
   RegressionEngineConfig regression;
   // Rows the SS unit interleaves when options.slope is exact (ss.cost.interleave_rows is this
   // with the exact slope and 1 with the approximation: resolveInterleave()).
@@ -83,7 +92,10 @@ struct AccelFrameRecord {
   std::uint32_t frame_index = 0;
   std::uint64_t start_cycle = 0;
   std::uint64_t end_cycle = 0;
-  std::uint64_t cycles = 0;  // end - start = FRAME_CYCLES
+  // FRAME_CYCLES: the cycles this frame added to the accelerator's busy time, end - max(start,
+  // the previous frame's end); its latency (end - start) when frames do not overlap.
+  std::uint64_t cycles = 0;
+  std::uint64_t latency_cycles = 0;  // end - start
   gmmap::DecodeCounters decode;
   std::uint64_t stall_in_cycles = 0;
   std::uint64_t stall_out_cycles = 0;
@@ -132,7 +144,10 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
   AccelPhase phase() const { return phase_; }
 
   std::uint32_t status() const;
-  bool busy() const { return busy_; }
+  // A frame, query phase or flush in flight (frames cancelled by an error included).
+  bool busy() const { return busy_ || !in_flight_.empty(); }
+  // START_FRAME would be taken now (STATUS.READY).
+  bool readyForFrame() const;
 
   // Every engine (for residency and reports): (component name in the power vocabulary, engine).
   std::vector<std::pair<const char*, const Engine*>> engines() const;
@@ -149,6 +164,13 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
   void build(io::DepthFifo& depth_input, io::QueryFifo* query_in, io::ResultFifo* query_out);
   void engineError(unsigned page, std::uint32_t code, std::uint32_t info) override;
   void engineFrameDone(unsigned page, std::uint32_t frame_index) override;
+  void engineFrameDropped(unsigned page) override;
+  // Ends the frame `rec` (decoder counters `d`) with `error`, cancelling every other frame in
+  // flight.
+  void failFrame(AccelFrameRecord rec, const DecoderFrameCounters& d, std::uint32_t error,
+                 unsigned page, std::uint32_t info);
+  // Stores a finished record (frame, query phase or flush) and raises DONE or ERROR.
+  void close(AccelFrameRecord& rec, std::uint32_t error, unsigned page, std::uint32_t info);
   bool control(std::uint32_t value);
   bool startFrame();
   bool startQuery();
@@ -180,8 +202,17 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
   bus::InterruptLine done_line_{"accel_done"};
   bus::InterruptLine error_line_{"accel_error"};
 
+  // A frame between START_FRAME and its end (DONE, ERROR, or dropped after a cancel).
+  struct InFlightFrame {
+    FrameSetupPtr setup;
+    AccelFrameRecord record;
+    bool cancelled = false;
+  };
+
   // Top page state.
-  bool busy_ = false;
+  bool busy_ = false;  // a query phase or a flush in flight
+  std::deque<InFlightFrame> in_flight_;
+  std::uint64_t last_frame_end_ = 0;
   bool done_ = false;
   AccelFrameRecord::Kind running_ = AccelFrameRecord::Kind::kFrame;
   std::uint32_t error_code_ = 0;

@@ -14,8 +14,10 @@
 // counters (pixels, valid pixels, no return, too far, rows, busy and stall cycles) per frame and
 // in total feed the energy model (activity depth_decoder.pixel_decoded / point_backprojected).
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <systemc>
+#include <utility>
 
 #include "gleanmer/accel/engine.h"
 #include "gleanmer/accel/frame_config.h"
@@ -29,14 +31,6 @@ struct DepthDecoderConfig {
   std::uint64_t input_timeout_cycles = 1000000;  // 0 = wait for input forever
 };
 
-struct DecoderFrameCounters {
-  std::uint32_t frame_index = 0;
-  gmmap::DecodeCounters decode;
-  std::uint64_t busy_cycles = 0;
-  std::uint64_t stall_in_cycles = 0;
-  std::uint64_t stall_out_cycles = 0;
-};
-
 class DepthDecoderEngine : public Engine {
  public:
   SC_HAS_PROCESS(DepthDecoderEngine);
@@ -44,11 +38,13 @@ class DepthDecoderEngine : public Engine {
                      AccelRegisterBlock* regs, const DepthDecoderConfig& config,
                      io::DepthFifo& input, PointFifo& output);
 
-  // Starts a frame (the top page calls this at START_FRAME; the engine must be idle).
+  // Queues a frame (the top page calls this at START_FRAME): it starts when the frames queued
+  // before it have been decoded.
   void start(const FrameConfig& frame, FrameSetupPtr setup = nullptr);
-  bool running() const { return running_; }
+  bool running() const { return running_ || !pending_.empty(); }
 
   const DecoderFrameCounters& frameCounters() const { return frame_; }  // current or last
+  const FrameSetupPtr& currentSetup() const { return setup_; }          // current or last
   const gmmap::DecodeCounters& totals() const { return totals_; }
   const DepthDecoderConfig& config() const { return config_; }
 
@@ -59,7 +55,8 @@ class DepthDecoderEngine : public Engine {
   DepthDecoderConfig config_;
   io::DepthFifo& input_;
   PointFifo& output_;
-  FrameConfig pending_;
+  std::deque<std::pair<FrameConfig, FrameSetupPtr>> pending_;
+  FrameConfig frame_config_;
   FrameSetupPtr setup_;
   sc_core::sc_event start_event_;
   bool running_ = false;

@@ -35,6 +35,8 @@ class EngineHost {
   virtual void engineError(unsigned page, std::uint32_t code, std::uint32_t info) = 0;
   // The last stage has finished frame `frame_index`.
   virtual void engineFrameDone(unsigned page, std::uint32_t frame_index) = 0;
+  // The last stage has dropped a cancelled frame (FrameProgress::cancelled) without fusing it.
+  virtual void engineFrameDropped(unsigned /*page*/) {}
 };
 
 class Engine : public sc_core::sc_module {
@@ -74,6 +76,7 @@ class Engine : public sc_core::sc_module {
   // (a b_transport that met contention may already have advanced the thread).
   void workUntil(const sc_core::sc_time& base, std::uint64_t n);
   void reportFrameDone(std::uint32_t frame_index);
+  void reportFrameDropped();
   void countFrame() { frames_done_++; }
   // Passes the end-of-frame marker `in` on: pushes an `Out` of kind kEndOfFrame with the
   // marker's frame index and setup (stalling on a full FIFO), then counts the frame.

@@ -9,6 +9,7 @@
 
 #include "gleanmer/accel_regs.h"
 #include "gleanmer/core/stream_fifo.h"
+#include "gleanmer/gmmap/counters.h"
 #include "gleanmer/gmmap/depth_decoder.h"
 #include "gleanmer/gmmap/params.h"
 #include "gleanmer/gmmap/types.h"
@@ -27,11 +28,31 @@ struct FrameConfig {
 // parameters (thresholds from the registers + the chip's options), the camera pose.
 // `kernel_epoch` changes whenever intrinsics or parameters change, so an engine rebuilds its
 // kernel objects only then.
+// The depth decoder's counters of one frame.
+struct DecoderFrameCounters {
+  std::uint32_t frame_index = 0;
+  gmmap::DecodeCounters decode;
+  std::uint64_t busy_cycles = 0;
+  std::uint64_t stall_in_cycles = 0;
+  std::uint64_t stall_out_cycles = 0;
+};
+
+// What becomes of one frame on its way through the engines. With frames in flight at once
+// (accel.frame_pipeline_depth) the decoder may already work on the next frame when this one is
+// committed, so its counters travel with the frame. `cancelled`: an error ended the frames in
+// flight; the engines still stream its rows (the depth stream stays aligned) and the fusion
+// engine drops it before its fusion, so the map never sees it.
+struct FrameProgress {
+  DecoderFrameCounters decoded;
+  bool cancelled = false;
+};
+
 struct FrameSetup {
   FrameConfig config;
   gmmap::GmmapParams params;
   gmmap::Pose pose;
   std::uint64_t kernel_epoch = 0;
+  std::shared_ptr<FrameProgress> progress = std::make_shared<FrameProgress>();
 };
 using FrameSetupPtr = std::shared_ptr<const FrameSetup>;
 

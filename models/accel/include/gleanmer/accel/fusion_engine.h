@@ -10,11 +10,20 @@
 // (stall_out) while the R-tree engine works, and the R-tree engine waits (stall_in) while the
 // fusion math works. The fusion engine is the last stage of the frame pipeline: it reports the
 // frame done (or the map's error: buffer full, bus error).
+// Frame buffers (`frame_buffers`, accel.frame_pipeline_depth): the intake (bases into their slab
+// buckets, occupied Gaussians into the local buffer) fills one frame buffer while the tail
+// (free-space build, fusion into the map) works on a completed one. With one buffer the intake
+// of frame N+1 waits for frame N's tail, and the stages before it stall behind it; with two,
+// frame N+1's pixels stream while frame N is fused. Frames are fused in order either way, so
+// the map is the same. The engine's residency follows the tail while one runs, else the intake.
+// A frame cancelled by an error (FrameProgress::cancelled) is dropped at its end.
 // Timing: per basis `basis_cycles`; free space: cost_model.h freeSpaceCycles.
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <systemc>
+#include <vector>
 
 #include "gleanmer/accel/cost_model.h"
 #include "gleanmer/accel/engine.h"
@@ -26,7 +35,8 @@ namespace gleanmer::accel {
 
 struct FusionEngineConfig {
   FusionCostParams cost;
-  std::uint64_t basis_cycles = 1;  // a basis into its slab bucket
+  std::uint64_t basis_cycles = 1;   // a basis into its slab bucket
+  std::uint32_t frame_buffers = 1;  // local-Gaussian frame buffers (frames held at once)
 };
 
 struct FusionFrameRecord {
@@ -52,21 +62,40 @@ class FusionEngine : public Engine {
   // Counters of every frame (free space, fusion, R-trees, storage), summed.
   const gmmap::FrameCounters& totals() const { return totals_; }
   const FusionFrameRecord& lastFrame() const { return last_; }
-  void reset() { in_frame_ = false; }
+  void reset();
 
  private:
-  void run();
-  void finishFrame(const FusionItem& eof);
+  // A frame buffer: one frame's local Gaussians and its slab free-space builder.
+  struct FrameBuffer {
+    std::shared_ptr<const gmmap::SlabTable> slabs;  // the table `fsb` refers to
+    std::optional<gmmap::FreeSpaceBuilder> fsb;
+    std::uint64_t epoch = ~0ull;
+    std::shared_ptr<gmmap::FrameGaussians> local;
+    gmmap::FrameCounters counters;
+    FusionItem eof;
+  };
+
+  void intake();
+  void tail();
+  void finishFrame(FrameBuffer& b);
+  // Intake work: busy cycles of the engine unless a tail runs (then the tail's state stands).
+  void intakeWork(std::uint64_t n);
+  void intakeEnter(EngineState s);
 
   FusionEngineConfig config_;
   FusionFifo& input_;
   GmJobFifo& map_jobs_;
   std::uint64_t epoch_ = ~0ull;
-  std::optional<gmmap::SlabTable> slabs_;
-  std::optional<gmmap::FreeSpaceBuilder> fsb_;
+  // Built per kernel epoch; a tail still working on an older epoch's frame keeps its table.
+  std::shared_ptr<const gmmap::SlabTable> slabs_;
+  std::vector<FrameBuffer> buffers_;
+  std::deque<std::size_t> free_buffers_;  // buffer indices the intake may fill
+  std::deque<std::size_t> completed_;     // filled buffers waiting for the tail, in order
+  std::size_t filling_ = 0;               // the buffer the intake fills while in_frame_
   bool in_frame_ = false;
-  std::shared_ptr<gmmap::FrameGaussians> local_;
-  gmmap::FrameCounters frame_;
+  bool tail_active_ = false;
+  sc_core::sc_event buffer_freed_;
+  sc_core::sc_event frame_completed_;
   FusionFrameRecord last_;
   gmmap::FrameCounters totals_;
   sc_core::sc_event job_ready_;
