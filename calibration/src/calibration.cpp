@@ -38,7 +38,9 @@ void writeText(const std::filesystem::path& file, const std::string& text) {
 }  // namespace
 
 std::string parameterText(const FitParameter& p, double value) {
-  if (p.integer) return std::to_string(std::llround(value));
+  if (p.integer || (!p.values.empty() && value == std::round(value))) {
+    return std::to_string(std::llround(value));
+  }
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, value);
   return std::string(buf, r.ptr);
@@ -51,8 +53,8 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
   if (!j.is_object() || !j.contains("format") || j["format"] != "gleanmer-calibration-spec/1") {
     throw InputError(file, "format", "expected \"gleanmer-calibration-spec/1\"");
   }
-  static const std::set<std::string> known = {"format", "description", "parameters", "targets",
-                                              "frames", "max_points",  "figures"};
+  static const std::set<std::string> known = {"format",    "description", "parameters", "targets",
+                                              "structure", "frames",      "max_points", "figures"};
   for (const auto& [k, v] : j.items())
     if (!known.count(k)) throw InputError(file, k, "unknown key");
   CalibrationSpec s;
@@ -76,7 +78,7 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
     } else if (e.is_object() && e.contains("key") && e["key"].is_string()) {
       key = e["key"].get<std::string>();
       for (const auto& [k, v] : e.items()) {
-        if (k == "key") continue;
+        if (k == "key" || k == "values") continue;
         if (k != "start") throw InputError(file, where + "." + k, "unknown key");
         if (!v.is_number()) throw InputError(file, where + ".start", "expected a number");
         start = v.get<double>();
@@ -103,7 +105,44 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
     fp.max = p->plausible_max;
     fp.integer = p->type == config::ParamType::kInt;
     fp.reason = p->plausible_reason;
-    if (start) {
+    if (e.is_object() && e.contains("values")) {
+      const nlohmann::json& vs = e["values"];
+      if (!vs.is_array() || vs.size() < 2) {
+        throw InputError(file, where + ".values", "expected an array of at least two numbers");
+      }
+      config::Config check(registry);
+      for (std::size_t k = 0; k < vs.size(); ++k) {
+        const std::string w = where + ".values[" + std::to_string(k) + "]";
+        if (!vs[k].is_number()) throw InputError(file, w, "expected a number");
+        const double v = vs[k].get<double>();
+        if (v < fp.min || v > fp.max) {
+          throw InputError(file, w, "outside the plausible range of '" + key + "'");
+        }
+        if (!fp.values.empty() && v <= fp.values.back()) {
+          throw InputError(file, w, "the values must be in ascending order");
+        }
+        try {
+          check.setValue(key, vs[k], file);
+        } catch (const config::ConfigError& err) {
+          throw InputError(file, w, err.what());
+        }
+        fp.values.push_back(v);
+      }
+      // The search runs over the indices.
+      const double want = start                          ? *start
+                          : p->default_value.is_number() ? p->default_value.get<double>()
+                                                         : fp.min;
+      std::size_t at = 0;
+      for (std::size_t k = 1; k < fp.values.size(); ++k)
+        if (std::abs(fp.values[k] - want) < std::abs(fp.values[at] - want)) at = k;
+      if (start && fp.values[at] != *start) {
+        throw InputError(file, where + ".start", "not one of the values");
+      }
+      fp.min = 0;
+      fp.max = static_cast<double>(fp.values.size() - 1);
+      fp.integer = true;
+      fp.start = static_cast<double>(at);
+    } else if (start) {
       if (*start < fp.min || *start > fp.max || (fp.integer && *start != std::round(*start))) {
         throw InputError(file, where + ".start", "outside the plausible range of '" + key + "'");
       }
@@ -139,6 +178,24 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
     for (const FitTarget& u : s.targets)
       if (u.figure == t.figure) throw InputError(file, where, "'" + t.figure + "' given twice");
     s.targets.push_back(t);
+  }
+  if (j.contains("structure")) {
+    if (!j["structure"].is_object()) {
+      throw InputError(file, "structure", "expected an object of configuration key: value");
+    }
+    config::Config check(registry);
+    for (const auto& [key, v] : j["structure"].items()) {
+      const std::string where = "structure." + key;
+      for (const FitParameter& q : s.parameters)
+        if (q.key == key) throw InputError(file, where, "'" + key + "' is also fitted");
+      try {
+        check.setValue(key, v, file);
+      } catch (const config::ConfigError& e) {
+        throw InputError(file, where, e.what());
+      }
+      s.structure.push_back({key, v.is_string() ? v.get<std::string>() : v.dump()});
+      s.structure_values[key] = v;
+    }
   }
   if (j.contains("frames")) {
     if (!j["frames"].is_number_integer() || j["frames"].get<int>() < 1) {
@@ -183,6 +240,12 @@ void CalibrationSpec::check(const PaperFigures& figures) const {
             throw InputError(path, where, "'" + f->id + "' sets " + s.key + ", a fitted parameter");
           }
         }
+        for (const sweep::Setting& fixed : structure) {
+          if (fixed.key == s.key) {
+            throw InputError(path, where,
+                             "'" + f->id + "' sets " + s.key + ", which the structure holds fixed");
+          }
+        }
       }
     }
   }
@@ -197,9 +260,10 @@ struct Evaluation {
 
 std::vector<sweep::Setting> pointSettings(const CalibrationSpec& spec,
                                           const std::vector<double>& x) {
-  std::vector<sweep::Setting> s;
+  std::vector<sweep::Setting> s = spec.structure;
   for (std::size_t i = 0; i < x.size(); ++i)
-    s.push_back({spec.parameters[i].key, parameterText(spec.parameters[i], x[i])});
+    s.push_back({spec.parameters[i].key,
+                 parameterText(spec.parameters[i], spec.parameters[i].valueAt(x[i]))});
   return s;
 }
 
@@ -333,6 +397,10 @@ nlohmann::ordered_json calibrationJson(const CalibrationSpec& spec, const PaperF
   j["figures"] = figures.path;
   j["scene"] = kCalibrationScene;
   j["frames"] = spec.frames;
+  nlohmann::ordered_json fixed = nlohmann::ordered_json::object();
+  for (const sweep::Setting& f : spec.structure)
+    fixed[f.key] = spec.structure_values.at(f.key);
+  j["structure"] = fixed;
   j["objective"] = std::isfinite(r.objective) ? nlohmann::ordered_json(r.objective)
                                               : nlohmann::ordered_json(nullptr);
   nlohmann::ordered_json params = nlohmann::ordered_json::array();
@@ -340,14 +408,16 @@ nlohmann::ordered_json calibrationJson(const CalibrationSpec& spec, const PaperF
     const FitParameter& p = spec.parameters[i];
     nlohmann::ordered_json q;
     q["key"] = p.key;
-    if (p.integer) {
-      q["value"] = std::llround(r.values[i]);
+    const double value = p.valueAt(r.values[i]);
+    if (p.integer && p.values.empty()) {
+      q["value"] = std::llround(value);
     } else {
-      q["value"] = r.values[i];
+      q["value"] = value;
     }
-    q["start"] = p.start;
-    q["plausible_min"] = p.min;
-    q["plausible_max"] = p.max;
+    q["start"] = p.valueAt(p.start);
+    q["plausible_min"] = p.rangeMin();
+    q["plausible_max"] = p.rangeMax();
+    if (!p.values.empty()) q["values"] = p.values;
     q["plausible_reason"] = p.reason;
     q["integer"] = p.integer;
     q["model_gap"] = r.at_min[i] || r.at_max[i];
@@ -391,12 +461,18 @@ std::string calibrationMarkdown(const CalibrationSpec& spec, const CalibrationRe
      << r.runs_failed << " failed); objective "
      << (std::isfinite(r.objective) ? formatNumber(r.objective) : std::string("n/a"))
      << " (sum of weighted squared log-ratio errors).\n\n";
+  if (!spec.structure.empty()) {
+    os << "Structure held fixed:";
+    for (const sweep::Setting& f : spec.structure)
+      os << " `" << f.key << "=" << f.value << "`";
+    os << ".\n\n";
+  }
   os << "| parameter | fitted | start | plausible range | model gap |\n|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
     const FitParameter& p = spec.parameters[i];
-    os << "| " << p.key << " | " << parameterText(p, r.values[i]) << " | "
-       << parameterText(p, p.start) << " | " << formatNumber(p.min) << "–" << formatNumber(p.max)
-       << " | "
+    os << "| " << p.key << " | " << parameterText(p, p.valueAt(r.values[i])) << " | "
+       << parameterText(p, p.valueAt(p.start)) << " | " << formatNumber(p.rangeMin()) << "–"
+       << formatNumber(p.rangeMax()) << " | "
        << (r.at_min[i]   ? "yes (at min)"
            : r.at_max[i] ? "yes (at max)"
                          : "no")
@@ -437,12 +513,15 @@ nlohmann::ordered_json fittedConfigJson(const CalibrationSpec& spec, const Paper
   prov["objective"] =
       std::isfinite(r.objective) ? nlohmann::ordered_json(r.objective) : nlohmann::ordered_json();
   j["$provenance"] = prov;
+  for (const sweep::Setting& f : spec.structure)
+    j[f.key] = spec.structure_values.at(f.key);
   for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
     const FitParameter& p = spec.parameters[i];
-    if (p.integer) {
-      j[p.key] = std::llround(r.values[i]);
+    const double value = p.valueAt(r.values[i]);
+    if (p.integer && (p.values.empty() || value == std::round(value))) {
+      j[p.key] = std::llround(value);
     } else {
-      j[p.key] = r.values[i];
+      j[p.key] = value;
     }
   }
   return j;

@@ -5,11 +5,14 @@
  * symbol gleanmer_config_block), reset and configure the accelerator from it (intrinsics, depth
  * scale, max depth, thresholds). Then per frame: sleep (WFI) until FRAME_READY, check the frame
  * header against the configuration, copy the pose from the mailbox into the accelerator's pose
- * registers, acknowledge header and pose (the host may send the next frame), START_FRAME, sleep
- * until ACCEL_DONE or ACCEL_ERROR, read status and per-frame counters, and print one summary line
- * every `report_every` frames. The line of frame N is printed after frame N+1 has been started,
- * so the console output overlaps the accelerator's work instead of delaying the next frame. The
- * loop ends at the host's end of stream.
+ * registers, acknowledge header and pose (the host may send the next frame), START_FRAME; then,
+ * while the accelerator has no free frame slot (STATUS.READY clear), sleep until ACCEL_DONE or
+ * ACCEL_ERROR. With two frames in flight (accel.frame_pipeline_depth 2) the next frame is thus
+ * started while this one is fused; with one, each frame ends before the next header is read. A
+ * frame's end: read status and the per-frame counters, and print one summary line every
+ * `report_every` frames. The line of frame N is printed after the next frame has been started, so
+ * the console output overlaps the accelerator's work instead of delaying the next frame. The loop
+ * ends at the host's end of stream, after the frames still in flight.
  *
  * Then, if the config block asks for queries: the query phase (the accelerator switches to its
  * query corner): ask the host for the coordinate stream, START_QUERY for that many coordinates,
@@ -159,6 +162,10 @@ static int on_accel_event(uint32_t ev) {
     return EXIT_ACCEL_ERROR;
   }
   if ((gleanmer_accel_irq_status() & GLEANMER_ACCEL_IRQ_DONE) == 0) return 0; /* nothing ended */
+  if (loop.report_pending) { /* the line of the frame before, not printed yet */
+    report(&loop.last);
+    loop.report_pending = 0;
+  }
   gleanmer_accel_frame_counters(&loop.last); /* the counters of the frame that ended last */
   gleanmer_accel_ack(GLEANMER_ACCEL_IRQ_DONE);
   loop.done = gleanmer_accel_frames_done();

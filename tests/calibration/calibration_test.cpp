@@ -222,6 +222,54 @@ TEST(Calibrate, FittedValuesLoadAsAConfigurationFile) {
   EXPECT_EQ(c.sourceOf("fake.lanes"), f.options.write);
 }
 
+TEST(Calibrate, StructureIsHeldFixedInEveryRunAndWrittenWithTheFit) {
+  // fake.free = 2 doubles the fake fps: 400 fps now needs 2 lanes, not 4.
+  nlohmann::json spec = kTwoTargets;
+  spec["structure"] = {{"fake.free", 2}};
+  Fixture f("structure", spec);
+  f.options.write = (f.dir / "fitted.json").string();
+  ASSERT_EQ(f.run(), 0) << f.err.str();
+  const auto j = f.result();
+  EXPECT_EQ(j["parameters"][0]["value"].get<int>(), 2);
+  EXPECT_EQ(j["structure"]["fake.free"].get<int>(), 2);
+  EXPECT_NE(f.out.str().find("Structure held fixed: `fake.free=2`"), std::string::npos)
+      << f.out.str();
+  config::Config c(registry());
+  c.loadFile(f.options.write);
+  EXPECT_EQ(c.getInt("fake.free"), 2);
+  EXPECT_EQ(c.getInt("fake.lanes"), 2);
+}
+
+TEST(Calibrate, DiscreteValuesAreTheOnlyOnesRun) {
+  // fps 400 needs 4 lanes; with only powers of two offered the fit runs none but them.
+  Fixture f("discrete", {{"parameters", {{{"key", "fake.lanes"}, {"values", {1, 2, 4, 8, 16}}}}},
+                         {"targets", {"room.fps"}}});
+  f.options.write = (f.dir / "fitted.json").string();
+  ASSERT_EQ(f.run(), 0) << f.err.str();
+  const auto j = f.result();
+  EXPECT_EQ(j["parameters"][0]["value"].get<int>(), 4);
+  EXPECT_EQ(j["parameters"][0]["plausible_min"].get<double>(), 1);
+  EXPECT_EQ(j["parameters"][0]["plausible_max"].get<double>(), 16);
+  EXPECT_FALSE(j["parameters"][0]["model_gap"].get<bool>());
+  for (const auto& e : fs::directory_iterator(f.options.out / "runs" / "points")) {
+    const std::string name = e.path().filename().string();
+    const std::string lanes = name.substr(name.find("fake.lanes-") + 11);
+    EXPECT_TRUE(lanes == "1" || lanes == "2" || lanes == "4" || lanes == "8" || lanes == "16")
+        << name;
+  }
+  config::Config c(registry());
+  c.loadFile(f.options.write);
+  EXPECT_EQ(c.getInt("fake.lanes"), 4);
+  // The end of the list is the end of the range: 16 lanes cannot reach 5000 fps.
+  Fixture g("discretegap",
+            {{"parameters", {{{"key", "fake.lanes"}, {"values", {2, 8, 16}}}}},
+             {"targets", {"room.fps"}}},
+            5000);
+  ASSERT_EQ(g.run(), 0) << g.err.str();
+  EXPECT_EQ(g.result()["parameters"][0]["value"].get<int>(), 16);
+  EXPECT_EQ(g.result()["parameters"][0]["at_end"], "max");
+}
+
 void expectRefused(Fixture& f, const std::string& key, const std::string& what) {
   EXPECT_EQ(f.run(), 120);
   const std::string e = f.err.str();
@@ -254,6 +302,37 @@ TEST(Calibrate, UnknownKeyAndKeyWithoutPlausibleRangeRefused) {
   expectRefused(a, "parameters[0]", "unknown configuration key 'fake.nope'");
   Fixture b("norange", {{"parameters", {"fake.lanes", "fake.free"}}, {"targets", {"room.fps"}}});
   expectRefused(b, "parameters[1]", "no declared plausible range");
+}
+
+TEST(Calibrate, BadStructureRefused) {
+  Fixture a("structurerange", {{"parameters", {"fake.lanes"}},
+                               {"targets", {"room.fps"}},
+                               {"structure", {{"fake.free", 99}}}});
+  expectRefused(a, "structure.fake.free", "fake.free");
+  Fixture b("structurefitted", {{"parameters", {"fake.lanes"}},
+                                {"targets", {"room.fps"}},
+                                {"structure", {{"fake.lanes", 3}}}});
+  expectRefused(b, "structure.fake.lanes", "also fitted");
+  Fixture c("structureratio", {{"parameters", {"fake.lanes"}},
+                               {"targets", {"room.batch_cps"}},
+                               {"structure", {{"accel.regression.batch", 8}}}});
+  expectRefused(c, "structure.accel.regression.batch", "unknown");
+}
+
+TEST(Calibrate, BadDiscreteValuesRefused) {
+  Fixture a("valuesrange", {{"parameters", {{{"key", "fake.lanes"}, {"values", {1, 32}}}}},
+                            {"targets", {"room.fps"}}});
+  expectRefused(a, "parameters[0].values[1]", "outside the plausible range");
+  Fixture b("valuesorder", {{"parameters", {{{"key", "fake.lanes"}, {"values", {4, 2}}}}},
+                            {"targets", {"room.fps"}}});
+  expectRefused(b, "parameters[0].values[1]", "ascending");
+  Fixture c("valuesstart",
+            {{"parameters", {{{"key", "fake.lanes"}, {"values", {2, 4}}, {"start", 3}}}},
+             {"targets", {"room.fps"}}});
+  expectRefused(c, "parameters[0].start", "not one of the values");
+  Fixture d("valuesint", {{"parameters", {{{"key", "fake.lanes"}, {"values", {2, 2.5}}}}},
+                          {"targets", {"room.fps"}}});
+  expectRefused(d, "parameters[0].values[1]", "fake.lanes");
 }
 
 TEST(Calibrate, FailedRunsAreReported) {

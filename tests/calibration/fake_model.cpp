@@ -1,10 +1,11 @@
 // calibration_fake_model: stands in for `gleanmer-vp run` in the calibration tests. Its report.json
 // holds the headline figures as simple analytic functions of the --set values, so a fit has a
 // known answer. These functions are test fixtures, not model numbers:
-//   fps = 100 * fake.lanes * s,   construction_mw = 1 + fake.latency,
+//   fps = 100 * fake.lanes * fake.free * s,   construction_mw = 1 + fake.latency,
 //   cps = 1e5 * fake.lanes / fake.latency * (batch >= 16 ? 5 : 1) * (cache_kb > 0 ? 4 : 1),
 //   energy_per_query_nj = batch >= 16 ? 0.2 : 1,  energy_per_frame_uj = segments ? 20 : 10,
-// with s = 1 for room, 0.5 city, 0.7 forest, 0.9 anything else (a TUM path).
+// with s = 1 for room, 0.5 city, 0.7 forest, 0.9 anything else (a TUM path), fake.free 1 unless
+// set.
 //   calibration_fake_model [--scenario S | --tum PATH] --out DIR [--frames N] [--config F]...
 //                          [--set key=value]...
 // --config files (flat {"key": value} objects) apply before the --set values, as in the VP;
@@ -56,13 +57,14 @@ int main(int argc, char** argv) {
   };
   const double lanes = num("fake.lanes", 2);
   const double latency = num("fake.latency", 1);
+  const double free = num("fake.free", 1);
   const double batch = num("accel.regression.batch", 16);
   const double cache = num("accel.cache.size_kb", 44);
   const bool segments = sets.count("accel.fgbg.method") && sets["accel.fgbg.method"] == "segments";
   const double s = scene == "room" ? 1 : scene == "city" ? 0.5 : scene == "forest" ? 0.7 : 0.9;
   nlohmann::json r;
   r["scenario"] = scene;
-  r["throughput"]["fps"] = 100 * lanes * s;
+  r["throughput"]["fps"] = 100 * lanes * free * s;
   r["throughput"]["cps"] = 1e5 * lanes / latency * (batch >= 16 ? 5 : 1) * (cache > 0 ? 4 : 1);
   r["throughput"]["energy_per_query_nj"] = batch >= 16 ? 0.2 : 1.0;
   r["throughput"]["energy_per_frame_uj"] = segments ? 20.0 : 10.0;

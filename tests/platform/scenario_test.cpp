@@ -43,9 +43,11 @@ std::uint64_t tailCycles(const FrameSummary& fr) {
 
 TEST(Scenario, RoomTwentyFramesAreDecoderBound) {
   // Default link: 400 MB/s = 3.2 bytes per construction cycle, more than the decoder's
-  // 2 bytes (one pixel) per cycle: the decoder is the bottleneck, then the frame's tail.
+  // 2 bytes (one pixel) per cycle: the decoder is the bottleneck, then the frame's tail. One frame
+  // in flight: each frame's tail runs before the next frame's pixels.
   Config c;
   c.set("query.coordinates=0");  // frames only
+  c.set("accel.frame_pipeline_depth=1");
   RunSummary s;
   std::uint64_t last_tail_min = 0;
   RunOptions o = roomOptions(20);
@@ -74,11 +76,12 @@ TEST(Scenario, RoomTwentyFramesAreDecoderBound) {
     // defaults; docs/validation.md compares it with the paper's frame budget).
     EXPECT_LT(tailCycles(fr), kW * kH * 3 / 4) << f;
     if (f > 0) {
-      // Frame period = the frame + the firmware's handshake (DONE -> next START), which is a
-      // few dozen register accesses: bounded by 1% of the decoder's time.
+      // Frame period = the frame + the firmware's handshake (DONE -> next START): the status,
+      // interrupt status, the frame's counters and FRAMES_DONE, then the next header and pose,
+      // some fifty register accesses: bounded by 2% of the decoder's time.
       const std::uint64_t period = fr.end_cycle - s.frames[f - 1].end_cycle;
       EXPECT_GE(period, fr.cycles);
-      EXPECT_LE(period, fr.cycles + kW * kH / 100) << f;
+      EXPECT_LE(period, fr.cycles + kW * kH / 50) << f;
     }
   }
   EXPECT_GE(tailCycles(s.frames.back()), last_tail_min);
@@ -105,6 +108,7 @@ TEST(Scenario, SlowLinkMakesTheFramePeriodTheLinkTime) {
   Config c;
   c.set("io.link.bytes_per_second=100e6");
   c.set("query.coordinates=0");
+  c.set("accel.frame_pipeline_depth=1");  // one frame in flight: the tail is not hidden
   RunSummary s;
   ASSERT_EQ(run(c, roomOptions(4), &s), 0) << s.message;
   ASSERT_EQ(s.framesDone(), 4u);
@@ -134,6 +138,32 @@ TEST(Scenario, SlowLinkMakesTheFramePeriodTheLinkTime) {
               static_cast<double>(4 * link_cycles) / static_cast<double>(s.soc_cycles), 1e-3);
   // (How busy it is over the run follows from the period bounds above: it idles only during the
   // parts of the tails the FIFO does not cover.)
+}
+
+TEST(Scenario, TwoFramesInFlightHideTheTailBehindTheNextFramesPixels) {
+  // Two frames in flight: the next frame's START_FRAME follows its header, its pixels stream
+  // while this frame is fused, and on the slow link (768 085 cycles a frame, more than a frame's
+  // tail) the frame period settles at the link's time of a frame, where one frame in flight adds
+  // the part of the tail the depth FIFO does not cover to every period.
+  Config c;
+  c.set("io.link.bytes_per_second=100e6");
+  c.set("query.coordinates=0");
+  c.set("accel.frame_pipeline_depth=2");
+  RunSummary s;
+  ASSERT_EQ(run(c, roomOptions(6), &s), 0) << s.message;
+  ASSERT_EQ(s.framesDone(), 6u);
+  const io::LinkTiming link(100e6, 125e6);
+  const std::uint64_t link_cycles = link.cyclesFor(kFrameBytes);
+  for (std::size_t f = 1; f < 6; ++f) {
+    const FrameSummary& fr = s.frames[f];
+    const std::uint64_t period = fr.end_cycle - s.frames[f - 1].end_cycle;
+    EXPECT_LT(fr.start_cycle, s.frames[f - 1].end_cycle) << f;  // started before f-1 ended
+    EXPECT_EQ(fr.cycles, period) << f;  // FRAME_CYCLES: what the frame added to the busy time
+    if (f >= 4) {  // after the first frames' transient: within 1 % of the link's time
+      EXPECT_GE(period + kW, link_cycles) << f;
+      EXPECT_LE(period, link_cycles + link_cycles / 100) << f;
+    }
+  }
 }
 
 TEST(Scenario, EndToEndPointsAreTheGoldenBackProjection) {

@@ -37,7 +37,8 @@ accel::OpCounts byKind(const power::OpCounts& primitives) {
     bool known = false;
     for (std::size_t t = 0; t < kUnitKinds; ++t) {
       const std::string suffix = std::string("_") + accel::unitKindName(static_cast<UnitKind>(t));
-      if (op.size() > suffix.size() && op.compare(op.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      if (op.size() > suffix.size() &&
+          op.compare(op.size() - suffix.size(), suffix.size(), suffix) == 0) {
         out[t] += static_cast<std::uint32_t>(n);
         known = true;
       }
@@ -113,7 +114,7 @@ TEST(ConstructionStructure, PixelPipelinesAreCopies) {
 }
 
 TEST(ConstructionStructure, ASecondFrameInFlightCostsASecondLocalGaussianBuffer) {
-  const Architecture chip = chipArchitecture();
+  const Architecture chip = archWith("accel.frame_pipeline_depth=1");
   const Architecture two = archWith("accel.frame_pipeline_depth=2");
   EXPECT_DOUBLE_EQ(two.bufferKb("local_gaussians"), 2 * chip.bufferKb("local_gaussians"));
   EXPECT_DOUBLE_EQ(two.bufferKb("local_nodes"), chip.bufferKb("local_nodes"));

@@ -2,8 +2,8 @@
 #       -P tum_subset_run.cmake
 # The real TUM subset through `gleanmer-vp run --tum` (every frame done, report figures in range,
 # a non-empty map) and through gleanmer-ref with the chip's options: the same map file. Then the
-# VP again with two frames in flight (accel.frame_pipeline_depth=2): the same map, every frame
-# done, and a higher frame rate (the fusion of a frame overlaps the next frame's pixels).
+# VP again with one frame in flight (accel.frame_pipeline_depth=1, the default is 2): the same
+# map, every frame done, and a lower frame rate (no fusion under the next frame's pixels).
 file(REMOVE_RECURSE ${DIR})
 file(MAKE_DIRECTORY ${DIR})
 execute_process(COMMAND ${VP} run --tum ${SEQUENCE} --out ${DIR}/vp --save-map ${DIR}/vp.gmmap
@@ -45,18 +45,17 @@ if(NOT vp_map STREQUAL ref_map)
                       "${DIR}/vp.gmmap, ${DIR}/ref.gmmap")
 endif()
 execute_process(COMMAND ${VP} run --tum ${SEQUENCE} --out ${DIR}/vp2 --save-map ${DIR}/vp2.gmmap
-  --set accel.frame_pipeline_depth=2
+  --set accel.frame_pipeline_depth=1
   RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
 if(NOT code EQUAL 0 OR NOT err MATCHES ": 15 of 15 frames sent, 15 done")
-  message(FATAL_ERROR "gleanmer-vp, two frames in flight: exit ${code}\n${out}${err}")
+  message(FATAL_ERROR "gleanmer-vp, one frame in flight: exit ${code}\n${out}${err}")
 endif()
 file(SHA256 ${DIR}/vp2.gmmap vp2_map)
 if(NOT vp2_map STREQUAL vp_map)
-  message(FATAL_ERROR "two frames in flight changed the map: ${DIR}/vp2.gmmap, ${DIR}/vp.gmmap")
+  message(FATAL_ERROR "one frame in flight changed the map: ${DIR}/vp2.gmmap, ${DIR}/vp.gmmap")
 endif()
 file(READ ${DIR}/vp2/report.json report2)
 string(JSON fps2 GET "${report2}" throughput fps)
-# The fusion of a frame then runs under the next frame's pixels: a higher frame rate.
-if(NOT fps2 GREATER fps)
-  message(FATAL_ERROR "two frames in flight: ${fps2} fps, not above one frame in flight's ${fps}")
+if(NOT fps GREATER fps2)
+  message(FATAL_ERROR "two frames in flight: ${fps} fps, not above one frame in flight's ${fps2}")
 endif()

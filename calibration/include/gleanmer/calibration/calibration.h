@@ -5,6 +5,7 @@
 // search with shrinking steps (integers stay integers), every candidate point a set of runs
 // through RunCache (cached per point, so an interrupted fit resumes). Objective: the sum of
 // weighted squared log-ratio errors (0 inside a published range).
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -22,11 +23,21 @@ inline constexpr std::size_t kMaxParameters = 6;
 
 struct FitParameter {
   std::string key;
-  double min = 0;  // the plausible range
+  double min = 0;  // the plausible range; for a discrete parameter the index range 0..n-1
   double max = 0;
   bool integer = false;
-  double start = 0;
+  double start = 0;    // where the search starts (for a discrete parameter an index)
   std::string reason;  // why the range is plausible
+  // A discrete parameter (e.g. a power-of-two width): the values it may take, ascending, inside
+  // the plausible range. The search moves over their indices.
+  std::vector<double> values;
+
+  // The configuration value of search coordinate x.
+  double valueAt(double x) const {
+    return values.empty() ? x : values[static_cast<std::size_t>(std::llround(x))];
+  }
+  double rangeMin() const { return values.empty() ? min : values.front(); }
+  double rangeMax() const { return values.empty() ? max : values.back(); }
 };
 
 struct FitTarget {
@@ -41,9 +52,13 @@ struct CalibrationSpec {
   std::string path;
   std::vector<FitParameter> parameters;
   std::vector<FitTarget> targets;
-  int frames = -1;              // -1: the run's default
-  std::size_t max_points = 60;  // parameter points evaluated at most
-  std::string figures_file;     // empty: the caller's default
+  // Structure held fixed for every run of the fit (e.g. accel.frame_pipeline_depth=2): not
+  // fitted, written into the fitted configuration with the fitted values.
+  std::vector<sweep::Setting> structure;
+  nlohmann::json structure_values = nlohmann::json::object();  // the same, as written
+  int frames = -1;                                             // -1: the run's default
+  std::size_t max_points = 60;                                 // parameter points evaluated at most
+  std::string figures_file;                                    // empty: the caller's default
   // Throws InputError naming the file and key: > 6 parameters, an unknown key or one without a
   // plausible range, a target that is not a Room figure of `figures`, bad values.
   static CalibrationSpec load(const std::filesystem::path& file,

@@ -70,7 +70,7 @@ struct AcceleratorConfig {
   std::size_t gm_job_fifo_entries = 2;  // requests queued at the Gaussian management engine
   // Frames in flight at once: 1 fuses a frame before the next frame's pixels; 2 decodes frame
   // N+1 while frame N is fused (the fusion engine has as many local-Gaussian frame buffers).
-  std::uint32_t frame_pipeline_depth = 1;
+  std::uint32_t frame_pipeline_depth = 2;
   RegressionEngineConfig regression;
   // Rows the SS unit interleaves when options.slope is exact (ss.cost.interleave_rows is this
   // with the exact slope and 1 with the approximation: resolveInterleave()).
