@@ -7,6 +7,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)  # the frame cache (libpng needs it too)
 find_package(Threads REQUIRED)
 
 # SystemC 2.3.4 + TLM 2.0: Debian ships pkg-config files only. The library was built as C++17,

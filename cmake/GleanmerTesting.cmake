@@ -7,6 +7,21 @@
 # Both mains fail when no test was selected, so a suite that runs zero tests never passes.
 include(GoogleTest)
 
+# The frame cache the tests use (frame_cache.h): the test mains point GLEANMER_FRAME_CACHE here,
+# and gleanmer_isolate_frame_cache gives every other test the same environment.
+set(GLEANMER_TEST_FRAME_CACHE ${CMAKE_BINARY_DIR}/test-frame-cache)
+
+# gleanmer_isolate_frame_cache(): every add_test test of the calling folder so far runs with
+# GLEANMER_FRAME_CACHE=${GLEANMER_TEST_FRAME_CACHE}, so no test writes into the user's cache
+# (gtest_discover_tests tests get it from their main). Call at the end of the folder.
+function(gleanmer_isolate_frame_cache)
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  if(tests)
+    set_property(TEST ${tests} APPEND PROPERTY ENVIRONMENT
+      "GLEANMER_FRAME_CACHE=${GLEANMER_TEST_FRAME_CACHE}")
+  endif()
+endfunction()
+
 # gleanmer_add_gtest(<name> SOURCES ... [LIBS ...] [SYSTEMC] [TIMEOUT s] [LABELS ...])
 function(gleanmer_add_gtest name)
   cmake_parse_arguments(T "SYSTEMC" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -54,5 +69,6 @@ function(gleanmer_add_benchmark name)
   endif()
   add_test(NAME bench-smoke.${name} COMMAND ${name} ${B_SMOKE_ARGS})
   set_tests_properties(bench-smoke.${name} PROPERTIES LABELS "bench-smoke" TIMEOUT 300
-    ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE;ASAN_OPTIONS=detect_leaks=0")
+    ENVIRONMENT
+    "SC_COPYRIGHT_MESSAGE=DISABLE;ASAN_OPTIONS=detect_leaks=0;GLEANMER_FRAME_CACHE=${GLEANMER_TEST_FRAME_CACHE}")
 endfunction()

@@ -22,10 +22,12 @@ gleanmer_library(scenarios
   SOURCES
     src/builtin_scenarios.cpp
     src/bvh.cpp
+    src/cached_scenario.cpp
     src/coherent_ray_caster.cpp
     src/depth_colormap.cpp
     src/depth_renderer.cpp
     src/explored_waypoints.cpp
+    src/frame_cache.cpp
     src/gmmap_params_json.cpp
     src/height_field.cpp
     src/json_reader.cpp
@@ -46,7 +48,7 @@ gleanmer_library(scenarios
     src/tum.cpp
     ${embedded_cpp}
   PUBLIC gleanmer::gmmap gleanmer::io_core Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE gleanmer::config gleanmer::output_file PNG::PNG spdlog::spdlog fmt::fmt Threads::Threads)
+  PRIVATE gleanmer::config gleanmer::output_file PNG::PNG ZLIB::ZLIB spdlog::spdlog fmt::fmt Threads::Threads)
 target_include_directories(gleanmer_scenarios PRIVATE src)
 # -ffp-contract=off: no FMA contraction, so every inlined copy of the intersection code gives the
 # same floats (the renderer must match Scene::castRay bit for bit). -fno-math-errno: sqrt inline.

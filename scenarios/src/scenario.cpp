@@ -65,3 +65,26 @@ Frame Scenario::frame(int index) const {
 }
 
 }  // namespace gleanmer::scenarios
+
+namespace gleanmer::scenarios {
+
+std::optional<FrameCacheKey> Scenario::frameCacheKey() const {
+  if (def_.canonical_json.empty()) return std::nullopt;
+  const SensorModel& s = def_.sensor;
+  const gmmap::CameraIntrinsics& k = s.intrinsics;
+  FrameCacheKeyBuilder b;
+  b.text("gleanmer-frame").u64(DepthRenderer::kVersion).text(def_.canonical_json).u64(def_.seed);
+  b.u64(static_cast<std::uint64_t>(k.width)).u64(static_cast<std::uint64_t>(k.height));
+  for (float v : {k.fx, k.fy, k.cx, k.cy, s.depth_scale, s.min_range_m, s.max_range_m,
+                  s.noise_sigma_m, s.noise_sigma_per_m2, s.dropout_probability, s.edge_threshold,
+                  s.edge_dropout_probability, s.disparity_step_per_m2, s.output_step_m,
+                  s.projector_baseline_m, s.weak_far_start_m, s.weak_far_end_m,
+                  s.grazing_start_deg, s.grazing_end_deg}) {
+    b.f32(v);
+  }
+  b.u64(static_cast<std::uint64_t>(s.weak_blob_px)).u64(s.material_returns ? 1 : 0);
+  b.u64(def_.follow_ground ? 1 : 0);
+  return b.key();
+}
+
+}  // namespace gleanmer::scenarios

@@ -36,6 +36,7 @@ class ScenarioParser {
     const JsonObject root(root_json_, file_, "");
     ScenarioDefinition def;
     def.source = file_;
+    def.canonical_json = root_json_.dump();
     root.integer("version", 1, 1, 1);
     def.name = root.string("name", std::filesystem::path(file_).stem().string());
     if (def.name.empty()) root.fail("name", "must not be empty");

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "gleanmer/scenarios/builtin_scenarios.h"
+#include "gleanmer/scenarios/cached_scenario.h"
 #include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/tartanair.h"
 #include "gleanmer/scenarios/tum.h"
@@ -130,7 +131,13 @@ std::unique_ptr<FrameSource> openSource(const SourceOptions& opts) {
     if (scale == 0.0f) scale = 1000.0f;
     src = openTartanAir(opts.tartanair_dir, scale);
   } else {
-    src = openScenario(opts.scenario.empty() ? "room" : opts.scenario);
+    std::unique_ptr<Scenario> sc = loadScenario(opts.scenario.empty() ? "room" : opts.scenario);
+    if (opts.frame_cache) {
+      src = withFrameCache(std::move(sc), std::make_shared<FrameCache>(
+                                              FrameCache::defaultDir(), FrameCache::defaultMaxBytes()));
+    } else {
+      src = std::move(sc);
+    }
   }
   if (!opts.dataset_preset.empty()) {
     gmmap::GmmapParams p;

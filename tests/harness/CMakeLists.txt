@@ -5,11 +5,15 @@ set(sanitizer_defaults ${PROJECT_SOURCE_DIR}/apps/common/src/sanitizer_defaults.
 add_library(gleanmer_test_main OBJECT test_main.cpp run_all_tests.cpp ${sanitizer_defaults})
 target_link_libraries(gleanmer_test_main PUBLIC GTest::gtest PRIVATE gleanmer_warnings)
 target_include_directories(gleanmer_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(gleanmer_test_main PRIVATE
+  GLEANMER_TEST_FRAME_CACHE="${GLEANMER_TEST_FRAME_CACHE}")
 
 add_library(gleanmer_sc_test_main OBJECT sc_test_main.cpp run_all_tests.cpp ${sanitizer_defaults})
 target_link_libraries(gleanmer_sc_test_main PUBLIC GTest::gtest gleanmer::systemc
   PRIVATE gleanmer_warnings)
 target_include_directories(gleanmer_sc_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(gleanmer_sc_test_main PRIVATE
+  GLEANMER_TEST_FRAME_CACHE="${GLEANMER_TEST_FRAME_CACHE}")
 
 # Self-test of the harness: a binary with no TEST must exit non-zero.
 add_executable(gleanmer_harness_empty_suite empty_suite.cpp)

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace gleanmer::testing {
 
 int runAllTests() {
+  // Frames the tests render (and the tools they start) go to the build tree's frame cache, never
+  // to the user's.
+  ::setenv("GLEANMER_FRAME_CACHE", GLEANMER_TEST_FRAME_CACHE, 1);
   const int rc = RUN_ALL_TESTS();
   if (GTEST_FLAG_GET(list_tests)) return rc;
   const auto* unit = ::testing::UnitTest::GetInstance();

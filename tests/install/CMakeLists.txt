@@ -18,3 +18,5 @@ add_test(NAME install.ConsumerFindsPackageBuildsAndRuns
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
 set_tests_properties(install.ConsumerFindsPackageBuildsAndRuns PROPERTIES LABELS install
   TIMEOUT 600 ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE;ASAN_OPTIONS=detect_leaks=0")
+
+gleanmer_isolate_frame_cache()

@@ -379,3 +379,5 @@ endif()
 gleanmer_add_gtest(test_platform_vcd SYSTEMC SOURCES vcd_test.cpp LIBS gleanmer::platform
   TIMEOUT 30)
 target_include_directories(test_platform_vcd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)
+
+gleanmer_isolate_frame_cache()

@@ -6,6 +6,8 @@ gleanmer_add_gtest(test_scenarios_formats SOURCES formats_test.cpp LIBS gleanmer
 gleanmer_add_gtest(test_scenarios_sensor SOURCES sensor_realism_test.cpp LIBS gleanmer::scenarios)
 gleanmer_add_gtest(test_scenarios_waypoints SOURCES explored_waypoints_test.cpp
   LIBS gleanmer::scenarios)
+gleanmer_add_gtest(test_scenarios_frame_cache SOURCES frame_cache_test.cpp
+  LIBS gleanmer::scenarios gleanmer::apps_common CLI11::CLI11)
 gleanmer_add_gtest(test_scenarios_options SOURCES source_options_test.cpp
   LIBS gleanmer::scenarios gleanmer::apps_common CLI11::CLI11)
 
@@ -74,3 +76,5 @@ set_tests_properties(scenarios_cli.List scenarios_cli.RenderRoom scenarios_cli.E
   scenarios_cli.UnknownScenarioFails
   scenarios_cli.UnknownScenarioMessage scenarios_cli.ExclusiveSources scenarios_cli.MissingTumFolder
   scenarios_cli.OutputFolderRefused PROPERTIES TIMEOUT 120 LABELS scenarios)
+
+gleanmer_isolate_frame_cache()

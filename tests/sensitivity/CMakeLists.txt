@@ -34,3 +34,5 @@ if(TARGET gleanmer-vp)
     set_tests_properties(sensitivity.cli.RealRunsOfOneKey PROPERTIES TIMEOUT 120)
   endif()
 endif()
+
+gleanmer_isolate_frame_cache()

@@ -35,6 +35,11 @@ void addSourceOptions(CLI::App& app, scenarios::SourceOptions& opts) {
                  "GMMap parameter preset for --tum/--tartanair: tum|room, soulcity|city, "
                  "gascola|forest (default: the sequence's gleanmer.json, else tum for --tum and "
                  "soulcity for --tartanair)");
+  app.add_flag(
+      "!--no-frame-cache", opts.frame_cache,
+      "Render every frame of a scenario instead of reading it from, and storing it in, the frame "
+      "cache ($GLEANMER_FRAME_CACHE, else $XDG_CACHE_HOME/gleanmer-vp/frames, else "
+      "~/.cache/gleanmer-vp/frames; at most $GLEANMER_FRAME_CACHE_MAX_MB MiB, default 4096)");
 }
 
 }  // namespace gleanmer::apps

@@ -165,6 +165,7 @@ class SweepCommand {
       ro_.command.push_back("--frames");
       ro_.command.push_back(std::to_string(o_.frames));
     }
+    if (o_.no_frame_cache) ro_.command.push_back("--no-frame-cache");
     const bool needs_scenario =
         std::any_of(ro_.command.begin(), ro_.command.end(),
                     [](const auto& a) { return a.find("{scenario}") != std::string::npos; });
@@ -389,6 +390,10 @@ void addSweepCommand(CLI::App& app) {
   sub->add_option("--frames", o->frames,
                   "--frames N passed to every run (e.g. a few frames for a quick sweep)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--no-frame-cache", o->no_frame_cache,
+                "--no-frame-cache passed to every run: each point renders its frames itself "
+                "(by default the first point to need a frame renders it into the frame cache and "
+                "the others read it)");
   sub->add_option("--metric", o->metrics,
                   "metric key to compare (repeatable; default: the sweep file's, else all but "
                   "the host's wall_seconds)");

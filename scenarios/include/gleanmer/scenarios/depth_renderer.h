@@ -12,6 +12,10 @@ namespace gleanmer::scenarios {
 
 class DepthRenderer {
  public:
+  // Part of every frame-cache key: increment it whenever a change makes any rendered pixel
+  // differ (tests/scenarios pins the pixels of a few frames to catch a forgotten increment).
+  static constexpr std::uint64_t kVersion = 1;
+
   // Keeps references: `scene` and `sensor` must outlive the renderer.
   DepthRenderer(const Scene& scene, const SensorModel& sensor, std::uint64_t seed);
 

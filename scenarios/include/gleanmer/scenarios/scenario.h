@@ -5,10 +5,12 @@
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "gleanmer/gmmap/params.h"
 #include "gleanmer/scenarios/depth_renderer.h"
+#include "gleanmer/scenarios/frame_cache.h"
 #include "gleanmer/scenarios/frame_source.h"
 #include "gleanmer/scenarios/scene.h"
 #include "gleanmer/scenarios/sensor_model.h"
@@ -30,6 +32,9 @@ struct ScenarioDefinition {
   gmmap::GmmapParams params;
   std::string params_preset;  // presetByName name the params came from
   nlohmann::json params_overrides = nlohmann::json::object();
+  // The parsed scenario file, compact (no comments or layout): what the frame cache keys on.
+  // Empty for a definition built in code.
+  std::string canonical_json;
 };
 
 // Parses a scenario file (JSON, comments allowed). Throws InputError naming `file` and the key.
@@ -62,6 +67,10 @@ class Scenario : public FrameSource {
   gmmap::Pose pose(int index) const;  // camera-to-world of frame `index`
   double timestamp(int index) const;  // s
   const DepthRenderer& renderer() const { return renderer_; }
+  // What determines the pixels of every frame: the renderer version, the canonical scenario file
+  // (scene, trajectory, sensor model, seed) and the sensor fields and seed as used. Nothing for
+  // a definition built in code (its frames are not cached).
+  std::optional<FrameCacheKey> frameCacheKey() const;
 
  private:
   void checkIndex(int index) const;

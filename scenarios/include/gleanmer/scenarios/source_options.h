@@ -9,6 +9,8 @@
 //                               and forth (0..N-1, N-2..0, 1..N-1, ...) up to --frames
 //   --depth-scale S             TartanAir depth quantisation, units per metre
 //   --dataset-preset NAME       GMMap parameter preset for --tum / --tartanair
+//   --no-frame-cache            render every frame of a scenario instead of reading and filling
+//                               the frame cache (frame_cache.h)
 
 #include <memory>
 #include <string>
@@ -26,6 +28,8 @@ struct SourceOptions {
   float depth_scale = 0.0f;     // TartanAir: 0 = gleanmer.json's, else 1000
   std::string dataset_preset;   // --tum / --tartanair: "" = gleanmer.json's or the layout's default
                                 // (tum: "tum", tartanair: "soulcity")
+  // A scenario's frames are read from and stored in the frame cache in FrameCache::defaultDir().
+  bool frame_cache = true;
 };
 
 // Opens the selected source and applies the --frames limit. InputError on bad options or data.

@@ -4,7 +4,7 @@
 //
 //   gleanmer-vp sweep [--scenario S] [--file power/sweeps/X.json] [--set key=v1,v2]...
 //                     [--out DIR] [--jobs N] [--baseline INDEX|key=value,...] [--config F]...
-//                     [--metric KEY]... [--runner "CMD ARG... {out} {scenario} {sets}"] [--dry-run]
+//                     [--no-frame-cache] [--metric KEY]... [--runner "CMD ARG... {out} {scenario} {sets}"] [--dry-run]
 //                     [--resume] [--backend local|slurm] [--partition P] [--time T]
 //                     [--cpus-per-task N] [--mem M] [--array-max N] [--sbatch-args "..."]
 //                     [--poll S] [--wait-timeout S]   (docs/sweeps.md)
@@ -45,6 +45,7 @@ struct SweepCommandOptions {
   std::string runner;                // argv template split on whitespace; default: this program
   std::vector<std::string> configs;  // --config files passed to every run
   int frames = -1;                   // --frames N passed to every run (-1: the runs' default)
+  bool no_frame_cache = false;       // --no-frame-cache passed to every run
   std::vector<std::string> metrics;  // metric keys; default: file's, else all
   bool dry_run = false;              // print the commands only
   bool quiet = false;                // no per-point progress lines

@@ -1,0 +1,54 @@
+#include "gleanmer/scenarios/cached_scenario.h"
+
+#include <spdlog/spdlog.h>
+
+#include <stdexcept>
+
+namespace gleanmer::scenarios {
+
+CachedScenario::CachedScenario(std::unique_ptr<Scenario> scenario,
+                               std::shared_ptr<const FrameCache> cache)
+    : scenario_(std::move(scenario)), cache_(std::move(cache)) {
+  const auto key = scenario_->frameCacheKey();
+  if (!key) throw std::invalid_argument("CachedScenario: the scenario has no frame-cache key");
+  key_ = *key;
+}
+
+CachedScenario::~CachedScenario() {
+  const long long r = rendered_.load();
+  const long long c = from_cache_.load();
+  if (r + c > 0) {
+    spdlog::info("frames: {} rendered, {} from the cache ({})", r, c, cache_->dir().string());
+  }
+}
+
+Frame CachedScenario::frame(int index) const {
+  Frame f;
+  f.index = index;
+  f.pose = scenario_->pose(index);  // checks the index
+  f.timestamp_s = scenario_->timestamp(index);
+  auto hit = cache_->load(key_, index);
+  if (!hit) {
+    // Another process (a sweep point next to this one) may be rendering this frame: wait for
+    // it, then look again.
+    const FrameCache::FillLock lock = cache_->lockForFill(key_, index);
+    hit = cache_->load(key_, index);
+    if (!hit) {
+      f.depth = scenario_->renderer().render(f.pose, index);
+      cache_->store(key_, index, f.depth);
+      ++rendered_;
+      return f;
+    }
+  }
+  f.depth = std::move(*hit);
+  ++from_cache_;
+  return f;
+}
+
+std::unique_ptr<FrameSource> withFrameCache(std::unique_ptr<Scenario> scenario,
+                                            std::shared_ptr<const FrameCache> cache) {
+  if (!scenario->frameCacheKey()) return scenario;
+  return std::make_unique<CachedScenario>(std::move(scenario), std::move(cache));
+}
+
+}  // namespace gleanmer::scenarios
