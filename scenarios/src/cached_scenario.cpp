@@ -2,9 +2,28 @@
 
 #include <spdlog/spdlog.h>
 
+#include <mutex>
 #include <stdexcept>
 
 namespace gleanmer::scenarios {
+
+namespace {
+
+std::atomic<long long> g_rendered{0};
+std::atomic<long long> g_from_cache{0};
+std::mutex g_dir_mutex;
+std::string g_dir;
+
+}  // namespace
+
+FrameCacheTally frameCacheTally() {
+  FrameCacheTally t;
+  t.rendered = g_rendered.load();
+  t.from_cache = g_from_cache.load();
+  const std::lock_guard<std::mutex> lock(g_dir_mutex);
+  t.dir = g_dir;
+  return t;
+}
 
 CachedScenario::CachedScenario(std::unique_ptr<Scenario> scenario,
                                std::shared_ptr<const FrameCache> cache)
@@ -12,6 +31,8 @@ CachedScenario::CachedScenario(std::unique_ptr<Scenario> scenario,
   const auto key = scenario_->frameCacheKey();
   if (!key) throw std::invalid_argument("CachedScenario: the scenario has no frame-cache key");
   key_ = *key;
+  const std::lock_guard<std::mutex> lock(g_dir_mutex);
+  g_dir = cache_->dir().string();
 }
 
 CachedScenario::~CachedScenario() {
@@ -37,11 +58,13 @@ Frame CachedScenario::frame(int index) const {
       f.depth = scenario_->renderer().render(f.pose, index);
       cache_->store(key_, index, f.depth);
       ++rendered_;
+      ++g_rendered;
       return f;
     }
   }
   f.depth = std::move(*hit);
   ++from_cache_;
+  ++g_from_cache;
   return f;
 }
 

@@ -30,6 +30,7 @@
 #include "gleanmer/platform/config.h"
 #include "gleanmer/platform/exit_codes.h"
 #include "gleanmer/platform/run_options.h"
+#include "gleanmer/scenarios/cached_scenario.h"
 #include "gleanmer/scenarios/source_options.h"
 
 namespace {
@@ -191,7 +192,15 @@ int sc_main(int argc, char* argv[]) {
       std::cerr << "gleanmer-vp run: --fault needs a frame source\n";
       return kExitBadInput;
     }
-    return gleanmer::platform::run(config, options);
+    const int code = gleanmer::platform::run(config, options);
+    // How the frames were obtained (a sweep point's log shows whether it rendered them); the
+    // frame source logs the same line itself at --log-level info.
+    const gleanmer::scenarios::FrameCacheTally t = gleanmer::scenarios::frameCacheTally();
+    if (t.rendered + t.from_cache > 0 && !spdlog::should_log(spdlog::level::info)) {
+      std::cerr << "  frames: " << t.rendered << " rendered, " << t.from_cache
+                << " from the cache (" << t.dir << ")\n";
+    }
+    return code;
   } catch (const gleanmer::output_file::OutputFileError& e) {
     // An output that could not be written during or after the run (disk full, I/O error).
     std::cerr << "gleanmer-vp: " << e.what() << '\n';

@@ -42,6 +42,15 @@ class CachedScenario : public FrameSource {
   mutable std::atomic<long long> from_cache_{0};
 };
 
+// The frames every CachedScenario of this process rendered and read so far, and the cache folder
+// of the last one used (a tool's end-of-run summary).
+struct FrameCacheTally {
+  long long rendered = 0;
+  long long from_cache = 0;
+  std::string dir;
+};
+FrameCacheTally frameCacheTally();
+
 // `scenario` reading and filling `cache`; the scenario itself when its frames have no cache key.
 std::unique_ptr<FrameSource> withFrameCache(std::unique_ptr<Scenario> scenario,
                                             std::shared_ptr<const FrameCache> cache);
