@@ -36,6 +36,12 @@ CachedScenario::CachedScenario(std::unique_ptr<Scenario> scenario,
 }
 
 CachedScenario::~CachedScenario() {
+  {
+    const std::lock_guard<std::mutex> lock(queue_mutex_);
+    stop_ = true;
+  }
+  queue_changed_.notify_all();
+  if (writer_.joinable()) writer_.join();  // the writer empties the queue first
   const long long r = rendered_.load();
   const long long c = from_cache_.load();
   if (r + c > 0) {
@@ -52,11 +58,11 @@ Frame CachedScenario::frame(int index) const {
   if (!hit) {
     // Another process (a sweep point next to this one) may be rendering this frame: wait for
     // it, then look again.
-    const FrameCache::FillLock lock = cache_->lockForFill(key_, index);
+    FrameCache::FillLock lock = cache_->lockForFill(key_, index);
     hit = cache_->load(key_, index);
     if (!hit) {
       f.depth = scenario_->renderer().render(f.pose, index);
-      cache_->store(key_, index, f.depth);
+      storeLater(PendingStore{std::move(lock), index, f.depth});
       ++rendered_;
       ++g_rendered;
       return f;
@@ -66,6 +72,40 @@ Frame CachedScenario::frame(int index) const {
   ++from_cache_;
   ++g_from_cache;
   return f;
+}
+
+void CachedScenario::storeLater(PendingStore job) const {
+  std::unique_lock<std::mutex> lock(queue_mutex_);
+  if (!writer_.joinable()) {
+    writer_ = std::thread([this] { const_cast<CachedScenario*>(this)->writeStores(); });
+  }
+  queue_changed_.wait(lock, [this] { return queue_.size() < kMaxPending; });
+  queue_.push_back(std::move(job));
+  queue_changed_.notify_all();
+}
+
+void CachedScenario::flush() const {
+  std::unique_lock<std::mutex> lock(queue_mutex_);
+  queue_changed_.wait(lock, [this] { return queue_.empty() && !writing_; });
+}
+
+void CachedScenario::writeStores() {
+  std::unique_lock<std::mutex> lock(queue_mutex_);
+  for (;;) {
+    queue_changed_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // stopped, nothing left to write
+    {
+      const PendingStore job = std::move(queue_.front());
+      queue_.pop_front();
+      writing_ = true;
+      queue_changed_.notify_all();
+      lock.unlock();
+      cache_->store(key_, job.index, job.image);
+    }  // releases the fill lock now that the entry is in place
+    lock.lock();
+    writing_ = false;
+    queue_changed_.notify_all();
+  }
 }
 
 std::unique_ptr<FrameSource> withFrameCache(std::unique_ptr<Scenario> scenario,

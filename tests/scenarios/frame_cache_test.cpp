@@ -149,6 +149,7 @@ TEST(FrameCache, TruncatedOrCorruptEntryIsRebuilt) {
   const gs::Frame expected = plain->frame(3);
   const auto src = cachedRoom(cacheIn(dir.path));
   src->frame(3);
+  src->flush();
   const fs::path entry = src->cache().entryPath(src->key(), 3);
   const auto size = fs::file_size(entry);
 
@@ -157,6 +158,7 @@ TEST(FrameCache, TruncatedOrCorruptEntryIsRebuilt) {
   EXPECT_FALSE(src->cache().load(src->key(), 3).has_value());
   EXPECT_FALSE(fs::exists(entry));
   expectSameFrame(src->frame(3), expected);
+  src->flush();
   EXPECT_EQ(src->framesRendered(), 2);
   EXPECT_EQ(fs::file_size(entry), size);
 
@@ -172,6 +174,7 @@ TEST(FrameCache, TruncatedOrCorruptEntryIsRebuilt) {
     }
     EXPECT_FALSE(src->cache().load(src->key(), 3).has_value()) << "byte " << at;
     expectSameFrame(src->frame(3), expected);
+    src->flush();
   }
   EXPECT_EQ(src->framesRendered(), 4);
   expectSameFrame(src->frame(3), expected);
@@ -304,10 +307,12 @@ TEST(FrameCache, OpenSourceUsesItUnlessTurnedOff) {
 
   const gs::SourceOptions on = parse({"--scenario", "room", "--frames", "2"});
   EXPECT_TRUE(on.frame_cache);
-  const auto cached = gs::openSource(on);
-  expectSameFrame(cached->frame(1), gs::loadScenario("room")->frame(1));
+  {
+    const auto cached = gs::openSource(on);
+    expectSameFrame(cached->frame(1), gs::loadScenario("room")->frame(1));
+    EXPECT_NE(dynamic_cast<const gs::Scenario*>(&cached->innermost()), nullptr);
+  }  // destroyed: its pending writes are done
   EXPECT_GT(entriesBytes(dir.path), 0u);
-  EXPECT_NE(dynamic_cast<const gs::Scenario*>(&cached->innermost()), nullptr);
 
   fs::remove_all(dir.path);
   const gs::SourceOptions off = parse({"--scenario", "room", "--frames", "2", "--no-frame-cache"});

@@ -1,11 +1,18 @@
 #pragma once
 // A scenario whose frames come from the frame cache (frame_cache.h) when an earlier run rendered
 // them, and are rendered and stored otherwise. frame(i) is exactly the scenario's frame(i): the
-// pose and timestamp are computed, the pixels are the scenario's own rendered bytes. On
-// destruction it logs (info) how many frames it rendered and how many it read from the cache.
+// pose and timestamp are computed, the pixels are the scenario's own rendered bytes. A rendered
+// frame is compressed and written on a writer thread of its own (off the rendering thread, which
+// a simulation waits for); the frame's fill lock is held until its entry is in place. On
+// destruction it finishes the pending writes and logs (info) how many frames it rendered and how
+// many it read from the cache.
 
 #include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include "gleanmer/scenarios/frame_cache.h"
 #include "gleanmer/scenarios/frame_source.h"
@@ -33,13 +40,31 @@ class CachedScenario : public FrameSource {
   const FrameCacheKey& key() const { return key_; }
   long long framesRendered() const { return rendered_.load(); }
   long long framesFromCache() const { return from_cache_.load(); }
+  // Waits until the frames rendered so far are in the cache.
+  void flush() const;
 
  private:
+  struct PendingStore {
+    FrameCache::FillLock lock;
+    int index = 0;
+    gmmap::RawDepthImage image;
+  };
+  void storeLater(PendingStore job) const;
+  void writeStores();
+
+  static constexpr std::size_t kMaxPending = 4;  // frames waiting for the writer (memory bound)
+
   std::unique_ptr<Scenario> scenario_;
   std::shared_ptr<const FrameCache> cache_;
   FrameCacheKey key_;
   mutable std::atomic<long long> rendered_{0};
   mutable std::atomic<long long> from_cache_{0};
+  mutable std::mutex queue_mutex_;
+  mutable std::condition_variable queue_changed_;
+  mutable std::deque<PendingStore> queue_;
+  mutable bool stop_ = false;
+  mutable bool writing_ = false;
+  mutable std::thread writer_;  // started by the first store
 };
 
 // The frames every CachedScenario of this process rendered and read so far, and the cache folder
