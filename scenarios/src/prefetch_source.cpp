@@ -4,10 +4,17 @@
 
 namespace gleanmer::scenarios {
 
-PrefetchSource::PrefetchSource(std::unique_ptr<FrameSource> inner, int ahead)
-    : inner_(std::move(inner)), ahead_(std::max(1, ahead)) {
+int PrefetchSource::defaultWorkers() {
+  return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+}
+
+PrefetchSource::PrefetchSource(std::unique_ptr<FrameSource> inner, int ahead, int workers)
+    : inner_(std::move(inner)) {
+  const int n = workers > 0 ? workers : defaultWorkers();
+  ahead_ = std::max({1, ahead, n});
   limit_ = std::min(ahead_, inner_->frameCount());
-  worker_ = std::thread([this] { work(); });
+  for (int i = 0; i < n; ++i)
+    workers_.emplace_back([this] { work(); });
 }
 
 PrefetchSource::~PrefetchSource() {
@@ -16,7 +23,8 @@ PrefetchSource::~PrefetchSource() {
     stop_ = true;
   }
   changed_.notify_all();
-  worker_.join();
+  for (std::thread& w : workers_)
+    w.join();
 }
 
 void PrefetchSource::work() {
@@ -25,8 +33,8 @@ void PrefetchSource::work() {
     changed_.wait(lock, [this] { return stop_ || cursor_ < limit_; });
     if (stop_) return;
     const int index = cursor_++;
-    if (ready_.count(index)) continue;
-    busy_ = index;
+    if (ready_.count(index) || busy_.count(index)) continue;
+    busy_.insert(index);
     lock.unlock();
     Frame f;
     bool ok = true;
@@ -36,7 +44,7 @@ void PrefetchSource::work() {
       ok = false;  // the caller computes this frame itself and gets the error
     }
     lock.lock();
-    busy_ = -1;
+    busy_.erase(index);
     if (ok && index < limit_ + ahead_) ready_.emplace(index, std::move(f));
     changed_.notify_all();
   }
@@ -44,7 +52,7 @@ void PrefetchSource::work() {
 
 Frame PrefetchSource::frame(int index) const {
   std::unique_lock<std::mutex> lock(mutex_);
-  // Keep the window [index, index + ahead] and move the worker to it.
+  // Keep the window [index, index + ahead] and move the workers to it.
   for (auto it = ready_.begin(); it != ready_.end();) {
     it = (it->first < index || it->first > index + ahead_) ? ready_.erase(it) : std::next(it);
   }
@@ -52,7 +60,7 @@ Frame PrefetchSource::frame(int index) const {
   if (cursor_ <= index || cursor_ > last) cursor_ = index + 1;
   limit_ = last;
   changed_.notify_all();
-  if (busy_ == index) changed_.wait(lock, [&] { return busy_ != index; });
+  changed_.wait(lock, [&] { return busy_.count(index) == 0; });
   const auto it = ready_.find(index);
   if (it != ready_.end()) {
     Frame f = std::move(it->second);
@@ -63,8 +71,8 @@ Frame PrefetchSource::frame(int index) const {
   return inner_->frame(index);  // not prefetched (first frame, a jump, or an error)
 }
 
-std::unique_ptr<FrameSource> prefetch(std::unique_ptr<FrameSource> src, int ahead) {
-  return std::make_unique<PrefetchSource>(std::move(src), ahead);
+std::unique_ptr<FrameSource> prefetch(std::unique_ptr<FrameSource> src, int ahead, int workers) {
+  return std::make_unique<PrefetchSource>(std::move(src), ahead, workers);
 }
 
 }  // namespace gleanmer::scenarios

@@ -148,20 +148,22 @@ TEST(SourceOptions, RecordedSequences) {
 
 TEST(Prefetch, SameFramesInAnyOrder) {
   const auto plain = gs::loadScenario("room");
-  const auto pre = gs::prefetch(gs::openScenario("room"), 3);
-  EXPECT_EQ(pre->frameCount(), plain->frameCount());
-  EXPECT_NE(pre->scene(), nullptr);
-  const int last = plain->frameCount() - 1;
-  ASSERT_GT(last, 11);
-  for (int i : {0, 1, 2, 3, 4, 5, 9, 2, 10, 11, last, 0}) {
-    const gs::Frame a = pre->frame(i);
-    const gs::Frame b = plain->frame(i);
-    EXPECT_EQ(a.index, i);
-    EXPECT_EQ(a.depth.units, b.depth.units) << "frame " << i;
-    EXPECT_EQ(a.pose.translation, b.pose.translation);
-    EXPECT_EQ(a.timestamp_s, b.timestamp_s);
+  for (int workers : {1, 2, 3}) {
+    const auto pre = gs::prefetch(gs::openScenario("room"), 3, workers);
+    EXPECT_EQ(pre->frameCount(), plain->frameCount());
+    EXPECT_NE(pre->scene(), nullptr);
+    const int last = plain->frameCount() - 1;
+    ASSERT_GT(last, 11);
+    for (int i : {0, 1, 2, 3, 4, 5, 9, 2, 10, 11, last, 0}) {
+      const gs::Frame a = pre->frame(i);
+      const gs::Frame b = plain->frame(i);
+      EXPECT_EQ(a.index, i);
+      EXPECT_EQ(a.depth.units, b.depth.units) << "frame " << i << ", " << workers << " workers";
+      EXPECT_EQ(a.pose.translation, b.pose.translation);
+      EXPECT_EQ(a.timestamp_s, b.timestamp_s);
+    }
+    EXPECT_THROW(pre->frame(last + 1), std::out_of_range);
   }
-  EXPECT_THROW(pre->frame(last + 1), std::out_of_range);
 }
 
 TEST(Prefetch, ErrorsReachTheCaller) {

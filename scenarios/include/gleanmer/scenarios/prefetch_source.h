@@ -1,19 +1,22 @@
 #pragma once
-// A FrameSource that produces the next frames of another source on a background thread while
-// the caller works on the current one (rendering then overlaps with mapping or simulation).
+// A FrameSource that produces the next frames of another source on background threads while
+// the caller works on the current one (rendering then overlaps with mapping or simulation, and
+// with two workers a caller that is faster than the renderer gets frames from both cores).
 //
 // frame(i) returns exactly inner->frame(i): frames are pure functions of their index, so only
 // *when* a frame is computed changes, never its bytes. Sequential access (0, 1, 2, ...) gains
 // most; any other order is correct and falls back to computing in the caller. An error of the
 // inner source (e.g. a corrupt file) is raised in the caller, by computing that frame again
-// there. Requires inner->frame() to be safe to call from two threads at once, which every source
-// of this library is (the renderer's scratch memory is per thread).
+// there. Requires inner->frame() to be safe to call from several threads at once, which every
+// source of this library is (the renderer's scratch memory is per thread).
 
 #include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <thread>
+#include <vector>
 
 #include "gleanmer/scenarios/frame_source.h"
 
@@ -21,8 +24,11 @@ namespace gleanmer::scenarios {
 
 class PrefetchSource : public FrameSource {
  public:
-  // Keeps up to `ahead` frames ready beyond the last one requested.
-  explicit PrefetchSource(std::unique_ptr<FrameSource> inner, int ahead = 2);
+  // Keeps up to max(ahead, workers) frames ready beyond the last one requested, produced by
+  // `workers` threads (default: defaultWorkers()).
+  explicit PrefetchSource(std::unique_ptr<FrameSource> inner, int ahead = 2, int workers = 0);
+  // Two on a machine with two or more cores, else one.
+  static int defaultWorkers();
   ~PrefetchSource() override;
   PrefetchSource(const PrefetchSource&) = delete;
   PrefetchSource& operator=(const PrefetchSource&) = delete;
@@ -45,12 +51,13 @@ class PrefetchSource : public FrameSource {
   mutable std::map<int, Frame> ready_;
   mutable int cursor_ = 0;  // next index the worker produces
   mutable int limit_ = 0;   // the worker produces indices below this
-  mutable int busy_ = -1;   // index the worker is producing, or -1
+  mutable std::set<int> busy_;  // indices the workers are producing
   bool stop_ = false;
-  std::thread worker_;
+  std::vector<std::thread> workers_;
 };
 
 // Wraps `src` in a PrefetchSource.
-std::unique_ptr<FrameSource> prefetch(std::unique_ptr<FrameSource> src, int ahead = 2);
+std::unique_ptr<FrameSource> prefetch(std::unique_ptr<FrameSource> src, int ahead = 2,
+                                      int workers = 0);
 
 }  // namespace gleanmer::scenarios
