@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "gleanmer/scenarios/coherent_ray_caster.h"
 
 namespace gleanmer::scenarios {
@@ -17,6 +21,147 @@ inline int pickNeighbour(float here, float minus, float plus) {
   const bool ok_p = plus != 0.0f;
   if (ok_m && (!ok_p || std::fabs(minus - here) <= std::fabs(plus - here))) return -1;
   return ok_p ? 1 : 0;
+}
+
+// Steps 5-9 of one row: the per-pixel uniforms and normals come from the frame's hashes, the
+// row is padded with its first and last pixel repeated (a missing neighbour is never an edge).
+struct SensorRow {
+  const float* padded;
+  const float* up;
+  const float* down;
+  const std::uint8_t* lost;
+  const float* u01;
+  const float* normal;
+  int width;
+};
+
+struct SensorConstants {
+  bool edges = false, disparity = false, output_step = false;
+  float p_drop = 0.0f, p_drop_or_edge = 0.0f;
+  float a = 0.0f, b = 0.0f, rel = 0.0f, scale = 1.0f;
+  const SensorModel* sensor = nullptr;
+};
+
+// Pixel u of the row, as the scalar code always computed it.
+inline std::uint16_t sensorPixel(const SensorConstants& k, const SensorRow& in, int u) {
+  const float d = in.padded[u + 1];
+  if (d == 0.0f) return 0;
+  const float left = in.padded[u];
+  const float right = in.padded[u + 2];
+  const float jump = k.rel * d;
+  const bool edge = (left == 0.0f) | (right == 0.0f) | (in.up[u] == 0.0f) |
+                    (in.down[u] == 0.0f) | (std::fabs(left - d) > jump) |
+                    (std::fabs(right - d) > jump) | (std::fabs(in.up[u] - d) > jump) |
+                    (std::fabs(in.down[u] - d) > jump);
+  const float u01 = in.u01[u];
+  const bool drop = (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) |
+                    (in.lost[u] != 0);
+  float noisy = d + (k.a + k.b * d * d) * in.normal[u];
+  if (k.disparity) noisy = k.sensor->quantiseDisparity(noisy);
+  if (k.output_step) noisy = k.sensor->roundToOutputStep(noisy);
+  // Round half up; noise pushing the depth below zero, or beyond 16 bits, gives no return.
+  const float units = noisy * k.scale + 0.5f;
+  const bool valid = (units >= 1.0f) & (units < 65536.0f) & !drop;
+  const float clamped = std::min(std::max(units, 0.0f), 65535.0f);  // a defined conversion
+  return valid ? static_cast<std::uint16_t>(static_cast<int>(clamped)) : std::uint16_t{0};
+}
+
+#if defined(__SSE2__)
+// std::floor of four floats (none NaN) with SSE2 only: truncate, step down where that rounded
+// up, keep the sign of a zero, and leave |x| >= 2^23 (integers already, or infinite) unchanged.
+// Equal to std::floor for every non-NaN float (checked for all 2^32 bit patterns).
+inline __m128 floor4(__m128 x) {
+  const __m128 big = _mm_set1_ps(8388608.0f);  // 2^23
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 c = _mm_min_ps(_mm_max_ps(x, _mm_sub_ps(_mm_setzero_ps(), big)), big);
+  const __m128 t = _mm_cvtepi32_ps(_mm_cvttps_epi32(c));
+  const __m128 up = _mm_cmpgt_ps(t, c);
+  const __m128 down = _mm_sub_ps(t, _mm_and_ps(up, _mm_set1_ps(1.0f)));
+  const __m128 signed_down = _mm_or_ps(_mm_andnot_ps(sign, down), _mm_and_ps(sign, x));
+  const __m128 small = _mm_cmplt_ps(_mm_andnot_ps(sign, x), big);
+  return _mm_or_ps(_mm_and_ps(small, signed_down), _mm_andnot_ps(small, x));
+}
+
+inline __m128 select4(__m128 mask, __m128 a, __m128 b) {
+  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+}
+#endif
+
+// The row four pixels at a time: the same IEEE operations in the same order as sensorPixel, with
+// selects instead of branches (SSE2, the baseline x86-64 ISA); the rest one at a time.
+void sensorRow(const SensorConstants& k, const SensorRow& in, std::uint16_t* out) {
+  int u = 0;
+#if defined(__SSE2__)
+  const __m128 zero = _mm_setzero_ps();
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 rel = _mm_set1_ps(k.rel);
+  const __m128 p_drop = _mm_set1_ps(k.p_drop);
+  const __m128 p_drop_or_edge = _mm_set1_ps(k.p_drop_or_edge);
+  const __m128 edges = _mm_castsi128_ps(_mm_set1_epi32(k.edges ? -1 : 0));
+  const __m128 a = _mm_set1_ps(k.a);
+  const __m128 b = _mm_set1_ps(k.b);
+  const __m128 scale = _mm_set1_ps(k.scale);
+  const __m128 half = _mm_set1_ps(0.5f);
+  const __m128 one = _mm_set1_ps(1.0f);
+  const __m128 top = _mm_set1_ps(65536.0f);
+  const __m128 max_units = _mm_set1_ps(65535.0f);
+  const __m128 dk = _mm_set1_ps(k.sensor->disparity_step_per_m2);
+  const __m128 step = _mm_set1_ps(k.sensor->output_step_m);
+  const __m128i bias = _mm_set1_epi32(32768);
+  const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
+  for (; u + 8 <= in.width; u += 8) {
+    __m128i units32[2];
+    for (int half_i = 0; half_i < 2; ++half_i) {
+      const int x = u + 4 * half_i;
+      const __m128 d = _mm_loadu_ps(in.padded + x + 1);
+      const __m128 left = _mm_loadu_ps(in.padded + x);
+      const __m128 right = _mm_loadu_ps(in.padded + x + 2);
+      const __m128 upd = _mm_loadu_ps(in.up + x);
+      const __m128 downd = _mm_loadu_ps(in.down + x);
+      const __m128 jump = _mm_mul_ps(rel, d);
+      auto far = [&](__m128 n) { return _mm_cmpgt_ps(_mm_andnot_ps(sign, _mm_sub_ps(n, d)), jump); };
+      const __m128 edge = _mm_or_ps(
+          _mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(left, zero), _mm_cmpeq_ps(right, zero)),
+                    _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
+          _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
+      const __m128 u01 = _mm_loadu_ps(in.u01 + x);
+      std::int32_t lost_bits[4];
+      for (int i = 0; i < 4; ++i)
+        lost_bits[i] = in.lost[x + i] != 0 ? -1 : 0;
+      const __m128 lost =
+          _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(lost_bits)));
+      const __m128 drop = _mm_or_ps(
+          _mm_or_ps(_mm_cmplt_ps(u01, p_drop),
+                    _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
+          lost);
+      __m128 noisy = _mm_add_ps(
+          d, _mm_mul_ps(_mm_add_ps(a, _mm_mul_ps(_mm_mul_ps(b, d), d)), _mm_loadu_ps(in.normal + x)));
+      if (k.disparity) {
+        // quantiseDisparity: z itself if z <= 0; 0 beyond the last level.
+        const __m128 level = floor4(_mm_add_ps(_mm_div_ps(one, _mm_mul_ps(dk, noisy)), half));
+        const __m128 q = _mm_and_ps(_mm_cmpge_ps(level, one), _mm_div_ps(one, _mm_mul_ps(dk, level)));
+        noisy = select4(_mm_cmpgt_ps(noisy, zero), q, noisy);
+      }
+      if (k.output_step) {
+        noisy = _mm_mul_ps(floor4(_mm_add_ps(_mm_div_ps(noisy, step), half)), step);
+      }
+      const __m128 units = _mm_add_ps(_mm_mul_ps(noisy, scale), half);
+      const __m128 valid =
+          _mm_andnot_ps(_mm_or_ps(drop, _mm_cmpeq_ps(d, zero)),
+                        _mm_and_ps(_mm_cmpge_ps(units, one), _mm_cmplt_ps(units, top)));
+      // std::min(std::max(units, 0), 65535): max/min differ from std:: only in the sign of a
+      // zero, which the conversion does not see.
+      const __m128 clamped = _mm_min_ps(_mm_max_ps(units, zero), max_units);
+      units32[half_i] = _mm_and_si128(_mm_cvttps_epi32(clamped), _mm_castps_si128(valid));
+    }
+    // 0..65535 to 16 bits with the signed saturating pack: shift to -32768..32767 and back.
+    const __m128i packed = _mm_packs_epi32(_mm_sub_epi32(units32[0], bias),
+                                           _mm_sub_epi32(units32[1], bias));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), _mm_xor_si128(packed, flip));
+  }
+#endif
+  for (; u < in.width; ++u)
+    out[u] = sensorPixel(k, in, u);
 }
 
 }  // namespace
@@ -295,51 +440,45 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   img.scale = sensor_.depth_scale;
   img.units.assign(z.size(), 0);
 
-  const bool edges = sensor_.edge_threshold > 0.0f && sensor_.edge_dropout_probability > 0.0f;
-  const float p_drop = sensor_.dropout_probability;
+  SensorConstants k;
+  k.sensor = &sensor_;
+  k.edges = sensor_.edge_threshold > 0.0f && sensor_.edge_dropout_probability > 0.0f;
+  k.p_drop = sensor_.dropout_probability;
   // Given no random dropout, an edge pixel drops with edge_dropout_probability: one uniform u
   // decides both, random if u < p_drop, edge if p_drop <= u < p_drop_or_edge.
-  const float p_drop_or_edge =
-      edges ? p_drop + (1.0f - p_drop) * sensor_.edge_dropout_probability : p_drop;
-  const float a = sensor_.noise_sigma_m;
-  const float b = sensor_.noise_sigma_per_m2;
-  const float rel = sensor_.edge_threshold;
-  const float scale = sensor_.depth_scale;
-  const bool disparity = sensor_.disparity_step_per_m2 > 0.0f;
-  const bool output_step = sensor_.output_step_m > 0.0f;
+  k.p_drop_or_edge =
+      k.edges ? k.p_drop + (1.0f - k.p_drop) * sensor_.edge_dropout_probability : k.p_drop;
+  k.a = sensor_.noise_sigma_m;
+  k.b = sensor_.noise_sigma_per_m2;
+  k.rel = sensor_.edge_threshold;
+  k.scale = sensor_.depth_scale;
+  k.disparity = sensor_.disparity_step_per_m2 > 0.0f;
+  k.output_step = sensor_.output_step_m > 0.0f;
   const std::uint64_t key = frameKey(seed_, static_cast<std::uint64_t>(frame_index));
-  // Written without data-dependent branches in the pixel loop (the random draws would make them
-  // mispredict): every test is computed and combined with bitwise operators.
+  thread_local std::vector<float> padded, u01, normal;
+  padded.resize(static_cast<std::size_t>(w) + 2);
+  u01.resize(static_cast<std::size_t>(w));
+  normal.resize(static_cast<std::size_t>(w));
   for (int v = 0; v < h; ++v) {
     const float* row = z.data() + static_cast<std::size_t>(v) * w;
-    const float* up = v > 0 ? row - w : row;        // a missing neighbour repeats the pixel,
-    const float* down = v + 1 < h ? row + w : row;  // which is never an edge
-    const std::uint8_t* lost_row = lost.data() + static_cast<std::size_t>(v) * w;
-    std::uint16_t* out = img.units.data() + static_cast<std::size_t>(v) * w;
+    padded[0] = row[0];
+    std::copy(row, row + w, padded.begin() + 1);
+    padded[static_cast<std::size_t>(w) + 1] = row[w - 1];
+    // One hash per pixel: bits 0-15 decide dropout, bits 16-63 make the noise.
+    const std::size_t p0 = static_cast<std::size_t>(v) * w;
     for (int u = 0; u < w; ++u) {
-      const float d = row[u];
-      if (d == 0.0f) continue;
-      const std::size_t p = static_cast<std::size_t>(v) * w + u;
-      // One hash per pixel: bits 0-15 decide dropout, bits 16-63 make the noise.
-      const std::uint64_t r = itemHash(key, p);
-      const float u01 = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
-      const float left = u > 0 ? row[u - 1] : d;
-      const float right = u + 1 < w ? row[u + 1] : d;
-      const float jump = rel * d;
-      const bool edge = (left == 0.0f) | (right == 0.0f) | (up[u] == 0.0f) | (down[u] == 0.0f) |
-                        (std::fabs(left - d) > jump) | (std::fabs(right - d) > jump) |
-                        (std::fabs(up[u] - d) > jump) | (std::fabs(down[u] - d) > jump);
-      const bool drop =
-          (u01 < p_drop) | (edges & edge & (u01 < p_drop_or_edge)) | (lost_row[u] != 0);
-      float noisy = d + (a + b * d * d) * approxNormal3(r >> 16);
-      if (disparity) noisy = sensor_.quantiseDisparity(noisy);    // a predictable branch
-      if (output_step) noisy = sensor_.roundToOutputStep(noisy);  // likewise
-      // Round half up; noise pushing the depth below zero, or beyond 16 bits, gives no return.
-      const float units = noisy * scale + 0.5f;
-      const bool valid = (units >= 1.0f) & (units < 65536.0f) & !drop;
-      const float clamped = std::min(std::max(units, 0.0f), 65535.0f);  // a defined conversion
-      out[u] = valid ? static_cast<std::uint16_t>(static_cast<int>(clamped)) : std::uint16_t{0};
+      const std::uint64_t r = itemHash(key, p0 + static_cast<std::size_t>(u));
+      u01[static_cast<std::size_t>(u)] = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
+      normal[static_cast<std::size_t>(u)] = approxNormal3(r >> 16);
     }
+    const SensorRow in{padded.data(),
+                       v > 0 ? row - w : row,      // a missing neighbour repeats the pixel,
+                       v + 1 < h ? row + w : row,  // which is never an edge
+                       lost.data() + p0,
+                       u01.data(),
+                       normal.data(),
+                       w};
+    sensorRow(k, in, img.units.data() + p0);
   }
   return img;
 }
