@@ -362,7 +362,135 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
     const float fv = static_cast<float>(v - j * cell) * inv_cell;
     const float* l0 = lattice.data() + static_cast<std::size_t>(j) * lw;
     const float* l1 = l0 + lw;
-    for (int u = 0; u < w; ++u) {
+    int u_done = 0;
+#if defined(__SSE2__)
+    {
+      // Four pixels at a time: the scalar loop's operations, in its order, on every pixel, with
+      // selects for its branches (a pixel's noise value and normal are computed whether or not
+      // they are needed; only the selected lanes count). Neighbours outside the image are 0.
+      const std::size_t wp = static_cast<std::size_t>(w) + 2;
+      thread_local std::vector<float> zp, zup, zdown, rx, noise, prob;
+      zp.assign(wp, 0.0f);
+      std::copy(row, row + w, zp.begin() + 1);
+      zup.assign(wp, 0.0f);
+      if (up) std::copy(up, up + w, zup.begin() + 1);
+      zdown.assign(wp, 0.0f);
+      if (down) std::copy(down, down + w, zdown.begin() + 1);
+      rx.assign(wp, 0.0f);
+      std::copy(ray_x_.begin(), ray_x_.end(), rx.begin() + 1);
+      noise.resize(static_cast<std::size_t>(w));
+      for (int u = 0; u < w; ++u) {
+        const int i = u / cell;
+        const float fu = static_cast<float>(u - i * cell) * inv_cell;
+        const float top = l0[i] + (l0[i + 1] - l0[i]) * fu;
+        const float bottom = l1[i] + (l1[i + 1] - l1[i]) * fu;
+        noise[static_cast<std::size_t>(u)] = top + (bottom - top) * fv;
+      }
+      if (use_materials) {
+        prob.resize(static_cast<std::size_t>(w));
+        for (int u = 0; u < w; ++u) {
+          prob[static_cast<std::size_t>(u)] =
+              materials[mat[static_cast<std::size_t>(v) * w + u]].return_probability;
+        }
+      }
+      const __m128 zero = _mm_setzero_ps();
+      const __m128 one = _mm_set1_ps(1.0f);
+      const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7FFFFFFF));
+      const bool far_on = sensor_.weak_far_end_m > 0.0f;
+      const __m128 far_start = _mm_set1_ps(sensor_.weak_far_start_m);
+      const __m128 far_end = _mm_set1_ps(sensor_.weak_far_end_m);
+      const __m128 far_span = _mm_set1_ps(sensor_.weak_far_end_m - sensor_.weak_far_start_m);
+      const __m128 bb = _mm_set1_ps(b);
+      const __m128 b_minus = _mm_set1_ps(v > 0 ? ray_y_[static_cast<std::size_t>(v) - 1] : 0.0f);
+      const __m128 b_plus =
+          _mm_set1_ps(v + 1 < h ? ray_y_[static_cast<std::size_t>(v) + 1] : 0.0f);
+      const __m128 c2s = _mm_set1_ps(cos2_start);
+      const __m128 c2e = _mm_set1_ps(cos2_end);
+      const __m128 ce = _mm_set1_ps(cos_end);
+      const __m128 cspan = _mm_set1_ps(cos_span);
+      auto sel = [](__m128 m, __m128 x, __m128 y) {
+        return _mm_or_ps(_mm_and_ps(m, x), _mm_andnot_ps(m, y));
+      };
+      // pickNeighbour: -1 (mask `minus`) or +1 (mask `plus`), neither if both are 0.
+      auto pick = [&](__m128 here, __m128 m, __m128 p, __m128& minus, __m128& plus) {
+        const __m128 ok_m = _mm_cmpneq_ps(m, zero);
+        const __m128 ok_p = _mm_cmpneq_ps(p, zero);
+        const __m128 closer = _mm_cmple_ps(_mm_and_ps(abs_mask, _mm_sub_ps(m, here)),
+                                           _mm_and_ps(abs_mask, _mm_sub_ps(p, here)));
+        minus = _mm_and_ps(ok_m, _mm_or_ps(_mm_andnot_ps(ok_p, _mm_castsi128_ps(
+                                                                   _mm_set1_epi32(-1))),
+                                           closer));
+        plus = _mm_andnot_ps(minus, ok_p);
+      };
+      std::uint8_t* lost_row = lost.data() + static_cast<std::size_t>(v) * w;
+      for (; u_done + 4 <= w; u_done += 4) {
+        const int u = u_done;
+        const __m128 d = _mm_loadu_ps(zp.data() + u + 1);
+        std::int32_t was_lost[4];
+        for (int i = 0; i < 4; ++i)
+          was_lost[i] = lost_row[u + i] != 0 ? -1 : 0;
+        const __m128 active = _mm_andnot_ps(
+            _mm_or_ps(_mm_cmpeq_ps(d, zero),
+                      _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(was_lost)))),
+            _mm_castsi128_ps(_mm_set1_epi32(-1)));
+        // SensorModel::farFactor.
+        __m128 s = one;
+        if (far_on) {
+          s = sel(_mm_cmple_ps(d, far_start), one,
+                  sel(_mm_cmpge_ps(d, far_end), zero,
+                      _mm_div_ps(_mm_sub_ps(far_end, d), far_span)));
+        }
+        if (use_materials) s = _mm_mul_ps(s, _mm_loadu_ps(prob.data() + u));
+        if (grazing) {
+          const __m128 a = _mm_loadu_ps(rx.data() + u + 1);
+          const __m128 zl = _mm_loadu_ps(zp.data() + u);
+          const __m128 zr = _mm_loadu_ps(zp.data() + u + 2);
+          const __m128 zt = _mm_loadu_ps(zup.data() + u + 1);
+          const __m128 zb = _mm_loadu_ps(zdown.data() + u + 1);
+          __m128 du_m, du_p, dv_m, dv_p;
+          pick(d, zl, zr, du_m, du_p);
+          pick(d, zt, zb, dv_m, dv_p);
+          const __m128 both = _mm_and_ps(_mm_or_ps(du_m, du_p), _mm_or_ps(dv_m, dv_p));
+          const __m128 zu = sel(du_m, zl, zr);
+          const __m128 zv = sel(dv_m, zt, zb);
+          const __m128 au = sel(du_m, _mm_loadu_ps(rx.data() + u), _mm_loadu_ps(rx.data() + u + 2));
+          const __m128 bv = sel(dv_m, b_minus, b_plus);
+          const __m128 tux = _mm_sub_ps(_mm_mul_ps(au, zu), _mm_mul_ps(a, d));
+          const __m128 tuy = _mm_mul_ps(bb, _mm_sub_ps(zu, d));
+          const __m128 tuz = _mm_sub_ps(zu, d);
+          const __m128 tvx = _mm_mul_ps(a, _mm_sub_ps(zv, d));
+          const __m128 tvy = _mm_sub_ps(_mm_mul_ps(bv, zv), _mm_mul_ps(bb, d));
+          const __m128 tvz = _mm_sub_ps(zv, d);
+          const __m128 nx = _mm_sub_ps(_mm_mul_ps(tuy, tvz), _mm_mul_ps(tuz, tvy));
+          const __m128 ny = _mm_sub_ps(_mm_mul_ps(tuz, tvx), _mm_mul_ps(tux, tvz));
+          const __m128 nz = _mm_sub_ps(_mm_mul_ps(tux, tvy), _mm_mul_ps(tuy, tvx));
+          const __m128 nn = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)),
+                                       _mm_mul_ps(nz, nz));
+          const __m128 dot = _mm_mul_ps(
+              _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, a), _mm_mul_ps(ny, bb)), nz), d);
+          const __m128 pp = _mm_mul_ps(
+              _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(bb, bb)), one), d), d);
+          const __m128 dot2 = _mm_mul_ps(dot, dot);
+          const __m128 nnpp = _mm_mul_ps(nn, pp);
+          const __m128 grazes = _mm_and_ps(
+              _mm_and_ps(_mm_cmpgt_ps(s, zero), both),
+              _mm_and_ps(_mm_cmpgt_ps(nn, zero),
+                         _mm_cmplt_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2s, nn), pp))));
+          const __m128 beyond = _mm_cmple_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2e, nn), pp));
+          const __m128 c = _mm_sqrt_ps(_mm_div_ps(dot2, nnpp));
+          const __m128 ramp = _mm_mul_ps(s, _mm_div_ps(_mm_sub_ps(c, ce), cspan));
+          s = sel(grazes, sel(beyond, zero, ramp), s);
+        }
+        const __m128 n = _mm_loadu_ps(noise.data() + u);
+        const __m128 lose = _mm_and_ps(
+            active, _mm_andnot_ps(_mm_cmplt_ps(n, s), _mm_cmplt_ps(s, one)));
+        const int bits = _mm_movemask_ps(lose);
+        for (int i = 0; i < 4; ++i)
+          if (bits & (1 << i)) lost_row[u + i] = 1;
+      }
+    }
+#endif
+    for (int u = u_done; u < w; ++u) {
       const std::size_t p = static_cast<std::size_t>(v) * w + u;
       const float d = row[u];
       if (d == 0.0f || lost[p]) continue;
