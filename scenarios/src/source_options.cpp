@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
@@ -81,7 +82,12 @@ class BackAndForthSource : public FrameSource {
   mutable double last_s_ = 0.0;
 };
 
+std::atomic<bool> g_frame_cache_enabled{true};
+
 }  // namespace
+
+void setFrameCacheEnabled(bool enabled) { g_frame_cache_enabled.store(enabled); }
+bool frameCacheEnabled() { return g_frame_cache_enabled.load(); }
 
 int backAndForthIndex(long long walked, int length) {
   if (length <= 1 || walked < 0) return 0;
@@ -132,7 +138,7 @@ std::unique_ptr<FrameSource> openSource(const SourceOptions& opts) {
     src = openTartanAir(opts.tartanair_dir, scale);
   } else {
     std::unique_ptr<Scenario> sc = loadScenario(opts.scenario.empty() ? "room" : opts.scenario);
-    if (opts.frame_cache) {
+    if (opts.frame_cache && frameCacheEnabled()) {
       src = withFrameCache(std::move(sc), std::make_shared<FrameCache>(
                                               FrameCache::defaultDir(), FrameCache::defaultMaxBytes()));
     } else {

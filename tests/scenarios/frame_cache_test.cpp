@@ -319,6 +319,14 @@ TEST(FrameCache, OpenSourceUsesItUnlessTurnedOff) {
   EXPECT_FALSE(off.frame_cache);
   gs::openSource(off)->frame(1);
   EXPECT_FALSE(fs::exists(dir.path));
+
+  // Off for the whole process: even options that ask for the cache do not get it.
+  gs::setFrameCacheEnabled(false);
+  gs::openSource(on)->frame(1);
+  EXPECT_FALSE(fs::exists(dir.path));
+  gs::setFrameCacheEnabled(true);
+  gs::openSource(on)->frame(1);
+  EXPECT_TRUE(fs::exists(dir.path));
 }
 
 // The cache trusts DepthRenderer::kVersion: these hashes of a few frames change whenever the

@@ -173,6 +173,8 @@ int sc_main(int argc, char* argv[]) {
     for (const std::string& m : memories)
       options.memories.push_back(parseExtraMemory(m));
     if (gdb_opt->count() > 0) options.gdb_port = gdb_port;
+    // --no-frame-cache also covers the scenario the run report opens again.
+    if (!source.frame_cache) gleanmer::scenarios::setFrameCacheEnabled(false);
     if (!source.scenario.empty() || !source.tum_dir.empty() || !source.tartanair_dir.empty()) {
       options.source = source;
     } else if (options.elf.empty()) {

@@ -32,6 +32,12 @@ struct SourceOptions {
   bool frame_cache = true;
 };
 
+// Turns the frame cache off (or on again) for every openSource of the process, whatever its
+// SourceOptions::frame_cache says: a tool's --no-frame-cache then also covers the sources a run
+// opens again by itself (e.g. the run report's ROC-AUC frames).
+void setFrameCacheEnabled(bool enabled);
+bool frameCacheEnabled();
+
 // Opens the selected source and applies the --frames limit. InputError on bad options or data.
 std::unique_ptr<FrameSource> openSource(const SourceOptions& opts);
 // "scenario room", "tum DIR", "tartanair DIR": what openSource opens, for messages.
