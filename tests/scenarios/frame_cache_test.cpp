@@ -16,8 +16,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 
 #include "gleanmer/apps/source_options_cli.h"
+#include "gleanmer/apps/sweep_commands.h"
 #include "gleanmer/scenarios/builtin_scenarios.h"
 #include "gleanmer/scenarios/cached_scenario.h"
 #include "gleanmer/scenarios/source_options.h"
@@ -349,5 +351,25 @@ TEST(FrameCache, RendererVersionPinsThePixels) {
       h = (h ^ u) * 0x100000001b3ull;
     EXPECT_EQ(h, p.hash) << p.scenario << " frame " << p.frame << ": the renderer's output "
                          << "changed; increment DepthRenderer::kVersion and update this hash";
+  }
+}
+
+TEST(FrameCache, SweepPassesTheSwitchToEveryPoint) {
+  gleanmer::apps::SweepCommandOptions o;
+  o.scenario = "room";
+  o.sets = {"accel.cache.size_kb=0,44"};
+  o.runner = "gleanmer-vp run --scenario {scenario} --out {out}";
+  o.dry_run = true;
+  for (bool off : {false, true}) {
+    o.no_frame_cache = off;
+    std::ostringstream out, err;
+    ASSERT_EQ(gleanmer::apps::runSweepCommand(o, out, err), gleanmer::apps::kCommandOk) << err.str();
+    std::istringstream lines(out.str());
+    int points = 0;
+    for (std::string line; std::getline(lines, line);) {
+      ++points;
+      EXPECT_EQ(line.find(" --no-frame-cache") != std::string::npos, off) << line;
+    }
+    EXPECT_EQ(points, 2);
   }
 }
