@@ -175,6 +175,17 @@ DepthRenderer::DepthRenderer(const Scene& scene, const SensorModel& sensor, std:
     ray_x_[u] = (static_cast<float>(u) - k.cx) / k.fx;
   for (int v = 0; v < k.height; ++v)
     ray_y_[v] = (static_cast<float>(v) - k.cy) / k.fy;
+  // The same arithmetic as pixelRay, once per pixel instead of once per frame and pixel.
+  ray_length_.resize(static_cast<std::size_t>(k.width) * k.height);
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const float x = ray_x_[u];
+      const float y = ray_y_[v];
+      RayLength& len = ray_length_[static_cast<std::size_t>(v) * k.width + u];
+      len.n = std::sqrt(x * x + y * y + 1.0f);
+      len.inv_n = 1.0f / len.n;
+    }
+  }
 }
 
 DepthRenderer::PixelRay DepthRenderer::pixelRay(const gmmap::Pose& pose, int u, int v) const {
@@ -207,8 +218,9 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
   auto ray = [&](int u, int v, float& n, float& inv_n) {
     const float x = ray_x_[u];
     const float y = ray_y_[v];
-    n = std::sqrt(x * x + y * y + 1.0f);
-    inv_n = 1.0f / n;
+    const RayLength& len = ray_length_[static_cast<std::size_t>(v) * w + u];
+    n = len.n;
+    inv_n = len.inv_n;
     return Eigen::Vector3f((c0 * x + (c1 * y + c2)) * inv_n);
   };
   // The longest ray of the image is at a corner.

@@ -57,6 +57,11 @@ class DepthRenderer {
   const SensorModel& sensor_;
   std::uint64_t seed_;
   std::vector<float> ray_x_, ray_y_;  // camera-frame ray slopes per column / row
+  struct RayLength {
+    float n;      // ray length per metre of z-depth
+    float inv_n;  // its inverse
+  };
+  std::vector<RayLength> ray_length_;  // per pixel, row-major
 };
 
 }  // namespace gleanmer::scenarios
