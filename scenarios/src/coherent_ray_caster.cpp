@@ -130,11 +130,14 @@ void CoherentRayCaster::narrowBundle(const Eigen::Vector3f (&corners)[4]) {
   }
 }
 
-std::optional<float> CoherentRayCaster::cast(const Eigen::Vector3f& dir, float max_range,
-                                             std::uint32_t& hint,
-                                             std::uint32_t* hit_primitive) const {
+bool CoherentRayCaster::castInto(const Eigen::Vector3f& dir, float max_range,
+                                 std::uint32_t& hint, std::uint32_t* hit_primitive,
+                                 float& t_hit) const {
   if (hit_primitive) *hit_primitive = kNoPrimitive;
-  if (inside_plane_) return 0.0f;
+  if (inside_plane_) {
+    t_hit = 0.0f;
+    return true;
+  }
   // Same bookkeeping as Scene::castRayHinted, so the minimum found is the same float.
   const float limit = detail::nextUp(max_range);
   float t_best = limit;
@@ -179,8 +182,8 @@ std::optional<float> CoherentRayCaster::cast(const Eigen::Vector3f& dir, float m
     hint = hit_index;
     if (hit_primitive && t_best < limit) *hit_primitive = hit_index;
   }
-  if (t_best < limit) return t_best;
-  return std::nullopt;
+  t_hit = t_best;
+  return t_best < limit;
 }
 
 }  // namespace gleanmer::scenarios

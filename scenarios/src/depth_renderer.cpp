@@ -257,9 +257,9 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
             for (int u = su0; u <= su1; ++u) {
               const Eigen::Vector3f d = ray(u, v, n, inv_n);
               std::uint32_t prim = CoherentRayCaster::kNoPrimitive;
-              const auto t = caster.cast(d, max_z * n, hint, mat ? &prim : nullptr);
-              if (!t) continue;
-              const float depth = *t * inv_n;
+              float t;
+              if (!caster.castInto(d, max_z * n, hint, mat ? &prim : nullptr, t)) continue;
+              const float depth = t * inv_n;
               if (depth > max_z || depth < min_z || !(depth > 0.0f)) continue;
               out[u] = depth;
               if (mat && prim != CoherentRayCaster::kNoPrimitive)

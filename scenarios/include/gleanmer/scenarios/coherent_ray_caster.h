@@ -33,7 +33,15 @@ class CoherentRayCaster {
   // or nothing.
   static constexpr std::uint32_t kNoPrimitive = 0xFFFFFFFFu;
   std::optional<float> cast(const Eigen::Vector3f& dir, float max_range, std::uint32_t& hint,
-                            std::uint32_t* hit_primitive = nullptr) const;
+                            std::uint32_t* hit_primitive = nullptr) const {
+    float t;
+    if (castInto(dir, max_range, hint, hit_primitive, t)) return t;
+    return std::nullopt;
+  }
+  // The same as cast: true and the distance in `t`, or false. (The renderer's per-pixel call:
+  // an optional<float> returned from an out-of-line call is stored and reloaded in pieces.)
+  bool castInto(const Eigen::Vector3f& dir, float max_range, std::uint32_t& hint,
+                std::uint32_t* hit_primitive, float& t) const;
 
  private:
   struct Candidate {
