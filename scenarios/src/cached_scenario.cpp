@@ -77,7 +77,7 @@ Frame CachedScenario::frame(int index) const {
 void CachedScenario::storeLater(PendingStore job) const {
   std::unique_lock<std::mutex> lock(queue_mutex_);
   if (!writer_.joinable()) {
-    writer_ = std::thread([this] { const_cast<CachedScenario*>(this)->writeStores(); });
+    writer_ = std::thread([this] { writeStores(); });
   }
   queue_changed_.wait(lock, [this] { return queue_.size() < kMaxPending; });
   queue_.push_back(std::move(job));
@@ -89,7 +89,7 @@ void CachedScenario::flush() const {
   queue_changed_.wait(lock, [this] { return queue_.empty() && !writing_; });
 }
 
-void CachedScenario::writeStores() {
+void CachedScenario::writeStores() const {
   std::unique_lock<std::mutex> lock(queue_mutex_);
   for (;;) {
     queue_changed_.wait(lock, [this] { return stop_ || !queue_.empty(); });

@@ -50,7 +50,7 @@ class CachedScenario : public FrameSource {
     gmmap::RawDepthImage image;
   };
   void storeLater(PendingStore job) const;
-  void writeStores();
+  void writeStores() const;
 
   static constexpr std::size_t kMaxPending = 4;  // frames waiting for the writer (memory bound)
 
