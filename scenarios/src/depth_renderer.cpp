@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "gleanmer/scenarios/coherent_ray_caster.h"
 
 namespace gleanmer::scenarios {
@@ -19,6 +23,147 @@ inline int pickNeighbour(float here, float minus, float plus) {
   return ok_p ? 1 : 0;
 }
 
+// Steps 5-9 of one row: the per-pixel uniforms and normals come from the frame's hashes, the
+// row is padded with its first and last pixel repeated (a missing neighbour is never an edge).
+struct SensorRow {
+  const float* padded;
+  const float* up;
+  const float* down;
+  const std::uint8_t* lost;
+  const float* u01;
+  const float* normal;
+  int width;
+};
+
+struct SensorConstants {
+  bool edges = false, disparity = false, output_step = false;
+  float p_drop = 0.0f, p_drop_or_edge = 0.0f;
+  float a = 0.0f, b = 0.0f, rel = 0.0f, scale = 1.0f;
+  const SensorModel* sensor = nullptr;
+};
+
+// Pixel u of the row, as the scalar code always computed it.
+inline std::uint16_t sensorPixel(const SensorConstants& k, const SensorRow& in, int u) {
+  const float d = in.padded[u + 1];
+  if (d == 0.0f) return 0;
+  const float left = in.padded[u];
+  const float right = in.padded[u + 2];
+  const float jump = k.rel * d;
+  const bool edge = (left == 0.0f) | (right == 0.0f) | (in.up[u] == 0.0f) |
+                    (in.down[u] == 0.0f) | (std::fabs(left - d) > jump) |
+                    (std::fabs(right - d) > jump) | (std::fabs(in.up[u] - d) > jump) |
+                    (std::fabs(in.down[u] - d) > jump);
+  const float u01 = in.u01[u];
+  const bool drop = (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) |
+                    (in.lost[u] != 0);
+  float noisy = d + (k.a + k.b * d * d) * in.normal[u];
+  if (k.disparity) noisy = k.sensor->quantiseDisparity(noisy);
+  if (k.output_step) noisy = k.sensor->roundToOutputStep(noisy);
+  // Round half up; noise pushing the depth below zero, or beyond 16 bits, gives no return.
+  const float units = noisy * k.scale + 0.5f;
+  const bool valid = (units >= 1.0f) & (units < 65536.0f) & !drop;
+  const float clamped = std::min(std::max(units, 0.0f), 65535.0f);  // a defined conversion
+  return valid ? static_cast<std::uint16_t>(static_cast<int>(clamped)) : std::uint16_t{0};
+}
+
+#if defined(__SSE2__)
+// std::floor of four floats (none NaN) with SSE2 only: truncate, step down where that rounded
+// up, keep the sign of a zero, and leave |x| >= 2^23 (integers already, or infinite) unchanged.
+// Equal to std::floor for every non-NaN float (checked for all 2^32 bit patterns).
+inline __m128 floor4(__m128 x) {
+  const __m128 big = _mm_set1_ps(8388608.0f);  // 2^23
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 c = _mm_min_ps(_mm_max_ps(x, _mm_sub_ps(_mm_setzero_ps(), big)), big);
+  const __m128 t = _mm_cvtepi32_ps(_mm_cvttps_epi32(c));
+  const __m128 up = _mm_cmpgt_ps(t, c);
+  const __m128 down = _mm_sub_ps(t, _mm_and_ps(up, _mm_set1_ps(1.0f)));
+  const __m128 signed_down = _mm_or_ps(_mm_andnot_ps(sign, down), _mm_and_ps(sign, x));
+  const __m128 small = _mm_cmplt_ps(_mm_andnot_ps(sign, x), big);
+  return _mm_or_ps(_mm_and_ps(small, signed_down), _mm_andnot_ps(small, x));
+}
+
+inline __m128 select4(__m128 mask, __m128 a, __m128 b) {
+  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+}
+#endif
+
+// The row four pixels at a time: the same IEEE operations in the same order as sensorPixel, with
+// selects instead of branches (SSE2, the baseline x86-64 ISA); the rest one at a time.
+void sensorRow(const SensorConstants& k, const SensorRow& in, std::uint16_t* out) {
+  int u = 0;
+#if defined(__SSE2__)
+  const __m128 zero = _mm_setzero_ps();
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 rel = _mm_set1_ps(k.rel);
+  const __m128 p_drop = _mm_set1_ps(k.p_drop);
+  const __m128 p_drop_or_edge = _mm_set1_ps(k.p_drop_or_edge);
+  const __m128 edges = _mm_castsi128_ps(_mm_set1_epi32(k.edges ? -1 : 0));
+  const __m128 a = _mm_set1_ps(k.a);
+  const __m128 b = _mm_set1_ps(k.b);
+  const __m128 scale = _mm_set1_ps(k.scale);
+  const __m128 half = _mm_set1_ps(0.5f);
+  const __m128 one = _mm_set1_ps(1.0f);
+  const __m128 top = _mm_set1_ps(65536.0f);
+  const __m128 max_units = _mm_set1_ps(65535.0f);
+  const __m128 dk = _mm_set1_ps(k.sensor->disparity_step_per_m2);
+  const __m128 step = _mm_set1_ps(k.sensor->output_step_m);
+  const __m128i bias = _mm_set1_epi32(32768);
+  const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
+  for (; u + 8 <= in.width; u += 8) {
+    __m128i units32[2];
+    for (int half_i = 0; half_i < 2; ++half_i) {
+      const int x = u + 4 * half_i;
+      const __m128 d = _mm_loadu_ps(in.padded + x + 1);
+      const __m128 left = _mm_loadu_ps(in.padded + x);
+      const __m128 right = _mm_loadu_ps(in.padded + x + 2);
+      const __m128 upd = _mm_loadu_ps(in.up + x);
+      const __m128 downd = _mm_loadu_ps(in.down + x);
+      const __m128 jump = _mm_mul_ps(rel, d);
+      auto far = [&](__m128 n) { return _mm_cmpgt_ps(_mm_andnot_ps(sign, _mm_sub_ps(n, d)), jump); };
+      const __m128 edge = _mm_or_ps(
+          _mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(left, zero), _mm_cmpeq_ps(right, zero)),
+                    _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
+          _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
+      const __m128 u01 = _mm_loadu_ps(in.u01 + x);
+      std::int32_t lost_bits[4];
+      for (int i = 0; i < 4; ++i)
+        lost_bits[i] = in.lost[x + i] != 0 ? -1 : 0;
+      const __m128 lost =
+          _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(lost_bits)));
+      const __m128 drop = _mm_or_ps(
+          _mm_or_ps(_mm_cmplt_ps(u01, p_drop),
+                    _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
+          lost);
+      __m128 noisy = _mm_add_ps(
+          d, _mm_mul_ps(_mm_add_ps(a, _mm_mul_ps(_mm_mul_ps(b, d), d)), _mm_loadu_ps(in.normal + x)));
+      if (k.disparity) {
+        // quantiseDisparity: z itself if z <= 0; 0 beyond the last level.
+        const __m128 level = floor4(_mm_add_ps(_mm_div_ps(one, _mm_mul_ps(dk, noisy)), half));
+        const __m128 q = _mm_and_ps(_mm_cmpge_ps(level, one), _mm_div_ps(one, _mm_mul_ps(dk, level)));
+        noisy = select4(_mm_cmpgt_ps(noisy, zero), q, noisy);
+      }
+      if (k.output_step) {
+        noisy = _mm_mul_ps(floor4(_mm_add_ps(_mm_div_ps(noisy, step), half)), step);
+      }
+      const __m128 units = _mm_add_ps(_mm_mul_ps(noisy, scale), half);
+      const __m128 valid =
+          _mm_andnot_ps(_mm_or_ps(drop, _mm_cmpeq_ps(d, zero)),
+                        _mm_and_ps(_mm_cmpge_ps(units, one), _mm_cmplt_ps(units, top)));
+      // std::min(std::max(units, 0), 65535): max/min differ from std:: only in the sign of a
+      // zero, which the conversion does not see.
+      const __m128 clamped = _mm_min_ps(_mm_max_ps(units, zero), max_units);
+      units32[half_i] = _mm_and_si128(_mm_cvttps_epi32(clamped), _mm_castps_si128(valid));
+    }
+    // 0..65535 to 16 bits with the signed saturating pack: shift to -32768..32767 and back.
+    const __m128i packed = _mm_packs_epi32(_mm_sub_epi32(units32[0], bias),
+                                           _mm_sub_epi32(units32[1], bias));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), _mm_xor_si128(packed, flip));
+  }
+#endif
+  for (; u < in.width; ++u)
+    out[u] = sensorPixel(k, in, u);
+}
+
 }  // namespace
 
 DepthRenderer::DepthRenderer(const Scene& scene, const SensorModel& sensor, std::uint64_t seed)
@@ -30,6 +175,17 @@ DepthRenderer::DepthRenderer(const Scene& scene, const SensorModel& sensor, std:
     ray_x_[u] = (static_cast<float>(u) - k.cx) / k.fx;
   for (int v = 0; v < k.height; ++v)
     ray_y_[v] = (static_cast<float>(v) - k.cy) / k.fy;
+  // The same arithmetic as pixelRay, once per pixel instead of once per frame and pixel.
+  ray_length_.resize(static_cast<std::size_t>(k.width) * k.height);
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const float x = ray_x_[u];
+      const float y = ray_y_[v];
+      RayLength& len = ray_length_[static_cast<std::size_t>(v) * k.width + u];
+      len.n = std::sqrt(x * x + y * y + 1.0f);
+      len.inv_n = 1.0f / len.n;
+    }
+  }
 }
 
 DepthRenderer::PixelRay DepthRenderer::pixelRay(const gmmap::Pose& pose, int u, int v) const {
@@ -62,8 +218,9 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
   auto ray = [&](int u, int v, float& n, float& inv_n) {
     const float x = ray_x_[u];
     const float y = ray_y_[v];
-    n = std::sqrt(x * x + y * y + 1.0f);
-    inv_n = 1.0f / n;
+    const RayLength& len = ray_length_[static_cast<std::size_t>(v) * w + u];
+    n = len.n;
+    inv_n = len.inv_n;
     return Eigen::Vector3f((c0 * x + (c1 * y + c2)) * inv_n);
   };
   // The longest ray of the image is at a corner.
@@ -100,9 +257,9 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
             for (int u = su0; u <= su1; ++u) {
               const Eigen::Vector3f d = ray(u, v, n, inv_n);
               std::uint32_t prim = CoherentRayCaster::kNoPrimitive;
-              const auto t = caster.cast(d, max_z * n, hint, mat ? &prim : nullptr);
-              if (!t) continue;
-              const float depth = *t * inv_n;
+              float t;
+              if (!caster.castInto(d, max_z * n, hint, mat ? &prim : nullptr, t)) continue;
+              const float depth = t * inv_n;
               if (depth > max_z || depth < min_z || !(depth > 0.0f)) continue;
               out[u] = depth;
               if (mat && prim != CoherentRayCaster::kNoPrimitive)
@@ -217,7 +374,135 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
     const float fv = static_cast<float>(v - j * cell) * inv_cell;
     const float* l0 = lattice.data() + static_cast<std::size_t>(j) * lw;
     const float* l1 = l0 + lw;
-    for (int u = 0; u < w; ++u) {
+    int u_done = 0;
+#if defined(__SSE2__)
+    {
+      // Four pixels at a time: the scalar loop's operations, in its order, on every pixel, with
+      // selects for its branches (a pixel's noise value and normal are computed whether or not
+      // they are needed; only the selected lanes count). Neighbours outside the image are 0.
+      const std::size_t wp = static_cast<std::size_t>(w) + 2;
+      thread_local std::vector<float> zp, zup, zdown, rx, noise, prob;
+      zp.assign(wp, 0.0f);
+      std::copy(row, row + w, zp.begin() + 1);
+      zup.assign(wp, 0.0f);
+      if (up) std::copy(up, up + w, zup.begin() + 1);
+      zdown.assign(wp, 0.0f);
+      if (down) std::copy(down, down + w, zdown.begin() + 1);
+      rx.assign(wp, 0.0f);
+      std::copy(ray_x_.begin(), ray_x_.end(), rx.begin() + 1);
+      noise.resize(static_cast<std::size_t>(w));
+      for (int u = 0; u < w; ++u) {
+        const int i = u / cell;
+        const float fu = static_cast<float>(u - i * cell) * inv_cell;
+        const float top = l0[i] + (l0[i + 1] - l0[i]) * fu;
+        const float bottom = l1[i] + (l1[i + 1] - l1[i]) * fu;
+        noise[static_cast<std::size_t>(u)] = top + (bottom - top) * fv;
+      }
+      if (use_materials) {
+        prob.resize(static_cast<std::size_t>(w));
+        for (int u = 0; u < w; ++u) {
+          prob[static_cast<std::size_t>(u)] =
+              materials[mat[static_cast<std::size_t>(v) * w + u]].return_probability;
+        }
+      }
+      const __m128 zero = _mm_setzero_ps();
+      const __m128 one = _mm_set1_ps(1.0f);
+      const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7FFFFFFF));
+      const bool far_on = sensor_.weak_far_end_m > 0.0f;
+      const __m128 far_start = _mm_set1_ps(sensor_.weak_far_start_m);
+      const __m128 far_end = _mm_set1_ps(sensor_.weak_far_end_m);
+      const __m128 far_span = _mm_set1_ps(sensor_.weak_far_end_m - sensor_.weak_far_start_m);
+      const __m128 bb = _mm_set1_ps(b);
+      const __m128 b_minus = _mm_set1_ps(v > 0 ? ray_y_[static_cast<std::size_t>(v) - 1] : 0.0f);
+      const __m128 b_plus =
+          _mm_set1_ps(v + 1 < h ? ray_y_[static_cast<std::size_t>(v) + 1] : 0.0f);
+      const __m128 c2s = _mm_set1_ps(cos2_start);
+      const __m128 c2e = _mm_set1_ps(cos2_end);
+      const __m128 ce = _mm_set1_ps(cos_end);
+      const __m128 cspan = _mm_set1_ps(cos_span);
+      auto sel = [](__m128 m, __m128 x, __m128 y) {
+        return _mm_or_ps(_mm_and_ps(m, x), _mm_andnot_ps(m, y));
+      };
+      // pickNeighbour: -1 (mask `minus`) or +1 (mask `plus`), neither if both are 0.
+      auto pick = [&](__m128 here, __m128 m, __m128 p, __m128& minus, __m128& plus) {
+        const __m128 ok_m = _mm_cmpneq_ps(m, zero);
+        const __m128 ok_p = _mm_cmpneq_ps(p, zero);
+        const __m128 closer = _mm_cmple_ps(_mm_and_ps(abs_mask, _mm_sub_ps(m, here)),
+                                           _mm_and_ps(abs_mask, _mm_sub_ps(p, here)));
+        minus = _mm_and_ps(ok_m, _mm_or_ps(_mm_andnot_ps(ok_p, _mm_castsi128_ps(
+                                                                   _mm_set1_epi32(-1))),
+                                           closer));
+        plus = _mm_andnot_ps(minus, ok_p);
+      };
+      std::uint8_t* lost_row = lost.data() + static_cast<std::size_t>(v) * w;
+      for (; u_done + 4 <= w; u_done += 4) {
+        const int u = u_done;
+        const __m128 d = _mm_loadu_ps(zp.data() + u + 1);
+        std::int32_t was_lost[4];
+        for (int i = 0; i < 4; ++i)
+          was_lost[i] = lost_row[u + i] != 0 ? -1 : 0;
+        const __m128 active = _mm_andnot_ps(
+            _mm_or_ps(_mm_cmpeq_ps(d, zero),
+                      _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(was_lost)))),
+            _mm_castsi128_ps(_mm_set1_epi32(-1)));
+        // SensorModel::farFactor.
+        __m128 s = one;
+        if (far_on) {
+          s = sel(_mm_cmple_ps(d, far_start), one,
+                  sel(_mm_cmpge_ps(d, far_end), zero,
+                      _mm_div_ps(_mm_sub_ps(far_end, d), far_span)));
+        }
+        if (use_materials) s = _mm_mul_ps(s, _mm_loadu_ps(prob.data() + u));
+        if (grazing) {
+          const __m128 a = _mm_loadu_ps(rx.data() + u + 1);
+          const __m128 zl = _mm_loadu_ps(zp.data() + u);
+          const __m128 zr = _mm_loadu_ps(zp.data() + u + 2);
+          const __m128 zt = _mm_loadu_ps(zup.data() + u + 1);
+          const __m128 zb = _mm_loadu_ps(zdown.data() + u + 1);
+          __m128 du_m, du_p, dv_m, dv_p;
+          pick(d, zl, zr, du_m, du_p);
+          pick(d, zt, zb, dv_m, dv_p);
+          const __m128 both = _mm_and_ps(_mm_or_ps(du_m, du_p), _mm_or_ps(dv_m, dv_p));
+          const __m128 zu = sel(du_m, zl, zr);
+          const __m128 zv = sel(dv_m, zt, zb);
+          const __m128 au = sel(du_m, _mm_loadu_ps(rx.data() + u), _mm_loadu_ps(rx.data() + u + 2));
+          const __m128 bv = sel(dv_m, b_minus, b_plus);
+          const __m128 tux = _mm_sub_ps(_mm_mul_ps(au, zu), _mm_mul_ps(a, d));
+          const __m128 tuy = _mm_mul_ps(bb, _mm_sub_ps(zu, d));
+          const __m128 tuz = _mm_sub_ps(zu, d);
+          const __m128 tvx = _mm_mul_ps(a, _mm_sub_ps(zv, d));
+          const __m128 tvy = _mm_sub_ps(_mm_mul_ps(bv, zv), _mm_mul_ps(bb, d));
+          const __m128 tvz = _mm_sub_ps(zv, d);
+          const __m128 nx = _mm_sub_ps(_mm_mul_ps(tuy, tvz), _mm_mul_ps(tuz, tvy));
+          const __m128 ny = _mm_sub_ps(_mm_mul_ps(tuz, tvx), _mm_mul_ps(tux, tvz));
+          const __m128 nz = _mm_sub_ps(_mm_mul_ps(tux, tvy), _mm_mul_ps(tuy, tvx));
+          const __m128 nn = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)),
+                                       _mm_mul_ps(nz, nz));
+          const __m128 dot = _mm_mul_ps(
+              _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, a), _mm_mul_ps(ny, bb)), nz), d);
+          const __m128 pp = _mm_mul_ps(
+              _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(bb, bb)), one), d), d);
+          const __m128 dot2 = _mm_mul_ps(dot, dot);
+          const __m128 nnpp = _mm_mul_ps(nn, pp);
+          const __m128 grazes = _mm_and_ps(
+              _mm_and_ps(_mm_cmpgt_ps(s, zero), both),
+              _mm_and_ps(_mm_cmpgt_ps(nn, zero),
+                         _mm_cmplt_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2s, nn), pp))));
+          const __m128 beyond = _mm_cmple_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2e, nn), pp));
+          const __m128 c = _mm_sqrt_ps(_mm_div_ps(dot2, nnpp));
+          const __m128 ramp = _mm_mul_ps(s, _mm_div_ps(_mm_sub_ps(c, ce), cspan));
+          s = sel(grazes, sel(beyond, zero, ramp), s);
+        }
+        const __m128 n = _mm_loadu_ps(noise.data() + u);
+        const __m128 lose = _mm_and_ps(
+            active, _mm_andnot_ps(_mm_cmplt_ps(n, s), _mm_cmplt_ps(s, one)));
+        const int bits = _mm_movemask_ps(lose);
+        for (int i = 0; i < 4; ++i)
+          if (bits & (1 << i)) lost_row[u + i] = 1;
+      }
+    }
+#endif
+    for (int u = u_done; u < w; ++u) {
       const std::size_t p = static_cast<std::size_t>(v) * w + u;
       const float d = row[u];
       if (d == 0.0f || lost[p]) continue;
@@ -295,51 +580,45 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   img.scale = sensor_.depth_scale;
   img.units.assign(z.size(), 0);
 
-  const bool edges = sensor_.edge_threshold > 0.0f && sensor_.edge_dropout_probability > 0.0f;
-  const float p_drop = sensor_.dropout_probability;
+  SensorConstants k;
+  k.sensor = &sensor_;
+  k.edges = sensor_.edge_threshold > 0.0f && sensor_.edge_dropout_probability > 0.0f;
+  k.p_drop = sensor_.dropout_probability;
   // Given no random dropout, an edge pixel drops with edge_dropout_probability: one uniform u
   // decides both, random if u < p_drop, edge if p_drop <= u < p_drop_or_edge.
-  const float p_drop_or_edge =
-      edges ? p_drop + (1.0f - p_drop) * sensor_.edge_dropout_probability : p_drop;
-  const float a = sensor_.noise_sigma_m;
-  const float b = sensor_.noise_sigma_per_m2;
-  const float rel = sensor_.edge_threshold;
-  const float scale = sensor_.depth_scale;
-  const bool disparity = sensor_.disparity_step_per_m2 > 0.0f;
-  const bool output_step = sensor_.output_step_m > 0.0f;
+  k.p_drop_or_edge =
+      k.edges ? k.p_drop + (1.0f - k.p_drop) * sensor_.edge_dropout_probability : k.p_drop;
+  k.a = sensor_.noise_sigma_m;
+  k.b = sensor_.noise_sigma_per_m2;
+  k.rel = sensor_.edge_threshold;
+  k.scale = sensor_.depth_scale;
+  k.disparity = sensor_.disparity_step_per_m2 > 0.0f;
+  k.output_step = sensor_.output_step_m > 0.0f;
   const std::uint64_t key = frameKey(seed_, static_cast<std::uint64_t>(frame_index));
-  // Written without data-dependent branches in the pixel loop (the random draws would make them
-  // mispredict): every test is computed and combined with bitwise operators.
+  thread_local std::vector<float> padded, u01, normal;
+  padded.resize(static_cast<std::size_t>(w) + 2);
+  u01.resize(static_cast<std::size_t>(w));
+  normal.resize(static_cast<std::size_t>(w));
   for (int v = 0; v < h; ++v) {
     const float* row = z.data() + static_cast<std::size_t>(v) * w;
-    const float* up = v > 0 ? row - w : row;        // a missing neighbour repeats the pixel,
-    const float* down = v + 1 < h ? row + w : row;  // which is never an edge
-    const std::uint8_t* lost_row = lost.data() + static_cast<std::size_t>(v) * w;
-    std::uint16_t* out = img.units.data() + static_cast<std::size_t>(v) * w;
+    padded[0] = row[0];
+    std::copy(row, row + w, padded.begin() + 1);
+    padded[static_cast<std::size_t>(w) + 1] = row[w - 1];
+    // One hash per pixel: bits 0-15 decide dropout, bits 16-63 make the noise.
+    const std::size_t p0 = static_cast<std::size_t>(v) * w;
     for (int u = 0; u < w; ++u) {
-      const float d = row[u];
-      if (d == 0.0f) continue;
-      const std::size_t p = static_cast<std::size_t>(v) * w + u;
-      // One hash per pixel: bits 0-15 decide dropout, bits 16-63 make the noise.
-      const std::uint64_t r = itemHash(key, p);
-      const float u01 = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
-      const float left = u > 0 ? row[u - 1] : d;
-      const float right = u + 1 < w ? row[u + 1] : d;
-      const float jump = rel * d;
-      const bool edge = (left == 0.0f) | (right == 0.0f) | (up[u] == 0.0f) | (down[u] == 0.0f) |
-                        (std::fabs(left - d) > jump) | (std::fabs(right - d) > jump) |
-                        (std::fabs(up[u] - d) > jump) | (std::fabs(down[u] - d) > jump);
-      const bool drop =
-          (u01 < p_drop) | (edges & edge & (u01 < p_drop_or_edge)) | (lost_row[u] != 0);
-      float noisy = d + (a + b * d * d) * approxNormal3(r >> 16);
-      if (disparity) noisy = sensor_.quantiseDisparity(noisy);    // a predictable branch
-      if (output_step) noisy = sensor_.roundToOutputStep(noisy);  // likewise
-      // Round half up; noise pushing the depth below zero, or beyond 16 bits, gives no return.
-      const float units = noisy * scale + 0.5f;
-      const bool valid = (units >= 1.0f) & (units < 65536.0f) & !drop;
-      const float clamped = std::min(std::max(units, 0.0f), 65535.0f);  // a defined conversion
-      out[u] = valid ? static_cast<std::uint16_t>(static_cast<int>(clamped)) : std::uint16_t{0};
+      const std::uint64_t r = itemHash(key, p0 + static_cast<std::size_t>(u));
+      u01[static_cast<std::size_t>(u)] = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
+      normal[static_cast<std::size_t>(u)] = approxNormal3(r >> 16);
     }
+    const SensorRow in{padded.data(),
+                       v > 0 ? row - w : row,      // a missing neighbour repeats the pixel,
+                       v + 1 < h ? row + w : row,  // which is never an edge
+                       lost.data() + p0,
+                       u01.data(),
+                       normal.data(),
+                       w};
+    sensorRow(k, in, img.units.data() + p0);
   }
   return img;
 }

@@ -2,11 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
 
 #include "gleanmer/scenarios/builtin_scenarios.h"
+#include "gleanmer/scenarios/cached_scenario.h"
 #include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/tartanair.h"
 #include "gleanmer/scenarios/tum.h"
@@ -80,7 +82,12 @@ class BackAndForthSource : public FrameSource {
   mutable double last_s_ = 0.0;
 };
 
+std::atomic<bool> g_frame_cache_enabled{true};
+
 }  // namespace
+
+void setFrameCacheEnabled(bool enabled) { g_frame_cache_enabled.store(enabled); }
+bool frameCacheEnabled() { return g_frame_cache_enabled.load(); }
 
 int backAndForthIndex(long long walked, int length) {
   if (length <= 1 || walked < 0) return 0;
@@ -130,7 +137,13 @@ std::unique_ptr<FrameSource> openSource(const SourceOptions& opts) {
     if (scale == 0.0f) scale = 1000.0f;
     src = openTartanAir(opts.tartanair_dir, scale);
   } else {
-    src = openScenario(opts.scenario.empty() ? "room" : opts.scenario);
+    std::unique_ptr<Scenario> sc = loadScenario(opts.scenario.empty() ? "room" : opts.scenario);
+    if (opts.frame_cache && frameCacheEnabled()) {
+      src = withFrameCache(std::move(sc), std::make_shared<FrameCache>(
+                                              FrameCache::defaultDir(), FrameCache::defaultMaxBytes()));
+    } else {
+      src = std::move(sc);
+    }
   }
   if (!opts.dataset_preset.empty()) {
     gmmap::GmmapParams p;

@@ -12,6 +12,10 @@ namespace gleanmer::scenarios {
 
 class DepthRenderer {
  public:
+  // Part of every frame-cache key: increment it whenever a change makes any rendered pixel
+  // differ (tests/scenarios pins the pixels of a few frames to catch a forgotten increment).
+  static constexpr std::uint64_t kVersion = 1;
+
   // Keeps references: `scene` and `sensor` must outlive the renderer.
   DepthRenderer(const Scene& scene, const SensorModel& sensor, std::uint64_t seed);
 
@@ -53,6 +57,11 @@ class DepthRenderer {
   const SensorModel& sensor_;
   std::uint64_t seed_;
   std::vector<float> ray_x_, ray_y_;  // camera-frame ray slopes per column / row
+  struct RayLength {
+    float n;      // ray length per metre of z-depth
+    float inv_n;  // its inverse
+  };
+  std::vector<RayLength> ray_length_;  // per pixel, row-major
 };
 
 }  // namespace gleanmer::scenarios

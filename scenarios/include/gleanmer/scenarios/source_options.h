@@ -9,6 +9,8 @@
 //                               and forth (0..N-1, N-2..0, 1..N-1, ...) up to --frames
 //   --depth-scale S             TartanAir depth quantisation, units per metre
 //   --dataset-preset NAME       GMMap parameter preset for --tum / --tartanair
+//   --no-frame-cache            render every frame of a scenario instead of reading and filling
+//                               the frame cache (frame_cache.h)
 
 #include <memory>
 #include <string>
@@ -26,7 +28,15 @@ struct SourceOptions {
   float depth_scale = 0.0f;     // TartanAir: 0 = gleanmer.json's, else 1000
   std::string dataset_preset;   // --tum / --tartanair: "" = gleanmer.json's or the layout's default
                                 // (tum: "tum", tartanair: "soulcity")
+  // A scenario's frames are read from and stored in the frame cache in FrameCache::defaultDir().
+  bool frame_cache = true;
 };
+
+// Turns the frame cache off (or on again) for every openSource of the process, whatever its
+// SourceOptions::frame_cache says: a tool's --no-frame-cache then also covers the sources a run
+// opens again by itself (e.g. the run report's ROC-AUC frames).
+void setFrameCacheEnabled(bool enabled);
+bool frameCacheEnabled();
 
 // Opens the selected source and applies the --frames limit. InputError on bad options or data.
 std::unique_ptr<FrameSource> openSource(const SourceOptions& opts);
