@@ -90,6 +90,14 @@ struct Bench {
   }
 };
 
+// The first `frames` frames of the built-in room scenario.
+std::unique_ptr<scenarios::FrameSource> roomSource(int frames) {
+  scenarios::SourceOptions so;
+  so.scenario = "room";
+  so.frames = frames;
+  return scenarios::openSource(so);
+}
+
 // Firmware stand-in (what firmware/app/frame_loop.c does through the driver).
 void configure(ReactiveMaster& m, const gmmap::CameraIntrinsics& k, float scale, float max_depth) {
   m.write32(kTop + GLEANMER_ACCEL_WIDTH, static_cast<std::uint32_t>(k.width));
@@ -111,17 +119,26 @@ struct FrameResult {
   std::uint64_t start_cycle = 0, end_cycle = 0;
 };
 
-// Waits for a frame, copies its pose, starts it, waits for DONE or ERROR.
-bool runFrame(ReactiveMaster& m, FrameResult& r) {
-  if (!m.waitFor([&] { return (m.read32(kDepth + GLEANMER_DEPTH_STATUS) & 1u) != 0; }, 5, 100000))
-    return false;
+// Waits (up to `wait_cycles`) for a frame's header, copies its pose, acknowledges header and
+// pose and writes START_FRAME (at `*start_cycle`): the write's response, or
+// TLM_INCOMPLETE_RESPONSE when no frame came.
+tlm::tlm_response_status startNextFrame(ReactiveMaster& m, std::uint64_t wait_cycles = 100000,
+                                        std::uint64_t* start_cycle = nullptr) {
+  if (!m.waitFor([&] { return (m.read32(kDepth + GLEANMER_DEPTH_STATUS) & 1u) != 0; }, 5,
+                 wait_cycles))
+    return tlm::TLM_INCOMPLETE_RESPONSE;
   for (std::uint32_t i = 0; i < GLEANMER_POSE_WORDS; ++i) {
     m.write32(kTop + GLEANMER_ACCEL_POSE + 4 * i, m.read32(kPose + GLEANMER_POSE_DATA + 4 * i));
   }
   m.write32(kPose + GLEANMER_POSE_CONTROL, GLEANMER_POSE_CONTROL_ACK);
   m.write32(kDepth + GLEANMER_DEPTH_CONTROL, GLEANMER_DEPTH_CONTROL_ACK);
-  r.start_cycle = m.now();
-  m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_START_FRAME);
+  if (start_cycle != nullptr) *start_cycle = m.now();
+  return m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_START_FRAME);
+}
+
+// Waits for a frame, copies its pose, starts it, waits for DONE or ERROR.
+bool runFrame(ReactiveMaster& m, FrameResult& r) {
+  if (startNextFrame(m, 100000, &r.start_cycle) == tlm::TLM_INCOMPLETE_RESPONSE) return false;
   m.waitFor([&] { return m.read32(kTop + GLEANMER_ACCEL_IRQ_STATUS) != 0; }, 1, 100000000);
   r.status = m.read32(kTop + GLEANMER_ACCEL_STATUS);
   r.cycles = m.read32(kTop + GLEANMER_ACCEL_FRAME_CYCLES);
@@ -194,10 +211,7 @@ TEST(Accelerator, DecodedPointsAreTheGoldenBackProjection) {
 }
 
 TEST(Accelerator, RoomFrameIsBitIdenticalToTheGoldenBackProjection) {
-  scenarios::SourceOptions so;
-  so.scenario = "room";
-  so.frames = 1;
-  const std::unique_ptr<scenarios::FrameSource> src = scenarios::openSource(so);
+  const std::unique_ptr<scenarios::FrameSource> src = roomSource(1);
   const scenarios::Frame f0 = src->frame(0);
   Bench b(*src, Options{});
   FrameResult r;
@@ -215,10 +229,7 @@ TEST(Accelerator, SharedUnitInitiationIntervalShowsInTheFusionEngineBusyCycles) 
   // Multipliers that accept an operation every 2 cycles: the fusion engine is busy for exactly
   // its bases (counted by FGBG), the free-space math and the fusion math the structural model gives
   // for the frame's counters with II 2, which is more than with pipelined multipliers.
-  scenarios::SourceOptions so;
-  so.scenario = "room";
-  so.frames = 1;
-  const std::unique_ptr<scenarios::FrameSource> src = scenarios::openSource(so);
+  const std::unique_ptr<scenarios::FrameSource> src = roomSource(1);
   const scenarios::Frame f0 = src->frame(0);
   Options o;
   o.fusion.units[accel::UnitKind::kMul].ii = 2;
@@ -468,10 +479,7 @@ TEST(Accelerator, TwoFramesInFlightOverlapAFramesFusionWithTheNextFramesPixels) 
   // Two frame slots: START_FRAME of frame 1 is taken while frame 0 is in flight, a third START
   // is refused until a frame ends; frame 1's pixels are decoded while frame 0 is fused, and the
   // frames still end in order and go into the map one after the other.
-  scenarios::SourceOptions so;
-  so.scenario = "room";
-  so.frames = 3;
-  const std::unique_ptr<scenarios::FrameSource> src = scenarios::openSource(so);
+  const std::unique_ptr<scenarios::FrameSource> src = roomSource(3);
   const scenarios::Frame f0 = src->frame(0);
   Options o;
   o.frame_pipeline_depth = 2;
@@ -483,15 +491,7 @@ TEST(Accelerator, TwoFramesInFlightOverlapAFramesFusionWithTheNextFramesPixels) 
     configure(m, src->intrinsics(), f0.depth.scale, src->params().max_depth);
     EXPECT_EQ(m.read32(kTop + GLEANMER_ACCEL_STATUS), GLEANMER_ACCEL_STATUS_READY);
     auto start = [&] {
-      EXPECT_TRUE(m.waitFor([&] { return (m.read32(kDepth + GLEANMER_DEPTH_STATUS) & 1u) != 0; }, 5,
-                            100000000));
-      for (std::uint32_t i = 0; i < GLEANMER_POSE_WORDS; ++i) {
-        m.write32(kTop + GLEANMER_ACCEL_POSE + 4 * i, m.read32(kPose + GLEANMER_POSE_DATA + 4 * i));
-      }
-      m.write32(kPose + GLEANMER_POSE_CONTROL, GLEANMER_POSE_CONTROL_ACK);
-      m.write32(kDepth + GLEANMER_DEPTH_CONTROL, GLEANMER_DEPTH_CONTROL_ACK);
-      EXPECT_EQ(m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_START_FRAME),
-                tlm::TLM_OK_RESPONSE);
+      EXPECT_EQ(startNextFrame(m, 100000000), tlm::TLM_OK_RESPONSE);
       status_after_start.push_back(m.read32(kTop + GLEANMER_ACCEL_STATUS));
     };
     start();
@@ -535,10 +535,7 @@ TEST(Accelerator, AnErrorCancelsTheOtherFrameInFlightAndTheMapKeepsItsFrames) {
   // with BUFFER_FULL, frame 1 (already started) is cancelled: it still streams through the
   // engines, is dropped before its fusion, and never reaches the map. A FLUSH is taken while it
   // streams; nothing else is until it has gone.
-  scenarios::SourceOptions so;
-  so.scenario = "room";
-  so.frames = 2;
-  const std::unique_ptr<scenarios::FrameSource> src = scenarios::openSource(so);
+  const std::unique_ptr<scenarios::FrameSource> src = roomSource(2);
   const scenarios::Frame f0 = src->frame(0);
   Options o;
   o.frame_pipeline_depth = 2;
@@ -548,16 +545,8 @@ TEST(Accelerator, AnErrorCancelsTheOtherFrameInFlightAndTheMapKeepsItsFrames) {
   bool busy_after_flush = false;
   b.fw.script = [&](ReactiveMaster& m) {
     configure(m, src->intrinsics(), f0.depth.scale, src->params().max_depth);
-    for (int f = 0; f < 2; ++f) {
-      EXPECT_TRUE(m.waitFor([&] { return (m.read32(kDepth + GLEANMER_DEPTH_STATUS) & 1u) != 0; }, 5,
-                            100000000));
-      for (std::uint32_t i = 0; i < GLEANMER_POSE_WORDS; ++i) {
-        m.write32(kTop + GLEANMER_ACCEL_POSE + 4 * i, m.read32(kPose + GLEANMER_POSE_DATA + 4 * i));
-      }
-      m.write32(kPose + GLEANMER_POSE_CONTROL, GLEANMER_POSE_CONTROL_ACK);
-      m.write32(kDepth + GLEANMER_DEPTH_CONTROL, GLEANMER_DEPTH_CONTROL_ACK);
-      m.write32(kTop + GLEANMER_ACCEL_CONTROL, GLEANMER_ACCEL_CONTROL_START_FRAME);
-    }
+    for (int f = 0; f < 2; ++f)
+      EXPECT_EQ(startNextFrame(m, 100000000), tlm::TLM_OK_RESPONSE);
     m.waitFor([&] { return m.read32(kTop + GLEANMER_ACCEL_IRQ_STATUS) != 0; }, 1, 100000000);
     status = m.read32(kTop + GLEANMER_ACCEL_STATUS);
     m.write32(kTop + GLEANMER_ACCEL_IRQ_STATUS, GLEANMER_ACCEL_IRQ_ERROR);

@@ -17,12 +17,14 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/apps/sweep_commands.h"
 #include "gleanmer/scenarios/builtin_scenarios.h"
 #include "gleanmer/scenarios/cached_scenario.h"
 #include "gleanmer/scenarios/source_options.h"
+#include "parse_source_options.h"
 
 namespace gs = gleanmer::scenarios;
 namespace fs = std::filesystem;
@@ -40,8 +42,8 @@ struct TempDir {
   ~TempDir() { fs::remove_all(path); }
 };
 
-std::shared_ptr<gs::FrameCache> cacheIn(const fs::path& dir,
-                                        std::uint64_t max_bytes = gs::FrameCache::kDefaultMaxBytes) {
+std::shared_ptr<gs::FrameCache> cacheIn(
+    const fs::path& dir, std::uint64_t max_bytes = gs::FrameCache::kDefaultMaxBytes) {
   return std::make_shared<gs::FrameCache>(dir, max_bytes);
 }
 
@@ -77,15 +79,7 @@ gs::FrameCacheKey keyOf(const nlohmann::json& j) {
 }
 
 gs::SourceOptions parse(std::vector<std::string> args) {
-  CLI::App app{"test"};
-  gs::SourceOptions opts;
-  gleanmer::apps::addSourceOptions(app, opts);
-  args.insert(args.begin(), "test");
-  std::vector<const char*> argv;
-  for (const auto& a : args)
-    argv.push_back(a.c_str());
-  app.parse(static_cast<int>(argv.size()), argv.data());
-  return opts;
+  return gleanmer::testing::parseSourceOptions(std::move(args));
 }
 
 }  // namespace
@@ -340,9 +334,10 @@ TEST(FrameCache, RendererVersionPinsThePixels) {
     int frame;
     std::uint64_t hash;
   };
-  const Pin pins[] = {{"room", 0, 17067027562624085942ull},   {"room", 700, 12201475203214224487ull},
-                      {"city", 0, 2306225991306894840ull},     {"city", 300, 9169885059783748076ull},
-                      {"forest", 0, 15229845550578951526ull},  {"forest", 300, 17090186896902600985ull}};
+  const Pin pins[] = {
+      {"room", 0, 17067027562624085942ull},   {"room", 700, 12201475203214224487ull},
+      {"city", 0, 2306225991306894840ull},    {"city", 300, 9169885059783748076ull},
+      {"forest", 0, 15229845550578951526ull}, {"forest", 300, 17090186896902600985ull}};
   ASSERT_EQ(gs::DepthRenderer::kVersion, 1u);
   for (const Pin& p : pins) {
     const gs::Frame f = gs::loadScenario(p.scenario)->frame(p.frame);
@@ -363,7 +358,8 @@ TEST(FrameCache, SweepPassesTheSwitchToEveryPoint) {
   for (bool off : {false, true}) {
     o.no_frame_cache = off;
     std::ostringstream out, err;
-    ASSERT_EQ(gleanmer::apps::runSweepCommand(o, out, err), gleanmer::apps::kCommandOk) << err.str();
+    ASSERT_EQ(gleanmer::apps::runSweepCommand(o, out, err), gleanmer::apps::kCommandOk)
+        << err.str();
     std::istringstream lines(out.str());
     int points = 0;
     for (std::string line; std::getline(lines, line);) {

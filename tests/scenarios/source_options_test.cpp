@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/scenarios/builtin_scenarios.h"
@@ -16,6 +17,7 @@
 #include "gleanmer/scenarios/prefetch_source.h"
 #include "gleanmer/scenarios/tartanair.h"
 #include "gleanmer/scenarios/tum.h"
+#include "parse_source_options.h"
 
 namespace gs = gleanmer::scenarios;
 namespace fs = std::filesystem;
@@ -23,15 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 gs::SourceOptions parse(std::vector<std::string> args) {
-  CLI::App app{"test"};
-  gs::SourceOptions opts;
-  gleanmer::apps::addSourceOptions(app, opts);
-  args.insert(args.begin(), "test");
-  std::vector<const char*> argv;
-  for (const auto& a : args)
-    argv.push_back(a.c_str());
-  app.parse(static_cast<int>(argv.size()), argv.data());
-  return opts;
+  return gleanmer::testing::parseSourceOptions(std::move(args));
 }
 
 struct TempDir {
