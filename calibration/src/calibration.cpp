@@ -31,6 +31,17 @@ double clampTo(const FitParameter& p, double v) {
   return p.integer ? std::round(v) : v;
 }
 
+// `value` must be one the key's declaration accepts (type, range, choices).
+void checkValue(const config::ParamRegistry& registry, const std::string& key,
+                const nlohmann::json& value, const std::string& file, const std::string& where) {
+  config::Config check(registry);
+  try {
+    check.setValue(key, value, file);
+  } catch (const config::ConfigError& e) {
+    throw InputError(file, where, e.what());
+  }
+}
+
 void writeText(const std::filesystem::path& file, const std::string& text) {
   output_file::OutputFile::writeFile(file.string(), text);
 }
@@ -110,7 +121,6 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
       if (!vs.is_array() || vs.size() < 2) {
         throw InputError(file, where + ".values", "expected an array of at least two numbers");
       }
-      config::Config check(registry);
       for (std::size_t k = 0; k < vs.size(); ++k) {
         const std::string w = where + ".values[" + std::to_string(k) + "]";
         if (!vs[k].is_number()) throw InputError(file, w, "expected a number");
@@ -121,11 +131,7 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
         if (!fp.values.empty() && v <= fp.values.back()) {
           throw InputError(file, w, "the values must be in ascending order");
         }
-        try {
-          check.setValue(key, vs[k], file);
-        } catch (const config::ConfigError& err) {
-          throw InputError(file, w, err.what());
-        }
+        checkValue(registry, key, vs[k], file, w);
         fp.values.push_back(v);
       }
       // The search runs over the indices.
@@ -183,16 +189,11 @@ CalibrationSpec CalibrationSpec::load(const std::filesystem::path& path,
     if (!j["structure"].is_object()) {
       throw InputError(file, "structure", "expected an object of configuration key: value");
     }
-    config::Config check(registry);
     for (const auto& [key, v] : j["structure"].items()) {
       const std::string where = "structure." + key;
       for (const FitParameter& q : s.parameters)
         if (q.key == key) throw InputError(file, where, "'" + key + "' is also fitted");
-      try {
-        check.setValue(key, v, file);
-      } catch (const config::ConfigError& e) {
-        throw InputError(file, where, e.what());
-      }
+      checkValue(registry, key, v, file, where);
       s.structure.push_back({key, v.is_string() ? v.get<std::string>() : v.dump()});
       s.structure_values[key] = v;
     }
@@ -397,10 +398,7 @@ nlohmann::ordered_json calibrationJson(const CalibrationSpec& spec, const PaperF
   j["figures"] = figures.path;
   j["scene"] = kCalibrationScene;
   j["frames"] = spec.frames;
-  nlohmann::ordered_json fixed = nlohmann::ordered_json::object();
-  for (const sweep::Setting& f : spec.structure)
-    fixed[f.key] = spec.structure_values.at(f.key);
-  j["structure"] = fixed;
+  j["structure"] = spec.structure_values;
   j["objective"] = std::isfinite(r.objective) ? nlohmann::ordered_json(r.objective)
                                               : nlohmann::ordered_json(nullptr);
   nlohmann::ordered_json params = nlohmann::ordered_json::array();

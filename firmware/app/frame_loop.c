@@ -252,20 +252,16 @@ int main(void) {
     const int rc = on_accel_event(gleanmer_wait_event(EV_DONE | EV_ERROR | EV_IO));
     if (rc != 0) return rc;
   }
-  const uint32_t frames = loop.done;
-  const uint64_t cycles = loop.cycles;
-  const uint32_t max_cycles = loop.max_cycles;
-  const int report_pending = loop.report_pending;
-  struct gleanmer_frame_counters last = loop.last;
-  if (report_pending) report(&last);
+  if (loop.report_pending) report(&loop.last);
   if (io_error_pending()) io_error_exit();
+  const uint32_t frames = loop.done;
   if (cfg->frames != 0 && frames != cfg->frames) {
     printf("end of stream after %lu frames, the config block says %lu\n", (ul)frames,
            (ul)cfg->frames);
     return EXIT_FRAME_COUNT;
   }
   printf("frames done: %lu, accelerator cycles %lu (mean %lu, max %lu per frame)\n", (ul)frames,
-         (ul)cycles, (ul)(frames ? cycles / frames : 0), (ul)max_cycles);
+         (ul)loop.cycles, (ul)(frames ? loop.cycles / frames : 0), (ul)loop.max_cycles);
 
   if (cfg->query_coordinates != 0 && frames != 0) {
     gleanmer_accel_start_query(cfg->query_coordinates);

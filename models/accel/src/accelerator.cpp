@@ -22,6 +22,14 @@ float asFloat(std::uint32_t bits) {
   return std::bit_cast<float>(bits);
 }
 
+// A frame's record takes the decoder's counters of that frame.
+void takeDecoderCounters(AccelFrameRecord& rec, const DecoderFrameCounters& d) {
+  rec.frame_index = d.frame_index;
+  rec.decode = d.decode;
+  rec.stall_in_cycles = d.stall_in_cycles;
+  rec.stall_out_cycles = d.stall_out_cycles;
+}
+
 }  // namespace
 
 const char* accelPhaseName(AccelPhase p) {
@@ -195,7 +203,7 @@ bool Accelerator::control(std::uint32_t value) {
   }
   // A flush only needs the map: frames an error cancelled may still stream through.
   const bool only_cancelled = std::all_of(in_flight_.begin(), in_flight_.end(),
-                                          [](const InFlightFrame& f) { return f.cancelled; });
+                                          [](const InFlightFrame& f) { return f.cancelled(); });
   if ((value & GLEANMER_ACCEL_CONTROL_FLUSH) != 0 && !busy_ && only_cancelled) {
     return startFlush();
   }
@@ -276,7 +284,6 @@ bool Accelerator::startFrame() {
   switchPhase(AccelPhase::kConstruction);  // frames in flight: already there
   done_ = false;
   error_code_ = error_page_ = error_info_ = 0;
-  running_ = AccelFrameRecord::Kind::kFrame;
   AccelFrameRecord rec;
   rec.start_cycle = clock_.now();
   // Check the configuration; the first bad register is named in ERROR_INFO.
@@ -346,7 +353,7 @@ bool Accelerator::startFrame() {
   if (!same) ++kernel_epoch_;
   setup->kernel_epoch = kernel_epoch_;
   last_setup_ = setup;
-  in_flight_.push_back(InFlightFrame{setup, rec, false});
+  in_flight_.push_back(InFlightFrame{setup, rec});
   decoder_->start(cfg, setup);
   return true;
 }
@@ -354,7 +361,6 @@ bool Accelerator::startFrame() {
 bool Accelerator::startQuery() {
   done_ = false;
   error_code_ = error_page_ = error_info_ = 0;
-  running_ = AccelFrameRecord::Kind::kQuery;
   switchPhase(AccelPhase::kQuery);
   current_ = AccelFrameRecord{};
   current_.kind = AccelFrameRecord::Kind::kQuery;
@@ -386,7 +392,6 @@ bool Accelerator::startFlush() {
   switchPhase(AccelPhase::kConstruction);  // flushes run at the construction corner
   done_ = false;
   error_code_ = error_page_ = error_info_ = 0;
-  running_ = AccelFrameRecord::Kind::kFlush;
   current_ = AccelFrameRecord{};
   current_.kind = AccelFrameRecord::Kind::kFlush;
   current_.start_cycle = clock_.now();
@@ -436,14 +441,9 @@ void Accelerator::close(AccelFrameRecord& rec, std::uint32_t error, unsigned pag
 
 void Accelerator::failFrame(AccelFrameRecord rec, const DecoderFrameCounters& d,
                             std::uint32_t error, unsigned page, std::uint32_t info) {
-  for (InFlightFrame& f : in_flight_) {
-    f.cancelled = true;
+  for (const InFlightFrame& f : in_flight_)
     f.setup->progress->cancelled = true;
-  }
-  rec.frame_index = d.frame_index;
-  rec.decode = d.decode;
-  rec.stall_in_cycles = d.stall_in_cycles;
-  rec.stall_out_cycles = d.stall_out_cycles;
+  takeDecoderCounters(rec, d);
   frame_index_ = d.frame_index;
   close(rec, error, page, info);
 }
@@ -465,7 +465,7 @@ void Accelerator::engineError(unsigned page, std::uint32_t code, std::uint32_t i
   }
   const InFlightFrame failed = *it;
   in_flight_.erase(it);
-  if (failed.cancelled) return;  // already ended by an earlier error
+  if (failed.cancelled()) return;  // already ended by an earlier error
   // The decoder's counters: of the frame it decodes (its own errors) or of the frame fused.
   failFrame(failed.record,
             page == GLEANMER_ACCEL_PAGE_DECODER ? decoder_->frameCounters()
@@ -481,22 +481,18 @@ void Accelerator::engineFrameDone(unsigned /*page*/, std::uint32_t frame_index) 
   if (in_flight_.empty()) return;
   const InFlightFrame f = in_flight_.front();  // frames are fused in order
   in_flight_.pop_front();
-  if (f.cancelled) {  // its fusion had begun before the error: committed, counted, not signalled
+  if (f.cancelled()) {  // its fusion had begun before the error: committed, counted, not signalled
     frames_done_++;
     return;
   }
   AccelFrameRecord rec = f.record;
-  const DecoderFrameCounters& d = f.setup->progress->decoded;
-  rec.frame_index = d.frame_index;
-  rec.decode = d.decode;
-  rec.stall_in_cycles = d.stall_in_cycles;
-  rec.stall_out_cycles = d.stall_out_cycles;
+  takeDecoderCounters(rec, f.setup->progress->decoded);
   frame_index_ = frame_index;
   close(rec, 0, kTop, 0);
 }
 
 void Accelerator::engineFrameDropped(unsigned /*page*/) {
-  if (!in_flight_.empty() && in_flight_.front().cancelled) in_flight_.pop_front();
+  if (!in_flight_.empty() && in_flight_.front().cancelled()) in_flight_.pop_front();
 }
 
 void Accelerator::forEachActivity(

@@ -53,29 +53,25 @@ void FusionEngine::intakeWork(std::uint64_t n) {
 
 void FusionEngine::intake() {
   for (;;) {
-    if (!in_frame_) {
-      // A new frame needs a free buffer: with all of them full the stages before this one
-      // stall (the FIFO from FGBG fills), as on the chip.
-      intakeEnter(EngineState::kIdle);
-      while (free_buffers_.empty())
-        wait(buffer_freed_);
-    }
     intakeEnter(in_frame_ ? EngineState::kStallIn : EngineState::kIdle);
+    // A new frame needs a free buffer: with all of them full the stages before this one stall
+    // (the FIFO from FGBG fills), as on the chip.
+    while (!in_frame_ && free_buffers_.empty())
+      wait(buffer_freed_);
     FusionItem item = input_.pop();
     syncToEdge();
     const FrameSetup& s = *item.setup;
     if (!in_frame_) {
-      if (s.kernel_epoch != epoch_ || !slabs_) {
+      if (s.kernel_epoch != epoch_) {
         slabs_ = std::make_shared<const gmmap::SlabTable>(s.config.intrinsics, s.params);
         epoch_ = s.kernel_epoch;
       }
       filling_ = free_buffers_.front();
       free_buffers_.pop_front();
       FrameBuffer& b = buffers_[filling_];
-      if (b.epoch != epoch_ || b.slabs != slabs_) {
+      if (b.slabs != slabs_) {  // a new kernel epoch since this buffer's last frame
         b.slabs = slabs_;
         b.fsb.emplace(s.params, *b.slabs);
-        b.epoch = epoch_;
       }
       b.fsb->begin();
       b.local = std::make_shared<gmmap::FrameGaussians>();

@@ -206,7 +206,7 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
   struct InFlightFrame {
     FrameSetupPtr setup;
     AccelFrameRecord record;
-    bool cancelled = false;
+    bool cancelled() const { return setup->progress->cancelled; }
   };
 
   // Top page state.
@@ -214,7 +214,6 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
   std::deque<InFlightFrame> in_flight_;
   std::uint64_t last_frame_end_ = 0;
   bool done_ = false;
-  AccelFrameRecord::Kind running_ = AccelFrameRecord::Kind::kFrame;
   std::uint32_t error_code_ = 0;
   std::uint32_t error_page_ = 0;
   std::uint32_t error_info_ = 0;

@@ -69,7 +69,6 @@ class FusionEngine : public Engine {
   struct FrameBuffer {
     std::shared_ptr<const gmmap::SlabTable> slabs;  // the table `fsb` refers to
     std::optional<gmmap::FreeSpaceBuilder> fsb;
-    std::uint64_t epoch = ~0ull;
     std::shared_ptr<gmmap::FrameGaussians> local;
     gmmap::FrameCounters counters;
     FusionItem eof;
