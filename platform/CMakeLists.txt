@@ -7,6 +7,7 @@ gleanmer_library(platform
     src/parameters.cpp
     src/interrupt_controller.cpp
     src/soc.cpp
+    src/cpu_phase_activity.cpp
     src/vcd.cpp
     src/run_summary.cpp
     src/config_block.cpp

@@ -3,7 +3,8 @@
  *
  * Boot: check the config block the VP filled from the scenario (struct gleanmer_config_block,
  * symbol gleanmer_config_block), reset and configure the accelerator from it (intrinsics, depth
- * scale, max depth, thresholds). Then per frame: sleep (WFI) until FRAME_READY, check the frame
+ * scale, max depth, thresholds). Then per frame: sleep (WFI; with the config block's wait_mode
+ * GLEANMER_WAIT_POLL, key firmware.wait = poll, poll instead) until FRAME_READY, check the frame
  * header against the configuration, copy the pose from the mailbox into the accelerator's pose
  * registers, acknowledge header and pose (the host may send the next frame), START_FRAME; then,
  * while the accelerator has no free frame slot (STATUS.READY clear), sleep until ACCEL_DONE or
@@ -191,6 +192,7 @@ int main(void) {
   gleanmer_accel_reset();
   gleanmer_accel_configure(cfg);
   gleanmer_events_init(EV_FRAME | EV_DONE | EV_ERROR | EV_IO);
+  gleanmer_set_event_polling(cfg->wait_mode == GLEANMER_WAIT_POLL);
   printf("frame loop: %lux%lu, %lu frames, summary every %lu\n", (ul)cfg->width, (ul)cfg->height,
          (ul)cfg->frames, (ul)cfg->report_every);
 

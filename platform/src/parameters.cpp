@@ -178,6 +178,10 @@ const config::Fields<WorkloadConfig>& WorkloadConfig::fields() {
       // Frame-loop firmware (written into its config block by run --scenario).
       number<W>("firmware.report_every", &W::firmware_report_every, "frames", 0, 1e9,
                 "one summary line every N frames, 0 = only the final line"),
+      config::choice<W>("firmware.wait", &W::firmware_wait, {{"wfi", "wfi"}, {"poll", "poll"}},
+                        "how the frame loop waits for its events: wfi sleeps until an interrupt "
+                        "(the CPU's clock stops), poll reads the interrupt controller in a loop "
+                        "(compare the CPU's energy of the two)"),
   };
   return f;
 }

@@ -380,11 +380,18 @@ PhaseActivities phaseActivities(Soc& soc, const Config& config) {
   addCacheTraffic(cons, gc.counters(cache::requester::kFusionEngine), line, bus_bytes, word);
   addCacheTraffic(cons, gc.counters(cache::requester::kFirmware), line, bus_bytes, word);
   addResidency(cons, acc, accel::AccelPhase::kConstruction);
+  const double cpu_hz = soc.socClock().frequencyHz();
+  if (const CpuPhaseActivity* cpu = soc.cpuActivity()) {
+    cpu->addTo(cons, accel::AccelPhase::kConstruction, cpu_hz, ac.construction_hz);
+  }
   const accel::GaussianManagementEngine& gm = acc.gm();
   power::Activity qry = withoutMemoryTraffic(power::queryActivity(
       acc.regression().totals(), acc.regression().rtreeTotals(), gm.query().storage, arch));
   addCacheTraffic(qry, gc.counters(cache::requester::kRegressionUnit), line, bus_bytes, word);
   addResidency(qry, acc, accel::AccelPhase::kQuery);
+  if (const CpuPhaseActivity* cpu = soc.cpuActivity()) {
+    cpu->addTo(qry, accel::AccelPhase::kQuery, cpu_hz, ac.query_hz);
+  }
   return PhaseActivities{std::move(cons), std::move(qry)};
 }
 
@@ -432,6 +439,7 @@ struct QueryStream {
   std::uint32_t coordinates = 0;
   std::size_t host_batch = 1;
   std::uint32_t report_every = 1;  // firmware.report_every: the frame loop's summary interval
+  bool wait_poll = false;          // firmware.wait = poll
   gmmap::TrajectoryQueryParams trajectory;
   bool explored = true;
   std::size_t waypoints = 0;
@@ -451,6 +459,7 @@ struct QueryStream {
     q.waypoints = w.query_waypoints;
     q.sampling.frames = static_cast<int>(w.query_waypoint_frames);
     q.report_every = static_cast<std::uint32_t>(w.firmware_report_every);
+    q.wait_poll = w.firmware_wait == "poll";
     return q;
   }
 };
@@ -572,6 +581,7 @@ class PlatformRun {
     gleanmer_config_block block =
         configBlockFor(*source_, scale, queries_.report_every, queries_.coordinates);
     applyChipOptions(block, soc_config_.accel.options);
+    block.wait_mode = queries_.wait_poll ? GLEANMER_WAIT_POLL : GLEANMER_WAIT_WFI;
     fillConfigBlock(*soc_, image_, elf_, block);
     soc_->hostLink().setFrameSource(source_);
     soc_->hostLink().setQueryGenerator([this] { return queryBatches(); });

@@ -80,7 +80,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& config, const SocOptions
   if (options.with_cpu) {
     // The CPU is master 0; it runs in the SoC clock (decision 0034).
     cpu_ = std::make_unique<cpu::CpuCore>("cpu", clk, config_.cpu);
-    router_->connectMaster(cpu_->socket, config_.cpu_master);
+    cpu_master_id_ = router_->connectMaster(cpu_->socket, config_.cpu_master);
   }
   sram_ = std::make_unique<bus::Sram>("sram", clk, config_.sram);
   glb_ = std::make_unique<bus::GlobalBuffer>("glb", clk, config_.glb);
@@ -96,6 +96,12 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& config, const SocOptions
   // clock (decision 0034).
   accel_ = std::make_unique<accel::Accelerator>("accel", clk, config_.accel, depth_->fifo(),
                                                 &query_in_->fifo(), &query_out_->fifo());
+  if (cpu_) {
+    cpu_activity_ =
+        std::make_unique<CpuPhaseActivity>(*cpu_, *router_, cpu_master_id_, *accel_);
+    accel_->setPhaseObserver(
+        [meter = cpu_activity_.get()](accel::AccelPhase ending) { meter->close(ending); });
+  }
   host_ = std::make_unique<io::HostLink>("host", clk, config_.host, *depth_, *pose_, *query_in_,
                                          *query_out_);
   simctrl_ = std::make_unique<io::SimControl>("simctrl", clk, config_.register_latency_cycles);

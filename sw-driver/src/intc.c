@@ -5,6 +5,11 @@
 #include "gleanmer/memory_map.h"
 
 static volatile uint32_t fired; /* sources claimed but not yet returned to the caller */
+static int polling;             /* gleanmer_set_event_polling: never sleep in WFI */
+
+void gleanmer_set_event_polling(int poll) {
+  polling = poll;
+}
 
 uint32_t gleanmer_intc_claim(void) {
   return gleanmer_read32(GLEANMER_INTC_BASE + GLEANMER_INTC_CLAIM);
@@ -45,6 +50,6 @@ uint32_t gleanmer_wait_event(uint32_t mask) {
     const uint32_t id = gleanmer_poll_event(mask);
     if (id != 0) return id;
     /* A source that fires after the claim loop keeps MEIP high, so WFI returns at once. */
-    gleanmer_wfi();
+    if (!polling) gleanmer_wfi();
   }
 }

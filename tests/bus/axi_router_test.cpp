@@ -123,6 +123,31 @@ TEST(AxiRouter, SingleBeatReadAndWriteCycles) {
   EXPECT_EQ(b.router.masterStats(0).wait_cycles, 0u);
 }
 
+TEST(AxiRouter, PathStatsCountEachMastersReadsAndWritesPerTarget) {
+  Bench b(2);
+  // m0: two writes and a 4-beat burst read to mem, one read to mem2; m1: one read of mem.
+  auto burst = read(20, kMemBase, 32);
+  burst.axi = axi(BurstType::kIncr, 8, 4);
+  b.masters[0]->transfers = {write(0, kMemBase, {1, 2, 3, 4}), write(5, kMemBase + 8, {5, 6, 7, 8}),
+                             burst, read(40, 0x20000000, 4)};
+  b.masters[1]->transfers = {read(60, kMemBase, 4)};
+  b.run();
+  const PathStats m0mem = b.router.pathStats(0, 0);
+  EXPECT_EQ(m0mem.writes, 2u);
+  EXPECT_EQ(m0mem.write_beats, 2u);
+  EXPECT_EQ(m0mem.reads, 1u);
+  EXPECT_EQ(m0mem.read_beats, 4u);
+  EXPECT_EQ(b.router.pathStats(0, 1).reads, 1u);
+  EXPECT_EQ(b.router.pathStats(0, 2).reads, 0u);  // never reached
+  EXPECT_EQ(b.router.pathStats(1, 0).reads, 1u);
+  EXPECT_EQ(b.router.pathStats(1, 1).reads, 0u);
+  EXPECT_EQ(b.router.targetName(1), "mem2");
+  // DMI accesses are counted where they land, as plain payloads.
+  b.router.countDmiAccesses(1, true, 0x20000000, 4, 3);
+  EXPECT_EQ(b.router.pathStats(1, 1).writes, 3u);
+  EXPECT_EQ(b.router.pathStats(1, 1).write_beats, 3u);
+}
+
 TEST(AxiRouter, IncrBurstsOf1To256Beats) {
   Bench b(1);
   std::vector<std::uint8_t> pattern(256 * 8);

@@ -249,6 +249,7 @@ void Accelerator::snapshotPhase() {
 void Accelerator::switchPhase(AccelPhase p) {
   if (p == phase_) return;
   snapshotPhase();
+  if (phase_observer_) phase_observer_(phase_);
   // Only while idle: every engine waits on a FIFO, none in a timed wait.
   clock_.setFrequencyHz(p == AccelPhase::kQuery ? config_.query_hz : config_.construction_hz);
   phase_ = p;

@@ -328,6 +328,7 @@ void AxiRouter::book(Master& master, tlm::tlm_generic_payload& gp, sc_time& dela
     s->wait_cycles += t.grant - t.ready0;
   }
   target.stats.transactions++;
+  countPath(master, t.region->target, gp.is_write(), 1, t.beats);
   trace(t.master_id, gp, t.address, t.num_bursts, t.beats, t.ready0, t.grant, cost);
 }
 
@@ -430,6 +431,20 @@ void AxiRouter::countDmiAccesses(std::uint32_t master, bool write, std::uint64_t
     s->busy_cycles += count * cost;
   }
   channelFor(write, region->target).channel.countBusyCycles(count * cost);
+  countPath(masters_[master], region->target, write, count, count * beats);
+}
+
+void AxiRouter::countPath(Master& master, std::size_t target, bool write, std::uint64_t count,
+                          std::uint64_t beats) {
+  if (master.paths.size() <= target) master.paths.resize(targets_.size());
+  PathStats& p = master.paths[target];
+  (write ? p.writes : p.reads) += count;
+  (write ? p.write_beats : p.read_beats) += beats;
+}
+
+PathStats AxiRouter::pathStats(std::size_t m, std::size_t t) const {
+  const Master& master = masters_.at(m);
+  return t < master.paths.size() ? master.paths[t] : PathStats{};
 }
 
 void AxiRouter::invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::uint64 end) {

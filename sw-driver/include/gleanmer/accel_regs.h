@@ -200,7 +200,7 @@
  * .data). gleanmer-vp finds the symbol in the ELF and fills it from the scenario through the
  * SRAM backdoor before reset (docs/architecture.md); firmware checks magic, version and size. */
 #define GLEANMER_CONFIG_MAGIC 0x47434647u /* "GCFG" */
-#define GLEANMER_CONFIG_VERSION 2u
+#define GLEANMER_CONFIG_VERSION 3u
 #define GLEANMER_CONFIG_SYMBOL "gleanmer_config_block"
 
 struct gleanmer_config_block {
@@ -217,6 +217,10 @@ struct gleanmer_config_block {
   uint32_t thresholds[GLEANMER_THR_COUNT]; /* -> GLEANMER_ACCEL_THRESHOLDS (bit patterns) */
   uint32_t query_batch;       /* -> GLEANMER_REGRESSION_BATCH (0 = keep the reset value) */
   uint32_t query_coordinates; /* coordinates of the query phase after the frames (0 = none) */
+  uint32_t wait_mode;         /* GLEANMER_WAIT_*: how the firmware waits for its events */
 };
+
+#define GLEANMER_WAIT_WFI 0u  /* sleep in WFI until an interrupt */
+#define GLEANMER_WAIT_POLL 1u /* poll the interrupt controller, never sleep */
 
 #endif /* GLEANMER_ACCEL_REGS_H */

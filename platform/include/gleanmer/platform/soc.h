@@ -27,6 +27,7 @@
 #include "gleanmer/bus/axi_router.h"
 #include "gleanmer/bus/global_buffer.h"
 #include "gleanmer/bus/sram.h"
+#include "gleanmer/platform/cpu_phase_activity.h"
 #include "gleanmer/config/fields.h"
 #include "gleanmer/core/clock.h"
 #include "gleanmer/cpu/clint.h"
@@ -115,6 +116,8 @@ class Soc : public sc_core::sc_module {
   InterruptController& intc() { return *intc_; }
   bool hasCpu() const { return cpu_ != nullptr; }
   cpu::CpuCore& cpu() { return *cpu_; }  // only if hasCpu()
+  // The CPU's work per accelerator phase (nullptr without a CPU).
+  const CpuPhaseActivity* cpuActivity() const { return cpu_activity_.get(); }
   cpu::Clint& clint() { return *clint_; }
   io::Console& console() { return *console_; }
   io::SimControl& simControl() { return *simctrl_; }
@@ -153,6 +156,8 @@ class Soc : public sc_core::sc_module {
   bus::Clock timebase_;
   std::unique_ptr<bus::AxiRouter> router_;
   std::unique_ptr<cpu::CpuCore> cpu_;
+  std::uint32_t cpu_master_id_ = 0;
+  std::unique_ptr<CpuPhaseActivity> cpu_activity_;
   std::unique_ptr<cpu::Clint> clint_;
   std::unique_ptr<bus::Sram> sram_;
   std::unique_ptr<bus::GlobalBuffer> glb_;

@@ -20,6 +20,7 @@ struct WorkloadConfig {
   double query_max_leg_m = 0;
   std::uint64_t query_nearest = 0;
   std::uint64_t firmware_report_every = 1;
+  std::string firmware_wait = "wfi";  // "wfi" | "poll"
 
   static const config::Fields<WorkloadConfig>& fields();
 };

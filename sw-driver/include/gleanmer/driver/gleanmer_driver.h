@@ -30,6 +30,9 @@ void gleanmer_events_init(uint32_t mask);
 /* Sleeps (WFI) until one of the sources in `mask` has fired; returns its id (the lowest id if
  * several) and forgets it. Other fired sources stay remembered for later calls. */
 uint32_t gleanmer_wait_event(uint32_t mask);
+/* poll != 0: gleanmer_wait_event claims in a loop instead of sleeping (the CPU stays awake);
+ * 0 (the default): it sleeps in WFI between claims. */
+void gleanmer_set_event_polling(int poll);
 /* Non-blocking: claims what is pending; returns and forgets the lowest fired id in `mask`, or 0. */
 uint32_t gleanmer_poll_event(uint32_t mask);
 uint32_t gleanmer_intc_claim(void);

@@ -140,6 +140,12 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
   void setRecordObserver(std::function<void(const AccelFrameRecord&)> observer) {
     observer_ = std::move(observer);
   }
+  // Called (in the simulation, at the command that changes the phase, before the change) with
+  // the phase that ends: whoever books work per phase (the SoC's CPU activity) closes its
+  // interval there. Must not wait.
+  void setPhaseObserver(std::function<void(AccelPhase ending)> observer) {
+    phase_observer_ = std::move(observer);
+  }
   const AcceleratorConfig& config() const { return config_; }
   AccelPhase phase() const { return phase_; }
 
@@ -231,6 +237,7 @@ class Accelerator : public sc_core::sc_module, private EngineHost {
   AccelFrameRecord last_;
   std::vector<AccelFrameRecord> frames_;
   std::function<void(const AccelFrameRecord&)> observer_;
+  std::function<void(AccelPhase)> phase_observer_;
 
   // Per-phase residency: cycles accumulated in closed phase intervals + the open interval's
   // start snapshot.

@@ -90,6 +90,15 @@ struct BusStats {
   std::uint64_t burst_errors = 0;   // malformed AXI attributes
 };
 
+// What one master moved to or from one target (DMI accesses included): the energy model charges
+// each access where it lands.
+struct PathStats {
+  std::uint64_t reads = 0;  // read transactions
+  std::uint64_t writes = 0;
+  std::uint64_t read_beats = 0;
+  std::uint64_t write_beats = 0;
+};
+
 class AxiRouter : public sc_core::sc_module, public DmiBooking {
  public:
   tlm_utils::multi_passthrough_target_socket<AxiRouter> target_socket;        // masters bind here
@@ -123,6 +132,9 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   std::size_t numTargets() const { return targets_.size(); }
   const BusStats& masterStats(std::size_t m) const { return masters_.at(m).stats; }
   const BusStats& targetStats(std::size_t t) const { return targets_.at(t).stats; }
+  const std::string& targetName(std::size_t t) const { return targets_.at(t).name; }
+  // Master m's traffic to target t (zero when it never reached t).
+  PathStats pathStats(std::size_t m, std::size_t t) const;
   // Busy cycles of each channel (read/write per shared bus or per target port).
   std::uint64_t readChannelBusyCycles(std::size_t target = 0) const;
   std::uint64_t writeChannelBusyCycles(std::size_t target = 0) const;
@@ -158,6 +170,7 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
     OutstandingWindow window;
     AxiExtension own_extension;         // attached when a payload arrives without one
     std::uint64_t last_completion = 0;  // cycle its last transaction completed
+    std::vector<PathStats> paths;       // per target index, grown on first use
   };
   struct Target {
     std::string name;
@@ -229,6 +242,8 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   bool channelsFreeFor(std::uint32_t master, std::size_t target, std::uint64_t cycle) const;
   std::uint64_t readyCycle(const sc_core::sc_time& t) const;
   void waitForTurn(ChannelState& ch, Waiter& me, std::uint64_t ready);
+  void countPath(Master& master, std::size_t target, bool write, std::uint64_t count,
+                 std::uint64_t beats);
   void trace(std::uint32_t master, const tlm::tlm_generic_payload& gp, std::uint64_t address,
              std::size_t bursts, std::uint64_t beats, std::uint64_t ready, std::uint64_t grant,
              std::uint64_t cost) const;
