@@ -640,6 +640,7 @@ class PlatformRun {
       trace_->onFailure([] {
         if (sc_core::sc_is_running()) sc_core::sc_stop();
       });
+      soc_->router().writeTraceHeader(trace_->stream());
       soc_->router().setTrace(&trace_->stream());
     }
     if (!options_.vcd.empty()) {

@@ -8,9 +8,11 @@ if(NOT code EQUAL 0)
   message(FATAL_ERROR "run: exit ${code}")
 endif()
 file(READ ${TRACE} trace)
-foreach(re "cpu R 0x00000000 len=[24] bursts=1 beats=1 ready=0 grant=0 cost=5 TLM_OK_RESPONSE"
-           "cpu R 0x40000000 len=4 bursts=0 beats=0 [^\n]* TLM_ADDRESS_ERROR_RESPONSE"
-           "cpu W 0x20000000 len=4 [^\n]* TLM_GENERIC_ERROR_RESPONSE")
+# Columns: issue grant done master target cmd address bytes bursts beats wait busy response.
+foreach(re "# issue grant done master target cmd address bytes bursts beats wait busy response"
+           "\n0 0 5 cpu sram R 0x00000000 [24] 1 1 0 5 OKAY\n"
+           "\n[0-9]+ [0-9]+ [0-9]+ cpu - R 0x40000000 4 0 0 0 1 DECERR\n"
+           "\n[0-9]+ [0-9]+ [0-9]+ cpu accel W 0x20000000 4 1 1 0 [0-9]+ SLVERR\n")
   if(NOT trace MATCHES "${re}")
     message(FATAL_ERROR "trace has no line matching '${re}'")
   endif()

@@ -121,7 +121,10 @@ int sc_main(int argc, char* argv[]) {
   run->add_flag("--no-dmi", no_dmi,
                 "do not use DMI (cpu.dmi=false); same simulated cycles and bus figures");
   auto* trace_bus_opt = run->add_option("--trace-bus", options.trace_bus,
-                                        "write one line per bus transaction to FILE");
+                                        "write one line per bus transaction to FILE: issue, "
+                                        "grant and done cycle, master, target, address, beats, "
+                                        "wait, busy, AXI response (docs/architecture.md, "
+                                        "\"Bus trace\")");
   run->add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 

@@ -182,7 +182,8 @@ void AxiRouter::answerError(tlm::tlm_generic_payload& gp, sc_time& delay, const 
   const std::uint64_t done = t.ready0 + config_.address_phase_cycles;
   delay = clock_.cycles(done) - sc_time_stamp();
   gp.set_response_status(status);
-  trace(t.master_id, gp, t.address, 0, 0, t.ready0, t.ready0, config_.address_phase_cycles);
+  trace(t.master_id, gp, nullptr, t.address, 0, 0, t.ready0, t.ready0, done,
+        config_.address_phase_cycles);
 }
 
 Burst AxiRouter::burstOf(const tlm::tlm_generic_payload& gp, const AxiExtension* ext) const {
@@ -329,7 +330,8 @@ void AxiRouter::book(Master& master, tlm::tlm_generic_payload& gp, sc_time& dela
   }
   target.stats.transactions++;
   countPath(master, t.region->target, gp.is_write(), 1, t.beats);
-  trace(t.master_id, gp, t.address, t.num_bursts, t.beats, t.ready0, t.grant, cost);
+  trace(t.master_id, gp, &target, t.address, t.num_bursts, t.beats, t.ready0, t.grant, completion,
+        cost);
 }
 
 unsigned int AxiRouter::transport_dbg(int /*port*/, tlm::tlm_generic_payload& gp) {
@@ -463,16 +465,39 @@ void AxiRouter::invalidate_direct_mem_ptr(int port, sc_dt::uint64 start, sc_dt::
   }
 }
 
+const char* axiResponseName(tlm::tlm_response_status status) {
+  switch (status) {
+    case tlm::TLM_OK_RESPONSE:
+      return "OKAY";
+    case tlm::TLM_ADDRESS_ERROR_RESPONSE:
+      return "DECERR";  // no target at the address: the interconnect's default slave
+    case tlm::TLM_INCOMPLETE_RESPONSE:
+      return "INCOMPLETE";  // the target never answered (a model bug, never on a bus)
+    default:
+      return "SLVERR";  // the target (or the router, for a malformed burst) refused the access
+  }
+}
+
+void AxiRouter::writeTraceHeader(std::ostream& os) const {
+  os << "# Gleanmer VP bus trace: one line per transaction through the router (the CPU's DMI "
+        "accesses are not listed)\n"
+     << "# times in cycles of the bus clock '" << clock_.name() << "' ("
+     << clock_.frequencyHz() / 1e6 << " MHz); wait = grant - issue, busy = cycles on the channel\n"
+     << "# issue grant done master target cmd address bytes bursts beats wait busy response\n";
+}
+
 void AxiRouter::trace(std::uint32_t master, const tlm::tlm_generic_payload& gp,
-                      std::uint64_t address, std::size_t bursts, std::uint64_t beats,
-                      std::uint64_t ready, std::uint64_t grant, std::uint64_t cost) const {
+                      const Target* target, std::uint64_t address, std::size_t bursts,
+                      std::uint64_t beats, std::uint64_t issue, std::uint64_t grant,
+                      std::uint64_t done, std::uint64_t busy) const {
   if (trace_ == nullptr) return;
   std::ostream& os = *trace_;
-  os << sc_time_stamp().value() << "ps " << masters_[master].config.name << ' '
+  os << issue << ' ' << grant << ' ' << done << ' ' << masters_[master].config.name << ' '
+     << (target != nullptr ? target->name : std::string("-")) << ' '
      << (gp.is_write() ? 'W' : 'R') << " 0x" << std::hex << std::setw(8) << std::setfill('0')
-     << address << std::dec << std::setfill(' ') << " len=" << gp.get_data_length()
-     << " bursts=" << bursts << " beats=" << beats << " ready=" << ready << " grant=" << grant
-     << " cost=" << cost << ' ' << gp.get_response_string() << '\n';
+     << address << std::dec << std::setfill(' ') << ' ' << gp.get_data_length() << ' ' << bursts
+     << ' ' << beats << ' ' << grant - issue << ' ' << busy << ' '
+     << axiResponseName(gp.get_response_status()) << '\n';
 }
 
 void AxiRouter::printStats(std::ostream& os) const {

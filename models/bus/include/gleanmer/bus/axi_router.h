@@ -145,9 +145,13 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
            config_.response_cycles;
   }
 
-  // One line per transaction (time, master, command, address, length, bursts, beats, ready,
-  // grant, cost, response) is written to `trace` when set (--trace-bus); nullptr switches off.
+  // One line per transaction is written to `trace` when set (--trace-bus); nullptr switches off.
+  // Columns (writeTraceHeader writes them as comment lines; docs/architecture.md "Bus trace"):
+  // issue, grant and done cycle of the bus clock, master, target ("-" when no target decodes the
+  // address), R/W, address, bytes, AXI bursts, beats, wait (grant - issue), busy (cycles on
+  // the channel), and the AXI response (OKAY, SLVERR, DECERR).
   void setTrace(std::ostream* trace) { trace_ = trace; }
+  void writeTraceHeader(std::ostream& os) const;
   // Prints the per-master and per-target statistics as a table.
   void printStats(std::ostream& os) const;
 
@@ -244,9 +248,9 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   void waitForTurn(ChannelState& ch, Waiter& me, std::uint64_t ready);
   void countPath(Master& master, std::size_t target, bool write, std::uint64_t count,
                  std::uint64_t beats);
-  void trace(std::uint32_t master, const tlm::tlm_generic_payload& gp, std::uint64_t address,
-             std::size_t bursts, std::uint64_t beats, std::uint64_t ready, std::uint64_t grant,
-             std::uint64_t cost) const;
+  void trace(std::uint32_t master, const tlm::tlm_generic_payload& gp, const Target* target,
+             std::uint64_t address, std::size_t bursts, std::uint64_t beats, std::uint64_t issue,
+             std::uint64_t grant, std::uint64_t done, std::uint64_t busy) const;
 
   const Clock& clock_;
   RouterConfig config_;
