@@ -896,4 +896,14 @@ int run(const Config& config, const RunOptions& options, RunSummary* summary_out
   return PlatformRun(config, options).run(summary_out);
 }
 
+std::string configurationProblem(const Config& config) {
+  try {
+    (void)SocConfig::fromConfig(config);
+    (void)QueryStream::fromConfig(config);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace gleanmer::platform

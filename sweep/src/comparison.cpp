@@ -74,6 +74,29 @@ std::optional<double> Comparison::ratio(std::size_t m, std::size_t c) const {
   return *v.at(c) / *v.at(baseline);
 }
 
+std::optional<double> Comparison::rangeRatio(const RatioRange& range, std::size_t column) const {
+  for (std::size_t m = 0; m < metrics.size(); ++m)
+    if (metrics[m].key == range.metric) return ratio(m, column);
+  return std::nullopt;
+}
+
+std::vector<RatioRange> parseRatioRanges(const nlohmann::json& paper) {
+  std::vector<RatioRange> out;
+  if (!paper.is_object() || !paper.contains("ratio_range") || paper["ratio_range"].is_null())
+    return out;
+  const nlohmann::json& r = paper["ratio_range"];
+  if (!r.is_object()) throw SweepError("paper.ratio_range: expected {metric: [low, high]}");
+  for (const auto& [key, range] : r.items()) {
+    (void)selectMetrics({key});  // throws for an unknown metric key
+    if (!range.is_array() || range.size() != 2 || !range[0].is_number() ||
+        !range[1].is_number() || range[0].get<double>() > range[1].get<double>()) {
+      throw SweepError("paper.ratio_range." + key + ": expected [low, high] with low <= high");
+    }
+    out.push_back({key, range[0].get<double>(), range[1].get<double>()});
+  }
+  return out;
+}
+
 Comparison compareReports(const std::string& title, const std::vector<std::string>& names,
                           const std::vector<std::optional<nlohmann::json>>& reports,
                           const std::vector<std::string>& errors, std::size_t baseline,
@@ -139,6 +162,30 @@ std::string comparisonMarkdown(const Comparison& c) {
   md << "# " << c.title << (c.partial.empty() ? "" : " (PARTIAL)") << "\n\n";
   if (!c.partial.empty()) md << "**Partial result:** " << c.partial << ".\n\n";
   if (!c.paper_claim.empty()) md << "Paper: " << c.paper_claim << ".\n\n";
+  if (!c.paper_ranges.empty()) {
+    md << "| paper's range |";
+    for (std::size_t i = 0; i < c.names.size(); ++i)
+      if (i != c.baseline) md << " " << i << " |";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < c.names.size(); ++i)
+      if (i != c.baseline) md << "---|";
+    md << "\n";
+    for (const RatioRange& r : c.paper_ranges) {
+      md << "| " << r.metric << " " << g(r.low) << "-" << g(r.high) << "x |";
+      for (std::size_t i = 0; i < c.names.size(); ++i) {
+        if (i == c.baseline) continue;
+        const std::optional<double> x = c.rangeRatio(r, i);
+        if (!x) {
+          md << " - |";
+          continue;
+        }
+        const bool inside = *x >= r.low && *x <= r.high;
+        md << " " << g(*x) << "x " << (inside ? "inside" : "**outside**") << " |";
+      }
+      md << "\n";
+    }
+    md << "\n";
+  }
   md << "Baseline: **" << c.names[c.baseline] << "**. Cells: value (ratio to the baseline).\n\n";
   md << "| # | run | settings | status |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < c.names.size(); ++i) {
@@ -175,6 +222,20 @@ nlohmann::ordered_json comparisonJson(const Comparison& c) {
   j["comparison_format"] = "gleanmer-comparison/1";
   j["title"] = c.title;
   j["paper_claim"] = c.paper_claim;
+  nlohmann::ordered_json ranges = nlohmann::ordered_json::array();
+  for (const RatioRange& r : c.paper_ranges) {
+    nlohmann::ordered_json per = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < c.names.size(); ++i) {
+      if (i == c.baseline) continue;
+      const std::optional<double> x = c.rangeRatio(r, i);
+      per.push_back({{"column", i},
+                     {"ratio", x ? nlohmann::ordered_json(*x) : nlohmann::ordered_json()},
+                     {"inside", x ? nlohmann::ordered_json(*x >= r.low && *x <= r.high)
+                                  : nlohmann::ordered_json()}});
+    }
+    ranges.push_back({{"metric", r.metric}, {"low", r.low}, {"high", r.high}, {"runs", per}});
+  }
+  j["paper_ranges"] = ranges;
   j["baseline"] = c.baseline;
   if (!c.partial.empty()) j["partial"] = c.partial;
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();

@@ -44,15 +44,16 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
-SweepAxis parseSetOption(const std::string& option) {
+SweepAxis parseSetOption(const std::string& option, bool linked) {
+  const std::string flag = linked ? "--zip" : "--set";
   const auto eq = option.find('=');
   if (eq == std::string::npos) {
-    throw SweepError("bad --set '" + option + "': expected key=value1[,value2...]");
+    throw SweepError("bad " + flag + " '" + option + "': expected key=value1[,value2...]");
   }
   SweepAxis axis;
   axis.key = trim(option.substr(0, eq));
   if (!validKey(axis.key)) {
-    throw SweepError("bad --set '" + option + "': the key must be [A-Za-z0-9_.-]+");
+    throw SweepError("bad " + flag + " '" + option + "': the key must be [A-Za-z0-9_.-]+");
   }
   const std::string rest = option.substr(eq + 1);
   std::size_t start = 0;
@@ -60,14 +61,16 @@ SweepAxis parseSetOption(const std::string& option) {
     const auto comma = rest.find(',', start);
     const std::string v =
         trim(rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (v.empty()) throw SweepError("bad --set '" + option + "': empty value");
-    if (std::find(axis.values.begin(), axis.values.end(), v) != axis.values.end()) {
-      throw SweepError("bad --set '" + option + "': value '" + v + "' given twice");
+    if (v.empty()) throw SweepError("bad " + flag + " '" + option + "': empty value");
+    // A linked axis may repeat a value (another key of its dimension tells the points apart).
+    if (!linked && std::find(axis.values.begin(), axis.values.end(), v) != axis.values.end()) {
+      throw SweepError("bad " + flag + " '" + option + "': value '" + v + "' given twice");
     }
     axis.values.push_back(v);
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
+  axis.linked = linked;
   return axis;
 }
 
@@ -76,13 +79,50 @@ void SweepPlan::addAxis(SweepAxis axis) {
   for (const SweepAxis& a : axes_) {
     if (a.key == axis.key) throw SweepError("sweep key " + axis.key + " is set twice");
   }
+  if (axis.linked) {
+    if (axes_.empty()) throw SweepError("sweep key " + axis.key + " is linked to no axis");
+    // The dimension's first axis sets the length.
+    std::size_t first = axes_.size() - 1;
+    while (axes_[first].linked) --first;
+    if (axes_[first].values.size() != axis.values.size()) {
+      throw SweepError("linked sweep keys " + axes_[first].key + " (" +
+                       std::to_string(axes_[first].values.size()) + " values) and " + axis.key +
+                       " (" + std::to_string(axis.values.size()) +
+                       " values) need the same number of values");
+    }
+  }
   axes_.push_back(std::move(axis));
+}
+
+bool SweepPlan::setAxis(SweepAxis axis) {
+  for (SweepAxis& a : axes_) {
+    if (a.key != axis.key) continue;
+    const bool linked_dimension =
+        a.linked || (&a + 1 < axes_.data() + axes_.size() && (&a + 1)->linked);
+    if (linked_dimension && a.values.size() != axis.values.size()) {
+      throw SweepError("sweep key " + axis.key + " is linked to other keys: give it " +
+                       std::to_string(a.values.size()) + " values, not " +
+                       std::to_string(axis.values.size()));
+    }
+    if (axis.values.empty()) throw SweepError("sweep key " + axis.key + " has no values");
+    a.values = std::move(axis.values);
+    return true;
+  }
+  addAxis(std::move(axis));
+  return false;
+}
+
+void SweepPlan::addLinkedAxes(std::vector<SweepAxis> axes) {
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    axes[k].linked = k > 0;
+    addAxis(std::move(axes[k]));
+  }
 }
 
 std::size_t SweepPlan::size() const {
   std::size_t n = 1;
   for (const SweepAxis& a : axes_)
-    n *= a.values.size();
+    if (!a.linked) n *= a.values.size();
   return n;
 }
 
@@ -108,13 +148,16 @@ std::vector<SweepPoint> SweepPlan::points() const {
   for (std::size_t i = 0; i < n; ++i) {
     SweepPoint p;
     p.index = i;
-    // Mixed-radix digits of i, the last axis fastest.
+    // Mixed-radix digits of i, the last dimension fastest; a linked axis takes its dimension's.
     std::size_t rest = i;
     std::vector<std::size_t> digit(axes_.size());
     for (std::size_t k = axes_.size(); k-- > 0;) {
+      if (axes_[k].linked) continue;
       digit[k] = rest % axes_[k].values.size();
       rest /= axes_[k].values.size();
     }
+    for (std::size_t k = 1; k < axes_.size(); ++k)
+      if (axes_[k].linked) digit[k] = digit[k - 1];
     for (std::size_t k = 0; k < axes_.size(); ++k)
       p.settings.push_back({axes_[k].key, axes_[k].values[digit[k]]});
     p.name = pointName(p.settings);
@@ -172,34 +215,41 @@ SweepFile SweepFile::load(const std::filesystem::path& path) {
   s.name = text(j, "name", file, "");
   s.description = text(j, "description", file, "");
   s.scenario = optionalText(j, "scenario", file, "");
-  const nlohmann::json& set = member(j, "set", file, "");
-  if (!set.is_array()) throw power::TableError(file, "set", "expected an array of {key, values}");
-  for (std::size_t i = 0; i < set.size(); ++i) {
-    const std::string key = "set[" + std::to_string(i) + "]";
-    SweepAxis axis;
-    axis.key = text(set[i], "key", file, key);
-    const nlohmann::json& values = member(set[i], "values", file, key);
-    if (!values.is_array() || values.empty()) {
-      throw power::TableError(file, key + ".values", "expected a non-empty array");
-    }
-    for (const auto& v : values) {
-      if (v.is_string()) {
-        axis.values.push_back(v.get<std::string>());
-      } else if (v.is_number() || v.is_boolean()) {
-        axis.values.push_back(v.dump());
-      } else {
-        throw power::TableError(file, key + ".values", "expected strings or numbers");
+  // An array of {key, values} as axes (the --set syntax checks: key characters, empty and
+  // repeated values).
+  auto axesOf = [&](const nlohmann::json& list, const std::string& field, bool linked) {
+    if (!list.is_array()) throw power::TableError(file, field, "expected an array of {key, values}");
+    std::vector<SweepAxis> axes;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = field + "[" + std::to_string(i) + "]";
+      const std::string axis_key = text(list[i], "key", file, key);
+      const nlohmann::json& values = member(list[i], "values", file, key);
+      if (!values.is_array() || values.empty()) {
+        throw power::TableError(file, key + ".values", "expected a non-empty array");
+      }
+      std::string option = axis_key + "=";
+      for (std::size_t k = 0; k < values.size(); ++k) {
+        const auto& v = values[k];
+        if (!v.is_string() && !v.is_number() && !v.is_boolean()) {
+          throw power::TableError(file, key + ".values", "expected strings or numbers");
+        }
+        option += (k ? "," : "") + (v.is_string() ? v.get<std::string>() : v.dump());
+      }
+      try {
+        axes.push_back(parseSetOption(option, linked));
+      } catch (const SweepError& e) {
+        throw power::TableError(file, key, e.what());
       }
     }
-    // Reuse the --set syntax checks (key characters, empty and repeated values).
-    std::string option = axis.key + "=";
-    for (std::size_t k = 0; k < axis.values.size(); ++k)
-      option += (k ? "," : "") + axis.values[k];
-    try {
-      s.plan.addAxis(parseSetOption(option));
-    } catch (const SweepError& e) {
-      throw power::TableError(file, key, e.what());
-    }
+    return axes;
+  };
+  try {
+    for (SweepAxis& a : axesOf(member(j, "set", file, ""), "set", false))
+      s.plan.addAxis(std::move(a));
+    // "zip": keys that move together (value k of each with value k of the others).
+    if (j.contains("zip")) s.plan.addLinkedAxes(axesOf(j.at("zip"), "zip", true));
+  } catch (const SweepError& e) {
+    throw power::TableError(file, "set", e.what());
   }
   if (j.contains("baseline")) {
     const auto& b = j.at("baseline");

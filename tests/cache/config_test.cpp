@@ -80,9 +80,18 @@ TEST(CacheConfig, BadConfigurationsGiveOneLineErrors) {
   EXPECT_EQ(
       errorOf(cfg(45000, 64, 11)),
       "cache.capacity_bytes = 45000 is not a multiple of line size x ways (64 B x 11 = 704 B)");
+  // 8 KB at the default 11 ways: one 4 KB bank per way, as the paper's 44 KB.
+  EXPECT_EQ(errorOf(cfg(8 * 1024, 64, 11)),
+            "cache.capacity_bytes = 8192 is not a multiple of line size x ways (64 B x 11 = "
+            "704 B); set the ways with the size: 2 ways of 4096 B fit");
   EXPECT_EQ(
       errorOf(cfg(44 * 1024, 64, 7)),
-      "cache.capacity_bytes = 45056 is not a multiple of line size x ways (64 B x 7 = 448 B)");
+      "cache.capacity_bytes = 45056 is not a multiple of line size x ways (64 B x 7 = 448 B); "
+      "set the ways with the size: 11 ways of 4096 B fit");
+  // Not a whole number of 4 KB banks: the divisor of the 30 lines nearest the 11 ways asked.
+  EXPECT_EQ(errorOf(cfg(1920, 64, 11)),
+            "cache.capacity_bytes = 1920 is not a multiple of line size x ways (64 B x 11 = "
+            "704 B); set the ways with the size: 10 ways of 192 B fit");
   EXPECT_EQ(errorOf(cfg(1000, 64, gc::kFullyAssociative)),
             "cache.capacity_bytes = 1000 is not a multiple of the 64-byte line size");
   EXPECT_EQ(errorOf(cfg(0, 48, 1)), "cache.line_bytes = 48 is not a power of two");

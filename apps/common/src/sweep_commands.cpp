@@ -103,6 +103,7 @@ class SweepCommand {
   int run() {
     plan();
     setUpRunner();
+    checkPoints();
     if (o_.dry_run) {
       printDryRun();
       return kCommandOk;
@@ -133,11 +134,25 @@ class SweepCommand {
       if (f.paper.is_object() && f.paper.contains("claim") && f.paper["claim"].is_string()) {
         claim_ = f.paper["claim"].get<std::string>();
       }
+      paper_ranges_ = parseRatioRanges(f.paper);
     }
+    // A --set over one of the file's axes replaces its values (the file's order stays).
     for (const std::string& s : o_.sets)
-      plan_.addSetOption(s);
+      plan_.setAxis(parseSetOption(s));
+    if (!o_.zips.empty()) {
+      std::vector<SweepAxis> linked;
+      for (const std::string& z : o_.zips)
+        linked.push_back(parseSetOption(z, true));
+      plan_.addLinkedAxes(std::move(linked));
+    }
     if (plan_.axes().empty()) throw SweepError("nothing to sweep: give --set key=v1,v2 or --file");
     metrics_ = selectMetrics(metric_keys);
+    // The paper's ranges are checked on their metrics, asked for or not.
+    for (const RatioRange& r : paper_ranges_) {
+      const bool have = std::any_of(metrics_.begin(), metrics_.end(),
+                                    [&](const Metric& m) { return m.key == r.metric; });
+      if (!have) metrics_.push_back(selectMetrics({r.metric}).front());
+    }
     points_ = plan_.points();
     baseline_ = baselineIndex(baseline_sel);
   }
@@ -175,6 +190,28 @@ class SweepCommand {
     ro_.scenario = scenario_;
     ro_.out_dir = o_.out;
     ro_.jobs = o_.jobs;
+  }
+
+  // Every point's configuration before any point runs (with this program's own run as the
+  // runner): one error that lists the points that would fail, instead of N failed runs.
+  void checkPoints() const {
+    if (!o_.check_point || !o_.runner.empty()) return;
+    std::vector<std::string> problems;
+    for (const SweepPoint& p : points_) {
+      std::vector<std::string> sets;
+      for (const Setting& s : p.settings)
+        sets.push_back(s.key + "=" + s.value);
+      const std::string why = o_.check_point(o_.configs, sets);
+      if (!why.empty()) problems.push_back("point " + std::to_string(p.index) + " (" + p.name + "): " + why);
+    }
+    if (problems.empty()) return;
+    std::string msg = std::to_string(problems.size()) + " of " + std::to_string(points_.size()) +
+                      " sweep points have a configuration the run refuses; no point was run:";
+    for (const std::string& line : problems)
+      msg += "\n  " + line;
+    msg += "\n(keys that must change together: --zip KEY=v1,v2 --zip OTHER=w1,w2 moves them as "
+           "one axis)";
+    throw SweepError(msg);
   }
 
   void printDryRun() const {
@@ -267,6 +304,7 @@ class SweepCommand {
     Comparison c = compareSweep(title_ + (scenario_.empty() ? "" : " on " + scenario_), results_,
                                 baseline_, metrics_);
     c.paper_claim = claim_;
+    c.paper_ranges = paper_ranges_;
     const bool incomplete = outcome_ && !outcome_->incomplete.empty();
     if (incomplete) {
       c.partial = std::to_string(n - failed) + " of " + std::to_string(n) + " points ok; " +
@@ -299,6 +337,7 @@ class SweepCommand {
   std::string scenario_;
   std::string title_ = "Sweep";
   std::string claim_;
+  std::vector<RatioRange> paper_ranges_;
   std::vector<Metric> metrics_;
   std::vector<SweepPoint> points_;
   std::size_t baseline_ = 0;
@@ -371,16 +410,22 @@ namespace {
 }
 }  // namespace
 
-void addSweepCommand(CLI::App& app) {
+void addSweepCommand(CLI::App& app, PointCheck check_point) {
   auto o = std::make_shared<SweepCommandOptions>();
+  o->check_point = std::move(check_point);
   CLI::App* sub = app.add_subcommand(
       "sweep",
       "run the cross product of --set key=v1,v2 options, each point its own process (N in "
       "parallel), and compare the points' reports");
   sub->add_option("--scenario", o->scenario, "scenario of every run (overrides the sweep file's)");
   sub->add_option("--file", o->file, "sweep file (power/sweeps/*.json)")->check(CLI::ExistingFile);
+  sub->add_option("--zip", o->zips,
+                  "linked axis key=value1,value2,...: every --zip key moves with the others, "
+                  "value k with value k (same number of values), as one axis of the cross "
+                  "product (e.g. --zip accel.cache.size_kb=8,16,44 --zip accel.cache.ways=2,4,11)");
   sub->add_option("--set", o->sets,
-                  "axis key=value1,value2,... (repeatable; first varies slowest)");
+                  "axis key=value1,value2,... (repeatable; first varies slowest; a key of the "
+                  "--file replaces that axis's values)");
   sub->add_option("--out", o->out, "output folder: one folder per point + comparison.*")
       ->capture_default_str();
   sub->add_option("--jobs,-j", o->jobs, "processes at once (default: number of cores)");

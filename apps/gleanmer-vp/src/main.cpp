@@ -131,7 +131,17 @@ int sc_main(int argc, char* argv[]) {
   // sweep, compare, sensitivity, calibrate and validate run from their CLI11 callbacks during
   // parse() and end it with CLI::Success or CLI::RuntimeError(code): 1 = a point failed,
   // 2 = incomplete (--resume), 120 = bad input.
-  gleanmer::apps::addSweepCommand(app);
+  // A sweep checks every point's configuration as run would, before any point runs.
+  gleanmer::apps::addSweepCommand(
+      app, [](const std::vector<std::string>& files, const std::vector<std::string>& point_sets) {
+        try {
+          Config c;
+          applyConfig(c, files, point_sets);
+          return configurationProblem(c);
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      });
   gleanmer::apps::addCompareCommand(app);
   gleanmer::apps::addSensitivityCommand(app, platformRegistry());
   gleanmer::vp::addCalibrateCommand(app);

@@ -78,6 +78,31 @@ const config::Fields<CacheConfig>& CacheConfig::fields() {
   return f;
 }
 
+namespace {
+
+// Which ways a capacity of whole lines takes: the paper's design has one 4 KB bank per way, so
+// capacity / 4 KB if that divides it, else the divisor of the line count nearest the ways asked.
+std::string waysHint(const CacheConfig& c) {
+  if (c.capacity_bytes % c.line_bytes != 0) return "";
+  const std::uint64_t lines = c.capacity_bytes / c.line_bytes;
+  std::uint64_t ways = 0;
+  if (c.capacity_bytes % 4096 == 0 && 4096 % c.line_bytes == 0) {
+    ways = c.capacity_bytes / 4096;
+  } else {
+    for (std::uint64_t w = 1; w <= lines; ++w) {
+      if (lines % w != 0) continue;
+      const auto dist = [&](std::uint64_t x) { return x > c.ways ? x - c.ways : c.ways - x; };
+      if (ways == 0 || dist(w) < dist(ways)) ways = w;
+    }
+  }
+  std::ostringstream os;
+  os << "; set the ways with the size: " << ways << " way" << (ways == 1 ? "" : "s") << " of "
+     << c.capacity_bytes / ways << " B fit";
+  return os.str();
+}
+
+}  // namespace
+
 std::string checkCacheConfig(const CacheConfig& c) {
   std::ostringstream os;
   if (!isPowerOfTwo(c.line_bytes)) {
@@ -105,7 +130,7 @@ std::string checkCacheConfig(const CacheConfig& c) {
     if (c.capacity_bytes % way_set != 0) {
       os << "cache.capacity_bytes = " << c.capacity_bytes
          << " is not a multiple of line size x ways (" << c.line_bytes << " B x " << c.ways << " = "
-         << way_set << " B)";
+         << way_set << " B)" << waysHint(c);
     }
   }
   return os.str();

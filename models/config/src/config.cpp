@@ -1,5 +1,6 @@
 #include "gleanmer/config/config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -201,6 +202,54 @@ const ParamSpec* ParamRegistry::find(const std::string& key) const {
   return it == specs_.end() ? nullptr : &it->second;
 }
 
+namespace {
+
+// Edit distance (insertions, deletions, substitutions), one row at a time.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string lastPart(const std::string& key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+}  // namespace
+
+std::string ParamRegistry::suggestion(const std::string& key) const {
+  // A typo: the closest key within a quarter of its length (at least 2 edits).
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, key.size() / 4) + 1;
+  for (const auto& [k, spec] : specs_) {
+    const std::size_t d = editDistance(key, k);
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  if (!best.empty()) return " (did you mean '" + best + "'?)";
+  // A key without (or with the wrong) section: the only declared key with the same last part.
+  const std::string tail = lastPart(key);
+  std::string only;
+  for (const auto& [k, spec] : specs_) {
+    if (lastPart(k) != tail) continue;
+    if (!only.empty()) return "";
+    only = k;
+  }
+  return only.empty() ? "" : " (did you mean '" + only + "'?)";
+}
+
 Config::Config(const ParamRegistry& registry) : registry_(registry) {
   for (const auto& [key, spec] : registry_.all()) {
     values_[key] = spec.default_value;
@@ -210,7 +259,9 @@ Config::Config(const ParamRegistry& registry) : registry_(registry) {
 
 void Config::setValue(const std::string& key, const json& v, const std::string& source) {
   const ParamSpec* spec = registry_.find(key);
-  if (spec == nullptr) throw ConfigError(source + ": unknown key '" + key + "'");
+  if (spec == nullptr) {
+    throw ConfigError(source + ": unknown key '" + key + "'" + registry_.suggestion(key));
+  }
   auto bad = [&](const std::string& why) {
     return ConfigError(source + ": key '" + key + "' = " + describe(v) + ": " + why);
   };
@@ -303,7 +354,9 @@ void Config::set(const std::string& assignment, const std::string& source) {
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   const ParamSpec* spec = registry_.find(key);
-  if (spec == nullptr) throw ConfigError(source + ": unknown key '" + key + "'");
+  if (spec == nullptr) {
+    throw ConfigError(source + ": unknown key '" + key + "'" + registry_.suggestion(key));
+  }
   json v;
   switch (spec->type) {
     case ParamType::kInt:

@@ -50,4 +50,8 @@ std::string builtinFirmware();
 // kExitFatal), and a failed VCD or bus-trace write stops the simulation first.
 int run(const Config& config, const RunOptions& options, RunSummary* summary = nullptr);
 
+// The cross-field checks run() makes on `config` before it builds anything (SoC, cache geometry,
+// workload): the first problem's message, or "" when a run would get past them.
+std::string configurationProblem(const Config& config);
+
 }  // namespace gleanmer::platform

@@ -32,6 +32,14 @@ const std::vector<Metric>& headlineMetrics();
 std::vector<Metric> selectMetrics(const std::vector<std::string>& keys);
 std::optional<double> metricValue(const nlohmann::json& report, const Metric& metric);
 
+// A claim of the paper as a range of ratios to the baseline (a sweep file's paper.ratio_range:
+// {"fps": [4, 7]}), checked per column.
+struct RatioRange {
+  std::string metric;  // a headline metric key
+  double low = 0;
+  double high = 0;
+};
+
 struct Comparison {
   std::string title;
   std::string paper_claim;         // the sweep file's paper.claim, printed under the title
@@ -45,9 +53,16 @@ struct Comparison {
   // or lost its cluster): printed at the top of every output, so a partial table is never
   // mistaken for a whole one. Empty for complete sweeps (local and Slurm give the same bytes).
   std::string partial;
+  std::vector<RatioRange> paper_ranges;  // checked and printed under the claim
   // value / baseline value, absent when either is absent or the baseline is 0.
   std::optional<double> ratio(std::size_t metric, std::size_t column) const;
+  // The ratio of `column` for a range's metric (absent: no value, or the metric not compared).
+  std::optional<double> rangeRatio(const RatioRange& range, std::size_t column) const;
 };
+
+// paper.ratio_range of a sweep file ({metric: [low, high]}); throws SweepError for a malformed
+// entry or an unknown metric key. An absent or null member gives no ranges.
+std::vector<RatioRange> parseRatioRanges(const nlohmann::json& paper);
 
 // `reports[i]` absent = the run failed (errors[i] says why). Throws SweepError if baseline is
 // out of range or there are fewer than one report.

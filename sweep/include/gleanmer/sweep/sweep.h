@@ -27,6 +27,9 @@ struct Setting {
 struct SweepAxis {
   std::string key;
   std::vector<std::string> values;
+  // Linked (zip) to the axis before it: the two move together, value k with value k, instead of
+  // forming a cross product (same number of values).
+  bool linked = false;
 };
 
 struct SweepPoint {
@@ -36,16 +39,21 @@ struct SweepPoint {
 };
 
 // Parses "key=v1,v2,...". Keys are [A-Za-z0-9_.-]+; values are non-empty, unique within the option
-// and contain no comma. Throws SweepError quoting the option.
-SweepAxis parseSetOption(const std::string& option);
+// (unless `linked`: a --zip axis) and contain no comma. Throws SweepError quoting the option.
+SweepAxis parseSetOption(const std::string& option, bool linked = false);
 
 class SweepPlan {
  public:
   void addAxis(SweepAxis axis);  // throws SweepError on a repeated key or no values
   void addSetOption(const std::string& option) { addAxis(parseSetOption(option)); }
+  // An axis whose key is already in the plan replaces that axis's values in place (a --set over
+  // a sweep file's axis); a new key is added as addAxis does. Returns true if it replaced one.
+  bool setAxis(SweepAxis axis);
+  // Linked axes (--zip): the first starts a new dimension, the others move with it.
+  void addLinkedAxes(std::vector<SweepAxis> axes);
   const std::vector<SweepAxis>& axes() const { return axes_; }
   std::size_t size() const;  // number of points (1 for an empty plan: the default config)
-  // Cross product, first axis slowest. Throws SweepError if two points get the same name.
+  // Cross product of the dimensions (an axis and the axes linked to it), first slowest. Throws SweepError if two points get the same name.
   std::vector<SweepPoint> points() const;
   // "accel.cache.size_kb-0__accel.regression.batch-16"; characters outside [A-Za-z0-9._-] in
   // values become '_'; an empty setting list is "default".

@@ -18,6 +18,7 @@
 // `catch (const CLI::ParseError& e) { return app.exit(e); }` turns them into the exit code.
 // runSweepCommand/runCompareCommand are the same commands without CLI11.
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -35,9 +36,16 @@ inline constexpr int kCommandPointFailed = 1;
 inline constexpr int kCommandIncomplete = 2;  // points still to run: rerun with --resume
 inline constexpr int kCommandBadInput = 120;  // as gleanmer-vp's bad-input exit code
 
+// Checks one point's configuration (--config files, then the point's key=value settings) as the
+// runner would before running it: the problem's message, or "" when it would run. Only used with
+// the default runner (this program's own run).
+using PointCheck = std::function<std::string(const std::vector<std::string>& config_files,
+                                             const std::vector<std::string>& settings)>;
+
 struct SweepCommandOptions {
   std::string scenario;           // overrides the sweep file's scenario
-  std::vector<std::string> sets;  // "key=v1,v2" axes, after the file's
+  std::vector<std::string> sets;  // "key=v1,v2" axes, after the file's (or replacing its axis)
+  std::vector<std::string> zips;  // "key=v1,v2" axes linked to each other (one dimension)
   std::string file;               // sweep file (power/sweeps/*.json)
   std::filesystem::path out = "sweep";
   unsigned jobs = 0;                 // 0 = number of cores
@@ -52,6 +60,7 @@ struct SweepCommandOptions {
   bool resume = false;               // skip points with a complete result of the same command
   std::string backend = "local";     // "local" (runSweep) or "slurm" (runSlurmSweep)
   sweep::SlurmOptions slurm;         // --backend slurm only
+  PointCheck check_point;            // empty: the points are not checked before they run
 };
 
 struct CompareCommandOptions {
@@ -72,7 +81,7 @@ std::vector<std::string> splitWords(const std::string& s);
 int runSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::ostream& err);
 int runCompareCommand(const CompareCommandOptions& options, std::ostream& out, std::ostream& err);
 
-void addSweepCommand(CLI::App& app);
+void addSweepCommand(CLI::App& app, PointCheck check_point = {});
 void addCompareCommand(CLI::App& app);
 
 }  // namespace gleanmer::apps

@@ -63,6 +63,9 @@ class ParamRegistry {
   void add(ParamSpec spec);
   void add(const std::vector<ParamSpec>& specs);
   const ParamSpec* find(const std::string& key) const;
+  // " (did you mean 'K'?)" for the declared key closest to an unknown `key` (a few edits away,
+  // or the only key ending in its last part), else "".
+  std::string suggestion(const std::string& key) const;
   const std::map<std::string, ParamSpec>& all() const { return specs_; }
 
  private:
