@@ -66,6 +66,57 @@ TEST(SweepPlan, BadSetSyntaxIsAnError) {
   EXPECT_EQ(a.values, (std::vector<std::string>{"float32", "float19"}));
 }
 
+TEST(SweepPlan, LinkedAxesMoveTogether) {
+  SweepPlan p;
+  p.addSetOption("accel.regression.batch=1,16");
+  p.addLinkedAxes({parseSetOption("accel.cache.size_kb=8,16,44", true),
+                   parseSetOption("accel.cache.ways=2,4,11", true)});
+  ASSERT_EQ(p.size(), 6u);  // 2 x 3, not 2 x 3 x 3
+  const auto pts = p.points();
+  EXPECT_EQ(pts[1].name, "accel.regression.batch-1__accel.cache.size_kb-16__accel.cache.ways-4");
+  EXPECT_EQ(pts[5].settings[2].value, "11");
+  EXPECT_EQ(pts[5].settings[1].value, "44");
+  // A linked axis may repeat a value; it must have its dimension's length.
+  EXPECT_NO_THROW(parseSetOption("k=1,1", true));
+  SweepPlan q;
+  q.addSetOption("a=1,2");
+  SweepAxis three = parseSetOption("b=1,2,3", true);
+  three.linked = true;
+  EXPECT_THROW(q.addAxis(three), SweepError);
+}
+
+TEST(SweepPlan, ASetOverAFilesAxisReplacesItsValues) {
+  SweepFile f = SweepFile::load(kSweeps / "batch.json");
+  const std::string key = f.plan.axes().front().key;
+  EXPECT_TRUE(f.plan.setAxis(parseSetOption(key + "=1,4,16")));
+  ASSERT_EQ(f.plan.axes().size(), 1u);
+  EXPECT_EQ(f.plan.axes().front().values, (std::vector<std::string>{"1", "4", "16"}));
+  EXPECT_FALSE(f.plan.setAxis(parseSetOption("other.key=1,2")));  // a new axis
+  EXPECT_EQ(f.plan.size(), 6u);
+}
+
+TEST(SelectorsAndRanges, PaperRatioRangesAreCheckedPerPoint) {
+  const std::vector<RatioRange> r =
+      parseRatioRanges(nlohmann::json::parse(R"({"ratio_range": {"fps": [4, 7]}})"));
+  ASSERT_EQ(r.size(), 1u);
+  Comparison c;
+  c.names = {"none", "44", "big"};
+  c.settings = {{}, {}, {}};
+  c.errors = {"", "", ""};
+  c.metrics = selectMetrics({"fps"});
+  c.values = {{100.0, 138.0, 500.0}};
+  c.paper_ranges = r;
+  const std::string md = comparisonMarkdown(c);
+  EXPECT_NE(md.find("| fps 4-7x | 1.38x **outside** | 5x inside |"), std::string::npos) << md;
+  const auto j = comparisonJson(c);
+  EXPECT_EQ(j["paper_ranges"][0]["runs"][0]["inside"], false);
+  EXPECT_EQ(j["paper_ranges"][0]["runs"][1]["inside"], true);
+  EXPECT_THROW(parseRatioRanges(nlohmann::json::parse(R"({"ratio_range": {"nosuch": [1, 2]}})")),
+               SweepError);
+  EXPECT_THROW(parseRatioRanges(nlohmann::json::parse(R"({"ratio_range": {"fps": [7, 4]}})")),
+               SweepError);
+}
+
 TEST(SweepPlan, SelectorsFindOnePoint) {
   SweepPlan p;
   p.addSetOption("a=1,2");
@@ -311,6 +362,36 @@ TEST(SweepCli, DryRunPrintsCommands) {
   EXPECT_EQ(out.str(),
             "vp run --scenario room --out sw/a-1 --set a=1\n"
             "vp run --scenario room --out sw/a-2 --set a=2    # baseline\n");
+}
+
+// With this program's own run as the runner, every point's configuration is checked before any
+// point runs (or is printed by --dry-run): one error lists the refused points.
+TEST(SweepCli, RefusedPointsAreListedBeforeAnyPointRuns) {
+  std::ostringstream out, err;
+  SweepCommandOptions o;
+  o.sets = {"accel.cache.size_kb=0,8,44,64"};
+  o.scenario = "room";
+  o.out = "sw";
+  o.dry_run = true;
+  std::vector<std::string> checked;
+  o.check_point = [&](const std::vector<std::string>&, const std::vector<std::string>& sets) {
+    checked.push_back(sets.at(0));
+    return sets.at(0).ends_with("=8") || sets.at(0).ends_with("=64") ? std::string("no fit")
+                                                                       : std::string();
+  };
+  EXPECT_EQ(runSweepCommand(o, out, err), kCommandBadInput);
+  EXPECT_EQ(checked.size(), 4u);
+  EXPECT_EQ(out.str(), "");  // nothing printed, nothing run
+  EXPECT_NE(err.str().find("2 of 4 sweep points have a configuration the run refuses"),
+            std::string::npos)
+      << err.str();
+  EXPECT_NE(err.str().find("point 1 (accel.cache.size_kb-8): no fit"), std::string::npos);
+  EXPECT_NE(err.str().find("point 3 (accel.cache.size_kb-64): no fit"), std::string::npos);
+  // A runner of one's own is not checked (the check is this program's run).
+  o.runner = "vp run --scenario {scenario} --out {out}";
+  checked.clear();
+  EXPECT_EQ(runSweepCommand(o, out, err), 0);
+  EXPECT_TRUE(checked.empty());
 }
 
 TEST(SweepCli, FramesReachEveryRun) {

@@ -410,6 +410,10 @@ namespace {
 }
 }  // namespace
 
+void addSweepCommand(CLI::App& app) {
+  addSweepCommand(app, PointCheck{});
+}
+
 void addSweepCommand(CLI::App& app, PointCheck check_point) {
   auto o = std::make_shared<SweepCommandOptions>();
   o->check_point = std::move(check_point);

@@ -81,7 +81,9 @@ std::vector<std::string> splitWords(const std::string& s);
 int runSweepCommand(const SweepCommandOptions& options, std::ostream& out, std::ostream& err);
 int runCompareCommand(const CompareCommandOptions& options, std::ostream& out, std::ostream& err);
 
-void addSweepCommand(CLI::App& app, PointCheck check_point = {});
+void addSweepCommand(CLI::App& app);
+// As above, checking every point with `check_point` before any point runs.
+void addSweepCommand(CLI::App& app, PointCheck check_point);
 void addCompareCommand(CLI::App& app);
 
 }  // namespace gleanmer::apps
