@@ -1,7 +1,8 @@
 # The installed GleanmerVP package: `cmake --install build/<preset> --prefix P` puts
 #   P/lib/libgleanmer_*.a, P/include/gleanmer/...      the libraries and their public headers
 #   P/bin/gleanmer-*                                    the apps
-#   P/firmware/*.elf, gleanmer.ld, libgleanmer_fw_rt.a, include/   the firmware (see firmware/)
+#   P/firmware/*.elf, gleanmer.ld, libgleanmer_fw_*.a, include/, cmake/   the firmware and its SDK
+#                                                       (GleanmerFirmware package, see firmware/)
 #   P/share/gleanmer-vp/power/{tables,sweeps}           the energy tables and sweep files
 #   P/lib/cmake/GleanmerVP/                             the CMake package
 # and a consumer writes find_package(GleanmerVP) and links gleanmer::gmmap, gleanmer::platform, ...

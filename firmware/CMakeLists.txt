@@ -38,6 +38,9 @@ set(_byproducts)
 foreach(p IN LISTS GLEANMER_FIRMWARE_PROGRAMS)
   list(APPEND _byproducts ${GLEANMER_FIRMWARE_DIR}/${p}.elf)
 endforeach()
+set(_sdk_byproducts ${GLEANMER_FIRMWARE_DIR}/libgleanmer_fw_rt.a
+  ${GLEANMER_FIRMWARE_DIR}/libgleanmer_fw_config_block.a
+  ${GLEANMER_FIRMWARE_DIR}/app/libgleanmer_fw_driver.a)
 ExternalProject_Add(gleanmer_firmware
   SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/rv32
   BINARY_DIR ${GLEANMER_FIRMWARE_DIR}
@@ -47,13 +50,24 @@ ExternalProject_Add(gleanmer_firmware
     -DGLEANMER_SW_DRIVER_INCLUDE=${PROJECT_SOURCE_DIR}/sw-driver/include
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON
-  BUILD_BYPRODUCTS ${_byproducts}
+  BUILD_BYPRODUCTS ${_byproducts} ${_sdk_byproducts}
   USES_TERMINAL_BUILD OFF)
 set_property(GLOBAL PROPERTY GLEANMER_FIRMWARE_DIR ${GLEANMER_FIRMWARE_DIR})
 set_property(GLOBAL PROPERTY GLEANMER_FIRMWARE_PROGRAMS "${GLEANMER_FIRMWARE_PROGRAMS}")
 
-# Installed: the ELFs, the linker script and the runtime (library + headers) to build more
-# programs against the same memory map; the driver headers install with gleanmer::memory_map.
+# The firmware SDK in the build tree: ${GLEANMER_FIRMWARE_DIR}/sdk (GleanmerFirmwareConfig.cmake
+# and the toolchain file; docs/firmware.md "Your own firmware").
+set_property(GLOBAL PROPERTY GLEANMER_FIRMWARE_SDK_DIR ${GLEANMER_FIRMWARE_DIR}/sdk)
+
+# Installed: the ELFs and the SDK (linker script, runtime, driver and config-block libraries, their
+# headers, the CMake package and toolchain file in firmware/cmake) to build more programs against
+# the same memory map; the driver headers also install with gleanmer::memory_map.
 install(FILES ${_byproducts} ${GLEANMER_FIRMWARE_DIR}/gleanmer.ld
-  ${GLEANMER_FIRMWARE_DIR}/libgleanmer_fw_rt.a DESTINATION ${GLEANMER_INSTALL_FIRMWAREDIR})
-install(DIRECTORY rv32/rt/include/ DESTINATION ${GLEANMER_INSTALL_FIRMWAREDIR}/include)
+  ${GLEANMER_FIRMWARE_DIR}/libgleanmer_fw_rt.a ${GLEANMER_FIRMWARE_DIR}/libgleanmer_fw_config_block.a
+  ${GLEANMER_FIRMWARE_DIR}/app/libgleanmer_fw_driver.a
+  DESTINATION ${GLEANMER_INSTALL_FIRMWAREDIR})
+install(DIRECTORY rv32/rt/include/ ${PROJECT_SOURCE_DIR}/sw-driver/include/
+  DESTINATION ${GLEANMER_INSTALL_FIRMWAREDIR}/include)
+install(FILES ${GLEANMER_FIRMWARE_DIR}/sdk-install/GleanmerFirmwareConfig.cmake
+  ${GLEANMER_FIRMWARE_DIR}/sdk-install/toolchain-rv32.cmake
+  DESTINATION ${GLEANMER_INSTALL_FIRMWAREDIR}/cmake)

@@ -37,3 +37,9 @@ set(CMAKE_CXX_LINK_EXECUTABLE
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
+
+# The firmware SDK installs (and the build tree generates) this file next to
+# GleanmerFirmwareConfig.cmake: find_package(GleanmerFirmware) then needs no other flag.
+if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/GleanmerFirmwareConfig.cmake" AND NOT GleanmerFirmware_DIR)
+  set(GleanmerFirmware_DIR "${CMAKE_CURRENT_LIST_DIR}" CACHE PATH "The Gleanmer firmware SDK")
+endif()

@@ -39,6 +39,10 @@ add_library(gleanmer_fw_rt STATIC rt/start.S rt/trap_entry.S rt/runtime.c)
 target_include_directories(gleanmer_fw_rt PUBLIC rt/include ${GLEANMER_SW_DRIVER_INCLUDE})
 target_compile_options(gleanmer_fw_rt PRIVATE ${common_flags})
 target_compile_definitions(gleanmer_fw_rt PUBLIC PICOLIBC_INTEGER_PRINTF_SCANF)
+# The SDK's definition of the config block (in .data); the frame loop defines its own.
+add_library(gleanmer_fw_config_block STATIC rt/config_block.c)
+target_include_directories(gleanmer_fw_config_block PRIVATE rt/include ${GLEANMER_SW_DRIVER_INCLUDE})
+target_compile_options(gleanmer_fw_config_block PRIVATE ${common_flags})
 
 # gleanmer_c_program(<name> SOURCES <files> [OPT <flags>] [LINK <flags>] [SCRIPT <ld>]): a C
 # program on the runtime with picolibc and the integer-only printf.
@@ -90,3 +94,28 @@ endforeach()
 
 # Application firmware on the driver API (firmware/app: the frame loop of gleanmer-vp --scenario).
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../app ${CMAKE_BINARY_DIR}/app)
+
+# The firmware SDK (cmake/GleanmerFirmwareConfig.cmake.in, docs/firmware.md "Your own firmware"):
+# sdk/ for this build tree (absolute paths into it and the sources), sdk-install/ for the install
+# tree (firmware/cmake under the prefix, paths relative to the package file), each with the
+# toolchain file next to the package file.
+if(NOT GLEANMER_SDK_TEMPLATE)
+  set(GLEANMER_SDK_TEMPLATE ${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/GleanmerFirmwareConfig.cmake.in)
+endif()
+set(_toolchain ${CMAKE_CURRENT_SOURCE_DIR}/../toolchain-rv32.cmake)
+set(SDK_LINKER_SCRIPT ${GLEANMER_LINKER_SCRIPT})
+set(SDK_INCLUDE_DIRS "\"${CMAKE_CURRENT_SOURCE_DIR}/rt/include\" \"${GLEANMER_SW_DRIVER_INCLUDE}\"")
+set(SDK_RUNTIME_LIB ${CMAKE_BINARY_DIR}/libgleanmer_fw_rt.a)
+set(SDK_DRIVER_LIB ${CMAKE_BINARY_DIR}/app/libgleanmer_fw_driver.a)
+set(SDK_CONFIG_BLOCK_LIB ${CMAKE_BINARY_DIR}/libgleanmer_fw_config_block.a)
+configure_file(${GLEANMER_SDK_TEMPLATE} ${CMAKE_BINARY_DIR}/sdk/GleanmerFirmwareConfig.cmake @ONLY)
+configure_file(${_toolchain} ${CMAKE_BINARY_DIR}/sdk/toolchain-rv32.cmake COPYONLY)
+set(_root "\${_gleanmer_fw_here}/..")
+set(SDK_LINKER_SCRIPT "${_root}/gleanmer.ld")
+set(SDK_INCLUDE_DIRS "\"${_root}/include\"")
+set(SDK_RUNTIME_LIB "${_root}/libgleanmer_fw_rt.a")
+set(SDK_DRIVER_LIB "${_root}/libgleanmer_fw_driver.a")
+set(SDK_CONFIG_BLOCK_LIB "${_root}/libgleanmer_fw_config_block.a")
+configure_file(${GLEANMER_SDK_TEMPLATE} ${CMAKE_BINARY_DIR}/sdk-install/GleanmerFirmwareConfig.cmake
+  @ONLY)
+configure_file(${_toolchain} ${CMAKE_BINARY_DIR}/sdk-install/toolchain-rv32.cmake COPYONLY)

@@ -52,3 +52,12 @@ if(GLEANMER_GDB_MULTIARCH)
 else()
   message(STATUS "tests/firmware: gdb-multiarch not found: the GDB session test is not registered")
 endif()
+
+# firmware.sdk.TemplateBuildsAndRuns: the firmware/examples/template project configured and built
+# out of tree with only the SDK (build/<preset>/firmware/sdk), then run on gleanmer-vp.
+get_property(fw_sdk GLOBAL PROPERTY GLEANMER_FIRMWARE_SDK_DIR)
+add_test(NAME firmware.sdk.TemplateBuildsAndRuns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_template_test.sh
+          ${PROJECT_SOURCE_DIR}/firmware/examples/template ${fw_sdk} $<TARGET_FILE:gleanmer-vp>)
+set_tests_properties(firmware.sdk.TemplateBuildsAndRuns PROPERTIES TIMEOUT 300
+  LABELS "firmware" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
