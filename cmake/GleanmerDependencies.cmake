@@ -23,6 +23,9 @@ target_compile_definitions(gleanmer_systemc INTERFACE SC_CPLUSPLUS=${GLEANMER_SY
   SC_INCLUDE_DYNAMIC_PROCESSES)
 add_library(gleanmer::systemc ALIAS gleanmer_systemc)
 
+# elfutils' libdw: the DWARF line tables that name the source line of a firmware fault or hang.
+pkg_check_modules(libdw REQUIRED IMPORTED_TARGET libdw)
+
 if(GLEANMER_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(benchmark QUIET)

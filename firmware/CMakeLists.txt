@@ -33,7 +33,9 @@ set(GLEANMER_FIRMWARE_PROGRAMS
   bad_unmapped bad_zeros bad_loop bad_sleep bad_mmio
   isa_alu isa_shift isa_branch isa_loadstore isa_muldiv isa_compressed isa_compressed_illegal
   isa_csr isa_traps isa_fence_i
-  frame_loop frame_loop_bus_error)
+  frame_loop frame_loop_bus_error
+  buggy_irq_masked buggy_no_start buggy_no_ack buggy_readonly_store
+  buggy_bss_config)
 set(_byproducts)
 foreach(p IN LISTS GLEANMER_FIRMWARE_PROGRAMS)
   list(APPEND _byproducts ${GLEANMER_FIRMWARE_DIR}/${p}.elf)

@@ -10,6 +10,7 @@ gleanmer_library(platform
     src/vcd.cpp
     src/run_summary.cpp
     src/config_block.cpp
+    src/firmware_diagnosis.cpp
     src/run.cpp
     src/run_report.cpp
   PUBLIC gleanmer::config gleanmer::core gleanmer::bus gleanmer::io gleanmer::accel gleanmer::cpu

@@ -87,6 +87,18 @@ gleanmer_c_program(bad_loop SOURCES programs/bad_loop.c)
 gleanmer_c_program(bad_sleep SOURCES programs/bad_sleep.c)
 gleanmer_c_program(bad_mmio SOURCES programs/bad_mmio.c SCRIPT ${GLEANMER_MMIO_LINKER_SCRIPT})
 
+# Frame loops with one bug each (programs/buggy_frames.c), for the VP's fault and hang diagnosis.
+foreach(bug irq_masked no_start no_ack readonly_store bss_config)
+  string(TOUPPER ${bug} _define)
+  gleanmer_c_program(buggy_${bug} SOURCES programs/buggy_frames.c)
+  target_link_libraries(buggy_${bug}.elf PRIVATE gleanmer_fw_driver)
+  if(NOT bug STREQUAL "bss_config")
+    target_link_libraries(buggy_${bug}.elf PRIVATE gleanmer_fw_config_block)
+  endif()
+  target_include_directories(buggy_${bug}.elf PRIVATE rt/include)
+  target_compile_definitions(buggy_${bug}.elf PRIVATE BUG_${_define})
+endforeach()
+
 foreach(t isa_alu isa_shift isa_branch isa_loadstore isa_muldiv isa_compressed
           isa_compressed_illegal isa_csr isa_traps isa_fence_i)
   isa_program(${t})

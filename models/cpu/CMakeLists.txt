@@ -1,7 +1,8 @@
 # models/cpu: the RV32IMC ISS.
 #   gleanmer::cpu_core: the instruction-set simulator core (Hart), decoder, ELF loader, the
 #     --memory BASE:SIZE parser (extra program memory, shared limit), plain C++
-#     memory and the GDB remote protocol stub; no SystemC (kernel-free tests and benchmarks use it).
+#     memory, the GDB remote protocol stub and the source locator (ELF symbols + DWARF lines,
+#     libdw); no SystemC (kernel-free tests and benchmarks use it).
 #   gleanmer::cpu: the SystemC/TLM-2.0 shell CpuCore and the CLINT.
 gleanmer_library(cpu_core
   SOURCES
@@ -17,8 +18,9 @@ gleanmer_library(cpu_core
     src/hart_execute.cpp
     src/hart_memory.cpp
     src/hart_pmp.cpp
+    src/source_locator.cpp
   PUBLIC gleanmer::config
-  PRIVATE spdlog::spdlog)
+  PRIVATE spdlog::spdlog PkgConfig::libdw)
 gleanmer_library(cpu
   SOURCES src/clint.cpp src/cpu_core.cpp
   PUBLIC gleanmer::cpu_core gleanmer::core gleanmer::bus gleanmer::memory_map gleanmer::systemc

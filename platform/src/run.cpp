@@ -22,6 +22,7 @@
 #include "gleanmer/output_file/output_file.h"
 #include "gleanmer/platform/config_block.h"
 #include "gleanmer/platform/exit_codes.h"
+#include "gleanmer/platform/firmware_diagnosis.h"
 #include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/platform/run_options.h"
 #include "gleanmer/platform/run_report.h"
@@ -61,28 +62,6 @@ int exitCodeFor(cpu::StopReason reason, int firmware_code) {
   return kExitFatal;
 }
 
-// "name+0xoff" of the ELF symbol an address is in (or the nearest one below it), "?" if none.
-std::string functionAt(const cpu::ElfImage& image, std::uint32_t addr) {
-  const std::string* best = nullptr;
-  std::uint32_t best_value = 0;
-  bool best_contains = false;
-  for (const auto& [name, sym] : image.symbols) {
-    if (sym.value > addr || name.empty() || name[0] == '.' || name[0] == '$') continue;
-    const bool contains = sym.size > 0 && addr - sym.value < sym.size;
-    // A symbol that contains the address beats one that is merely below it.
-    if (best == nullptr || (contains && !best_contains) ||
-        (contains == best_contains && sym.value > best_value)) {
-      best = &name;
-      best_value = sym.value;
-      best_contains = contains;
-    }
-  }
-  if (best == nullptr) return "?";
-  char off[16];
-  std::snprintf(off, sizeof(off), "+0x%x", addr - best_value);
-  return *best + (addr == best_value ? "" : off);
-}
-
 std::string hex32(std::uint32_t v) {
   char buf[16];
   std::snprintf(buf, sizeof(buf), "0x%08x", v);
@@ -97,6 +76,18 @@ void fillConfigBlock(Soc& soc, const cpu::ElfImage& image, const std::string& el
     spdlog::warn("{}: no '{}' symbol: the firmware gets no configuration from the frame source",
                  elf, GLEANMER_CONFIG_SYMBOL);
     return;
+  }
+  // Outside the file-backed part of a segment (.bss, NOLOAD) the start code zeroes the block
+  // after the VP filled it.
+  const bool initialised =
+      std::any_of(image.segments.begin(), image.segments.end(), [&](const cpu::Segment& s) {
+        return *addr >= s.paddr && *addr + sizeof(block) <= s.paddr + s.data.size();
+      });
+  if (!initialised) {
+    spdlog::warn(
+        "{}: '{}' at {} is not in an initialised section (.bss?): the start code zeroes it "
+        "after the VP filled it; put it in .data (the SDK's gleanmer_fw::config_block does)",
+        elf, GLEANMER_CONFIG_SYMBOL, hex32(*addr));
   }
   for (const Soc::MemoryView& m : soc.programMemories()) {
     if (*addr >= m.base && *addr + sizeof(block) <= m.base + m.memory->size()) {
@@ -561,6 +552,13 @@ class PlatformRun {
                                       std::size_t len) { mem->load(addr - base, data, len); }});
     }
     cpu::placeElf(image_, targets);
+    diagnosis_ = std::make_unique<FirmwareDiagnosis>(*soc_, image_);
+    // The VP's own line for every bus error of the CPU (the first kMaxBusErrorLines of them).
+    soc_->cpu().setBusErrorObserver([this](const cpu::BusErrorEvent& e) {
+      if (bus_errors_ < kMaxBusErrorLines) spdlog::error("{}", diagnosis_->busError(e));
+      if (++bus_errors_ == kMaxBusErrorLines)
+        spdlog::error("further bus errors are not reported");
+    });
     if (auto tohost = image_.symbol("tohost")) soc_->cpu().setTohostAddress(*tohost);
     soc_->cpu().setResetPc(image_.entry);
     if (options_.gdb_port) soc_->cpu().enableGdb(*options_.gdb_port);
@@ -793,6 +791,11 @@ class PlatformRun {
     } else if (!exited) {
       std::cerr << "  " << stopLine() << '\n';
     }
+    // A run that hangs: what each master waits for (not for a trap loop or the debugger).
+    if (code == kExitHostLink || reason == cpu::StopReason::kNone ||
+        reason == cpu::StopReason::kMaxCycles || reason == cpu::StopReason::kMaxSeconds) {
+      for (const std::string& line : diagnosis_->hang()) std::cerr << "  " << line << '\n';
+    }
     if (source_) summary_.print(std::cerr);
     if (spdlog::get_level() <= spdlog::level::info) soc_->printStats(std::cerr);
   }
@@ -828,13 +831,13 @@ class PlatformRun {
         line = summary_.message.empty() ? "fatal" : "fatal: " + summary_.message;
         break;
     }
-    line += "; pc " + hex32(pc) + " in " + functionAt(image_, pc);
+    line += "; pc " + hex32(pc) + " in " + diagnosis_->where(pc);
     if (cpu.stopReason() == cpu::StopReason::kRunaway ||
         cpu.stopReason() == cpu::StopReason::kFatal) {
       const std::uint32_t mepc = hart.readCsr(cpu::csr::kMepc).value_or(0);
       line += ", mcause " + hex32(hart.readCsr(cpu::csr::kMcause).value_or(0)) + ", mtval " +
               hex32(hart.readCsr(cpu::csr::kMtval).value_or(0)) + ", mepc " + hex32(mepc) + " in " +
-              functionAt(image_, mepc);
+              diagnosis_->where(mepc);
     }
     return line;
   }
@@ -860,6 +863,9 @@ class PlatformRun {
   SocConfig soc_config_;
   cpu::ElfImage image_;
   std::unique_ptr<Soc> soc_;
+  std::unique_ptr<FirmwareDiagnosis> diagnosis_;  // reads the SoC and the image: after them
+  static constexpr std::uint64_t kMaxBusErrorLines = 20;
+  std::uint64_t bus_errors_ = 0;
   QueryStream queries_;
   // Observers (destroyed before the SoC, as they were taken after it).
   std::unique_ptr<output_file::OutputFile> trace_;

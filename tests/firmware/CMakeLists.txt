@@ -61,3 +61,14 @@ add_test(NAME firmware.sdk.TemplateBuildsAndRuns
           ${PROJECT_SOURCE_DIR}/firmware/examples/template ${fw_sdk} $<TARGET_FILE:gleanmer-vp>)
 set_tests_properties(firmware.sdk.TemplateBuildsAndRuns PROPERTIES TIMEOUT 300
   LABELS "firmware" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+
+# firmware.diagnosis.*: the VP's own one-line diagnosis of a firmware bug (a masked accelerator
+# interrupt, START_FRAME never written, DONE never acknowledged, a store to a read-only register,
+# a jump into unmapped memory, a config block in .bss, a WFI deadlock under --max-cycles).
+foreach(c irq_masked no_start no_ack readonly_store unmapped_fetch bss_config max_cycles_wfi)
+  add_test(NAME firmware.diagnosis.${c}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diagnosis_test.sh $<TARGET_FILE:gleanmer-vp>
+            ${fw_dir} ${c})
+  set_tests_properties(firmware.diagnosis.${c} PROPERTIES TIMEOUT 120 LABELS "firmware"
+    ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+endforeach()

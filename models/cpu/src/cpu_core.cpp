@@ -286,6 +286,7 @@ void CpuCore::sleep() {
       asleep_ = true;
     }
   }
+  stopped_in_wfi_ = !hart_->wakeupPending();
   asleep_ = false;
 }
 
@@ -573,7 +574,8 @@ void CpuCore::invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end) 
 }
 
 BusResult CpuCore::transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned size,
-                             std::uint32_t& value, std::uint64_t cycle, unsigned lanes) {
+                             std::uint32_t& value, std::uint64_t cycle, unsigned lanes,
+                             AccessType type) {
   const bool device = !isMemory(addr, size);
   bookDmiAccesses();  // b_transport may wait: other masters must see them first
   if (device) {
@@ -610,6 +612,18 @@ BusResult CpuCore::transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned 
   const sc_core::sc_time done = sc_core::sc_time_stamp() + delay;
   BusResult result;
   result.ok = gp_.is_response_ok();
+  if (!result.ok && bus_error_observer_) {
+    BusErrorEvent e;
+    e.pc = hart_->pc();
+    e.address = addr;
+    e.size = size;
+    e.lanes = lanes;
+    e.type = cmd == tlm::TLM_WRITE_COMMAND ? AccessType::kStore : type;
+    e.store_value = cmd == tlm::TLM_WRITE_COMMAND ? value : 0;
+    e.response = gp_.get_response_status();
+    e.cycle = cycle;
+    bus_error_observer_(e);
+  }
   const sc_core::sc_time took = done > issued ? done - issued : sc_core::SC_ZERO_TIME;
   result.latency_cycles = latencyCycles(took);
   if (bus_wait_.wait != sc_core::SC_ZERO_TIME) {
@@ -644,8 +658,8 @@ BusResult CpuCore::transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned 
 }
 
 BusResult CpuCore::read(std::uint32_t addr, unsigned size, std::uint32_t& value,
-                        AccessType /*type*/, std::uint64_t cycle) {
-  return transport(tlm::TLM_READ_COMMAND, addr, size, value, cycle);
+                        AccessType type, std::uint64_t cycle) {
+  return transport(tlm::TLM_READ_COMMAND, addr, size, value, cycle, 0, type);
 }
 
 BusResult CpuCore::write(std::uint32_t addr, unsigned size, std::uint32_t value,

@@ -36,6 +36,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,6 +54,19 @@
 #include "gleanmer/cpu/hart.h"
 
 namespace gleanmer::cpu {
+
+// One of the CPU's bus accesses that was answered with an error (the access-fault trap follows):
+// what the platform needs to explain it (CpuCore::setBusErrorObserver).
+struct BusErrorEvent {
+  std::uint32_t pc = 0;  // the instruction that made the access
+  std::uint32_t address = 0;
+  unsigned size = 0;   // bytes
+  unsigned lanes = 0;  // byte enables of a split misaligned piece (0: none)
+  AccessType type = AccessType::kLoad;
+  std::uint32_t store_value = 0;  // the data of a store
+  tlm::tlm_response_status response = tlm::TLM_GENERIC_ERROR_RESPONSE;
+  std::uint64_t cycle = 0;  // the CPU cycle it was issued at
+};
 
 class Clint;
 
@@ -90,10 +104,17 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   int exitCode() const { return exit_code_; }
   const std::string& fatalMessage() const { return fatal_; }
   bool asleep() const { return asleep_; }
+  // The run was stopped (limit, host fault, sim control) while the CPU slept in WFI.
+  bool stoppedInWfi() const { return stopped_in_wfi_; }
   // kMaxCycles came from CpuConfig::cycle_budget (the platform's default), not max_cycles.
   bool cycleBudgetReached() const { return budget_reached_; }
 
   // --- Observation ---
+  // Called for every bus access answered with an error (DECERR, SLVERR), before the trap; it
+  // must not add simulated time (the platform only formats a line).
+  void setBusErrorObserver(std::function<void(const BusErrorEvent&)> observer) {
+    bus_error_observer_ = std::move(observer);
+  }
   const CpuStats& stats() const;  // retired instructions, cycles, per-class counts, sleep, ...
   const CpuConfig& config() const { return config_; }
   const bus::Clock& clock() const { return clock_; }
@@ -157,7 +178,8 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
                        std::uint64_t cycle) override;
   // lanes != 0: a word access (size 4) with these byte enables.
   BusResult transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned size, std::uint32_t& value,
-                      std::uint64_t cycle, unsigned lanes = 0);
+                      std::uint64_t cycle, unsigned lanes = 0,
+                      AccessType type = AccessType::kLoad);
   std::size_t debugRead(std::uint32_t addr, std::uint8_t* data, std::size_t len) override;
   std::size_t debugWrite(std::uint32_t addr, const std::uint8_t* data, std::size_t len) override;
 
@@ -188,6 +210,7 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   std::uint64_t clint_generation_ = kNever;
   sc_core::sc_event wake_event_;
   bool asleep_ = false;
+  bool stopped_in_wfi_ = false;
   bool sync_after_device_ = false;  // a device access: sync at the end of the instruction
 
   StopReason stop_reason_ = StopReason::kNone;
@@ -195,6 +218,8 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   std::string fatal_;
   bool stopped_ = false;
   bool budget_reached_ = false;
+
+  std::function<void(const BusErrorEvent&)> bus_error_observer_;
 
   std::unique_ptr<GdbServer> gdb_;
   std::chrono::steady_clock::time_point wall_start_;
