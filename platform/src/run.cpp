@@ -561,7 +561,11 @@ class PlatformRun {
     });
     if (auto tohost = image_.symbol("tohost")) soc_->cpu().setTohostAddress(*tohost);
     soc_->cpu().setResetPc(image_.entry);
-    if (options_.gdb_port) soc_->cpu().enableGdb(*options_.gdb_port);
+    if (options_.gdb_port) {
+      soc_->cpu().enableGdb(*options_.gdb_port);
+      // The port gdb must connect to (the chosen one for --gdb 0), before the run waits for it.
+      std::cout << "gdb: listening on port " << soc_->cpu().gdbPort() << std::endl;
+    }
   }
 
   // The firmware's config block, the frames and the query stream.

@@ -110,11 +110,16 @@ int sc_main(int argc, char* argv[]) {
                       "stops at the default budget of 100 million cycles per frame plus one "
                       "and 10000 per query coordinate (sim.budget_cycles_per_frame, "
                       "sim.budget_cycles_per_coordinate; 0 turns it off), and the CPU stops a "
-                      "trap loop or trap storm at once (exit 126)");
+                      "trap loop or trap storm at once (exit 126). A run that ends without the "
+                      "firmware exiting prints its final PC as function:line and a diagnosis: "
+                      "line with what each master waits for (docs/firmware.md)");
   auto* max_seconds_opt =
       run->add_option("--max-seconds", max_seconds, "end the run after S host seconds (exit 122)");
-  auto* gdb_opt = run->add_option("--gdb", gdb_port, "wait for gdb on this TCP port")
-                      ->check(CLI::Range(1, 65535));
+  auto* gdb_opt = run->add_option("--gdb", gdb_port,
+                                  "wait for gdb on this TCP port (0 = any free port; the port is "
+                                  "printed as 'gdb: listening on port N'); simulated cycles are "
+                                  "the same as without gdb")
+                      ->check(CLI::Range(0, 65535));
   auto* quantum_opt = run->add_option("--quantum-cycles", quantum,
                                       "temporal decoupling quantum (cpu.quantum_cycles)")
                           ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));

@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -49,6 +50,13 @@ bool SourceLocator::hasLineTable() const { return dwarf_ != nullptr; }
 
 SourceLocation SourceLocator::locate(std::uint32_t address) const {
   SourceLocation loc;
+  // Outside the image (e.g. a jump into unmapped memory) no symbol names the address: the
+  // nearest one below would be a linker-script value such as __stack_top.
+  const bool in_image =
+      std::any_of(image_.segments.begin(), image_.segments.end(), [address](const Segment& s) {
+        return address >= s.paddr && address - s.paddr < s.mem_size;
+      });
+  if (!in_image) return loc;
   const std::string* best = nullptr;
   std::uint32_t best_value = 0;
   bool best_contains = false;
