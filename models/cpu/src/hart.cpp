@@ -194,20 +194,39 @@ void Hart::stopRunaway(std::string message) {
   limit_ = 0;
 }
 
+Hart::Slot* Hart::cachedSlot(std::uint32_t pc) {
+  CodePage* p = page_table_[pc >> kPageShift];
+  return p != nullptr ? &p->slots[(pc & (kPageSize - 1)) >> 1] : nullptr;
+}
+
 void Hart::addBreakpoint(std::uint32_t addr) {
-  breakpoints_.insert(addr);
-  invalidateCode(addr, 1);
+  if (!breakpoints_.insert(addr).second) return;
+  Slot* s = cachedSlot(addr);
+  if (s == nullptr || s->op == Op::kNotDecoded) return;  // decodeAt makes the break slot
+  bp_slots_[addr] = *s;
+  *s = Slot{};
+  s->op = Op::kDebugBreak;
+  s->len = 2;
 }
 
 void Hart::removeBreakpoint(std::uint32_t addr) {
-  breakpoints_.erase(addr);
-  invalidateCode(addr, 1);
+  if (breakpoints_.erase(addr) == 0) return;
+  Slot* s = cachedSlot(addr);
+  const auto saved = bp_slots_.find(addr);
+  if (s != nullptr && s->op == Op::kDebugBreak) {
+    // The instruction's own slot where the cache holds it; else not decoded, as it would be.
+    if (saved != bp_slots_.end()) {
+      *s = saved->second;
+    } else {
+      s->op = Op::kNotDecoded;
+    }
+  }
+  if (saved != bp_slots_.end()) bp_slots_.erase(saved);
 }
 
 void Hart::clearBreakpoints() {
-  for (const std::uint32_t a : breakpoints_)
-    invalidateCode(a, 1);
-  breakpoints_.clear();
+  while (!breakpoints_.empty())
+    removeBreakpoint(*breakpoints_.begin());
 }
 
 // ---------------------------------------------------------------------------------------------

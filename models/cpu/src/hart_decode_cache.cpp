@@ -57,6 +57,9 @@ bool Hart::fetchWord(std::uint32_t addr, std::uint64_t issue, std::uint32_t& wor
 
 const Hart::Slot* Hart::decodeAt(Slot* slot, std::uint32_t pc, bool honour_breakpoints) {
   if (honour_breakpoints && breakpoints_.count(pc) != 0) {
+    // Not decoded (first execution, or invalidated by a store): the instruction's fetch is still
+    // to come when it executes.
+    bp_slots_.erase(pc);
     *slot = Slot{};
     slot->op = Op::kDebugBreak;
     slot->len = 2;

@@ -331,9 +331,17 @@ HartExit Hart::runLoop() {
       case Op::kDebugBreak:
         if (bp_skip_pc_ && *bp_skip_pc_ == pc) {
           bp_skip_pc_.reset();
+          // The instruction's own slot: kept from the cache, else fetched now as its first
+          // execution would be without the breakpoint (and kept for the next time).
+          if (const auto it = bp_slots_.find(pc); it != bp_slots_.end()) {
+            s = &it->second;
+            goto dispatch;
+          }
           GLEANMER_SAVE();
-          s = decodeAt(&scratch_, pc, false);
+          Slot& kept = bp_slots_[pc];
+          s = decodeAt(&kept, pc, false);
           GLEANMER_LOAD();
+          if (s != &kept) bp_slots_.erase(pc);  // a fault or an uncacheable address
           if (s == nullptr) continue;
           goto dispatch;
         }

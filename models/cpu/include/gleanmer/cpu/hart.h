@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -184,6 +185,8 @@ class Hart {
   }
   void setTohostAddress(std::optional<std::uint32_t> addr);
   std::uint32_t tohostValue() const { return tohost_value_; }
+  // Breakpoints do not change timing: the instruction's decoded slot is kept aside, not fetched
+  // again (a debugger-inserted breakpoint costs no simulated cycle).
   void addBreakpoint(std::uint32_t addr);
   void removeBreakpoint(std::uint32_t addr);
   void clearBreakpoints();
@@ -263,6 +266,7 @@ class Hart {
                  std::uint32_t& latency, std::uint32_t& wait);
   void fillSlot(Slot& slot, const DecodedInsn& d, std::uint32_t fetch_latency) const;
   void invalidateSlots(std::uint32_t addr, unsigned size);  // inline: src/hart_private.h
+  Slot* cachedSlot(std::uint32_t pc);  // the decode-cache slot of pc, nullptr if uncached
 
   MemStatus loadSplit(std::uint32_t addr, unsigned size, std::uint32_t& value,
                       std::uint32_t& stall);
@@ -355,6 +359,10 @@ class Hart {
   std::deque<DmiTraffic> dmi_traffic_;  // a deque: the fast windows point into it
   std::vector<std::unique_ptr<CodePage>> pages_;
   std::set<std::uint32_t> breakpoints_;
+  // The decode-cache slot of the instruction under a breakpoint, while the cache would hold it
+  // without the debugger: resuming over the breakpoint executes it with its own cost and no new
+  // fetch, so breakpoints leave the simulated cycles unchanged.
+  std::map<std::uint32_t, Slot> bp_slots_;
   std::optional<std::uint32_t> bp_skip_pc_;
   bool ebreak_to_debugger_ = false;
   std::uint32_t tohost_value_ = 0;
