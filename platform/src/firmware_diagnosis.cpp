@@ -12,7 +12,9 @@ namespace gleanmer::platform {
 
 namespace {
 
-std::string hex32(std::uint32_t v) { return fmt::format("0x{:08x}", v); }
+std::string hex32(std::uint32_t v) {
+  return fmt::format("0x{:08x}", v);
+}
 
 const char* accessName(cpu::AccessType t) {
   switch (t) {
@@ -27,8 +29,8 @@ const char* accessName(cpu::AccessType t) {
 }
 
 const char* accelPageName(std::uint64_t page) {
-  static const char* const kNames[] = {"top",    "decoder", "ss",    "sf",
-                                       "fgbg",   "fusion",  "gmgmt", "regression"};
+  static const char* const kNames[] = {"top",  "decoder", "ss",    "sf",
+                                       "fgbg", "fusion",  "gmgmt", "regression"};
   return page < std::size(kNames) ? kNames[page] : nullptr;
 }
 
@@ -36,8 +38,7 @@ const char* accelPageName(std::uint64_t page) {
 // without a peek has none: RegisterDevice's rule); 0 if it cannot be read.
 std::uint32_t peekRegister(const bus::RegisterDevice& dev, std::uint32_t offset) {
   const auto it = dev.registers().find(offset);
-  if (it == dev.registers().end() || it->second.access == bus::RegisterAccess::kWriteOnly)
-    return 0;
+  if (it == dev.registers().end() || it->second.access == bus::RegisterAccess::kWriteOnly) return 0;
   const bus::RegisterDevice::Register& r = it->second;
   return r.peek ? r.peek() : (r.read ? r.read() : 0);
 }
@@ -84,14 +85,10 @@ FirmwareDiagnosis::Target FirmwareDiagnosis::targetAt(std::uint32_t address) con
   }
   if (t.name.empty()) return t;
   const std::pair<const char*, const bus::RegisterDevice*> devices[] = {
-      {"intc", &soc_.intc()},
-      {"accel", &soc_.accelerator().registers()},
-      {"simctrl", &soc_.simControl()},
-      {"console", &soc_.console()},
-      {"depth", &soc_.depthInput()},
-      {"pose", &soc_.poseMailbox()},
-      {"query_in", &soc_.queryInput()},
-      {"query_out", &soc_.queryOutput()}};
+      {"intc", &soc_.intc()},           {"accel", &soc_.accelerator().registers()},
+      {"simctrl", &soc_.simControl()},  {"console", &soc_.console()},
+      {"depth", &soc_.depthInput()},    {"pose", &soc_.poseMailbox()},
+      {"query_in", &soc_.queryInput()}, {"query_out", &soc_.queryOutput()}};
   for (const auto& [name, dev] : devices) {
     if (t.name == name) t.device = dev;
   }
@@ -184,8 +181,8 @@ std::uint32_t FirmwareDiagnosis::callerOf(std::uint32_t pc) const {
       const bool c_jal = (half & 0xE003u) == 0x2001u;
       if (c_jalr || c_jal) return true;
       if (ra < s.paddr + 4) return false;
-      const std::uint32_t insn = static_cast<std::uint32_t>(p[-4]) | (p[-3] << 8) |
-                                 (p[-2] << 16) | (static_cast<std::uint32_t>(p[-1]) << 24);
+      const std::uint32_t insn = static_cast<std::uint32_t>(p[-4]) | (p[-3] << 8) | (p[-2] << 16) |
+                                 (static_cast<std::uint32_t>(p[-1]) << 24);
       const std::uint32_t op = insn & 0x7Fu;
       return (op == 0x6Fu || op == 0x67u) && ((insn >> 7) & 0x1Fu) == 1;
     }
@@ -214,9 +211,7 @@ bool FirmwareDiagnosis::inWfi() const {
 }
 
 std::string FirmwareDiagnosis::cpuState() const {
-  const cpu::CpuCore& cpu = soc_.cpu();
-  const cpu::Hart& hart = cpu.hart();
-  const std::uint32_t pc = hart.pc();
+  const std::uint32_t pc = soc_.cpu().hart().pc();
   std::string s = inWfi() ? "the CPU sleeps in WFI at " : "the CPU runs at ";
   s += where(pc);
   if (const std::uint32_t caller = callerOf(pc); caller != 0)
@@ -225,8 +220,7 @@ std::string FirmwareDiagnosis::cpuState() const {
 }
 
 std::vector<std::string> FirmwareDiagnosis::hang() const {
-  const cpu::CpuCore& cpu = soc_.cpu();
-  const cpu::Hart& hart = cpu.hart();
+  const cpu::Hart& hart = soc_.cpu().hart();
   const std::uint32_t mie = hart.readCsr(cpu::csr::kMie).value_or(0);
   const std::uint32_t mip = hart.readCsr(cpu::csr::kMip).value_or(0);
   const std::uint32_t mstatus = hart.readCsr(cpu::csr::kMstatus).value_or(0);
@@ -236,9 +230,10 @@ std::vector<std::string> FirmwareDiagnosis::hang() const {
   const std::uint32_t irq_enable = peekRegister(regs, accelTop(GLEANMER_ACCEL_IRQ_ENABLE));
   const std::uint32_t irq_status = peekRegister(regs, accelTop(GLEANMER_ACCEL_IRQ_STATUS));
   const std::uint32_t status = peekRegister(regs, accelTop(GLEANMER_ACCEL_STATUS));
-  const auto frames_done = std::count_if(
-      acc.frames().begin(), acc.frames().end(),
-      [](const accel::AccelFrameRecord& r) { return r.kind == accel::AccelFrameRecord::Kind::kFrame; });
+  const auto frames_done =
+      std::count_if(acc.frames().begin(), acc.frames().end(), [](const accel::AccelFrameRecord& r) {
+        return r.kind == accel::AccelFrameRecord::Kind::kFrame;
+      });
   io::DepthInput& depth = soc_.depthInput();
   const std::size_t rows = depth.fifo().size();
   const std::size_t capacity = depth.fifo().capacity();
@@ -271,8 +266,8 @@ std::vector<std::string> FirmwareDiagnosis::hang() const {
     cause = fmt::format("the depth FIFO is full ({} of {} rows) and nothing consumes it", rows,
                         capacity);
   } else if (inWfi() && (mie & mip) == 0) {
-    cause = fmt::format("the CPU sleeps in WFI and no enabled interrupt is pending (mie 0x{:x})",
-                        mie);
+    cause =
+        fmt::format("the CPU sleeps in WFI and no enabled interrupt is pending (mie 0x{:x})", mie);
   } else if (!inWfi()) {
     cause = "the CPU is still running";
   } else {
@@ -281,8 +276,8 @@ std::vector<std::string> FirmwareDiagnosis::hang() const {
   std::vector<std::string> out;
   out.push_back("diagnosis: " + cause + "; " + cpuState());
   out.push_back(fmt::format("waiting: cpu: {} at {}, mie 0x{:x}, mip 0x{:x}, mstatus.MIE {}",
-                            inWfi() ? "asleep in WFI" : "running", where(hart.pc()), mie,
-                            mip, (mstatus >> 3) & 1u));
+                            inWfi() ? "asleep in WFI" : "running", where(hart.pc()), mie, mip,
+                            (mstatus >> 3) & 1u));
   out.push_back(fmt::format("waiting: intc: enabled {}, pending {}, lines high {}",
                             sourceNames(intc.enabled()), sourceNames(intc.pending()),
                             sourceNames(intc.level())));
@@ -292,11 +287,11 @@ std::vector<std::string> FirmwareDiagnosis::hang() const {
       acc.busy() ? "busy" : "idle", frames_done, frames_done == 1 ? "" : "s", status, irq_enable,
       irq_status));
   const std::string header_state =
-      depth.headers() == 0 ? "no header received"
-                           : fmt::format("{} header{} received, frame {} {}", depth.headers(),
-                                         depth.headers() == 1 ? "" : "s", frame,
-                                         depth.frameValid() ? "announced, not acknowledged"
-                                                            : "acknowledged");
+      depth.headers() == 0
+          ? "no header received"
+          : fmt::format("{} header{} received, frame {} {}", depth.headers(),
+                        depth.headers() == 1 ? "" : "s", frame,
+                        depth.frameValid() ? "announced, not acknowledged" : "acknowledged");
   out.push_back(fmt::format("waiting: depth input: {}, depth FIFO {} of {} rows", header_state,
                             rows, capacity));
   const std::string& fault = soc_.hostFault();

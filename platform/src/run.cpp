@@ -555,9 +555,12 @@ class PlatformRun {
     diagnosis_ = std::make_unique<FirmwareDiagnosis>(*soc_, image_);
     // The VP's own line for every bus error of the CPU (the first kMaxBusErrorLines of them).
     soc_->cpu().setBusErrorObserver([this](const cpu::BusErrorEvent& e) {
-      if (bus_errors_ < kMaxBusErrorLines) spdlog::error("{}", diagnosis_->busError(e));
-      if (++bus_errors_ == kMaxBusErrorLines)
+      if (bus_errors_ < kMaxBusErrorLines) {
+        spdlog::error("{}", diagnosis_->busError(e));
+      } else if (bus_errors_ == kMaxBusErrorLines) {
         spdlog::error("further bus errors are not reported");
+      }
+      ++bus_errors_;
     });
     if (auto tohost = image_.symbol("tohost")) soc_->cpu().setTohostAddress(*tohost);
     soc_->cpu().setResetPc(image_.entry);
@@ -798,7 +801,8 @@ class PlatformRun {
     // A run that hangs: what each master waits for (not for a trap loop or the debugger).
     if (code == kExitHostLink || reason == cpu::StopReason::kNone ||
         reason == cpu::StopReason::kMaxCycles || reason == cpu::StopReason::kMaxSeconds) {
-      for (const std::string& line : diagnosis_->hang()) std::cerr << "  " << line << '\n';
+      for (const std::string& line : diagnosis_->hang())
+        std::cerr << "  " << line << '\n';
     }
     if (source_) summary_.print(std::cerr);
     if (spdlog::get_level() <= spdlog::level::info) soc_->printStats(std::cerr);

@@ -657,8 +657,8 @@ BusResult CpuCore::transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned 
   return result;
 }
 
-BusResult CpuCore::read(std::uint32_t addr, unsigned size, std::uint32_t& value,
-                        AccessType type, std::uint64_t cycle) {
+BusResult CpuCore::read(std::uint32_t addr, unsigned size, std::uint32_t& value, AccessType type,
+                        std::uint64_t cycle) {
   return transport(tlm::TLM_READ_COMMAND, addr, size, value, cycle, 0, type);
 }
 

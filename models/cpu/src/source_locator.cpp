@@ -46,16 +46,17 @@ SourceLocator::SourceLocator(const ElfImage& image) : image_(image) {
 
 SourceLocator::~SourceLocator() = default;
 
-bool SourceLocator::hasLineTable() const { return dwarf_ != nullptr; }
+bool SourceLocator::hasLineTable() const {
+  return dwarf_ != nullptr;
+}
 
 SourceLocation SourceLocator::locate(std::uint32_t address) const {
   SourceLocation loc;
   // Outside the image (e.g. a jump into unmapped memory) no symbol names the address: the
   // nearest one below would be a linker-script value such as __stack_top.
-  const bool in_image =
-      std::any_of(image_.segments.begin(), image_.segments.end(), [address](const Segment& s) {
-        return address >= s.paddr && address - s.paddr < s.mem_size;
-      });
+  const bool in_image = std::any_of(
+      image_.segments.begin(), image_.segments.end(),
+      [address](const Segment& s) { return address >= s.paddr && address - s.paddr < s.mem_size; });
   if (!in_image) return loc;
   const std::string* best = nullptr;
   std::uint32_t best_value = 0;
@@ -85,8 +86,8 @@ SourceLocation SourceLocator::locate(std::uint32_t address) const {
   std::size_t header = 0;
   while (!found && dwarf_next_unit(dwarf_->dbg, off, &next, &header, nullptr, nullptr, nullptr,
                                    nullptr, nullptr, nullptr) == 0) {
-    found = dwarf_offdie(dwarf_->dbg, off + header, &cu) != nullptr &&
-            dwarf_haspc(&cu, address) == 1;
+    found =
+        dwarf_offdie(dwarf_->dbg, off + header, &cu) != nullptr && dwarf_haspc(&cu, address) == 1;
     off = next;
   }
   if (!found) return loc;
@@ -116,8 +117,8 @@ SourceLocation SourceLocator::locate(std::uint32_t address) const {
     const char* site = dwarf_filesrc(files, call_file, nullptr, nullptr);
     if (site == nullptr) break;
     const char* name = dwarf_formstring(dwarf_attr_integrate(&scopes[i], DW_AT_name, &a));
-    loc.inlined = std::string(name != nullptr ? name : "?") + " at " + displayPath(loc.file) +
-                  ":" + std::to_string(loc.line);
+    loc.inlined = std::string(name != nullptr ? name : "?") + " at " + displayPath(loc.file) + ":" +
+                  std::to_string(loc.line);
     loc.file = site;
     loc.line = static_cast<int>(call_line);
     break;

@@ -178,8 +178,7 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
                        std::uint64_t cycle) override;
   // lanes != 0: a word access (size 4) with these byte enables.
   BusResult transport(tlm::tlm_command cmd, std::uint32_t addr, unsigned size, std::uint32_t& value,
-                      std::uint64_t cycle, unsigned lanes = 0,
-                      AccessType type = AccessType::kLoad);
+                      std::uint64_t cycle, unsigned lanes = 0, AccessType type = AccessType::kLoad);
   std::size_t debugRead(std::uint32_t addr, std::uint8_t* data, std::size_t len) override;
   std::size_t debugWrite(std::uint32_t addr, const std::uint8_t* data, std::size_t len) override;
 

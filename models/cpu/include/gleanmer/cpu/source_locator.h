@@ -3,7 +3,8 @@
 // table, read with elfutils' libdw), for the VP's own fault and hang diagnosis:
 //   "main+0x1c at app/frame_loop.c:305", "main+0x24 at main.c:45 (inlined gleanmer_write32 at
 // sw-driver/include/gleanmer/driver/mmio.h:11)", "gleanmer_wfi+0x4" (no line table),
-// "0x00001234" (no symbol). Firmware built without -g has no line table: only the function is named.
+// "0x00001234" (no symbol). Firmware built without -g has no line table: only the function is
+// named.
 #include <cstdint>
 #include <memory>
 #include <string>
