@@ -35,7 +35,7 @@ set(GLEANMER_FIRMWARE_PROGRAMS
   isa_csr isa_traps isa_fence_i
   frame_loop frame_loop_bus_error
   buggy_irq_masked buggy_no_start buggy_no_ack buggy_readonly_store
-  buggy_bss_config)
+  buggy_narrow_store buggy_writeonly_load buggy_bss_config)
 set(_byproducts)
 foreach(p IN LISTS GLEANMER_FIRMWARE_PROGRAMS)
   list(APPEND _byproducts ${GLEANMER_FIRMWARE_DIR}/${p}.elf)

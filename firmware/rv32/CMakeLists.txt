@@ -88,7 +88,7 @@ gleanmer_c_program(bad_sleep SOURCES programs/bad_sleep.c)
 gleanmer_c_program(bad_mmio SOURCES programs/bad_mmio.c SCRIPT ${GLEANMER_MMIO_LINKER_SCRIPT})
 
 # Frame loops with one bug each (programs/buggy_frames.c), for the VP's fault and hang diagnosis.
-foreach(bug irq_masked no_start no_ack readonly_store bss_config)
+foreach(bug irq_masked no_start no_ack readonly_store narrow_store writeonly_load bss_config)
   string(TOUPPER ${bug} _define)
   gleanmer_c_program(buggy_${bug} SOURCES programs/buggy_frames.c)
   target_link_libraries(buggy_${bug}.elf PRIVATE gleanmer_fw_driver)

@@ -70,8 +70,9 @@ set_tests_properties(firmware.sdk.TemplateBuildsAndRuns PROPERTIES TIMEOUT 300
 
 # firmware.diagnosis.*: the VP's own one-line diagnosis of a firmware bug (a masked accelerator
 # interrupt, START_FRAME never written, DONE never acknowledged, a store to a read-only register,
-# a jump into unmapped memory, a config block in .bss, a WFI deadlock under --max-cycles).
-foreach(c irq_masked no_start no_ack readonly_store unmapped_fetch bss_config max_cycles_wfi)
+# a narrow store to a word register, a load of a write-only one, a jump into unmapped memory, a config block in .bss, a WFI deadlock under --max-cycles).
+foreach(c irq_masked no_start no_ack readonly_store narrow_store writeonly_load unmapped_fetch
+          bss_config max_cycles_wfi)
   add_test(NAME firmware.diagnosis.${c}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diagnosis_test.sh $<TARGET_FILE:gleanmer-vp>
             ${fw_dir} ${c})

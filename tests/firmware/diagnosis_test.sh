@@ -27,6 +27,14 @@ case $case in
     args=(--elf "$fw/buggy_readonly_store.elf" --scenario room --frames 1 --no-frame-cache)
     expect_code=127
     patterns=("bus error: store of 4 bytes at 0x2000000c \(accel STATUS \+0xc\): slave error \(SLVERR\): STATUS is read-only; pc 0x[0-9a-f]+ in main\+0x[0-9a-f]+ at .*buggy_frames.c:[0-9]+ \(inlined gleanmer_write32 at .*mmio.h:[0-9]+\)") ;;
+  narrow_store)
+    args=(--elf "$fw/buggy_narrow_store.elf" --scenario room --frames 1 --no-frame-cache)
+    expect_code=127
+    patterns=("bus error: store of 1 byte at 0x20000010 \(accel IRQ_ENABLE \+0x10\): slave error \(SLVERR\): IRQ_ENABLE takes 4-byte accesses, not 1-byte ones; pc 0x[0-9a-f]+ in main\+0x[0-9a-f]+ at .*buggy_frames.c:[0-9]+") ;;
+  writeonly_load)
+    args=(--elf "$fw/buggy_writeonly_load.elf" --scenario room --frames 1 --no-frame-cache)
+    expect_code=127
+    patterns=("bus error: load of 4 bytes at 0x20000008 \(accel CONTROL \+0x8\): slave error \(SLVERR\): CONTROL is write-only; pc 0x[0-9a-f]+ in main\+0x[0-9a-f]+ at .*buggy_frames.c:[0-9]+") ;;
   unmapped_fetch)
     args=(--elf "$fw/bad_unmapped.elf")
     expect_code=127

@@ -7,6 +7,8 @@
  *                       high, so the next frame's end raises no new interrupt;
  *   BUG_READONLY_STORE  a store to the read-only STATUS register (SLVERR, a store access fault
  *                       the runtime's default handler reports);
+ *   BUG_NARROW_STORE    a 1-byte store to IRQ_ENABLE, which takes 4-byte accesses only (SLVERR);
+ *   BUG_WRITEONLY_LOAD  a load of the write-only CONTROL register (SLVERR);
  *   BUG_BSS_CONFIG      its own config block in .bss: the start code zeroes what the VP wrote
  *                       (the VP warns at load; the firmware finds no magic and exits 5). */
 #include <stdio.h>
@@ -43,6 +45,13 @@ int main(void) {
   gleanmer_accel_configure(&gleanmer_config_block);
 #ifdef BUG_IRQ_MASKED
   gleanmer_write32(GLEANMER_ACCEL_PAGE_ADDR(GLEANMER_ACCEL_PAGE_TOP) + GLEANMER_ACCEL_IRQ_ENABLE, 0);
+#endif
+#ifdef BUG_NARROW_STORE
+  *(volatile uint8_t*)(GLEANMER_ACCEL_PAGE_ADDR(GLEANMER_ACCEL_PAGE_TOP) +
+                       GLEANMER_ACCEL_IRQ_ENABLE) = 1;
+#endif
+#ifdef BUG_WRITEONLY_LOAD
+  (void)gleanmer_read32(GLEANMER_ACCEL_PAGE_ADDR(GLEANMER_ACCEL_PAGE_TOP) + GLEANMER_ACCEL_CONTROL);
 #endif
 #ifdef BUG_READONLY_STORE
   gleanmer_write32(GLEANMER_ACCEL_PAGE_ADDR(GLEANMER_ACCEL_PAGE_TOP) + GLEANMER_ACCEL_STATUS, 1);
