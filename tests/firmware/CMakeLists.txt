@@ -49,6 +49,33 @@ if(GLEANMER_GDB_MULTIARCH)
             ${fw_dir}/gdb_target.elf ${GLEANMER_GDB_MULTIARCH})
   set_tests_properties(firmware.gdb.BreakContinueReadStepFinish PROPERTIES TIMEOUT 120
     LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+  # gleanmer-vp --gdb 0: breakpoint, stepi, a watchpoint, continue; the same cycles as without gdb.
+  add_test(NAME firmware.gdb.VpCyclesUnchangedUnderGdb
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gdb_vp_cycles_test.sh $<TARGET_FILE:gleanmer-vp>
+            ${fw_dir}/gdb_target.elf ${GLEANMER_GDB_MULTIARCH})
+  set_tests_properties(firmware.gdb.VpCyclesUnchangedUnderGdb PROPERTIES TIMEOUT 120
+    LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
 else()
   message(STATUS "tests/firmware: gdb-multiarch not found: the GDB session test is not registered")
 endif()
+
+# firmware.sdk.TemplateBuildsAndRuns: the firmware/examples/template project configured and built
+# out of tree with only the SDK (build/<preset>/firmware/sdk), then run on gleanmer-vp.
+get_property(fw_sdk GLOBAL PROPERTY GLEANMER_FIRMWARE_SDK_DIR)
+add_test(NAME firmware.sdk.TemplateBuildsAndRuns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_template_test.sh
+          ${PROJECT_SOURCE_DIR}/firmware/examples/template ${fw_sdk} $<TARGET_FILE:gleanmer-vp>)
+set_tests_properties(firmware.sdk.TemplateBuildsAndRuns PROPERTIES TIMEOUT 300
+  LABELS "firmware" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+
+# firmware.diagnosis.*: the VP's own one-line diagnosis of a firmware bug (a masked accelerator
+# interrupt, START_FRAME never written, DONE never acknowledged, a store to a read-only register,
+# a narrow store to a word register, a load of a write-only one, a jump into unmapped memory, a config block in .bss, a WFI deadlock under --max-cycles).
+foreach(c irq_masked no_start no_ack readonly_store narrow_store writeonly_load unmapped_fetch
+          bss_config max_cycles_wfi)
+  add_test(NAME firmware.diagnosis.${c}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diagnosis_test.sh $<TARGET_FILE:gleanmer-vp>
+            ${fw_dir} ${c})
+  set_tests_properties(firmware.diagnosis.${c} PROPERTIES TIMEOUT 120 LABELS "firmware"
+    ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+endforeach()
