@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "primitive_packet_math.h"
 #include "scene_hit.h"
 
 namespace gleanmer::scenarios {
@@ -184,6 +185,127 @@ bool CoherentRayCaster::castInto(const Eigen::Vector3f& dir, float max_range,
   }
   t_hit = t_best;
   return t_best < limit;
+}
+
+void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
+#if defined(__SSE2__)
+  if (inside_plane_) {
+    for (int i = 0; i < 4; ++i) {
+      packet.hit[i] = true;
+      packet.t[i] = 0.0f;
+      packet.primitive[i] = kNoPrimitive;
+    }
+    return;
+  }
+  // Every lane starts from the incoming hint. Lane i's own hint is what lane i - 1 leaves; where
+  // that differs (lane i - 1 hit another primitive), lane i is cast again alone below.
+  const std::uint32_t h = hint;
+  const std::size_t n = scene_.prims_.size();
+  alignas(16) float limit[4];
+  alignas(16) float best[4];
+  alignas(16) float lane[2][3][4];  // directions and their safe inverses, by axis
+  Eigen::Vector3f inv_dir[4];
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3f& dir = packet.dir[i];
+    limit[i] = detail::nextUp(packet.max_range[i]);
+    float t_best = limit[i];
+    for (float hp : scene_.planes_) {
+      if (dir.z() < 0.0f) {
+        const float t = (hp - origin_.z()) / dir.z();
+        if (t < t_best) t_best = t;
+      }
+    }
+    if (below_terrain_) t_best = scene_.terrainUnderside(origin_, dir, t_best);
+    best[i] = t_best;
+    inv_dir[i] = safeInverse(dir);
+    for (int a = 0; a < 3; ++a) {
+      lane[0][a][i] = dir[a];
+      lane[1][a][i] = inv_dir[i][a];
+    }
+  }
+  detail::Rays4 rays;
+  for (int a = 0; a < 3; ++a) {
+    rays.d[a] = _mm_load_ps(lane[0][a]);
+    rays.inv[a] = _mm_load_ps(lane[1][a]);
+  }
+  __m128 t_best = _mm_load_ps(best);
+  __m128 hit_any = _mm_setzero_ps();
+  __m128i hit_index = _mm_setzero_si128();
+  // Primitive k against the lanes in `active`: the scalar test's strict t < t_best per lane.
+  auto test = [&](std::uint32_t k, __m128 active) {
+    const Primitive& p = scene_.prims_[k];
+    __m128 t;
+    __m128 hit;
+    if (detail::hasLaneForm(p.kind)) {
+      hit = _mm_and_ps(active, detail::hitCanonical4(p, local_origin_[k], rays, t_best, t));
+    } else {
+      alignas(16) float tl[4];
+      alignas(16) std::int32_t hl[4];
+      _mm_store_ps(tl, t_best);
+      const int mask = _mm_movemask_ps(active);
+      for (int i = 0; i < 4; ++i) {
+        float ti;
+        hl[i] = ((mask >> i) & 1) && scene_.hitPrimitive(k, origin_, packet.dir[i], inv_dir[i],
+                                                        local_origin_[k], tl[i], ti)
+                    ? -1
+                    : 0;
+        if (hl[i]) tl[i] = ti;
+      }
+      t = _mm_load_ps(tl);
+      hit = _mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(hl)));
+    }
+    t_best = detail::select4(hit, t, t_best);
+    const __m128i hit_i = _mm_castps_si128(hit);
+    hit_index = _mm_or_si128(_mm_and_si128(hit_i, _mm_set1_epi32(static_cast<int>(k))),
+                             _mm_andnot_si128(hit_i, hit_index));
+    hit_any = _mm_or_ps(hit_any, hit);
+  };
+  const __m128 all = _mm_castsi128_ps(_mm_set1_epi32(-1));
+  if (h < n) test(h, all);
+  const __m128 zero = _mm_setzero_ps();
+  for (const Candidate& c : candidates_) {
+    // castInto stops at the first candidate with dist >= t_best; the list is sorted by dist and
+    // t_best only falls, so a lane once stopped stays stopped.
+    __m128 active = _mm_cmplt_ps(_mm_set1_ps(c.dist), t_best);
+    if (_mm_movemask_ps(active) == 0) break;
+    if (c.index == h) continue;
+    // castInto's rejection by the bounds, per lane (lo > t0 ? lo : t0 is maxps(lo, t0)).
+    __m128 t0 = zero;
+    __m128 t1 = t_best;
+    for (int a = 0; a < 3; ++a) {
+      const __m128 lo = _mm_mul_ps(_mm_set1_ps(c.lo[a]), rays.inv[a]);
+      const __m128 hi = _mm_mul_ps(_mm_set1_ps(c.hi[a]), rays.inv[a]);
+      t0 = _mm_max_ps(_mm_min_ps(hi, lo), t0);
+      t1 = _mm_min_ps(_mm_max_ps(lo, hi), t1);
+    }
+    active = _mm_andnot_ps(_mm_cmpgt_ps(t0, t1), active);
+    if (_mm_movemask_ps(active) == 0) continue;
+    test(c.index, active);
+  }
+  alignas(16) std::uint32_t index[4];
+  _mm_store_ps(best, t_best);
+  _mm_store_si128(reinterpret_cast<__m128i*>(index), hit_index);
+  const int any = _mm_movemask_ps(hit_any);
+  std::uint32_t own_hint = h;  // the hint castInto would have for lane i
+  for (int i = 0; i < 4; ++i) {
+    if (own_hint != h) {
+      packet.hit[i] = castInto(packet.dir[i], packet.max_range[i], own_hint,
+                               &packet.primitive[i], packet.t[i]);
+      continue;
+    }
+    const bool hit_prim = (any >> i) & 1;
+    packet.t[i] = best[i];
+    packet.hit[i] = best[i] < limit[i];
+    packet.primitive[i] = hit_prim && best[i] < limit[i] ? index[i] : kNoPrimitive;
+    if (hit_prim) own_hint = index[i];
+  }
+  hint = own_hint;
+#else
+  for (int i = 0; i < 4; ++i) {
+    packet.hit[i] =
+        castInto(packet.dir[i], packet.max_range[i], hint, &packet.primitive[i], packet.t[i]);
+  }
+#endif
 }
 
 }  // namespace gleanmer::scenarios

@@ -1,8 +1,13 @@
 #include "gleanmer/scenarios/depth_renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <mutex>
+#include <optional>
+#include <thread>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -201,87 +206,198 @@ DepthRenderer::PixelRay DepthRenderer::pixelRay(const gmmap::Pose& pose, int u, 
   return r;
 }
 
-void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>& z,
-                                    std::vector<std::uint16_t>* material) const {
-  const int w = sensor_.intrinsics.width;
-  const int h = sensor_.intrinsics.height;
-  z.assign(static_cast<std::size_t>(w) * h, 0.0f);
-  if (material) material->assign(z.size(), 0);
-  const Eigen::Vector3f c0 = pose.rotation.col(0);
-  const Eigen::Vector3f c1 = pose.rotation.col(1);
-  const Eigen::Vector3f c2 = pose.rotation.col(2);
-  const float max_z = sensor_.max_range_m;
-  const float min_z = sensor_.min_range_m;
-  // Unit world direction of pixel (u, v) and its ray length per metre of z-depth (pixelRay,
-  // inline). The corner rays of a tile use the same function, so every pixel ray lies inside its
-  // tile's bundle.
-  auto ray = [&](int u, int v, float& n, float& inv_n) {
+// One frame's rays (pixelRay, inline: the corner rays of a tile use the same function, so every
+// pixel ray lies inside its tile's bundle) and where its pixels go.
+struct DepthRenderer::TrueDepthFrame {
+  Eigen::Vector3f c0, c1, c2;
+  int w = 0, h = 0;
+  float max_z = 0.0f, min_z = 0.0f;
+  float bundle_range = 0.0f;  // max_z times the longest ray (at a corner)
+  bool packets = true;
+  float* z = nullptr;
+  std::uint16_t* material = nullptr;
+};
+
+// Tiles of kTile x kTile pixels walk the BVH; sub-tiles of kSubTile x kSubTile filter their
+// tile's candidates; inside a sub-tile the rays go row by row, left to right, four at a time
+// where packets are on. `hint` runs through them in that order. With `hint_log`, the hint after
+// every cast (packet or single ray) is appended. With `stop_at` (the log of an earlier pass over
+// the same row that started from another hint) the pass stops, returning true, after the first
+// cast that leaves the hint the earlier pass had there: from that point on the earlier pass's
+// pixels are the ones this pass would compute.
+bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& caster, int v0,
+                                std::uint32_t& hint, std::vector<std::uint32_t>* hint_log,
+                                const std::vector<std::uint32_t>* stop_at) const {
+  const int w = f.w;
+  auto ray = [&](int u, int v, float& inv_n, float& n) {
     const float x = ray_x_[u];
     const float y = ray_y_[v];
     const RayLength& len = ray_length_[static_cast<std::size_t>(v) * w + u];
     n = len.n;
     inv_n = len.inv_n;
-    return Eigen::Vector3f((c0 * x + (c1 * y + c2)) * inv_n);
+    return Eigen::Vector3f((f.c0 * x + (f.c1 * y + f.c2)) * inv_n);
   };
-  // The longest ray of the image is at a corner.
-  float n_max = 0.0f;
-  float n, inv_n;
-  for (int v : {0, h - 1}) {
-    for (int u : {0, w - 1}) {
-      ray(u, v, n, inv_n);
-      n_max = std::max(n_max, n);
+  auto store = [&](float* out, std::uint16_t* mat, int u, bool hit, float t, float inv_n,
+                   std::uint32_t prim) {
+    float value = 0.0f;
+    std::uint16_t m = 0;
+    if (hit) {
+      const float depth = t * inv_n;
+      if (!(depth > f.max_z || depth < f.min_z || !(depth > 0.0f))) {
+        value = depth;
+        if (prim != CoherentRayCaster::kNoPrimitive) m = scene_.primitiveMaterial(prim);
+      }
     }
-  }
-  CoherentRayCaster caster(scene_, pose.translation);
-  std::uint32_t hint = std::numeric_limits<std::uint32_t>::max();
-  // Bundles of kTile x kTile pixels walk the BVH; sub-bundles of kSubTile x kSubTile filter
-  // their bundle's candidates.
-  for (int v0 = 0; v0 < h; v0 += kTile) {
-    const int v1 = std::min(v0 + kTile, h) - 1;
-    for (int u0 = 0; u0 < w; u0 += kTile) {
-      const int u1 = std::min(u0 + kTile, w) - 1;
-      const Eigen::Vector3f corners[4] = {ray(u0, v0, n, inv_n), ray(u1, v0, n, inv_n),
-                                          ray(u1, v1, n, inv_n), ray(u0, v1, n, inv_n)};
-      caster.setBundle(corners, max_z * n_max);
-      for (int sv0 = v0; sv0 <= v1; sv0 += kSubTile) {
-        const int sv1 = std::min(sv0 + kSubTile - 1, v1);
-        for (int su0 = u0; su0 <= u1; su0 += kSubTile) {
-          const int su1 = std::min(su0 + kSubTile - 1, u1);
-          const Eigen::Vector3f sub[4] = {ray(su0, sv0, n, inv_n), ray(su1, sv0, n, inv_n),
-                                          ray(su1, sv1, n, inv_n), ray(su0, sv1, n, inv_n)};
-          caster.narrowBundle(sub);
-          for (int v = sv0; v <= sv1; ++v) {
-            float* out = z.data() + static_cast<std::size_t>(v) * w;
-            std::uint16_t* mat =
-                material ? material->data() + static_cast<std::size_t>(v) * w : nullptr;
-            for (int u = su0; u <= su1; ++u) {
-              const Eigen::Vector3f d = ray(u, v, n, inv_n);
-              std::uint32_t prim = CoherentRayCaster::kNoPrimitive;
-              float t;
-              if (!caster.castInto(d, max_z * n, hint, mat ? &prim : nullptr, t)) continue;
-              const float depth = t * inv_n;
-              if (depth > max_z || depth < min_z || !(depth > 0.0f)) continue;
-              out[u] = depth;
-              if (mat && prim != CoherentRayCaster::kNoPrimitive)
-                mat[u] = scene_.primitiveMaterial(prim);
+    out[u] = value;
+    if (mat) mat[u] = m;
+  };
+  std::size_t step = 0;
+  auto stepDone = [&] {
+    if (hint_log) hint_log->push_back(hint);
+    return stop_at && step < stop_at->size() && (*stop_at)[step++] == hint;
+  };
+  float n, inv_n;
+  CoherentRayCaster::Packet packet;
+  const int v1 = std::min(v0 + kTile, f.h) - 1;
+  for (int u0 = 0; u0 < w; u0 += kTile) {
+    const int u1 = std::min(u0 + kTile, w) - 1;
+    const Eigen::Vector3f corners[4] = {ray(u0, v0, inv_n, n), ray(u1, v0, inv_n, n),
+                                        ray(u1, v1, inv_n, n), ray(u0, v1, inv_n, n)};
+    caster.setBundle(corners, f.bundle_range);
+    for (int sv0 = v0; sv0 <= v1; sv0 += kSubTile) {
+      const int sv1 = std::min(sv0 + kSubTile - 1, v1);
+      for (int su0 = u0; su0 <= u1; su0 += kSubTile) {
+        const int su1 = std::min(su0 + kSubTile - 1, u1);
+        const Eigen::Vector3f sub[4] = {ray(su0, sv0, inv_n, n), ray(su1, sv0, inv_n, n),
+                                        ray(su1, sv1, inv_n, n), ray(su0, sv1, inv_n, n)};
+        caster.narrowBundle(sub);
+        for (int v = sv0; v <= sv1; ++v) {
+          float* out = f.z + static_cast<std::size_t>(v) * w;
+          std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;
+          int u = su0;
+          if (f.packets) {
+            for (; u + 3 <= su1; u += 4) {
+              float inv[4];
+              for (int i = 0; i < 4; ++i) {
+                packet.dir[i] = ray(u + i, v, inv[i], n);
+                packet.max_range[i] = f.max_z * n;
+              }
+              caster.castPacket(packet, hint);
+              for (int i = 0; i < 4; ++i)
+                store(out, mat, u + i, packet.hit[i], packet.t[i], inv[i], packet.primitive[i]);
+              if (stepDone()) return true;
             }
+          }
+          for (; u <= su1; ++u) {
+            const Eigen::Vector3f d = ray(u, v, inv_n, n);
+            std::uint32_t prim = CoherentRayCaster::kNoPrimitive;
+            float t;
+            const bool hit = caster.castInto(d, f.max_z * n, hint, &prim, t);
+            store(out, mat, u, hit, t, inv_n, prim);
+            if (stepDone()) return true;
           }
         }
       }
     }
   }
+  return false;
 }
 
-void DepthRenderer::markProjectorShadow(const std::vector<float>& z, int width, int height,
-                                        float fx, float baseline_m,
-                                        std::vector<std::uint8_t>& lost) {
+void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>& z,
+                                    std::vector<std::uint16_t>* material,
+                                    const RenderExecution& execution) const {
+  const int w = sensor_.intrinsics.width;
+  const int h = sensor_.intrinsics.height;
+  z.assign(static_cast<std::size_t>(w) * h, 0.0f);
+  if (material) material->assign(z.size(), 0);
+  TrueDepthFrame f;
+  f.c0 = pose.rotation.col(0);
+  f.c1 = pose.rotation.col(1);
+  f.c2 = pose.rotation.col(2);
+  f.w = w;
+  f.h = h;
+  f.max_z = sensor_.max_range_m;
+  f.min_z = sensor_.min_range_m;
+  f.packets = execution.packets;
+  f.z = z.data();
+  f.material = material ? material->data() : nullptr;
+  // The longest ray of the image is at a corner.
+  float n_max = 0.0f;
+  for (int v : {0, h - 1}) {
+    for (int u : {0, w - 1})
+      n_max = std::max(n_max, ray_length_[static_cast<std::size_t>(v) * w + u].n);
+  }
+  f.bundle_range = f.max_z * n_max;
+  constexpr std::uint32_t kNoHint = std::numeric_limits<std::uint32_t>::max();
+  const int tile_rows = (h + kTile - 1) / kTile;
+  const int threads = std::min(std::max(execution.threads, 1), tile_rows);
+  if (threads == 1) {
+    CoherentRayCaster caster(scene_, pose.translation);
+    std::uint32_t hint = kNoHint;
+    for (int r = 0; r < tile_rows; ++r)
+      castTileRow(f, caster, r * kTile, hint, nullptr, nullptr);
+    return;
+  }
+  // In parallel, every row of tiles but the first starts without a hint, logging the hints it
+  // leaves. Then, in order, a row whose true incoming hint (the previous row's last) is another
+  // is cast again from it until its hints meet the log (normally after one packet), so the
+  // pixels are those of the sequential pass.
+  thread_local std::vector<std::vector<std::uint32_t>> log_scratch;
+  // A reference the helper threads can use (a thread_local named in them would be their own).
+  std::vector<std::vector<std::uint32_t>>& logs = log_scratch;
+  logs.resize(static_cast<std::size_t>(tile_rows));
+  std::vector<std::uint32_t> last_hint(static_cast<std::size_t>(tile_rows), kNoHint);
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    try {
+      CoherentRayCaster caster(scene_, pose.translation);
+      for (int r; (r = next.fetch_add(1)) < tile_rows;) {
+        auto& log = logs[static_cast<std::size_t>(r)];
+        log.clear();
+        std::uint32_t hint = kNoHint;
+        castTileRow(f, caster, r * kTile, hint, r > 0 ? &log : nullptr, nullptr);
+        last_hint[static_cast<std::size_t>(r)] = hint;
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads; ++t) helpers.emplace_back(work);
+  work();
+  for (std::thread& t : helpers) t.join();
+  if (error) std::rethrow_exception(error);
+  std::uint32_t hint = last_hint[0];
+  std::optional<CoherentRayCaster> caster;
+  for (int r = 1; r < tile_rows; ++r) {
+    const auto& log = logs[static_cast<std::size_t>(r)];
+    if (hint != kNoHint) {
+      if (!caster) caster.emplace(scene_, pose.translation);
+      std::uint32_t own = hint;
+      if (!castTileRow(f, *caster, r * kTile, own, nullptr, &log)) {
+        hint = own;  // never met the log: the whole row is cast again
+        continue;
+      }
+    }
+    hint = last_hint[static_cast<std::size_t>(r)];
+  }
+}
+
+namespace {
+
+// markProjectorShadow for rows [v_begin, v_end).
+void markProjectorShadowRows(const std::vector<float>& z, int width, int v_begin, int v_end,
+                             float fx, float baseline_m, std::vector<std::uint8_t>& lost) {
   // The projector at x = b sees the camera's pixel u (depth z) at column u - fx b / z (same row:
   // camera and projector are rectified along x). Walking away from the projector's side (right
   // to left for b > 0), a point is visible to the projector only if its projector column is left
   // of every column seen so far: otherwise a surface nearer to the projector covers it.
   const float fb = fx * baseline_m;
   if (fb == 0.0f) return;
-  for (int v = 0; v < height; ++v) {
+  for (int v = v_begin; v < v_end; ++v) {
     const float* row = z.data() + static_cast<std::size_t>(v) * width;
     std::uint8_t* out = lost.data() + static_cast<std::size_t>(v) * width;
     if (fb > 0.0f) {
@@ -310,6 +426,14 @@ void DepthRenderer::markProjectorShadow(const std::vector<float>& z, int width, 
       }
     }
   }
+}
+
+}  // namespace
+
+void DepthRenderer::markProjectorShadow(const std::vector<float>& z, int width, int height,
+                                        float fx, float baseline_m,
+                                        std::vector<std::uint8_t>& lost) {
+  markProjectorShadowRows(z, width, 0, height, fx, baseline_m, lost);
 }
 
 float DepthRenderer::weakLattice(int i, int j, int frame_index) const {
@@ -342,7 +466,8 @@ float DepthRenderer::weakReturnNoise(int u, int v, int frame_index) const {
 // field is not below the return strength.
 void DepthRenderer::markWeakReturns(const std::vector<float>& z,
                                     const std::vector<std::uint16_t>* material, int frame_index,
-                                    std::vector<std::uint8_t>& lost) const {
+                                    std::vector<std::uint8_t>& lost, int v_begin,
+                                    int v_end) const {
   const int w = sensor_.intrinsics.width;
   const int h = sensor_.intrinsics.height;
   const bool use_materials = material != nullptr;
@@ -361,11 +486,13 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
   const int lh = h / cell + 2;
   thread_local std::vector<float> lattice;
   lattice.resize(static_cast<std::size_t>(lw) * lh);
-  for (int j = 0; j < lh; ++j)
+  // Only the lattice rows that rows [v_begin, v_end) interpolate between.
+  const int j_end = v_end > v_begin ? std::min(lh, (v_end - 1) / cell + 2) : 0;
+  for (int j = v_begin / cell; j < j_end; ++j)
     for (int i = 0; i < lw; ++i)
       lattice[static_cast<std::size_t>(j) * lw + i] = weakLattice(i, j, frame_index);
   const float inv_cell = 1.0f / static_cast<float>(cell);
-  for (int v = 0; v < h; ++v) {
+  for (int v = v_begin; v < v_end; ++v) {
     const float* row = z.data() + static_cast<std::size_t>(v) * w;
     const float* up = v > 0 ? row - w : nullptr;
     const float* down = v + 1 < h ? row + w : nullptr;
@@ -556,23 +683,24 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
   }
 }
 
-gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_index) const {
+gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_index,
+                                          const RenderExecution& execution) const {
   const int w = sensor_.intrinsics.width;
   const int h = sensor_.intrinsics.height;
   // Per-thread scratch: avoids fresh allocations (and their page faults) per frame.
-  thread_local std::vector<float> z;
-  thread_local std::vector<std::uint16_t> mat;
-  thread_local std::vector<std::uint8_t> lost;
+  thread_local std::vector<float> z_scratch;
+  thread_local std::vector<std::uint16_t> mat_scratch;
+  thread_local std::vector<std::uint8_t> lost_scratch;
+  // References the helper threads can use (a thread_local named in them would be their own).
+  std::vector<float>& z = z_scratch;
+  std::vector<std::uint16_t>& mat = mat_scratch;
+  std::vector<std::uint8_t>& lost = lost_scratch;
   const bool use_materials = sensor_.material_returns && scene_.materials().size() > 1;
-  renderTrueDepth(pose, z, use_materials ? &mat : nullptr);
+  renderTrueDepth(pose, z, use_materials ? &mat : nullptr, execution);
 
-  // Steps 3-4: pixels the sensor loses for physical reasons (shadow, weak signal).
   const bool shadow = sensor_.projector_baseline_m != 0.0f;
   const bool weak = sensor_.weakReturns();
   lost.assign(z.size(), 0);
-  if (shadow)
-    markProjectorShadow(z, w, h, sensor_.intrinsics.fx, sensor_.projector_baseline_m, lost);
-  if (weak) markWeakReturns(z, use_materials ? &mat : nullptr, frame_index, lost);
 
   gmmap::RawDepthImage img;
   img.width = w;
@@ -595,31 +723,60 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   k.disparity = sensor_.disparity_step_per_m2 > 0.0f;
   k.output_step = sensor_.output_step_m > 0.0f;
   const std::uint64_t key = frameKey(seed_, static_cast<std::uint64_t>(frame_index));
-  thread_local std::vector<float> padded, u01, normal;
-  padded.resize(static_cast<std::size_t>(w) + 2);
-  u01.resize(static_cast<std::size_t>(w));
-  normal.resize(static_cast<std::size_t>(w));
-  for (int v = 0; v < h; ++v) {
-    const float* row = z.data() + static_cast<std::size_t>(v) * w;
-    padded[0] = row[0];
-    std::copy(row, row + w, padded.begin() + 1);
-    padded[static_cast<std::size_t>(w) + 1] = row[w - 1];
-    // One hash per pixel: bits 0-15 decide dropout, bits 16-63 make the noise.
-    const std::size_t p0 = static_cast<std::size_t>(v) * w;
-    for (int u = 0; u < w; ++u) {
-      const std::uint64_t r = itemHash(key, p0 + static_cast<std::size_t>(u));
-      u01[static_cast<std::size_t>(u)] = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
-      normal[static_cast<std::size_t>(u)] = approxNormal3(r >> 16);
+  // Steps 3-9 for rows [v_begin, v_end): each row needs only the true depth (complete by now)
+  // and its own lost pixels, so row ranges run in parallel.
+  auto sensorRows = [&](int v_begin, int v_end) {
+    // Steps 3-4: pixels the sensor loses for physical reasons (shadow, weak signal).
+    if (shadow) {
+      markProjectorShadowRows(z, w, v_begin, v_end, sensor_.intrinsics.fx,
+                              sensor_.projector_baseline_m, lost);
     }
-    const SensorRow in{padded.data(),
-                       v > 0 ? row - w : row,      // a missing neighbour repeats the pixel,
-                       v + 1 < h ? row + w : row,  // which is never an edge
-                       lost.data() + p0,
-                       u01.data(),
-                       normal.data(),
-                       w};
-    sensorRow(k, in, img.units.data() + p0);
+    if (weak) markWeakReturns(z, use_materials ? &mat : nullptr, frame_index, lost, v_begin, v_end);
+    thread_local std::vector<float> padded, u01, normal;
+    padded.resize(static_cast<std::size_t>(w) + 2);
+    u01.resize(static_cast<std::size_t>(w));
+    normal.resize(static_cast<std::size_t>(w));
+    for (int v = v_begin; v < v_end; ++v) {
+      const float* row = z.data() + static_cast<std::size_t>(v) * w;
+      padded[0] = row[0];
+      std::copy(row, row + w, padded.begin() + 1);
+      padded[static_cast<std::size_t>(w) + 1] = row[w - 1];
+      // One hash per pixel: bits 0-15 decide dropout, bits 16-63 make the noise.
+      const std::size_t p0 = static_cast<std::size_t>(v) * w;
+      for (int u = 0; u < w; ++u) {
+        const std::uint64_t r = itemHash(key, p0 + static_cast<std::size_t>(u));
+        u01[static_cast<std::size_t>(u)] = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
+        normal[static_cast<std::size_t>(u)] = approxNormal3(r >> 16);
+      }
+      const SensorRow in{padded.data(),
+                         v > 0 ? row - w : row,      // a missing neighbour repeats the pixel,
+                         v + 1 < h ? row + w : row,  // which is never an edge
+                         lost.data() + p0,
+                         u01.data(),
+                         normal.data(),
+                         w};
+      sensorRow(k, in, img.units.data() + p0);
+    }
+  };
+  const int threads = std::min(std::max(execution.threads, 1), std::max(h, 1));
+  if (threads == 1) {
+    sensorRows(0, h);
+    return img;
   }
+  std::vector<std::thread> helpers;
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  auto part = [&](int t) {
+    try {
+      sensorRows(h * t / threads, h * (t + 1) / threads);
+    } catch (...) {
+      errors[static_cast<std::size_t>(t)] = std::current_exception();
+    }
+  };
+  for (int t = 1; t < threads; ++t) helpers.emplace_back(part, t);
+  part(0);
+  for (std::thread& t : helpers) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   return img;
 }
 

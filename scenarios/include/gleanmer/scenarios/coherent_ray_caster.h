@@ -43,6 +43,22 @@ class CoherentRayCaster {
   bool castInto(const Eigen::Vector3f& dir, float max_range, std::uint32_t& hint,
                 std::uint32_t* hit_primitive, float& t) const;
 
+  // Four rays of the current bundle at once. The result of every ray is exactly what castInto
+  // gives when the four are cast one after another in lane order, the hint carried from each
+  // to the next (so ties between primitives at the same distance resolve as they do there).
+  // With SSE2 the rays share one walk over the candidates and every box, ellipsoid and cylinder
+  // test runs in four lanes; elsewhere it is the four castInto calls.
+  struct Packet {
+    Eigen::Vector3f dir[4];
+    float max_range[4];
+    // Results, as castInto's: hit (return value), distance, and primitive (kNoPrimitive for a
+    // ground plane, a terrain underside or no hit).
+    bool hit[4];
+    float t[4];
+    std::uint32_t primitive[4];
+  };
+  void castPacket(Packet& packet, std::uint32_t& hint) const;
+
  private:
   struct Candidate {
     float dist;  // distance from the origin to the primitive's bounds: a lower bound of any hit

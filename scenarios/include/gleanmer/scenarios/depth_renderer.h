@@ -10,6 +10,17 @@
 
 namespace gleanmer::scenarios {
 
+class CoherentRayCaster;
+
+// How DepthRenderer computes one frame. Every choice gives the same pixels.
+struct RenderExecution {
+  // Threads working on the frame: the caller's and threads - 1 started for the frame. Leave 1
+  // where frames already render in parallel (the prefetch workers).
+  int threads = 1;
+  // Rays cast four at a time (SSE2 lanes); false casts them one at a time (the reference).
+  bool packets = true;
+};
+
 class DepthRenderer {
  public:
   // Part of every frame-cache key: increment it whenever a change makes any rendered pixel
@@ -32,9 +43,14 @@ class DepthRenderer {
   // max_range_m * r.length) and r = pixelRay(pose, u, v). With `material`, also the material
   // index of the surface each pixel sees (0 for ground planes, terrain undersides and no return).
   void renderTrueDepth(const gmmap::Pose& pose, std::vector<float>& z,
-                       std::vector<std::uint16_t>* material = nullptr) const;
+                       std::vector<std::uint16_t>* material = nullptr) const {
+    renderTrueDepth(pose, z, material, RenderExecution{});
+  }
+  void renderTrueDepth(const gmmap::Pose& pose, std::vector<float>& z,
+                       std::vector<std::uint16_t>* material, const RenderExecution& execution) const;
   // The sensor image for frame `frame_index` (steps 1-9). Pure function of (pose, frame_index).
-  gmmap::RawDepthImage render(const gmmap::Pose& pose, int frame_index) const;
+  gmmap::RawDepthImage render(const gmmap::Pose& pose, int frame_index,
+                              const RenderExecution& execution = {}) const;
   // Step 3 alone: marks (sets to 1) the pixels of a true-depth image (row-major, 0 = no return)
   // that the projector at `projector_baseline_m` on the camera's x axis does not illuminate.
   static void markProjectorShadow(const std::vector<float>& z, int width, int height, float fx,
@@ -47,8 +63,15 @@ class DepthRenderer {
  private:
   // Step 4: marks the weak returns lost in `lost` (`material`: per-pixel material indices, or
   // nullptr when materials do not matter).
+  // Rows [v_begin, v_end) only.
   void markWeakReturns(const std::vector<float>& z, const std::vector<std::uint16_t>* material,
-                       int frame_index, std::vector<std::uint8_t>& lost) const;
+                       int frame_index, std::vector<std::uint8_t>& lost, int v_begin,
+                       int v_end) const;
+  // Steps 1-2 for one row of tiles (pixel rows v0 .. v0 + kTile - 1), see depth_renderer.cpp.
+  struct TrueDepthFrame;
+  bool castTileRow(const TrueDepthFrame& frame, CoherentRayCaster& caster, int v0,
+                   std::uint32_t& hint, std::vector<std::uint32_t>* hint_log,
+                   const std::vector<std::uint32_t>* stop_at) const;
 
   static constexpr int kTile = 32;    // pixels per side of a ray bundle (BVH walk)
   static constexpr int kSubTile = 8;  // pixels per side of a sub-bundle (filtered list)
