@@ -201,32 +201,28 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
   // that differs (lane i - 1 hit another primitive), lane i is cast again alone below.
   const std::uint32_t h = hint;
   const std::size_t n = scene_.prims_.size();
-  alignas(16) float limit[4];
-  alignas(16) float best[4];
-  alignas(16) float lane[2][3][4];  // directions and their safe inverses, by axis
-  Eigen::Vector3f inv_dir[4];
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector3f& dir = packet.dir[i];
-    limit[i] = detail::nextUp(packet.max_range[i]);
-    float t_best = limit[i];
-    for (float hp : scene_.planes_) {
-      if (dir.z() < 0.0f) {
-        const float t = (hp - origin_.z()) / dir.z();
-        if (t < t_best) t_best = t;
-      }
-    }
-    if (below_terrain_) t_best = scene_.terrainUnderside(origin_, dir, t_best);
-    best[i] = t_best;
-    inv_dir[i] = safeInverse(dir);
-    for (int a = 0; a < 3; ++a) {
-      lane[0][a][i] = dir[a];
-      lane[1][a][i] = inv_dir[i][a];
-    }
-  }
   detail::Rays4 rays;
   for (int a = 0; a < 3; ++a) {
-    rays.d[a] = _mm_load_ps(lane[0][a]);
-    rays.inv[a] = _mm_load_ps(lane[1][a]);
+    rays.d[a] = _mm_load_ps(packet.dir[a]);
+    rays.inv[a] = detail::safeInverse4(rays.d[a]);
+  }
+  alignas(16) float limit[4];
+  alignas(16) float best[4];
+  for (int i = 0; i < 4; ++i) limit[i] = detail::nextUp(packet.max_range[i]);
+  std::copy(limit, limit + 4, best);
+  if (!scene_.planes_.empty() || below_terrain_) {
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3f dir = packet.direction(i);
+      float t_best = limit[i];
+      for (float hp : scene_.planes_) {
+        if (dir.z() < 0.0f) {
+          const float t = (hp - origin_.z()) / dir.z();
+          if (t < t_best) t_best = t;
+        }
+      }
+      if (below_terrain_) t_best = scene_.terrainUnderside(origin_, dir, t_best);
+      best[i] = t_best;
+    }
   }
   __m128 t_best = _mm_load_ps(best);
   __m128 hit_any = _mm_setzero_ps();
@@ -241,12 +237,16 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
     } else {
       alignas(16) float tl[4];
       alignas(16) std::int32_t hl[4];
+      alignas(16) float inv[3][4];
       _mm_store_ps(tl, t_best);
+      for (int a = 0; a < 3; ++a) _mm_store_ps(inv[a], rays.inv[a]);
       const int mask = _mm_movemask_ps(active);
       for (int i = 0; i < 4; ++i) {
         float ti;
-        hl[i] = ((mask >> i) & 1) && scene_.hitPrimitive(k, origin_, packet.dir[i], inv_dir[i],
-                                                        local_origin_[k], tl[i], ti)
+        hl[i] = ((mask >> i) & 1) &&
+                        scene_.hitPrimitive(k, origin_, packet.direction(i),
+                                            Eigen::Vector3f(inv[0][i], inv[1][i], inv[2][i]),
+                                            local_origin_[k], tl[i], ti)
                     ? -1
                     : 0;
         if (hl[i]) tl[i] = ti;
@@ -289,7 +289,7 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
   std::uint32_t own_hint = h;  // the hint castInto would have for lane i
   for (int i = 0; i < 4; ++i) {
     if (own_hint != h) {
-      packet.hit[i] = castInto(packet.dir[i], packet.max_range[i], own_hint,
+      packet.hit[i] = castInto(packet.direction(i), packet.max_range[i], own_hint,
                                &packet.primitive[i], packet.t[i]);
       continue;
     }
@@ -302,8 +302,8 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
   hint = own_hint;
 #else
   for (int i = 0; i < 4; ++i) {
-    packet.hit[i] =
-        castInto(packet.dir[i], packet.max_range[i], hint, &packet.primitive[i], packet.t[i]);
+    packet.hit[i] = castInto(packet.direction(i), packet.max_range[i], hint,
+                             &packet.primitive[i], packet.t[i]);
   }
 #endif
 }

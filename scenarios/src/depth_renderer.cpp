@@ -218,6 +218,40 @@ struct DepthRenderer::TrueDepthFrame {
   std::uint16_t* material = nullptr;
 };
 
+// The rays of pixels (u .. u + 3, v), as `ray` in castTileRow computes them one at a time
+// (the same operations per component), and their inverse lengths.
+void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
+                               CoherentRayCaster::Packet& packet, float (&inv_n)[4]) const {
+  const std::size_t p = static_cast<std::size_t>(v) * f.w + u;
+#if defined(__SSE2__)
+  static_assert(sizeof(RayLength) == 2 * sizeof(float));
+  const float* len = reinterpret_cast<const float*>(ray_length_.data() + p);
+  const __m128 l01 = _mm_loadu_ps(len);      // n0 i0 n1 i1
+  const __m128 l23 = _mm_loadu_ps(len + 4);  // n2 i2 n3 i3
+  const __m128 n = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m128 inv = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(3, 1, 3, 1));
+  const __m128 x = _mm_loadu_ps(ray_x_.data() + u);
+  const float y = ray_y_[static_cast<std::size_t>(v)];
+  for (int a = 0; a < 3; ++a) {
+    const __m128 c1y_c2 = _mm_set1_ps(f.c1[a] * y + f.c2[a]);
+    const __m128 d = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(f.c0[a]), x), c1y_c2);
+    _mm_store_ps(packet.dir[a], _mm_mul_ps(d, inv));
+  }
+  _mm_store_ps(inv_n, inv);
+  _mm_store_ps(packet.max_range, _mm_mul_ps(_mm_set1_ps(f.max_z), n));
+#else
+  for (int i = 0; i < 4; ++i) {
+    const RayLength& len = ray_length_[p + static_cast<std::size_t>(i)];
+    const float x = ray_x_[static_cast<std::size_t>(u + i)];
+    const float y = ray_y_[static_cast<std::size_t>(v)];
+    const Eigen::Vector3f d = (f.c0 * x + (f.c1 * y + f.c2)) * len.inv_n;
+    for (int a = 0; a < 3; ++a) packet.dir[a][i] = d[a];
+    inv_n[i] = len.inv_n;
+    packet.max_range[i] = f.max_z * len.n;
+  }
+#endif
+}
+
 // Tiles of kTile x kTile pixels walk the BVH; sub-tiles of kSubTile x kSubTile filter their
 // tile's candidates; inside a sub-tile the rays go row by row, left to right, four at a time
 // where packets are on. `hint` runs through them in that order. With `hint_log`, the hint after
@@ -277,11 +311,8 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
           int u = su0;
           if (f.packets) {
             for (; u + 3 <= su1; u += 4) {
-              float inv[4];
-              for (int i = 0; i < 4; ++i) {
-                packet.dir[i] = ray(u + i, v, inv[i], n);
-                packet.max_range[i] = f.max_z * n;
-              }
+              alignas(16) float inv[4];
+              packetRays(f, u, v, packet, inv);
               caster.castPacket(packet, hint);
               for (int i = 0; i < 4; ++i)
                 store(out, mat, u + i, packet.hit[i], packet.t[i], inv[i], packet.primitive[i]);
@@ -492,6 +523,16 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
     for (int i = 0; i < lw; ++i)
       lattice[static_cast<std::size_t>(j) * lw + i] = weakLattice(i, j, frame_index);
   const float inv_cell = 1.0f / static_cast<float>(cell);
+  // Per column: its lattice cell and the fraction across it (as the per-pixel code computes them).
+  thread_local std::vector<int> column_cell;
+  thread_local std::vector<float> column_fraction;
+  column_cell.resize(static_cast<std::size_t>(w));
+  column_fraction.resize(static_cast<std::size_t>(w));
+  for (int u = 0; u < w; ++u) {
+    const int i = u / cell;
+    column_cell[static_cast<std::size_t>(u)] = i;
+    column_fraction[static_cast<std::size_t>(u)] = static_cast<float>(u - i * cell) * inv_cell;
+  }
   for (int v = v_begin; v < v_end; ++v) {
     const float* row = z.data() + static_cast<std::size_t>(v) * w;
     const float* up = v > 0 ? row - w : nullptr;
@@ -519,8 +560,8 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
       std::copy(ray_x_.begin(), ray_x_.end(), rx.begin() + 1);
       noise.resize(static_cast<std::size_t>(w));
       for (int u = 0; u < w; ++u) {
-        const int i = u / cell;
-        const float fu = static_cast<float>(u - i * cell) * inv_cell;
+        const int i = column_cell[static_cast<std::size_t>(u)];
+        const float fu = column_fraction[static_cast<std::size_t>(u)];
         const float top = l0[i] + (l0[i + 1] - l0[i]) * fu;
         const float bottom = l1[i] + (l1[i + 1] - l1[i]) * fu;
         noise[static_cast<std::size_t>(u)] = top + (bottom - top) * fv;
@@ -575,9 +616,13 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
         // SensorModel::farFactor.
         __m128 s = one;
         if (far_on) {
-          s = sel(_mm_cmple_ps(d, far_start), one,
-                  sel(_mm_cmpge_ps(d, far_end), zero,
-                      _mm_div_ps(_mm_sub_ps(far_end, d), far_span)));
+          const __m128 near = _mm_cmple_ps(d, far_start);
+          const __m128 beyond_far = _mm_cmpge_ps(d, far_end);
+          // The ramp's division only where a lane is on the ramp.
+          const __m128 ramp = _mm_movemask_ps(_mm_or_ps(near, beyond_far)) == 0xF
+                                  ? zero
+                                  : _mm_div_ps(_mm_sub_ps(far_end, d), far_span);
+          s = sel(near, one, sel(beyond_far, zero, ramp));
         }
         if (use_materials) s = _mm_mul_ps(s, _mm_loadu_ps(prob.data() + u));
         if (grazing) {
@@ -616,9 +661,14 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
               _mm_and_ps(_mm_cmpgt_ps(nn, zero),
                          _mm_cmplt_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2s, nn), pp))));
           const __m128 beyond = _mm_cmple_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2e, nn), pp));
-          const __m128 c = _mm_sqrt_ps(_mm_div_ps(dot2, nnpp));
-          const __m128 ramp = _mm_mul_ps(s, _mm_div_ps(_mm_sub_ps(c, ce), cspan));
-          s = sel(grazes, sel(beyond, zero, ramp), s);
+          // The ramp (a square root and two divisions) only where a lane is on it.
+          if (_mm_movemask_ps(_mm_andnot_ps(beyond, grazes)) != 0) {
+            const __m128 c = _mm_sqrt_ps(_mm_div_ps(dot2, nnpp));
+            const __m128 ramp = _mm_mul_ps(s, _mm_div_ps(_mm_sub_ps(c, ce), cspan));
+            s = sel(grazes, sel(beyond, zero, ramp), s);
+          } else {
+            s = sel(grazes, zero, s);
+          }
         }
         const __m128 n = _mm_loadu_ps(noise.data() + u);
         const __m128 lose = _mm_and_ps(

@@ -71,7 +71,7 @@ inline __m128 quadraticRoots4(__m128 a, __m128 b, __m128 c, __m128& r0, __m128& 
 // Scene::hitPrimitive for a box, ellipsoid or cylinder `p` (not a cone, not a terrain tile):
 // returns the lanes that hit with t < t_max and puts their distance in `t`. `o` is the
 // primitive's local origin (p.localPoint of the rays' common origin).
-inline __m128 hitCanonical4(const Primitive& p, const Eigen::Vector3f& o, const Rays4& rays,
+[[gnu::always_inline]] inline __m128 hitCanonical4(const Primitive& p, const Eigen::Vector3f& o, const Rays4& rays,
                             __m128 t_max, __m128& t) {
   const __m128 zero = _mm_setzero_ps();
   __m128 d[3], inv[3];

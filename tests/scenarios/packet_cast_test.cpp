@@ -140,14 +140,15 @@ TEST(PacketCast, PacketsEqualFourSingleCasts) {
         const float s = k % 4 == 0 ? 0.0f : 0.9f;
         const float x = 0.9f * jitter(rng) + s * 0.1f * jitter(rng);
         const float y = 0.9f * jitter(rng);
-        p.dir[i] = (centre + x * side + y * down).normalized();
+        const Vector3f d = (centre + x * side + y * down).normalized();
+        for (int a = 0; a < 3; ++a) p.dir[a][i] = d[a];
         p.max_range[i] = 5.0f + 10.0f * (1.0f + jitter(rng));
       }
       packet_caster.castPacket(p, packet_hint);
       for (int i = 0; i < 4; ++i) {
         std::uint32_t prim;
         float t = -1.0f;
-        const bool hit = single_caster.castInto(p.dir[i], p.max_range[i], single_hint, &prim, t);
+        const bool hit = single_caster.castInto(p.direction(i), p.max_range[i], single_hint, &prim, t);
         ASSERT_EQ(p.hit[i], hit);
         if (hit) {
           ++hits;

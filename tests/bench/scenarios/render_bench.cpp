@@ -1,8 +1,10 @@
-// Rendering speed: ms per 640x480 frame of the built-in scenarios on one core (the issue's
-// check: <= 20 ms for room), the noise-free ray casting alone, single rays through
-// Scene::castRay, the ray-sampled labels, and loading (parse + scene build).
+// Rendering speed: ms per 640x480 frame of the built-in scenarios on one core (Render), and its
+// wall time on two threads (Render2T); the noise-free ray casting alone with four-ray packets
+// (TrueDepth), one ray at a time (TrueDepthOneRay) and on two threads (TrueDepth2T); single rays
+// through Scene::castRay, the ray-sampled labels, and loading (parse + scene build).
 //
-// Time per iteration is ms per frame (Render, TrueDepth), us per 1000 rays (CastRay1000).
+// Time per iteration is ms per frame (Render, TrueDepth; wall time for the 2T ones), us per
+// 1000 rays (CastRay1000).
 // Each benchmark cycles through views spread over the whole trajectory (frame 37 k mod N), so
 // the figure is an average over the scenario rather than one lucky view.
 
@@ -36,12 +38,26 @@ void renderFrame(benchmark::State& state, const std::string& name) {
   state.SetItemsProcessed(state.iterations() * sc.intrinsics().width * sc.intrinsics().height);
 }
 
-void trueDepth(benchmark::State& state, const std::string& name) {
+// The sensor image on `threads` threads (the caller's and threads - 1 started per frame): the
+// wall time of one frame.
+void renderFrameThreads(benchmark::State& state, const std::string& name, int threads) {
+  const gs::Scenario& sc = scenario(name);
+  int k = 0;
+  for (auto _ : state) {
+    const int index = (37 * k++) % sc.frameCount();
+    auto img = sc.renderer().render(sc.pose(index), index, {.threads = threads});
+    benchmark::DoNotOptimize(img.units.data());
+  }
+  state.SetItemsProcessed(state.iterations() * sc.intrinsics().width * sc.intrinsics().height);
+}
+
+void trueDepth(benchmark::State& state, const std::string& name,
+               const gs::RenderExecution& execution) {
   const gs::Scenario& sc = scenario(name);
   std::vector<float> z;
   int k = 0;
   for (auto _ : state) {
-    sc.renderer().renderTrueDepth(sc.pose((37 * k++) % sc.frameCount()), z);
+    sc.renderer().renderTrueDepth(sc.pose((37 * k++) % sc.frameCount()), z, nullptr, execution);
     benchmark::DoNotOptimize(z.data());
   }
   state.SetItemsProcessed(state.iterations() * sc.intrinsics().width * sc.intrinsics().height);
@@ -85,8 +101,20 @@ const int kRegistered = [] {
   for (const char* name : {"room", "city", "forest"}) {
     benchmark::RegisterBenchmark((std::string("Render/") + name).c_str(), renderFrame, name)
         ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark((std::string("TrueDepth/") + name).c_str(), trueDepth, name)
+    benchmark::RegisterBenchmark((std::string("Render2T/") + name).c_str(), renderFrameThreads,
+                                 name, 2)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark((std::string("TrueDepth/") + name).c_str(), trueDepth, name,
+                                 gs::RenderExecution{})
         ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((std::string("TrueDepthOneRay/") + name).c_str(), trueDepth,
+                                 name, gs::RenderExecution{.threads = 1, .packets = false})
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((std::string("TrueDepth2T/") + name).c_str(), trueDepth, name,
+                                 gs::RenderExecution{.threads = 2, .packets = true})
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     benchmark::RegisterBenchmark((std::string("CastRay1000/") + name).c_str(), castRay, name)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark((std::string("RayLabels/") + name).c_str(), rayLabels, name)

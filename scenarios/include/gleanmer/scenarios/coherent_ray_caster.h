@@ -49,13 +49,16 @@ class CoherentRayCaster {
   // With SSE2 the rays share one walk over the candidates and every box, ellipsoid and cylinder
   // test runs in four lanes; elsewhere it is the four castInto calls.
   struct Packet {
-    Eigen::Vector3f dir[4];
-    float max_range[4];
+    alignas(16) float dir[3][4];  // dir[axis][ray]: unit directions
+    alignas(16) float max_range[4];
     // Results, as castInto's: hit (return value), distance, and primitive (kNoPrimitive for a
     // ground plane, a terrain underside or no hit).
     bool hit[4];
-    float t[4];
-    std::uint32_t primitive[4];
+    alignas(16) float t[4];
+    alignas(16) std::uint32_t primitive[4];
+    Eigen::Vector3f direction(int ray) const {
+      return Eigen::Vector3f(dir[0][ray], dir[1][ray], dir[2][ray]);
+    }
   };
   void castPacket(Packet& packet, std::uint32_t& hint) const;
 

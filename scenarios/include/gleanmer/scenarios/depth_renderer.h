@@ -5,12 +5,11 @@
 #include <vector>
 
 #include "gleanmer/gmmap/types.h"
+#include "gleanmer/scenarios/coherent_ray_caster.h"
 #include "gleanmer/scenarios/scene.h"
 #include "gleanmer/scenarios/sensor_model.h"
 
 namespace gleanmer::scenarios {
-
-class CoherentRayCaster;
 
 // How DepthRenderer computes one frame. Every choice gives the same pixels.
 struct RenderExecution {
@@ -69,6 +68,8 @@ class DepthRenderer {
                        int v_end) const;
   // Steps 1-2 for one row of tiles (pixel rows v0 .. v0 + kTile - 1), see depth_renderer.cpp.
   struct TrueDepthFrame;
+  void packetRays(const TrueDepthFrame& frame, int u, int v, CoherentRayCaster::Packet& packet,
+                  float (&inv_n)[4]) const;
   bool castTileRow(const TrueDepthFrame& frame, CoherentRayCaster& caster, int v0,
                    std::uint32_t& hint, std::vector<std::uint32_t>* hint_log,
                    const std::vector<std::uint32_t>* stop_at) const;
