@@ -218,32 +218,36 @@ struct DepthRenderer::TrueDepthFrame {
   std::uint16_t* material = nullptr;
 };
 
-// The rays of pixels (u .. u + 3, v), as `ray` in castTileRow computes them one at a time
-// (the same operations per component), and their inverse lengths.
+// The rays of pixels (u .. u + Packet::kRays - 1, v), as `ray` in castTileRow computes them one
+// at a time (the same operations per component), and their inverse lengths.
 void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
-                               CoherentRayCaster::Packet& packet, float (&inv_n)[4]) const {
+                               CoherentRayCaster::Packet& packet,
+                               float (&inv_n)[CoherentRayCaster::Packet::kRays]) const {
+  constexpr int kRays = CoherentRayCaster::Packet::kRays;
   const std::size_t p = static_cast<std::size_t>(v) * f.w + u;
-#if defined(__SSE2__)
-  static_assert(sizeof(RayLength) == 2 * sizeof(float));
-  const float* len = reinterpret_cast<const float*>(ray_length_.data() + p);
-  const __m128 l01 = _mm_loadu_ps(len);      // n0 i0 n1 i1
-  const __m128 l23 = _mm_loadu_ps(len + 4);  // n2 i2 n3 i3
-  const __m128 n = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(2, 0, 2, 0));
-  const __m128 inv = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(3, 1, 3, 1));
-  const __m128 x = _mm_loadu_ps(ray_x_.data() + u);
   const float y = ray_y_[static_cast<std::size_t>(v)];
-  for (int a = 0; a < 3; ++a) {
-    const __m128 c1y_c2 = _mm_set1_ps(f.c1[a] * y + f.c2[a]);
-    const __m128 d = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(f.c0[a]), x), c1y_c2);
-    _mm_store_ps(packet.dir[a], _mm_mul_ps(d, inv));
+#if defined(__SSE2__)
+  static_assert(sizeof(RayLength) == 2 * sizeof(float) && kRays % 4 == 0);
+  float c1y_c2[3];
+  for (int a = 0; a < 3; ++a) c1y_c2[a] = f.c1[a] * y + f.c2[a];
+  for (int g = 0; g < kRays; g += 4) {
+    const float* len = reinterpret_cast<const float*>(ray_length_.data() + p + g);
+    const __m128 l01 = _mm_loadu_ps(len);      // n0 i0 n1 i1
+    const __m128 l23 = _mm_loadu_ps(len + 4);  // n2 i2 n3 i3
+    const __m128 n = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 inv = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m128 x = _mm_loadu_ps(ray_x_.data() + u + g);
+    for (int a = 0; a < 3; ++a) {
+      const __m128 d = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(f.c0[a]), x), _mm_set1_ps(c1y_c2[a]));
+      _mm_store_ps(packet.dir[a] + g, _mm_mul_ps(d, inv));
+    }
+    _mm_storeu_ps(inv_n + g, inv);
+    _mm_store_ps(packet.max_range + g, _mm_mul_ps(_mm_set1_ps(f.max_z), n));
   }
-  _mm_store_ps(inv_n, inv);
-  _mm_store_ps(packet.max_range, _mm_mul_ps(_mm_set1_ps(f.max_z), n));
 #else
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < kRays; ++i) {
     const RayLength& len = ray_length_[p + static_cast<std::size_t>(i)];
     const float x = ray_x_[static_cast<std::size_t>(u + i)];
-    const float y = ray_y_[static_cast<std::size_t>(v)];
     const Eigen::Vector3f d = (f.c0 * x + (f.c1 * y + f.c2)) * len.inv_n;
     for (int a = 0; a < 3; ++a) packet.dir[a][i] = d[a];
     inv_n[i] = len.inv_n;
@@ -253,8 +257,8 @@ void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
 }
 
 // Tiles of kTile x kTile pixels walk the BVH; sub-tiles of kSubTile x kSubTile filter their
-// tile's candidates; inside a sub-tile the rays go row by row, left to right, four at a time
-// where packets are on. `hint` runs through them in that order. With `hint_log`, the hint after
+// tile's candidates; inside a sub-tile the rays go row by row, left to right, in packets
+// where packets are on (eight, a sub-tile's row). `hint` runs through them in that order. With `hint_log`, the hint after
 // every cast (packet or single ray) is appended. With `stop_at` (the log of an earlier pass over
 // the same row that started from another hint) the pass stops, returning true, after the first
 // cast that leaves the hint the earlier pass had there: from that point on the earlier pass's
@@ -310,11 +314,12 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
           std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;
           int u = su0;
           if (f.packets) {
-            for (; u + 3 <= su1; u += 4) {
-              alignas(16) float inv[4];
+            constexpr int kRays = CoherentRayCaster::Packet::kRays;
+            for (; u + kRays - 1 <= su1; u += kRays) {
+              float inv[kRays];
               packetRays(f, u, v, packet, inv);
               caster.castPacket(packet, hint);
-              for (int i = 0; i < 4; ++i)
+              for (int i = 0; i < kRays; ++i)
                 store(out, mat, u + i, packet.hit[i], packet.t[i], inv[i], packet.primitive[i]);
               if (stepDone()) return true;
             }

@@ -137,6 +137,7 @@ inline __m128 quadraticRoots4(__m128 a, __m128 b, __m128 c, __m128& r0, __m128& 
       break;
     }
     default:
+      t = zero;
       return zero;  // not reached: the caller casts other kinds one ray at a time
   }
   // !hit || t_out < 0: no hit; th = std::max(t_in, 0) = (t_in < 0) ? 0 : t_in; th < t_max.

@@ -1,4 +1,4 @@
-// Four-ray packets and in-frame threads give the pixels of the one-ray-at-a-time pass: depth and
+// Ray packets and in-frame threads give the pixels of the one-ray-at-a-time pass: depth and
 // material of every pixel, for the built-in scenes at trajectory poses and at poses chosen for
 // hard cases (inside an obstacle, grazing a wall, high above the terrain), and for rays of a
 // scene whose primitives tie (coincident surfaces of different materials).
@@ -112,8 +112,8 @@ TEST(PacketCast, BuiltinScenesAtHardPoses) {
 }
 
 // Rays through a bundle of the room from random camera positions of its trajectory: castPacket
-// against castInto four times, the hint carried along, for distance, hit and primitive.
-TEST(PacketCast, PacketsEqualFourSingleCasts) {
+// against castInto once per ray, the hint carried along, for distance, hit and primitive.
+TEST(PacketCast, PacketsEqualSingleCasts) {
   const auto sc = gs::loadScenario("room");
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> jitter(-1.0f, 1.0f);
@@ -135,8 +135,8 @@ TEST(PacketCast, PacketsEqualFourSingleCasts) {
     std::uint32_t single_hint = 0xFFFFFFFFu;
     for (int k = 0; k < 64; ++k) {
       gs::CoherentRayCaster::Packet p;
-      for (int i = 0; i < 4; ++i) {
-        // Inside the bundle; sometimes four equal rays, sometimes scattered ones.
+      for (int i = 0; i < gs::CoherentRayCaster::Packet::kRays; ++i) {
+        // Inside the bundle; sometimes nearly equal rays, sometimes scattered ones.
         const float s = k % 4 == 0 ? 0.0f : 0.9f;
         const float x = 0.9f * jitter(rng) + s * 0.1f * jitter(rng);
         const float y = 0.9f * jitter(rng);
@@ -145,7 +145,7 @@ TEST(PacketCast, PacketsEqualFourSingleCasts) {
         p.max_range[i] = 5.0f + 10.0f * (1.0f + jitter(rng));
       }
       packet_caster.castPacket(p, packet_hint);
-      for (int i = 0; i < 4; ++i) {
+      for (int i = 0; i < gs::CoherentRayCaster::Packet::kRays; ++i) {
         std::uint32_t prim;
         float t = -1.0f;
         const bool hit = single_caster.castInto(p.direction(i), p.max_range[i], single_hint, &prim, t);

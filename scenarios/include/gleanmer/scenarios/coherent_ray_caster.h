@@ -43,19 +43,20 @@ class CoherentRayCaster {
   bool castInto(const Eigen::Vector3f& dir, float max_range, std::uint32_t& hint,
                 std::uint32_t* hit_primitive, float& t) const;
 
-  // Four rays of the current bundle at once. The result of every ray is exactly what castInto
-  // gives when the four are cast one after another in lane order, the hint carried from each
-  // to the next (so ties between primitives at the same distance resolve as they do there).
-  // With SSE2 the rays share one walk over the candidates and every box, ellipsoid and cylinder
-  // test runs in four lanes; elsewhere it is the four castInto calls.
+  // Eight rays of the current bundle at once. The result of every ray is exactly what castInto
+  // gives when the eight are cast one after another in order, the hint carried from each to the
+  // next (so ties between primitives at the same distance resolve as they do there). With SSE2
+  // the rays share one walk over the candidates and every box, ellipsoid and cylinder test runs
+  // in lanes, four rays to a register; elsewhere it is the eight castInto calls.
   struct Packet {
-    alignas(16) float dir[3][4];  // dir[axis][ray]: unit directions
-    alignas(16) float max_range[4];
+    static constexpr int kRays = 8;
+    alignas(16) float dir[3][kRays];  // dir[axis][ray]: unit directions
+    alignas(16) float max_range[kRays];
     // Results, as castInto's: hit (return value), distance, and primitive (kNoPrimitive for a
     // ground plane, a terrain underside or no hit).
-    bool hit[4];
-    alignas(16) float t[4];
-    alignas(16) std::uint32_t primitive[4];
+    bool hit[kRays];
+    alignas(16) float t[kRays];
+    alignas(16) std::uint32_t primitive[kRays];
     Eigen::Vector3f direction(int ray) const {
       return Eigen::Vector3f(dir[0][ray], dir[1][ray], dir[2][ray]);
     }

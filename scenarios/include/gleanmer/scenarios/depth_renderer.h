@@ -16,7 +16,7 @@ struct RenderExecution {
   // Threads working on the frame: the caller's and threads - 1 started for the frame. Leave 1
   // where frames already render in parallel (the prefetch workers).
   int threads = 1;
-  // Rays cast four at a time (SSE2 lanes); false casts them one at a time (the reference).
+  // Rays cast in packets of eight (SSE2 lanes); false casts them one at a time (the reference).
   bool packets = true;
 };
 
@@ -69,7 +69,7 @@ class DepthRenderer {
   // Steps 1-2 for one row of tiles (pixel rows v0 .. v0 + kTile - 1), see depth_renderer.cpp.
   struct TrueDepthFrame;
   void packetRays(const TrueDepthFrame& frame, int u, int v, CoherentRayCaster::Packet& packet,
-                  float (&inv_n)[4]) const;
+                  float (&inv_n)[CoherentRayCaster::Packet::kRays]) const;
   bool castTileRow(const TrueDepthFrame& frame, CoherentRayCaster& caster, int v0,
                    std::uint32_t& hint, std::vector<std::uint32_t>* hint_log,
                    const std::vector<std::uint32_t>* stop_at) const;
