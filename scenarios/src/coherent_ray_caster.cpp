@@ -199,9 +199,6 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
     }
     return;
   }
-  // Every ray starts from the incoming hint. Ray i's own hint is what ray i - 1 leaves; where
-  // that differs (ray i - 1 hit another primitive), ray i is cast again alone below.
-  const std::uint32_t h = hint;
   const std::size_t n = scene_.prims_.size();
   detail::Rays4 rays[kGroups];
   for (int g = 0; g < kGroups; ++g) {
@@ -211,9 +208,9 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
     }
   }
   alignas(16) float limit[kRays];
-  alignas(16) float best[kRays];
+  alignas(16) float start[kRays];  // the distance to beat: the range, or a ground plane's
   for (int i = 0; i < kRays; ++i) limit[i] = detail::nextUp(packet.max_range[i]);
-  std::copy(limit, limit + kRays, best);
+  std::copy(limit, limit + kRays, start);
   if (!scene_.planes_.empty() || below_terrain_) {
     for (int i = 0; i < kRays; ++i) {
       const Eigen::Vector3f dir = packet.direction(i);
@@ -225,104 +222,120 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
         }
       }
       if (below_terrain_) t_best = scene_.terrainUnderside(origin_, dir, t_best);
-      best[i] = t_best;
+      start[i] = t_best;
     }
   }
-  __m128 t_best[kGroups];
-  __m128 hit_any[kGroups];
-  __m128i hit_index[kGroups];
-  for (int g = 0; g < kGroups; ++g) {
-    t_best[g] = _mm_load_ps(best + 4 * g);
-    hit_any[g] = _mm_setzero_ps();
-    hit_index[g] = _mm_setzero_si128();
-  }
-  // Primitive k against the lanes in `active`: the scalar test's strict t < t_best per lane.
-  auto test = [&](std::uint32_t k, const __m128 (&active)[kGroups]) {
-    const Primitive& p = scene_.prims_[k];
-    const bool lanes = detail::hasLaneForm(p.kind);
-    const __m128i index = _mm_set1_epi32(static_cast<int>(k));
-    for (int g = 0; g < kGroups; ++g) {
-      const int mask = _mm_movemask_ps(active[g]);
-      if (mask == 0) continue;
-      __m128 t;
-      __m128 hit;
-      if (lanes) {
-        hit = _mm_and_ps(active[g],
-                         detail::hitCanonical4(p, local_origin_[k], rays[g], t_best[g], t));
-      } else {
-        alignas(16) float tl[4];
-        alignas(16) std::int32_t hl[4];
-        alignas(16) float inv[3][4];
-        _mm_store_ps(tl, t_best[g]);
-        for (int a = 0; a < 3; ++a) _mm_store_ps(inv[a], rays[g].inv[a]);
-        for (int i = 0; i < 4; ++i) {
-          float ti;
-          hl[i] = ((mask >> i) & 1) &&
-                          scene_.hitPrimitive(k, origin_, packet.direction(4 * g + i),
-                                              Eigen::Vector3f(inv[0][i], inv[1][i], inv[2][i]),
-                                              local_origin_[k], tl[i], ti)
-                      ? -1
-                      : 0;
-          if (hl[i]) tl[i] = ti;
-        }
-        t = _mm_load_ps(tl);
-        hit = _mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(hl)));
-      }
-      t_best[g] = detail::select4(hit, t, t_best[g]);
-      const __m128i hit_i = _mm_castps_si128(hit);
-      hit_index[g] = _mm_or_si128(_mm_and_si128(hit_i, index), _mm_andnot_si128(hit_i, hit_index[g]));
-      hit_any[g] = _mm_or_ps(hit_any[g], hit);
-    }
-  };
-  __m128 active[kGroups];
-  if (h < n) {
-    for (int g = 0; g < kGroups; ++g) active[g] = _mm_castsi128_ps(_mm_set1_epi32(-1));
-    test(h, active);
-  }
-  const __m128 zero = _mm_setzero_ps();
-  for (const Candidate& c : candidates_) {
-    // castInto stops at the first candidate with dist >= t_best; the list is sorted by dist and
-    // t_best only falls, so a lane once stopped stays stopped.
-    const __m128 dist = _mm_set1_ps(c.dist);
-    int live = 0;
-    for (int g = 0; g < kGroups; ++g) {
-      active[g] = _mm_cmplt_ps(dist, t_best[g]);
-      live |= _mm_movemask_ps(active[g]);
-    }
-    if (live == 0) break;
-    if (c.index == h) continue;
-    // castInto's rejection by the bounds, per lane (lo > t0 ? lo : t0 is maxps(lo, t0)).
-    const __m128 lo_a[3] = {_mm_set1_ps(c.lo[0]), _mm_set1_ps(c.lo[1]), _mm_set1_ps(c.lo[2])};
-    const __m128 hi_a[3] = {_mm_set1_ps(c.hi[0]), _mm_set1_ps(c.hi[1]), _mm_set1_ps(c.hi[2])};
-    live = 0;
-    for (int g = 0; g < kGroups; ++g) {
-      __m128 t0 = zero;
-      __m128 t1 = t_best[g];
-      for (int a = 0; a < 3; ++a) {
-        const __m128 lo = _mm_mul_ps(lo_a[a], rays[g].inv[a]);
-        const __m128 hi = _mm_mul_ps(hi_a[a], rays[g].inv[a]);
-        t0 = _mm_max_ps(_mm_min_ps(hi, lo), t0);
-        t1 = _mm_min_ps(_mm_max_ps(lo, hi), t1);
-      }
-      active[g] = _mm_andnot_ps(_mm_cmpgt_ps(t0, t1), active[g]);
-      live |= _mm_movemask_ps(active[g]);
-    }
-    if (live == 0) continue;
-    test(c.index, active);
-  }
+  // One walk over the candidates for all rays with hint h: each ray's nearest distance in
+  // `best`, whether it hit a primitive (bit i of `any`) and which (`index`).
+  alignas(16) float best[kRays];
   alignas(16) std::uint32_t index[kRays];
   int any = 0;
-  for (int g = 0; g < kGroups; ++g) {
-    _mm_store_ps(best + 4 * g, t_best[g]);
-    _mm_store_si128(reinterpret_cast<__m128i*>(index + 4 * g), hit_index[g]);
-    any |= _mm_movemask_ps(hit_any[g]) << (4 * g);
-  }
-  std::uint32_t own_hint = h;  // the hint castInto would have for ray i
+  auto pass = [&](const std::uint32_t h) {
+    __m128 t_best[kGroups];
+    __m128 hit_any[kGroups];
+    __m128i hit_index[kGroups];
+    for (int g = 0; g < kGroups; ++g) {
+      t_best[g] = _mm_load_ps(start + 4 * g);
+      hit_any[g] = _mm_setzero_ps();
+      hit_index[g] = _mm_setzero_si128();
+    }
+    // Primitive k against the lanes in `active`: the scalar test's strict t < t_best per lane.
+    auto test = [&](std::uint32_t k, const __m128 (&active)[kGroups]) {
+      const Primitive& p = scene_.prims_[k];
+      const bool lanes = detail::hasLaneForm(p.kind);
+      const __m128i k_index = _mm_set1_epi32(static_cast<int>(k));
+      for (int g = 0; g < kGroups; ++g) {
+        const int mask = _mm_movemask_ps(active[g]);
+        if (mask == 0) continue;
+        __m128 t;
+        __m128 hit;
+        if (lanes) {
+          hit = _mm_and_ps(active[g],
+                           detail::hitCanonical4(p, local_origin_[k], rays[g], t_best[g], t));
+        } else {
+          alignas(16) float tl[4];
+          alignas(16) std::int32_t hl[4];
+          alignas(16) float inv[3][4];
+          _mm_store_ps(tl, t_best[g]);
+          for (int a = 0; a < 3; ++a) _mm_store_ps(inv[a], rays[g].inv[a]);
+          for (int i = 0; i < 4; ++i) {
+            float ti;
+            hl[i] = ((mask >> i) & 1) &&
+                            scene_.hitPrimitive(k, origin_, packet.direction(4 * g + i),
+                                                Eigen::Vector3f(inv[0][i], inv[1][i], inv[2][i]),
+                                                local_origin_[k], tl[i], ti)
+                        ? -1
+                        : 0;
+            if (hl[i]) tl[i] = ti;
+          }
+          t = _mm_load_ps(tl);
+          hit = _mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(hl)));
+        }
+        t_best[g] = detail::select4(hit, t, t_best[g]);
+        const __m128i hit_i = _mm_castps_si128(hit);
+        hit_index[g] = _mm_or_si128(_mm_and_si128(hit_i, k_index), _mm_andnot_si128(hit_i, hit_index[g]));
+        hit_any[g] = _mm_or_ps(hit_any[g], hit);
+      }
+    };
+    __m128 active[kGroups];
+    if (h < n) {
+      for (int g = 0; g < kGroups; ++g) active[g] = _mm_castsi128_ps(_mm_set1_epi32(-1));
+      test(h, active);
+    }
+    const __m128 zero = _mm_setzero_ps();
+    for (const Candidate& c : candidates_) {
+      // castInto stops at the first candidate with dist >= t_best; the list is sorted by dist and
+      // t_best only falls, so a lane once stopped stays stopped.
+      const __m128 dist = _mm_set1_ps(c.dist);
+      int live = 0;
+      for (int g = 0; g < kGroups; ++g) {
+        active[g] = _mm_cmplt_ps(dist, t_best[g]);
+        live |= _mm_movemask_ps(active[g]);
+      }
+      if (live == 0) break;
+      if (c.index == h) continue;
+      // castInto's rejection by the bounds, per lane (lo > t0 ? lo : t0 is maxps(lo, t0)).
+      const __m128 lo_a[3] = {_mm_set1_ps(c.lo[0]), _mm_set1_ps(c.lo[1]), _mm_set1_ps(c.lo[2])};
+      const __m128 hi_a[3] = {_mm_set1_ps(c.hi[0]), _mm_set1_ps(c.hi[1]), _mm_set1_ps(c.hi[2])};
+      live = 0;
+      for (int g = 0; g < kGroups; ++g) {
+        __m128 t0 = zero;
+        __m128 t1 = t_best[g];
+        for (int a = 0; a < 3; ++a) {
+          const __m128 lo = _mm_mul_ps(lo_a[a], rays[g].inv[a]);
+          const __m128 hi = _mm_mul_ps(hi_a[a], rays[g].inv[a]);
+          t0 = _mm_max_ps(_mm_min_ps(hi, lo), t0);
+          t1 = _mm_min_ps(_mm_max_ps(lo, hi), t1);
+        }
+        active[g] = _mm_andnot_ps(_mm_cmpgt_ps(t0, t1), active[g]);
+        live |= _mm_movemask_ps(active[g]);
+      }
+      if (live == 0) continue;
+      test(c.index, active);
+    }
+    any = 0;
+    for (int g = 0; g < kGroups; ++g) {
+      _mm_store_ps(best + 4 * g, t_best[g]);
+      _mm_store_si128(reinterpret_cast<__m128i*>(index + 4 * g), hit_index[g]);
+      any |= _mm_movemask_ps(hit_any[g]) << (4 * g);
+    }
+  };
+  // Ray i's own hint is what ray i - 1 leaves. Where it differs from the hint of the pass (ray
+  // i - 1 hit another primitive), rays i.. are cast again with it: in another pass while several
+  // are left, else alone.
+  std::uint32_t pass_hint = hint;
+  pass(pass_hint);
+  std::uint32_t own_hint = pass_hint;
   for (int i = 0; i < kRays; ++i) {
-    if (own_hint != h) {
-      packet.hit[i] = castInto(packet.direction(i), packet.max_range[i], own_hint,
-                               &packet.primitive[i], packet.t[i]);
-      continue;
+    if (own_hint != pass_hint) {
+      if (kRays - i > 2) {
+        pass_hint = own_hint;
+        pass(pass_hint);
+      } else {
+        packet.hit[i] = castInto(packet.direction(i), packet.max_range[i], own_hint,
+                                 &packet.primitive[i], packet.t[i]);
+        continue;
+      }
     }
     const bool hit_prim = (any >> i) & 1;
     packet.t[i] = best[i];
