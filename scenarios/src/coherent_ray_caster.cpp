@@ -131,9 +131,8 @@ void CoherentRayCaster::narrowBundle(const Eigen::Vector3f (&corners)[4]) {
   }
 }
 
-bool CoherentRayCaster::castInto(const Eigen::Vector3f& dir, float max_range,
-                                 std::uint32_t& hint, std::uint32_t* hit_primitive,
-                                 float& t_hit) const {
+bool CoherentRayCaster::castInto(const Eigen::Vector3f& dir, float max_range, std::uint32_t& hint,
+                                 std::uint32_t* hit_primitive, float& t_hit) const {
   if (hit_primitive) *hit_primitive = kNoPrimitive;
   if (inside_plane_) {
     t_hit = 0.0f;
@@ -209,7 +208,8 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
   }
   alignas(16) float limit[kRays];
   alignas(16) float start[kRays];  // the distance to beat: the range, or a ground plane's
-  for (int i = 0; i < kRays; ++i) limit[i] = detail::nextUp(packet.max_range[i]);
+  for (int i = 0; i < kRays; ++i)
+    limit[i] = detail::nextUp(packet.max_range[i]);
   std::copy(limit, limit + kRays, start);
   if (!scene_.planes_.empty() || below_terrain_) {
     for (int i = 0; i < kRays; ++i) {
@@ -240,7 +240,7 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
       hit_index[g] = _mm_setzero_si128();
     }
     // Primitive k against the lanes in `active`: the scalar test's strict t < t_best per lane.
-    auto test = [&](std::uint32_t k, const __m128 (&active)[kGroups]) {
+    auto test = [&](std::uint32_t k, const __m128(&active)[kGroups]) {
       const Primitive& p = scene_.prims_[k];
       const bool lanes = detail::hasLaneForm(p.kind);
       const __m128i k_index = _mm_set1_epi32(static_cast<int>(k));
@@ -257,7 +257,8 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
           alignas(16) std::int32_t hl[4];
           alignas(16) float inv[3][4];
           _mm_store_ps(tl, t_best[g]);
-          for (int a = 0; a < 3; ++a) _mm_store_ps(inv[a], rays[g].inv[a]);
+          for (int a = 0; a < 3; ++a)
+            _mm_store_ps(inv[a], rays[g].inv[a]);
           for (int i = 0; i < 4; ++i) {
             float ti;
             hl[i] = ((mask >> i) & 1) &&
@@ -273,13 +274,15 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
         }
         t_best[g] = detail::select4(hit, t, t_best[g]);
         const __m128i hit_i = _mm_castps_si128(hit);
-        hit_index[g] = _mm_or_si128(_mm_and_si128(hit_i, k_index), _mm_andnot_si128(hit_i, hit_index[g]));
+        hit_index[g] =
+            _mm_or_si128(_mm_and_si128(hit_i, k_index), _mm_andnot_si128(hit_i, hit_index[g]));
         hit_any[g] = _mm_or_ps(hit_any[g], hit);
       }
     };
     __m128 active[kGroups];
     if (h < n) {
-      for (int g = 0; g < kGroups; ++g) active[g] = _mm_castsi128_ps(_mm_set1_epi32(-1));
+      for (int g = 0; g < kGroups; ++g)
+        active[g] = _mm_castsi128_ps(_mm_set1_epi32(-1));
       test(h, active);
     }
     const __m128 zero = _mm_setzero_ps();
@@ -346,8 +349,8 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
   hint = own_hint;
 #else
   for (int i = 0; i < kRays; ++i) {
-    packet.hit[i] = castInto(packet.direction(i), packet.max_range[i], hint,
-                             &packet.primitive[i], packet.t[i]);
+    packet.hit[i] =
+        castInto(packet.direction(i), packet.max_range[i], hint, &packet.primitive[i], packet.t[i]);
   }
 #endif
 }

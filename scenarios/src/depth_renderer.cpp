@@ -54,13 +54,12 @@ inline std::uint16_t sensorPixel(const SensorConstants& k, const SensorRow& in, 
   const float left = in.padded[u];
   const float right = in.padded[u + 2];
   const float jump = k.rel * d;
-  const bool edge = (left == 0.0f) | (right == 0.0f) | (in.up[u] == 0.0f) |
-                    (in.down[u] == 0.0f) | (std::fabs(left - d) > jump) |
-                    (std::fabs(right - d) > jump) | (std::fabs(in.up[u] - d) > jump) |
-                    (std::fabs(in.down[u] - d) > jump);
+  const bool edge = (left == 0.0f) | (right == 0.0f) | (in.up[u] == 0.0f) | (in.down[u] == 0.0f) |
+                    (std::fabs(left - d) > jump) | (std::fabs(right - d) > jump) |
+                    (std::fabs(in.up[u] - d) > jump) | (std::fabs(in.down[u] - d) > jump);
   const float u01 = in.u01[u];
-  const bool drop = (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) |
-                    (in.lost[u] != 0);
+  const bool drop =
+      (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) | (in.lost[u] != 0);
   float noisy = d + (k.a + k.b * d * d) * in.normal[u];
   if (k.disparity) noisy = k.sensor->quantiseDisparity(noisy);
   if (k.output_step) noisy = k.sensor->roundToOutputStep(noisy);
@@ -124,11 +123,13 @@ void sensorRow(const SensorConstants& k, const SensorRow& in, std::uint16_t* out
       const __m128 upd = _mm_loadu_ps(in.up + x);
       const __m128 downd = _mm_loadu_ps(in.down + x);
       const __m128 jump = _mm_mul_ps(rel, d);
-      auto far = [&](__m128 n) { return _mm_cmpgt_ps(_mm_andnot_ps(sign, _mm_sub_ps(n, d)), jump); };
-      const __m128 edge = _mm_or_ps(
-          _mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(left, zero), _mm_cmpeq_ps(right, zero)),
-                    _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
-          _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
+      auto far = [&](__m128 n) {
+        return _mm_cmpgt_ps(_mm_andnot_ps(sign, _mm_sub_ps(n, d)), jump);
+      };
+      const __m128 edge =
+          _mm_or_ps(_mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(left, zero), _mm_cmpeq_ps(right, zero)),
+                              _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
+                    _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
       const __m128 u01 = _mm_loadu_ps(in.u01 + x);
       std::int32_t lost_bits[4];
       for (int i = 0; i < 4; ++i)
@@ -139,12 +140,13 @@ void sensorRow(const SensorConstants& k, const SensorRow& in, std::uint16_t* out
           _mm_or_ps(_mm_cmplt_ps(u01, p_drop),
                     _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
           lost);
-      __m128 noisy = _mm_add_ps(
-          d, _mm_mul_ps(_mm_add_ps(a, _mm_mul_ps(_mm_mul_ps(b, d), d)), _mm_loadu_ps(in.normal + x)));
+      __m128 noisy = _mm_add_ps(d, _mm_mul_ps(_mm_add_ps(a, _mm_mul_ps(_mm_mul_ps(b, d), d)),
+                                              _mm_loadu_ps(in.normal + x)));
       if (k.disparity) {
         // quantiseDisparity: z itself if z <= 0; 0 beyond the last level.
         const __m128 level = floor4(_mm_add_ps(_mm_div_ps(one, _mm_mul_ps(dk, noisy)), half));
-        const __m128 q = _mm_and_ps(_mm_cmpge_ps(level, one), _mm_div_ps(one, _mm_mul_ps(dk, level)));
+        const __m128 q =
+            _mm_and_ps(_mm_cmpge_ps(level, one), _mm_div_ps(one, _mm_mul_ps(dk, level)));
         noisy = select4(_mm_cmpgt_ps(noisy, zero), q, noisy);
       }
       if (k.output_step) {
@@ -160,8 +162,8 @@ void sensorRow(const SensorConstants& k, const SensorRow& in, std::uint16_t* out
       units32[half_i] = _mm_and_si128(_mm_cvttps_epi32(clamped), _mm_castps_si128(valid));
     }
     // 0..65535 to 16 bits with the signed saturating pack: shift to -32768..32767 and back.
-    const __m128i packed = _mm_packs_epi32(_mm_sub_epi32(units32[0], bias),
-                                           _mm_sub_epi32(units32[1], bias));
+    const __m128i packed =
+        _mm_packs_epi32(_mm_sub_epi32(units32[0], bias), _mm_sub_epi32(units32[1], bias));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), _mm_xor_si128(packed, flip));
   }
 #endif
@@ -229,7 +231,8 @@ void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
 #if defined(__SSE2__)
   static_assert(sizeof(RayLength) == 2 * sizeof(float) && kRays % 4 == 0);
   float c1y_c2[3];
-  for (int a = 0; a < 3; ++a) c1y_c2[a] = f.c1[a] * y + f.c2[a];
+  for (int a = 0; a < 3; ++a)
+    c1y_c2[a] = f.c1[a] * y + f.c2[a];
   for (int g = 0; g < kRays; g += 4) {
     const float* len = reinterpret_cast<const float*>(ray_length_.data() + p + g);
     const __m128 l01 = _mm_loadu_ps(len);      // n0 i0 n1 i1
@@ -249,7 +252,8 @@ void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
     const RayLength& len = ray_length_[p + static_cast<std::size_t>(i)];
     const float x = ray_x_[static_cast<std::size_t>(u + i)];
     const Eigen::Vector3f d = (f.c0 * x + (f.c1 * y + f.c2)) * len.inv_n;
-    for (int a = 0; a < 3; ++a) packet.dir[a][i] = d[a];
+    for (int a = 0; a < 3; ++a)
+      packet.dir[a][i] = d[a];
     inv_n[i] = len.inv_n;
     packet.max_range[i] = f.max_z * len.n;
   }
@@ -258,11 +262,11 @@ void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
 
 // Tiles of kTile x kTile pixels walk the BVH; sub-tiles of kSubTile x kSubTile filter their
 // tile's candidates; inside a sub-tile the rays go row by row, left to right, in packets
-// where packets are on (eight, a sub-tile's row). `hint` runs through them in that order. With `hint_log`, the hint after
-// every cast (packet or single ray) is appended. With `stop_at` (the log of an earlier pass over
-// the same row that started from another hint) the pass stops, returning true, after the first
-// cast that leaves the hint the earlier pass had there: from that point on the earlier pass's
-// pixels are the ones this pass would compute.
+// where packets are on (eight, a sub-tile's row). `hint` runs through them in that order. With
+// `hint_log`, the hint after every cast (packet or single ray) is appended. With `stop_at` (the log
+// of an earlier pass over the same row that started from another hint) the pass stops, returning
+// true, after the first cast that leaves the hint the earlier pass had there: from that point on
+// the earlier pass's pixels are the ones this pass would compute.
 bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& caster, int v0,
                                 std::uint32_t& hint, std::vector<std::uint32_t>* hint_log,
                                 const std::vector<std::uint32_t>* stop_at) const {
@@ -402,9 +406,11 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
     }
   };
   std::vector<std::thread> helpers;
-  for (int t = 1; t < threads; ++t) helpers.emplace_back(work);
+  for (int t = 1; t < threads; ++t)
+    helpers.emplace_back(work);
   work();
-  for (std::thread& t : helpers) t.join();
+  for (std::thread& t : helpers)
+    t.join();
   if (error) std::rethrow_exception(error);
   std::uint32_t hint = last_hint[0];
   std::optional<CoherentRayCaster> caster;
@@ -502,8 +508,7 @@ float DepthRenderer::weakReturnNoise(int u, int v, int frame_index) const {
 // field is not below the return strength.
 void DepthRenderer::markWeakReturns(const std::vector<float>& z,
                                     const std::vector<std::uint16_t>* material, int frame_index,
-                                    std::vector<std::uint8_t>& lost, int v_begin,
-                                    int v_end) const {
+                                    std::vector<std::uint8_t>& lost, int v_begin, int v_end) const {
   const int w = sensor_.intrinsics.width;
   const int h = sensor_.intrinsics.height;
   const bool use_materials = material != nullptr;
@@ -587,8 +592,7 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
       const __m128 far_span = _mm_set1_ps(sensor_.weak_far_end_m - sensor_.weak_far_start_m);
       const __m128 bb = _mm_set1_ps(b);
       const __m128 b_minus = _mm_set1_ps(v > 0 ? ray_y_[static_cast<std::size_t>(v) - 1] : 0.0f);
-      const __m128 b_plus =
-          _mm_set1_ps(v + 1 < h ? ray_y_[static_cast<std::size_t>(v) + 1] : 0.0f);
+      const __m128 b_plus = _mm_set1_ps(v + 1 < h ? ray_y_[static_cast<std::size_t>(v) + 1] : 0.0f);
       const __m128 c2s = _mm_set1_ps(cos2_start);
       const __m128 c2e = _mm_set1_ps(cos2_end);
       const __m128 ce = _mm_set1_ps(cos_end);
@@ -602,9 +606,8 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
         const __m128 ok_p = _mm_cmpneq_ps(p, zero);
         const __m128 closer = _mm_cmple_ps(_mm_and_ps(abs_mask, _mm_sub_ps(m, here)),
                                            _mm_and_ps(abs_mask, _mm_sub_ps(p, here)));
-        minus = _mm_and_ps(ok_m, _mm_or_ps(_mm_andnot_ps(ok_p, _mm_castsi128_ps(
-                                                                   _mm_set1_epi32(-1))),
-                                           closer));
+        minus = _mm_and_ps(
+            ok_m, _mm_or_ps(_mm_andnot_ps(ok_p, _mm_castsi128_ps(_mm_set1_epi32(-1))), closer));
         plus = _mm_andnot_ps(minus, ok_p);
       };
       std::uint8_t* lost_row = lost.data() + static_cast<std::size_t>(v) * w;
@@ -615,8 +618,8 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
         for (int i = 0; i < 4; ++i)
           was_lost[i] = lost_row[u + i] != 0 ? -1 : 0;
         const __m128 active = _mm_andnot_ps(
-            _mm_or_ps(_mm_cmpeq_ps(d, zero),
-                      _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(was_lost)))),
+            _mm_or_ps(_mm_cmpeq_ps(d, zero), _mm_castsi128_ps(_mm_loadu_si128(
+                                                 reinterpret_cast<const __m128i*>(was_lost)))),
             _mm_castsi128_ps(_mm_set1_epi32(-1)));
         // SensorModel::farFactor.
         __m128 s = one;
@@ -653,18 +656,18 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
           const __m128 nx = _mm_sub_ps(_mm_mul_ps(tuy, tvz), _mm_mul_ps(tuz, tvy));
           const __m128 ny = _mm_sub_ps(_mm_mul_ps(tuz, tvx), _mm_mul_ps(tux, tvz));
           const __m128 nz = _mm_sub_ps(_mm_mul_ps(tux, tvy), _mm_mul_ps(tuy, tvx));
-          const __m128 nn = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)),
-                                       _mm_mul_ps(nz, nz));
-          const __m128 dot = _mm_mul_ps(
-              _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, a), _mm_mul_ps(ny, bb)), nz), d);
+          const __m128 nn =
+              _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)), _mm_mul_ps(nz, nz));
+          const __m128 dot =
+              _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, a), _mm_mul_ps(ny, bb)), nz), d);
           const __m128 pp = _mm_mul_ps(
               _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(bb, bb)), one), d), d);
           const __m128 dot2 = _mm_mul_ps(dot, dot);
           const __m128 nnpp = _mm_mul_ps(nn, pp);
-          const __m128 grazes = _mm_and_ps(
-              _mm_and_ps(_mm_cmpgt_ps(s, zero), both),
-              _mm_and_ps(_mm_cmpgt_ps(nn, zero),
-                         _mm_cmplt_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2s, nn), pp))));
+          const __m128 grazes =
+              _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(s, zero), both),
+                         _mm_and_ps(_mm_cmpgt_ps(nn, zero),
+                                    _mm_cmplt_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2s, nn), pp))));
           const __m128 beyond = _mm_cmple_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2e, nn), pp));
           // The ramp (a square root and two divisions) only where a lane is on it.
           if (_mm_movemask_ps(_mm_andnot_ps(beyond, grazes)) != 0) {
@@ -676,8 +679,8 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
           }
         }
         const __m128 n = _mm_loadu_ps(noise.data() + u);
-        const __m128 lose = _mm_and_ps(
-            active, _mm_andnot_ps(_mm_cmplt_ps(n, s), _mm_cmplt_ps(s, one)));
+        const __m128 lose =
+            _mm_and_ps(active, _mm_andnot_ps(_mm_cmplt_ps(n, s), _mm_cmplt_ps(s, one)));
         const int bits = _mm_movemask_ps(lose);
         for (int i = 0; i < 4; ++i)
           if (bits & (1 << i)) lost_row[u + i] = 1;
@@ -739,7 +742,7 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
 }
 
 gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_index,
-                                          const RenderExecution& execution) const {
+                                           const RenderExecution& execution) const {
   const int w = sensor_.intrinsics.width;
   const int h = sensor_.intrinsics.height;
   // Per-thread scratch: avoids fresh allocations (and their page faults) per frame.
@@ -827,9 +830,11 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
       errors[static_cast<std::size_t>(t)] = std::current_exception();
     }
   };
-  for (int t = 1; t < threads; ++t) helpers.emplace_back(part, t);
+  for (int t = 1; t < threads; ++t)
+    helpers.emplace_back(part, t);
   part(0);
-  for (std::thread& t : helpers) t.join();
+  for (std::thread& t : helpers)
+    t.join();
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
   return img;

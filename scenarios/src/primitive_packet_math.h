@@ -23,10 +23,14 @@ inline __m128 select4(__m128 mask, __m128 a, __m128 b) {
   return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
 }
 
-inline __m128 negate4(__m128 x) { return _mm_xor_ps(x, _mm_set1_ps(-0.0f)); }
+inline __m128 negate4(__m128 x) {
+  return _mm_xor_ps(x, _mm_set1_ps(-0.0f));
+}
 
 // x0 + (x1 + x2), Eigen's order for a sum of three products.
-inline __m128 sum3(__m128 x0, __m128 x1, __m128 x2) { return _mm_add_ps(x0, _mm_add_ps(x1, x2)); }
+inline __m128 sum3(__m128 x0, __m128 x1, __m128 x2) {
+  return _mm_add_ps(x0, _mm_add_ps(x1, x2));
+}
 
 // safeInverse per lane: 1 / copysign(max(|c|, 1e-30), c).
 inline __m128 safeInverse4(__m128 c) {
@@ -56,8 +60,8 @@ inline __m128 quadraticRoots4(__m128 a, __m128 b, __m128 c, __m128& r0, __m128& 
   const __m128 disc = _mm_sub_ps(_mm_mul_ps(b, b), _mm_mul_ps(a, c));
   const __m128 roots = _mm_cmpnlt_ps(disc, zero);  // !(disc < 0)
   const __m128 s = _mm_sqrt_ps(disc);
-  const __m128 q = select4(_mm_cmpge_ps(b, zero), negate4(_mm_add_ps(b, s)),
-                           negate4(_mm_sub_ps(b, s)));
+  const __m128 q =
+      select4(_mm_cmpge_ps(b, zero), negate4(_mm_add_ps(b, s)), negate4(_mm_sub_ps(b, s)));
   const __m128 q_zero = _mm_cmpeq_ps(q, zero);
   const __m128 x0 = _mm_div_ps(q, a);
   const __m128 x1 = _mm_div_ps(c, q);
@@ -71,8 +75,8 @@ inline __m128 quadraticRoots4(__m128 a, __m128 b, __m128 c, __m128& r0, __m128& 
 // Scene::hitPrimitive for a box, ellipsoid or cylinder `p` (not a cone, not a terrain tile):
 // returns the lanes that hit with t < t_max and puts their distance in `t`. `o` is the
 // primitive's local origin (p.localPoint of the rays' common origin).
-[[gnu::always_inline]] inline __m128 hitCanonical4(const Primitive& p, const Eigen::Vector3f& o, const Rays4& rays,
-                            __m128 t_max, __m128& t) {
+[[gnu::always_inline]] inline __m128 hitCanonical4(const Primitive& p, const Eigen::Vector3f& o,
+                                                   const Rays4& rays, __m128 t_max, __m128& t) {
   const __m128 zero = _mm_setzero_ps();
   __m128 d[3], inv[3];
   if (p.axis_aligned) {
@@ -106,11 +110,11 @@ inline __m128 quadraticRoots4(__m128 a, __m128 b, __m128 c, __m128& r0, __m128& 
       __m128 ds[3];
       for (int a = 0; a < 3; ++a)
         ds[a] = _mm_div_ps(d[a], _mm_set1_ps(size[a]));
-      const __m128 qa = sum3(_mm_mul_ps(ds[0], ds[0]), _mm_mul_ps(ds[1], ds[1]),
-                             _mm_mul_ps(ds[2], ds[2]));
-      const __m128 qb = sum3(_mm_mul_ps(_mm_set1_ps(os.x()), ds[0]),
-                             _mm_mul_ps(_mm_set1_ps(os.y()), ds[1]),
-                             _mm_mul_ps(_mm_set1_ps(os.z()), ds[2]));
+      const __m128 qa =
+          sum3(_mm_mul_ps(ds[0], ds[0]), _mm_mul_ps(ds[1], ds[1]), _mm_mul_ps(ds[2], ds[2]));
+      const __m128 qb =
+          sum3(_mm_mul_ps(_mm_set1_ps(os.x()), ds[0]), _mm_mul_ps(_mm_set1_ps(os.y()), ds[1]),
+               _mm_mul_ps(_mm_set1_ps(os.z()), ds[2]));
       const __m128 qc = _mm_set1_ps(os.squaredNorm() - 1.0f);
       hit = _mm_and_ps(_mm_cmpgt_ps(qa, zero), quadraticRoots4(qa, qb, qc, t0, t1));
       break;
@@ -120,8 +124,8 @@ inline __m128 quadraticRoots4(__m128 a, __m128 b, __m128 c, __m128& r0, __m128& 
       hit = _mm_cmple_ps(t0, t1);
       const float r2 = size.x() * size.x();
       const __m128 qa = _mm_add_ps(_mm_mul_ps(d[0], d[0]), _mm_mul_ps(d[1], d[1]));
-      const __m128 qb = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(o.x()), d[0]),
-                                   _mm_mul_ps(_mm_set1_ps(o.y()), d[1]));
+      const __m128 qb =
+          _mm_add_ps(_mm_mul_ps(_mm_set1_ps(o.x()), d[0]), _mm_mul_ps(_mm_set1_ps(o.y()), d[1]));
       const float c = o.x() * o.x() + o.y() * o.y() - r2;
       const __m128 parallel = _mm_cmplt_ps(qa, _mm_set1_ps(kTiny));
       // Parallel to the axis: inside the radius or not, the same for every lane.

@@ -50,7 +50,8 @@ void expectSamePixels(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& p
                       const std::string& what) {
   const TrueDepth ref = trueDepth(r, pose, {.threads = 1, .packets = false});
   int returns = 0;
-  for (float v : ref.z) returns += v > 0.0f;
+  for (float v : ref.z)
+    returns += v > 0.0f;
   for (const gs::RenderExecution e : {gs::RenderExecution{.threads = 1, .packets = true},
                                       gs::RenderExecution{.threads = 2, .packets = true},
                                       gs::RenderExecution{.threads = 3, .packets = true},
@@ -62,8 +63,8 @@ void expectSamePixels(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& p
       differ += std::bit_cast<std::uint32_t>(got.z[i]) != std::bit_cast<std::uint32_t>(ref.z[i]) ||
                 got.material[i] != ref.material[i];
     }
-    EXPECT_EQ(differ, 0) << what << ": threads " << e.threads << ", packets " << e.packets
-                         << " (" << returns << " returns)";
+    EXPECT_EQ(differ, 0) << what << ": threads " << e.threads << ", packets " << e.packets << " ("
+                         << returns << " returns)";
   }
 }
 
@@ -71,8 +72,8 @@ TEST(PacketCast, BuiltinScenesAtTrajectoryPoses) {
   for (const char* name : {"room", "city", "forest"}) {
     const auto sc = gs::loadScenario(name);
     for (int k : {0, sc->frameCount() / 3, 2 * sc->frameCount() / 3})
-      expectSamePixels(sc->renderer(), sc->pose(k), std::string(name) + " frame " +
-                                                        std::to_string(k));
+      expectSamePixels(sc->renderer(), sc->pose(k),
+                       std::string(name) + " frame " + std::to_string(k));
   }
 }
 
@@ -125,10 +126,9 @@ TEST(PacketCast, PacketsEqualSingleCasts) {
     const Vector3f centre = pose.rotation.col(2);
     const Vector3f side = pose.rotation.col(0) * 0.05f;
     const Vector3f down = pose.rotation.col(1) * 0.05f;
-    const Vector3f corners[4] = {(centre - side - down).normalized(),
-                                 (centre + side - down).normalized(),
-                                 (centre + side + down).normalized(),
-                                 (centre - side + down).normalized()};
+    const Vector3f corners[4] = {
+        (centre - side - down).normalized(), (centre + side - down).normalized(),
+        (centre + side + down).normalized(), (centre - side + down).normalized()};
     packet_caster.setBundle(corners, 20.0f);
     single_caster.setBundle(corners, 20.0f);
     std::uint32_t packet_hint = 0xFFFFFFFFu;
@@ -141,14 +141,16 @@ TEST(PacketCast, PacketsEqualSingleCasts) {
         const float x = 0.9f * jitter(rng) + s * 0.1f * jitter(rng);
         const float y = 0.9f * jitter(rng);
         const Vector3f d = (centre + x * side + y * down).normalized();
-        for (int a = 0; a < 3; ++a) p.dir[a][i] = d[a];
+        for (int a = 0; a < 3; ++a)
+          p.dir[a][i] = d[a];
         p.max_range[i] = 5.0f + 10.0f * (1.0f + jitter(rng));
       }
       packet_caster.castPacket(p, packet_hint);
       for (int i = 0; i < gs::CoherentRayCaster::Packet::kRays; ++i) {
         std::uint32_t prim;
         float t = -1.0f;
-        const bool hit = single_caster.castInto(p.direction(i), p.max_range[i], single_hint, &prim, t);
+        const bool hit =
+            single_caster.castInto(p.direction(i), p.max_range[i], single_hint, &prim, t);
         ASSERT_EQ(p.hit[i], hit);
         if (hit) {
           ++hits;
@@ -185,9 +187,9 @@ TEST(PacketCast, TiesResolveAsSingleRays) {
   pair(gs::makeSphere(Vector3f(1.5f, -1.5f, 0.5f), 0.4f), Vector3f::Zero());
   pair(gs::makeCylinder(Vector3f(1.8f, 1.2f, -1.0f), Vector3f(1.8f, 1.2f, 1.0f), 0.3f),
        Vector3f(0.0f, 0.0f, 0.5f));
-  pair(gs::makeOrientedBox(Vector3f(2.0f, 0.0f, 1.4f), Vector3f(0.3f, 0.5f, 0.2f),
-                           Eigen::AngleAxisf(0.5f, Vector3f(0.3f, 1.0f, 0.2f).normalized())
-                               .toRotationMatrix()),
+  pair(gs::makeOrientedBox(
+           Vector3f(2.0f, 0.0f, 1.4f), Vector3f(0.3f, 0.5f, 0.2f),
+           Eigen::AngleAxisf(0.5f, Vector3f(0.3f, 1.0f, 0.2f).normalized()).toRotationMatrix()),
        Vector3f(0.0f, 0.0f, 0.1f));
   const gs::Scene scene = std::move(builder).build();
   gs::SensorModel sensor;
@@ -198,7 +200,8 @@ TEST(PacketCast, TiesResolveAsSingleRays) {
   const auto pose = lookAlong(Vector3f(0.0f, 0.0f, 0.2f), Vector3f(1.0f, 0.05f, 0.0f));
   const TrueDepth ref = trueDepth(renderer, pose, {.threads = 1, .packets = false});
   int seen[3] = {0, 0, 0};
-  for (std::uint16_t m : ref.material) ++seen[m];
+  for (std::uint16_t m : ref.material)
+    ++seen[m];
   // Both materials of the pair are seen: the tie rule decides real pixels.
   EXPECT_GT(seen[red], 100);
   EXPECT_GT(seen[blue], 100);

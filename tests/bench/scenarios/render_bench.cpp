@@ -108,8 +108,8 @@ const int kRegistered = [] {
     benchmark::RegisterBenchmark((std::string("TrueDepth/") + name).c_str(), trueDepth, name,
                                  gs::RenderExecution{})
         ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark((std::string("TrueDepthOneRay/") + name).c_str(), trueDepth,
-                                 name, gs::RenderExecution{.threads = 1, .packets = false})
+    benchmark::RegisterBenchmark((std::string("TrueDepthOneRay/") + name).c_str(), trueDepth, name,
+                                 gs::RenderExecution{.threads = 1, .packets = false})
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((std::string("TrueDepth2T/") + name).c_str(), trueDepth, name,
                                  gs::RenderExecution{.threads = 2, .packets = true})

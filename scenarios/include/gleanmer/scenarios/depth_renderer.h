@@ -46,7 +46,8 @@ class DepthRenderer {
     renderTrueDepth(pose, z, material, RenderExecution{});
   }
   void renderTrueDepth(const gmmap::Pose& pose, std::vector<float>& z,
-                       std::vector<std::uint16_t>* material, const RenderExecution& execution) const;
+                       std::vector<std::uint16_t>* material,
+                       const RenderExecution& execution) const;
   // The sensor image for frame `frame_index` (steps 1-9). Pure function of (pose, frame_index).
   gmmap::RawDepthImage render(const gmmap::Pose& pose, int frame_index,
                               const RenderExecution& execution = {}) const;
