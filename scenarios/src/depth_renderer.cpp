@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -89,6 +90,16 @@ inline __m128 floor4(__m128 x) {
 inline __m128 select4(__m128 mask, __m128 a, __m128 b) {
   return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
 }
+
+// Lane i all ones where bytes[i] != 0: four bytes widened in registers (four scalar stores read
+// back as one vector would stall on store forwarding).
+inline __m128 nonZeroBytes4(const std::uint8_t* bytes) {
+  std::int32_t word;
+  std::memcpy(&word, bytes, sizeof word);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i wide = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(word), zero), zero);
+  return _mm_castsi128_ps(_mm_cmpgt_epi32(wide, zero));
+}
 #endif
 
 // The row four pixels at a time: the same IEEE operations in the same order as sensorPixel, with
@@ -131,11 +142,7 @@ void sensorRow(const SensorConstants& k, const SensorRow& in, std::uint16_t* out
                               _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
                     _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
       const __m128 u01 = _mm_loadu_ps(in.u01 + x);
-      std::int32_t lost_bits[4];
-      for (int i = 0; i < 4; ++i)
-        lost_bits[i] = in.lost[x + i] != 0 ? -1 : 0;
-      const __m128 lost =
-          _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(lost_bits)));
+      const __m128 lost = nonZeroBytes4(in.lost + x);
       const __m128 drop = _mm_or_ps(
           _mm_or_ps(_mm_cmplt_ps(u01, p_drop),
                     _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
@@ -614,13 +621,9 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
       for (; u_done + 4 <= w; u_done += 4) {
         const int u = u_done;
         const __m128 d = _mm_loadu_ps(zp.data() + u + 1);
-        std::int32_t was_lost[4];
-        for (int i = 0; i < 4; ++i)
-          was_lost[i] = lost_row[u + i] != 0 ? -1 : 0;
-        const __m128 active = _mm_andnot_ps(
-            _mm_or_ps(_mm_cmpeq_ps(d, zero), _mm_castsi128_ps(_mm_loadu_si128(
-                                                 reinterpret_cast<const __m128i*>(was_lost)))),
-            _mm_castsi128_ps(_mm_set1_epi32(-1)));
+        const __m128 active =
+            _mm_andnot_ps(_mm_or_ps(_mm_cmpeq_ps(d, zero), nonZeroBytes4(lost_row + u)),
+                          _mm_castsi128_ps(_mm_set1_epi32(-1)));
         // SensorModel::farFactor.
         __m128 s = one;
         if (far_on) {
