@@ -46,8 +46,9 @@ class CoherentRayCaster {
   // Eight rays of the current bundle at once. The result of every ray is exactly what castInto
   // gives when the eight are cast one after another in order, the hint carried from each to the
   // next (so ties between primitives at the same distance resolve as they do there). With SSE2
-  // the rays share one walk over the candidates and every box, ellipsoid and cylinder test runs
-  // in lanes, four rays to a register; elsewhere it is the eight castInto calls.
+  // the rays share one walk over the candidates (the rays after one that hits another primitive
+  // than the hint take another walk, with that hint) and every box, ellipsoid and cylinder test
+  // runs in lanes, four rays to a register; elsewhere it is the eight castInto calls.
   struct Packet {
     static constexpr int kRays = 8;
     alignas(16) float dir[3][kRays];  // dir[axis][ray]: unit directions

@@ -61,13 +61,13 @@ class DepthRenderer {
   float weakLattice(int i, int j, int frame_index) const;
 
  private:
-  // Step 4: marks the weak returns lost in `lost` (`material`: per-pixel material indices, or
-  // nullptr when materials do not matter).
-  // Rows [v_begin, v_end) only.
+  // Step 4 for rows [v_begin, v_end): marks the weak returns lost in `lost` (`material`:
+  // per-pixel material indices, or nullptr when materials do not matter).
   void markWeakReturns(const std::vector<float>& z, const std::vector<std::uint16_t>* material,
                        int frame_index, std::vector<std::uint8_t>& lost, int v_begin,
                        int v_end) const;
-  // Steps 1-2 for one row of tiles (pixel rows v0 .. v0 + kTile - 1), see depth_renderer.cpp.
+  // Steps 1-2 (depth_renderer.cpp): one frame's rays and outputs; the rays of one packet; one
+  // row of tiles (pixel rows v0 .. v0 + kTile - 1).
   struct TrueDepthFrame;
   void packetRays(const TrueDepthFrame& frame, int u, int v, CoherentRayCaster::Packet& packet,
                   float (&inv_n)[CoherentRayCaster::Packet::kRays]) const;
