@@ -543,12 +543,16 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
   // Per column: its lattice cell and the fraction across it (as the per-pixel code computes them).
   thread_local std::vector<int> column_cell;
   thread_local std::vector<float> column_fraction;
-  column_cell.resize(static_cast<std::size_t>(w));
-  column_fraction.resize(static_cast<std::size_t>(w));
-  for (int u = 0; u < w; ++u) {
-    const int i = u / cell;
-    column_cell[static_cast<std::size_t>(u)] = i;
-    column_fraction[static_cast<std::size_t>(u)] = static_cast<float>(u - i * cell) * inv_cell;
+  thread_local int columns_cell = 0;  // the cell size the two tables are for
+  if (columns_cell != cell || column_cell.size() != static_cast<std::size_t>(w)) {
+    column_cell.resize(static_cast<std::size_t>(w));
+    column_fraction.resize(static_cast<std::size_t>(w));
+    for (int u = 0; u < w; ++u) {
+      const int i = u / cell;
+      column_cell[static_cast<std::size_t>(u)] = i;
+      column_fraction[static_cast<std::size_t>(u)] = static_cast<float>(u - i * cell) * inv_cell;
+    }
+    columns_cell = cell;
   }
   for (int v = v_begin; v < v_end; ++v) {
     const float* row = z.data() + static_cast<std::size_t>(v) * w;
@@ -824,15 +828,20 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
     sensorRows(0, h);
     return img;
   }
-  std::vector<std::thread> helpers;
+  // Blocks of rows handed out one at a time, so a thread that gets less of the CPU does less.
+  constexpr int kRowsPerBlock = 16;
+  const int blocks = (h + kRowsPerBlock - 1) / kRowsPerBlock;
+  std::atomic<int> next{0};
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
   auto part = [&](int t) {
     try {
-      sensorRows(h * t / threads, h * (t + 1) / threads);
+      for (int b; (b = next.fetch_add(1)) < blocks;)
+        sensorRows(b * kRowsPerBlock, std::min(h, (b + 1) * kRowsPerBlock));
     } catch (...) {
       errors[static_cast<std::size_t>(t)] = std::current_exception();
     }
   };
+  std::vector<std::thread> helpers;
   for (int t = 1; t < threads; ++t)
     helpers.emplace_back(part, t);
   part(0);
