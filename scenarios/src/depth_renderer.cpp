@@ -1,8 +1,14 @@
 #include "gleanmer/scenarios/depth_renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
+#include <exception>
 #include <limits>
+#include <mutex>
+#include <optional>
+#include <thread>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -49,13 +55,12 @@ inline std::uint16_t sensorPixel(const SensorConstants& k, const SensorRow& in, 
   const float left = in.padded[u];
   const float right = in.padded[u + 2];
   const float jump = k.rel * d;
-  const bool edge = (left == 0.0f) | (right == 0.0f) | (in.up[u] == 0.0f) |
-                    (in.down[u] == 0.0f) | (std::fabs(left - d) > jump) |
-                    (std::fabs(right - d) > jump) | (std::fabs(in.up[u] - d) > jump) |
-                    (std::fabs(in.down[u] - d) > jump);
+  const bool edge = (left == 0.0f) | (right == 0.0f) | (in.up[u] == 0.0f) | (in.down[u] == 0.0f) |
+                    (std::fabs(left - d) > jump) | (std::fabs(right - d) > jump) |
+                    (std::fabs(in.up[u] - d) > jump) | (std::fabs(in.down[u] - d) > jump);
   const float u01 = in.u01[u];
-  const bool drop = (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) |
-                    (in.lost[u] != 0);
+  const bool drop =
+      (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) | (in.lost[u] != 0);
   float noisy = d + (k.a + k.b * d * d) * in.normal[u];
   if (k.disparity) noisy = k.sensor->quantiseDisparity(noisy);
   if (k.output_step) noisy = k.sensor->roundToOutputStep(noisy);
@@ -84,6 +89,16 @@ inline __m128 floor4(__m128 x) {
 
 inline __m128 select4(__m128 mask, __m128 a, __m128 b) {
   return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+}
+
+// Lane i all ones where bytes[i] != 0: four bytes widened in registers (four scalar stores read
+// back as one vector would stall on store forwarding).
+inline __m128 nonZeroBytes4(const std::uint8_t* bytes) {
+  std::int32_t word;
+  std::memcpy(&word, bytes, sizeof word);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i wide = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(word), zero), zero);
+  return _mm_castsi128_ps(_mm_cmpgt_epi32(wide, zero));
 }
 #endif
 
@@ -119,27 +134,26 @@ void sensorRow(const SensorConstants& k, const SensorRow& in, std::uint16_t* out
       const __m128 upd = _mm_loadu_ps(in.up + x);
       const __m128 downd = _mm_loadu_ps(in.down + x);
       const __m128 jump = _mm_mul_ps(rel, d);
-      auto far = [&](__m128 n) { return _mm_cmpgt_ps(_mm_andnot_ps(sign, _mm_sub_ps(n, d)), jump); };
-      const __m128 edge = _mm_or_ps(
-          _mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(left, zero), _mm_cmpeq_ps(right, zero)),
-                    _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
-          _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
+      auto far = [&](__m128 n) {
+        return _mm_cmpgt_ps(_mm_andnot_ps(sign, _mm_sub_ps(n, d)), jump);
+      };
+      const __m128 edge =
+          _mm_or_ps(_mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(left, zero), _mm_cmpeq_ps(right, zero)),
+                              _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
+                    _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
       const __m128 u01 = _mm_loadu_ps(in.u01 + x);
-      std::int32_t lost_bits[4];
-      for (int i = 0; i < 4; ++i)
-        lost_bits[i] = in.lost[x + i] != 0 ? -1 : 0;
-      const __m128 lost =
-          _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(lost_bits)));
+      const __m128 lost = nonZeroBytes4(in.lost + x);
       const __m128 drop = _mm_or_ps(
           _mm_or_ps(_mm_cmplt_ps(u01, p_drop),
                     _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
           lost);
-      __m128 noisy = _mm_add_ps(
-          d, _mm_mul_ps(_mm_add_ps(a, _mm_mul_ps(_mm_mul_ps(b, d), d)), _mm_loadu_ps(in.normal + x)));
+      __m128 noisy = _mm_add_ps(d, _mm_mul_ps(_mm_add_ps(a, _mm_mul_ps(_mm_mul_ps(b, d), d)),
+                                              _mm_loadu_ps(in.normal + x)));
       if (k.disparity) {
         // quantiseDisparity: z itself if z <= 0; 0 beyond the last level.
         const __m128 level = floor4(_mm_add_ps(_mm_div_ps(one, _mm_mul_ps(dk, noisy)), half));
-        const __m128 q = _mm_and_ps(_mm_cmpge_ps(level, one), _mm_div_ps(one, _mm_mul_ps(dk, level)));
+        const __m128 q =
+            _mm_and_ps(_mm_cmpge_ps(level, one), _mm_div_ps(one, _mm_mul_ps(dk, level)));
         noisy = select4(_mm_cmpgt_ps(noisy, zero), q, noisy);
       }
       if (k.output_step) {
@@ -155,8 +169,8 @@ void sensorRow(const SensorConstants& k, const SensorRow& in, std::uint16_t* out
       units32[half_i] = _mm_and_si128(_mm_cvttps_epi32(clamped), _mm_castps_si128(valid));
     }
     // 0..65535 to 16 bits with the signed saturating pack: shift to -32768..32767 and back.
-    const __m128i packed = _mm_packs_epi32(_mm_sub_epi32(units32[0], bias),
-                                           _mm_sub_epi32(units32[1], bias));
+    const __m128i packed =
+        _mm_packs_epi32(_mm_sub_epi32(units32[0], bias), _mm_sub_epi32(units32[1], bias));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), _mm_xor_si128(packed, flip));
   }
 #endif
@@ -201,87 +215,238 @@ DepthRenderer::PixelRay DepthRenderer::pixelRay(const gmmap::Pose& pose, int u, 
   return r;
 }
 
-void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>& z,
-                                    std::vector<std::uint16_t>* material) const {
-  const int w = sensor_.intrinsics.width;
-  const int h = sensor_.intrinsics.height;
-  z.assign(static_cast<std::size_t>(w) * h, 0.0f);
-  if (material) material->assign(z.size(), 0);
-  const Eigen::Vector3f c0 = pose.rotation.col(0);
-  const Eigen::Vector3f c1 = pose.rotation.col(1);
-  const Eigen::Vector3f c2 = pose.rotation.col(2);
-  const float max_z = sensor_.max_range_m;
-  const float min_z = sensor_.min_range_m;
-  // Unit world direction of pixel (u, v) and its ray length per metre of z-depth (pixelRay,
-  // inline). The corner rays of a tile use the same function, so every pixel ray lies inside its
-  // tile's bundle.
-  auto ray = [&](int u, int v, float& n, float& inv_n) {
+// One frame's rays (pixelRay, inline: the corner rays of a tile use the same function, so every
+// pixel ray lies inside its tile's bundle) and where its pixels go.
+struct DepthRenderer::TrueDepthFrame {
+  Eigen::Vector3f c0, c1, c2;
+  int w = 0, h = 0;
+  float max_z = 0.0f, min_z = 0.0f;
+  float bundle_range = 0.0f;  // max_z times the longest ray (at a corner)
+  bool packets = true;
+  float* z = nullptr;
+  std::uint16_t* material = nullptr;
+};
+
+// The rays of pixels (u .. u + Packet::kRays - 1, v), as `ray` in castTileRow computes them one
+// at a time (the same operations per component), and their inverse lengths.
+void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
+                               CoherentRayCaster::Packet& packet,
+                               float (&inv_n)[CoherentRayCaster::Packet::kRays]) const {
+  constexpr int kRays = CoherentRayCaster::Packet::kRays;
+  const std::size_t p = static_cast<std::size_t>(v) * f.w + u;
+  const float y = ray_y_[static_cast<std::size_t>(v)];
+#if defined(__SSE2__)
+  static_assert(sizeof(RayLength) == 2 * sizeof(float) && kRays % 4 == 0);
+  float c1y_c2[3];
+  for (int a = 0; a < 3; ++a)
+    c1y_c2[a] = f.c1[a] * y + f.c2[a];
+  for (int g = 0; g < kRays; g += 4) {
+    const float* len = reinterpret_cast<const float*>(ray_length_.data() + p + g);
+    const __m128 l01 = _mm_loadu_ps(len);      // n0 i0 n1 i1
+    const __m128 l23 = _mm_loadu_ps(len + 4);  // n2 i2 n3 i3
+    const __m128 n = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 inv = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m128 x = _mm_loadu_ps(ray_x_.data() + u + g);
+    for (int a = 0; a < 3; ++a) {
+      const __m128 d = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(f.c0[a]), x), _mm_set1_ps(c1y_c2[a]));
+      _mm_store_ps(packet.dir[a] + g, _mm_mul_ps(d, inv));
+    }
+    _mm_storeu_ps(inv_n + g, inv);
+    _mm_store_ps(packet.max_range + g, _mm_mul_ps(_mm_set1_ps(f.max_z), n));
+  }
+#else
+  for (int i = 0; i < kRays; ++i) {
+    const RayLength& len = ray_length_[p + static_cast<std::size_t>(i)];
+    const float x = ray_x_[static_cast<std::size_t>(u + i)];
+    const Eigen::Vector3f d = (f.c0 * x + (f.c1 * y + f.c2)) * len.inv_n;
+    for (int a = 0; a < 3; ++a)
+      packet.dir[a][i] = d[a];
+    inv_n[i] = len.inv_n;
+    packet.max_range[i] = f.max_z * len.n;
+  }
+#endif
+}
+
+// Tiles of kTile x kTile pixels walk the BVH; sub-tiles of kSubTile x kSubTile filter their
+// tile's candidates; inside a sub-tile the rays go row by row, left to right, in packets
+// where packets are on (eight, a sub-tile's row). `hint` runs through them in that order. With
+// `hint_log`, the hint after every cast (packet or single ray) is appended. With `stop_at` (the log
+// of an earlier pass over the same row that started from another hint) the pass stops, returning
+// true, after the first cast that leaves the hint the earlier pass had there: from that point on
+// the earlier pass's pixels are the ones this pass would compute.
+bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& caster, int v0,
+                                std::uint32_t& hint, std::vector<std::uint32_t>* hint_log,
+                                const std::vector<std::uint32_t>* stop_at) const {
+  const int w = f.w;
+  auto ray = [&](int u, int v, float& inv_n, float& n) {
     const float x = ray_x_[u];
     const float y = ray_y_[v];
     const RayLength& len = ray_length_[static_cast<std::size_t>(v) * w + u];
     n = len.n;
     inv_n = len.inv_n;
-    return Eigen::Vector3f((c0 * x + (c1 * y + c2)) * inv_n);
+    return Eigen::Vector3f((f.c0 * x + (f.c1 * y + f.c2)) * inv_n);
   };
-  // The longest ray of the image is at a corner.
-  float n_max = 0.0f;
-  float n, inv_n;
-  for (int v : {0, h - 1}) {
-    for (int u : {0, w - 1}) {
-      ray(u, v, n, inv_n);
-      n_max = std::max(n_max, n);
+  auto store = [&](float* out, std::uint16_t* mat, int u, bool hit, float t, float inv_n,
+                   std::uint32_t prim) {
+    float value = 0.0f;
+    std::uint16_t m = 0;
+    if (hit) {
+      const float depth = t * inv_n;
+      if (!(depth > f.max_z || depth < f.min_z || !(depth > 0.0f))) {
+        value = depth;
+        if (prim != CoherentRayCaster::kNoPrimitive) m = scene_.primitiveMaterial(prim);
+      }
     }
-  }
-  CoherentRayCaster caster(scene_, pose.translation);
-  std::uint32_t hint = std::numeric_limits<std::uint32_t>::max();
-  // Bundles of kTile x kTile pixels walk the BVH; sub-bundles of kSubTile x kSubTile filter
-  // their bundle's candidates.
-  for (int v0 = 0; v0 < h; v0 += kTile) {
-    const int v1 = std::min(v0 + kTile, h) - 1;
-    for (int u0 = 0; u0 < w; u0 += kTile) {
-      const int u1 = std::min(u0 + kTile, w) - 1;
-      const Eigen::Vector3f corners[4] = {ray(u0, v0, n, inv_n), ray(u1, v0, n, inv_n),
-                                          ray(u1, v1, n, inv_n), ray(u0, v1, n, inv_n)};
-      caster.setBundle(corners, max_z * n_max);
-      for (int sv0 = v0; sv0 <= v1; sv0 += kSubTile) {
-        const int sv1 = std::min(sv0 + kSubTile - 1, v1);
-        for (int su0 = u0; su0 <= u1; su0 += kSubTile) {
-          const int su1 = std::min(su0 + kSubTile - 1, u1);
-          const Eigen::Vector3f sub[4] = {ray(su0, sv0, n, inv_n), ray(su1, sv0, n, inv_n),
-                                          ray(su1, sv1, n, inv_n), ray(su0, sv1, n, inv_n)};
-          caster.narrowBundle(sub);
-          for (int v = sv0; v <= sv1; ++v) {
-            float* out = z.data() + static_cast<std::size_t>(v) * w;
-            std::uint16_t* mat =
-                material ? material->data() + static_cast<std::size_t>(v) * w : nullptr;
-            for (int u = su0; u <= su1; ++u) {
-              const Eigen::Vector3f d = ray(u, v, n, inv_n);
-              std::uint32_t prim = CoherentRayCaster::kNoPrimitive;
-              float t;
-              if (!caster.castInto(d, max_z * n, hint, mat ? &prim : nullptr, t)) continue;
-              const float depth = t * inv_n;
-              if (depth > max_z || depth < min_z || !(depth > 0.0f)) continue;
-              out[u] = depth;
-              if (mat && prim != CoherentRayCaster::kNoPrimitive)
-                mat[u] = scene_.primitiveMaterial(prim);
+    out[u] = value;
+    if (mat) mat[u] = m;
+  };
+  std::size_t step = 0;
+  auto stepDone = [&] {
+    if (hint_log) hint_log->push_back(hint);
+    return stop_at && step < stop_at->size() && (*stop_at)[step++] == hint;
+  };
+  float n, inv_n;
+  CoherentRayCaster::Packet packet;
+  const int v1 = std::min(v0 + kTile, f.h) - 1;
+  for (int u0 = 0; u0 < w; u0 += kTile) {
+    const int u1 = std::min(u0 + kTile, w) - 1;
+    const Eigen::Vector3f corners[4] = {ray(u0, v0, inv_n, n), ray(u1, v0, inv_n, n),
+                                        ray(u1, v1, inv_n, n), ray(u0, v1, inv_n, n)};
+    caster.setBundle(corners, f.bundle_range);
+    for (int sv0 = v0; sv0 <= v1; sv0 += kSubTile) {
+      const int sv1 = std::min(sv0 + kSubTile - 1, v1);
+      for (int su0 = u0; su0 <= u1; su0 += kSubTile) {
+        const int su1 = std::min(su0 + kSubTile - 1, u1);
+        const Eigen::Vector3f sub[4] = {ray(su0, sv0, inv_n, n), ray(su1, sv0, inv_n, n),
+                                        ray(su1, sv1, inv_n, n), ray(su0, sv1, inv_n, n)};
+        caster.narrowBundle(sub);
+        for (int v = sv0; v <= sv1; ++v) {
+          float* out = f.z + static_cast<std::size_t>(v) * w;
+          std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;
+          int u = su0;
+          if (f.packets) {
+            constexpr int kRays = CoherentRayCaster::Packet::kRays;
+            for (; u + kRays - 1 <= su1; u += kRays) {
+              float inv[kRays];
+              packetRays(f, u, v, packet, inv);
+              caster.castPacket(packet, hint);
+              for (int i = 0; i < kRays; ++i)
+                store(out, mat, u + i, packet.hit[i], packet.t[i], inv[i], packet.primitive[i]);
+              if (stepDone()) return true;
             }
+          }
+          for (; u <= su1; ++u) {
+            const Eigen::Vector3f d = ray(u, v, inv_n, n);
+            std::uint32_t prim = CoherentRayCaster::kNoPrimitive;
+            float t;
+            const bool hit = caster.castInto(d, f.max_z * n, hint, &prim, t);
+            store(out, mat, u, hit, t, inv_n, prim);
+            if (stepDone()) return true;
           }
         }
       }
     }
   }
+  return false;
 }
 
-void DepthRenderer::markProjectorShadow(const std::vector<float>& z, int width, int height,
-                                        float fx, float baseline_m,
-                                        std::vector<std::uint8_t>& lost) {
+void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>& z,
+                                    std::vector<std::uint16_t>* material,
+                                    const RenderExecution& execution) const {
+  const int w = sensor_.intrinsics.width;
+  const int h = sensor_.intrinsics.height;
+  z.assign(static_cast<std::size_t>(w) * h, 0.0f);
+  if (material) material->assign(z.size(), 0);
+  TrueDepthFrame f;
+  f.c0 = pose.rotation.col(0);
+  f.c1 = pose.rotation.col(1);
+  f.c2 = pose.rotation.col(2);
+  f.w = w;
+  f.h = h;
+  f.max_z = sensor_.max_range_m;
+  f.min_z = sensor_.min_range_m;
+  f.packets = execution.packets;
+  f.z = z.data();
+  f.material = material ? material->data() : nullptr;
+  // The longest ray of the image is at a corner.
+  float n_max = 0.0f;
+  for (int v : {0, h - 1}) {
+    for (int u : {0, w - 1})
+      n_max = std::max(n_max, ray_length_[static_cast<std::size_t>(v) * w + u].n);
+  }
+  f.bundle_range = f.max_z * n_max;
+  constexpr std::uint32_t kNoHint = std::numeric_limits<std::uint32_t>::max();
+  const int tile_rows = (h + kTile - 1) / kTile;
+  const int threads = std::min(std::max(execution.threads, 1), tile_rows);
+  if (threads == 1) {
+    CoherentRayCaster caster(scene_, pose.translation);
+    std::uint32_t hint = kNoHint;
+    for (int r = 0; r < tile_rows; ++r)
+      castTileRow(f, caster, r * kTile, hint, nullptr, nullptr);
+    return;
+  }
+  // In parallel, every row of tiles but the first starts without a hint, logging the hints it
+  // leaves. Then, in order, a row whose true incoming hint (the previous row's last) is another
+  // is cast again from it until its hints meet the log (normally after one packet), so the
+  // pixels are those of the sequential pass.
+  thread_local std::vector<std::vector<std::uint32_t>> log_scratch;
+  // A reference the helper threads can use (a thread_local named in them would be their own).
+  std::vector<std::vector<std::uint32_t>>& logs = log_scratch;
+  logs.resize(static_cast<std::size_t>(tile_rows));
+  std::vector<std::uint32_t> last_hint(static_cast<std::size_t>(tile_rows), kNoHint);
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    try {
+      CoherentRayCaster caster(scene_, pose.translation);
+      for (int r; (r = next.fetch_add(1)) < tile_rows;) {
+        auto& log = logs[static_cast<std::size_t>(r)];
+        log.clear();
+        std::uint32_t hint = kNoHint;
+        castTileRow(f, caster, r * kTile, hint, r > 0 ? &log : nullptr, nullptr);
+        last_hint[static_cast<std::size_t>(r)] = hint;
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads; ++t)
+    helpers.emplace_back(work);
+  work();
+  for (std::thread& t : helpers)
+    t.join();
+  if (error) std::rethrow_exception(error);
+  std::uint32_t hint = last_hint[0];
+  std::optional<CoherentRayCaster> caster;
+  for (int r = 1; r < tile_rows; ++r) {
+    const auto& log = logs[static_cast<std::size_t>(r)];
+    if (hint != kNoHint) {
+      if (!caster) caster.emplace(scene_, pose.translation);
+      std::uint32_t own = hint;
+      if (!castTileRow(f, *caster, r * kTile, own, nullptr, &log)) {
+        hint = own;  // never met the log: the whole row is cast again
+        continue;
+      }
+    }
+    hint = last_hint[static_cast<std::size_t>(r)];
+  }
+}
+
+namespace {
+
+// markProjectorShadow for rows [v_begin, v_end).
+void markProjectorShadowRows(const std::vector<float>& z, int width, int v_begin, int v_end,
+                             float fx, float baseline_m, std::vector<std::uint8_t>& lost) {
   // The projector at x = b sees the camera's pixel u (depth z) at column u - fx b / z (same row:
   // camera and projector are rectified along x). Walking away from the projector's side (right
   // to left for b > 0), a point is visible to the projector only if its projector column is left
   // of every column seen so far: otherwise a surface nearer to the projector covers it.
   const float fb = fx * baseline_m;
   if (fb == 0.0f) return;
-  for (int v = 0; v < height; ++v) {
+  for (int v = v_begin; v < v_end; ++v) {
     const float* row = z.data() + static_cast<std::size_t>(v) * width;
     std::uint8_t* out = lost.data() + static_cast<std::size_t>(v) * width;
     if (fb > 0.0f) {
@@ -310,6 +475,14 @@ void DepthRenderer::markProjectorShadow(const std::vector<float>& z, int width, 
       }
     }
   }
+}
+
+}  // namespace
+
+void DepthRenderer::markProjectorShadow(const std::vector<float>& z, int width, int height,
+                                        float fx, float baseline_m,
+                                        std::vector<std::uint8_t>& lost) {
+  markProjectorShadowRows(z, width, 0, height, fx, baseline_m, lost);
 }
 
 float DepthRenderer::weakLattice(int i, int j, int frame_index) const {
@@ -342,7 +515,7 @@ float DepthRenderer::weakReturnNoise(int u, int v, int frame_index) const {
 // field is not below the return strength.
 void DepthRenderer::markWeakReturns(const std::vector<float>& z,
                                     const std::vector<std::uint16_t>* material, int frame_index,
-                                    std::vector<std::uint8_t>& lost) const {
+                                    std::vector<std::uint8_t>& lost, int v_begin, int v_end) const {
   const int w = sensor_.intrinsics.width;
   const int h = sensor_.intrinsics.height;
   const bool use_materials = material != nullptr;
@@ -361,11 +534,27 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
   const int lh = h / cell + 2;
   thread_local std::vector<float> lattice;
   lattice.resize(static_cast<std::size_t>(lw) * lh);
-  for (int j = 0; j < lh; ++j)
+  // Only the lattice rows that rows [v_begin, v_end) interpolate between.
+  const int j_end = v_end > v_begin ? std::min(lh, (v_end - 1) / cell + 2) : 0;
+  for (int j = v_begin / cell; j < j_end; ++j)
     for (int i = 0; i < lw; ++i)
       lattice[static_cast<std::size_t>(j) * lw + i] = weakLattice(i, j, frame_index);
   const float inv_cell = 1.0f / static_cast<float>(cell);
-  for (int v = 0; v < h; ++v) {
+  // Per column: its lattice cell and the fraction across it (as the per-pixel code computes them).
+  thread_local std::vector<int> column_cell;
+  thread_local std::vector<float> column_fraction;
+  thread_local int columns_cell = 0;  // the cell size the two tables are for
+  if (columns_cell != cell || column_cell.size() != static_cast<std::size_t>(w)) {
+    column_cell.resize(static_cast<std::size_t>(w));
+    column_fraction.resize(static_cast<std::size_t>(w));
+    for (int u = 0; u < w; ++u) {
+      const int i = u / cell;
+      column_cell[static_cast<std::size_t>(u)] = i;
+      column_fraction[static_cast<std::size_t>(u)] = static_cast<float>(u - i * cell) * inv_cell;
+    }
+    columns_cell = cell;
+  }
+  for (int v = v_begin; v < v_end; ++v) {
     const float* row = z.data() + static_cast<std::size_t>(v) * w;
     const float* up = v > 0 ? row - w : nullptr;
     const float* down = v + 1 < h ? row + w : nullptr;
@@ -392,8 +581,8 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
       std::copy(ray_x_.begin(), ray_x_.end(), rx.begin() + 1);
       noise.resize(static_cast<std::size_t>(w));
       for (int u = 0; u < w; ++u) {
-        const int i = u / cell;
-        const float fu = static_cast<float>(u - i * cell) * inv_cell;
+        const int i = column_cell[static_cast<std::size_t>(u)];
+        const float fu = column_fraction[static_cast<std::size_t>(u)];
         const float top = l0[i] + (l0[i + 1] - l0[i]) * fu;
         const float bottom = l1[i] + (l1[i + 1] - l1[i]) * fu;
         noise[static_cast<std::size_t>(u)] = top + (bottom - top) * fv;
@@ -414,8 +603,7 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
       const __m128 far_span = _mm_set1_ps(sensor_.weak_far_end_m - sensor_.weak_far_start_m);
       const __m128 bb = _mm_set1_ps(b);
       const __m128 b_minus = _mm_set1_ps(v > 0 ? ray_y_[static_cast<std::size_t>(v) - 1] : 0.0f);
-      const __m128 b_plus =
-          _mm_set1_ps(v + 1 < h ? ray_y_[static_cast<std::size_t>(v) + 1] : 0.0f);
+      const __m128 b_plus = _mm_set1_ps(v + 1 < h ? ray_y_[static_cast<std::size_t>(v) + 1] : 0.0f);
       const __m128 c2s = _mm_set1_ps(cos2_start);
       const __m128 c2e = _mm_set1_ps(cos2_end);
       const __m128 ce = _mm_set1_ps(cos_end);
@@ -429,28 +617,27 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
         const __m128 ok_p = _mm_cmpneq_ps(p, zero);
         const __m128 closer = _mm_cmple_ps(_mm_and_ps(abs_mask, _mm_sub_ps(m, here)),
                                            _mm_and_ps(abs_mask, _mm_sub_ps(p, here)));
-        minus = _mm_and_ps(ok_m, _mm_or_ps(_mm_andnot_ps(ok_p, _mm_castsi128_ps(
-                                                                   _mm_set1_epi32(-1))),
-                                           closer));
+        minus = _mm_and_ps(
+            ok_m, _mm_or_ps(_mm_andnot_ps(ok_p, _mm_castsi128_ps(_mm_set1_epi32(-1))), closer));
         plus = _mm_andnot_ps(minus, ok_p);
       };
       std::uint8_t* lost_row = lost.data() + static_cast<std::size_t>(v) * w;
       for (; u_done + 4 <= w; u_done += 4) {
         const int u = u_done;
         const __m128 d = _mm_loadu_ps(zp.data() + u + 1);
-        std::int32_t was_lost[4];
-        for (int i = 0; i < 4; ++i)
-          was_lost[i] = lost_row[u + i] != 0 ? -1 : 0;
-        const __m128 active = _mm_andnot_ps(
-            _mm_or_ps(_mm_cmpeq_ps(d, zero),
-                      _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(was_lost)))),
-            _mm_castsi128_ps(_mm_set1_epi32(-1)));
+        const __m128 active =
+            _mm_andnot_ps(_mm_or_ps(_mm_cmpeq_ps(d, zero), nonZeroBytes4(lost_row + u)),
+                          _mm_castsi128_ps(_mm_set1_epi32(-1)));
         // SensorModel::farFactor.
         __m128 s = one;
         if (far_on) {
-          s = sel(_mm_cmple_ps(d, far_start), one,
-                  sel(_mm_cmpge_ps(d, far_end), zero,
-                      _mm_div_ps(_mm_sub_ps(far_end, d), far_span)));
+          const __m128 near = _mm_cmple_ps(d, far_start);
+          const __m128 beyond_far = _mm_cmpge_ps(d, far_end);
+          // The ramp's division only where a lane is on the ramp.
+          const __m128 ramp = _mm_movemask_ps(_mm_or_ps(near, beyond_far)) == 0xF
+                                  ? zero
+                                  : _mm_div_ps(_mm_sub_ps(far_end, d), far_span);
+          s = sel(near, one, sel(beyond_far, zero, ramp));
         }
         if (use_materials) s = _mm_mul_ps(s, _mm_loadu_ps(prob.data() + u));
         if (grazing) {
@@ -476,26 +663,31 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
           const __m128 nx = _mm_sub_ps(_mm_mul_ps(tuy, tvz), _mm_mul_ps(tuz, tvy));
           const __m128 ny = _mm_sub_ps(_mm_mul_ps(tuz, tvx), _mm_mul_ps(tux, tvz));
           const __m128 nz = _mm_sub_ps(_mm_mul_ps(tux, tvy), _mm_mul_ps(tuy, tvx));
-          const __m128 nn = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)),
-                                       _mm_mul_ps(nz, nz));
-          const __m128 dot = _mm_mul_ps(
-              _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, a), _mm_mul_ps(ny, bb)), nz), d);
+          const __m128 nn =
+              _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)), _mm_mul_ps(nz, nz));
+          const __m128 dot =
+              _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, a), _mm_mul_ps(ny, bb)), nz), d);
           const __m128 pp = _mm_mul_ps(
               _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(bb, bb)), one), d), d);
           const __m128 dot2 = _mm_mul_ps(dot, dot);
           const __m128 nnpp = _mm_mul_ps(nn, pp);
-          const __m128 grazes = _mm_and_ps(
-              _mm_and_ps(_mm_cmpgt_ps(s, zero), both),
-              _mm_and_ps(_mm_cmpgt_ps(nn, zero),
-                         _mm_cmplt_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2s, nn), pp))));
+          const __m128 grazes =
+              _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(s, zero), both),
+                         _mm_and_ps(_mm_cmpgt_ps(nn, zero),
+                                    _mm_cmplt_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2s, nn), pp))));
           const __m128 beyond = _mm_cmple_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2e, nn), pp));
-          const __m128 c = _mm_sqrt_ps(_mm_div_ps(dot2, nnpp));
-          const __m128 ramp = _mm_mul_ps(s, _mm_div_ps(_mm_sub_ps(c, ce), cspan));
-          s = sel(grazes, sel(beyond, zero, ramp), s);
+          // The ramp (a square root and two divisions) only where a lane is on it.
+          if (_mm_movemask_ps(_mm_andnot_ps(beyond, grazes)) != 0) {
+            const __m128 c = _mm_sqrt_ps(_mm_div_ps(dot2, nnpp));
+            const __m128 ramp = _mm_mul_ps(s, _mm_div_ps(_mm_sub_ps(c, ce), cspan));
+            s = sel(grazes, sel(beyond, zero, ramp), s);
+          } else {
+            s = sel(grazes, zero, s);
+          }
         }
         const __m128 n = _mm_loadu_ps(noise.data() + u);
-        const __m128 lose = _mm_and_ps(
-            active, _mm_andnot_ps(_mm_cmplt_ps(n, s), _mm_cmplt_ps(s, one)));
+        const __m128 lose =
+            _mm_and_ps(active, _mm_andnot_ps(_mm_cmplt_ps(n, s), _mm_cmplt_ps(s, one)));
         const int bits = _mm_movemask_ps(lose);
         for (int i = 0; i < 4; ++i)
           if (bits & (1 << i)) lost_row[u + i] = 1;
@@ -556,23 +748,24 @@ void DepthRenderer::markWeakReturns(const std::vector<float>& z,
   }
 }
 
-gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_index) const {
+gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_index,
+                                           const RenderExecution& execution) const {
   const int w = sensor_.intrinsics.width;
   const int h = sensor_.intrinsics.height;
   // Per-thread scratch: avoids fresh allocations (and their page faults) per frame.
-  thread_local std::vector<float> z;
-  thread_local std::vector<std::uint16_t> mat;
-  thread_local std::vector<std::uint8_t> lost;
+  thread_local std::vector<float> z_scratch;
+  thread_local std::vector<std::uint16_t> mat_scratch;
+  thread_local std::vector<std::uint8_t> lost_scratch;
+  // References the helper threads can use (a thread_local named in them would be their own).
+  std::vector<float>& z = z_scratch;
+  std::vector<std::uint16_t>& mat = mat_scratch;
+  std::vector<std::uint8_t>& lost = lost_scratch;
   const bool use_materials = sensor_.material_returns && scene_.materials().size() > 1;
-  renderTrueDepth(pose, z, use_materials ? &mat : nullptr);
+  renderTrueDepth(pose, z, use_materials ? &mat : nullptr, execution);
 
-  // Steps 3-4: pixels the sensor loses for physical reasons (shadow, weak signal).
   const bool shadow = sensor_.projector_baseline_m != 0.0f;
   const bool weak = sensor_.weakReturns();
   lost.assign(z.size(), 0);
-  if (shadow)
-    markProjectorShadow(z, w, h, sensor_.intrinsics.fx, sensor_.projector_baseline_m, lost);
-  if (weak) markWeakReturns(z, use_materials ? &mat : nullptr, frame_index, lost);
 
   gmmap::RawDepthImage img;
   img.width = w;
@@ -595,31 +788,67 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   k.disparity = sensor_.disparity_step_per_m2 > 0.0f;
   k.output_step = sensor_.output_step_m > 0.0f;
   const std::uint64_t key = frameKey(seed_, static_cast<std::uint64_t>(frame_index));
-  thread_local std::vector<float> padded, u01, normal;
-  padded.resize(static_cast<std::size_t>(w) + 2);
-  u01.resize(static_cast<std::size_t>(w));
-  normal.resize(static_cast<std::size_t>(w));
-  for (int v = 0; v < h; ++v) {
-    const float* row = z.data() + static_cast<std::size_t>(v) * w;
-    padded[0] = row[0];
-    std::copy(row, row + w, padded.begin() + 1);
-    padded[static_cast<std::size_t>(w) + 1] = row[w - 1];
-    // One hash per pixel: bits 0-15 decide dropout, bits 16-63 make the noise.
-    const std::size_t p0 = static_cast<std::size_t>(v) * w;
-    for (int u = 0; u < w; ++u) {
-      const std::uint64_t r = itemHash(key, p0 + static_cast<std::size_t>(u));
-      u01[static_cast<std::size_t>(u)] = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
-      normal[static_cast<std::size_t>(u)] = approxNormal3(r >> 16);
+  // Steps 3-9 for rows [v_begin, v_end): each row needs only the true depth (complete by now)
+  // and its own lost pixels, so row ranges run in parallel.
+  auto sensorRows = [&](int v_begin, int v_end) {
+    // Steps 3-4: pixels the sensor loses for physical reasons (shadow, weak signal).
+    if (shadow) {
+      markProjectorShadowRows(z, w, v_begin, v_end, sensor_.intrinsics.fx,
+                              sensor_.projector_baseline_m, lost);
     }
-    const SensorRow in{padded.data(),
-                       v > 0 ? row - w : row,      // a missing neighbour repeats the pixel,
-                       v + 1 < h ? row + w : row,  // which is never an edge
-                       lost.data() + p0,
-                       u01.data(),
-                       normal.data(),
-                       w};
-    sensorRow(k, in, img.units.data() + p0);
+    if (weak) markWeakReturns(z, use_materials ? &mat : nullptr, frame_index, lost, v_begin, v_end);
+    thread_local std::vector<float> padded, u01, normal;
+    padded.resize(static_cast<std::size_t>(w) + 2);
+    u01.resize(static_cast<std::size_t>(w));
+    normal.resize(static_cast<std::size_t>(w));
+    for (int v = v_begin; v < v_end; ++v) {
+      const float* row = z.data() + static_cast<std::size_t>(v) * w;
+      padded[0] = row[0];
+      std::copy(row, row + w, padded.begin() + 1);
+      padded[static_cast<std::size_t>(w) + 1] = row[w - 1];
+      // One hash per pixel: bits 0-15 decide dropout, bits 16-63 make the noise.
+      const std::size_t p0 = static_cast<std::size_t>(v) * w;
+      for (int u = 0; u < w; ++u) {
+        const std::uint64_t r = itemHash(key, p0 + static_cast<std::size_t>(u));
+        u01[static_cast<std::size_t>(u)] = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
+        normal[static_cast<std::size_t>(u)] = approxNormal3(r >> 16);
+      }
+      const SensorRow in{padded.data(),
+                         v > 0 ? row - w : row,      // a missing neighbour repeats the pixel,
+                         v + 1 < h ? row + w : row,  // which is never an edge
+                         lost.data() + p0,
+                         u01.data(),
+                         normal.data(),
+                         w};
+      sensorRow(k, in, img.units.data() + p0);
+    }
+  };
+  const int threads = std::min(std::max(execution.threads, 1), std::max(h, 1));
+  if (threads == 1) {
+    sensorRows(0, h);
+    return img;
   }
+  // Blocks of rows handed out one at a time, so a thread that gets less of the CPU does less.
+  constexpr int kRowsPerBlock = 16;
+  const int blocks = (h + kRowsPerBlock - 1) / kRowsPerBlock;
+  std::atomic<int> next{0};
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  auto part = [&](int t) {
+    try {
+      for (int b; (b = next.fetch_add(1)) < blocks;)
+        sensorRows(b * kRowsPerBlock, std::min(h, (b + 1) * kRowsPerBlock));
+    } catch (...) {
+      errors[static_cast<std::size_t>(t)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads; ++t)
+    helpers.emplace_back(part, t);
+  part(0);
+  for (std::thread& t : helpers)
+    t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   return img;
 }
 
