@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "gleanmer/power/report_writer.h"
@@ -78,6 +80,45 @@ std::optional<double> Comparison::rangeRatio(const RatioRange& range, std::size_
   for (std::size_t m = 0; m < metrics.size(); ++m)
     if (metrics[m].key == range.metric) return ratio(m, column);
   return std::nullopt;
+}
+
+namespace {
+
+void flatten(const nlohmann::json& j, const std::string& prefix,
+             std::map<std::string, std::string>& out) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items())
+      flatten(v, prefix.empty() ? k : prefix + "." + k, out);
+    return;
+  }
+  out[prefix] = j.is_string() ? j.get<std::string>() : j.dump();
+}
+
+}  // namespace
+
+std::vector<std::vector<Setting>> differingSettings(
+    const std::vector<std::optional<nlohmann::json>>& reports) {
+  std::vector<std::map<std::string, std::string>> flat(reports.size());
+  std::set<std::string> keys;
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    if (!reports[i] || !reports[i]->contains("config")) continue;
+    flatten(reports[i]->at("config"), "", flat[i]);
+    for (const auto& [k, v] : flat[i]) keys.insert(k);
+  }
+  std::vector<std::vector<Setting>> out(reports.size());
+  for (const std::string& k : keys) {
+    std::set<std::string> values;
+    for (const auto& f : flat) {
+      const auto it = f.find(k);
+      values.insert(it == f.end() ? std::string("(absent)") : it->second);
+    }
+    if (values.size() < 2) continue;
+    for (std::size_t i = 0; i < flat.size(); ++i) {
+      const auto it = flat[i].find(k);
+      out[i].push_back({k, it == flat[i].end() ? std::string("(absent)") : it->second});
+    }
+  }
+  return out;
 }
 
 std::vector<RatioRange> parseRatioRanges(const nlohmann::json& paper) {

@@ -117,6 +117,21 @@ TEST(SelectorsAndRanges, PaperRatioRangesAreCheckedPerPoint) {
                SweepError);
 }
 
+TEST(SelectorsAndRanges, ComparedRunsShowTheSettingsThatDiffer) {
+  const auto a = nlohmann::json::parse(
+      R"({"config": {"accel": {"cache": {"size_kb": 44, "ways": 11}, "batch": 16}, "x": "s"}})");
+  const auto b = nlohmann::json::parse(
+      R"({"config": {"accel": {"cache": {"size_kb": 8, "ways": 11}, "batch": 16}}})");
+  const auto s = differingSettings({a, b, std::nullopt});
+  ASSERT_EQ(s.size(), 3u);
+  ASSERT_EQ(s[0].size(), 2u);  // size_kb and x differ; ways and batch do not
+  EXPECT_EQ(s[0][0], (Setting{"accel.cache.size_kb", "44"}));
+  EXPECT_EQ(s[1][0], (Setting{"accel.cache.size_kb", "8"}));
+  EXPECT_EQ(s[0][1], (Setting{"x", "s"}));
+  EXPECT_EQ(s[1][1], (Setting{"x", "(absent)"}));
+  EXPECT_EQ(s[2][0], (Setting{"accel.cache.size_kb", "(absent)"}));
+}
+
 TEST(SweepPlan, SelectorsFindOnePoint) {
   SweepPlan p;
   p.addSetOption("a=1,2");

@@ -388,8 +388,10 @@ int runCompareCommand(const CompareCommandOptions& o, std::ostream& out, std::os
       errors.emplace_back();
       reports.push_back(j);
     }
-    const Comparison c =
+    Comparison c =
         compareReports(o.title, names, reports, errors, o.baseline, selectMetrics(o.metrics));
+    // Runs made apart: their settings are the configuration values that differ.
+    c.settings = differingSettings(reports);
     if (o.out.empty()) {
       out << comparisonMarkdown(c);
     } else {

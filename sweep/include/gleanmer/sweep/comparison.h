@@ -73,6 +73,12 @@ Comparison compareReports(const std::string& title, const std::vector<std::strin
 Comparison compareSweep(const std::string& title, const std::vector<PointResult>& results,
                         std::size_t baseline, const std::vector<Metric>& metrics);
 
+// Per report, the configuration values (report.json's "config", as dotted keys) that are not the
+// same in every report: the settings column of a comparison of runs made apart. A report without
+// a config gives an empty list.
+std::vector<std::vector<Setting>> differingSettings(
+    const std::vector<std::optional<nlohmann::json>>& reports);
+
 std::string comparisonMarkdown(const Comparison& c);
 nlohmann::ordered_json comparisonJson(const Comparison& c);
 std::string comparisonSvg(const Comparison& c);
