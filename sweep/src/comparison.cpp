@@ -99,18 +99,22 @@ void flatten(const nlohmann::json& j, const std::string& prefix,
 std::vector<std::vector<Setting>> differingSettings(
     const std::vector<std::optional<nlohmann::json>>& reports) {
   std::vector<std::map<std::string, std::string>> flat(reports.size());
+  std::vector<bool> has(reports.size(), false);
   std::set<std::string> keys;
   for (std::size_t i = 0; i < reports.size(); ++i) {
     if (!reports[i] || !reports[i]->contains("config")) continue;
+    has[i] = true;
     flatten(reports[i]->at("config"), "", flat[i]);
     for (const auto& [k, v] : flat[i]) keys.insert(k);
   }
   std::vector<std::vector<Setting>> out(reports.size());
   for (const std::string& k : keys) {
+    // Differences among the reports that have a configuration (a failed run has none).
     std::set<std::string> values;
-    for (const auto& f : flat) {
-      const auto it = f.find(k);
-      values.insert(it == f.end() ? std::string("(absent)") : it->second);
+    for (std::size_t i = 0; i < flat.size(); ++i) {
+      if (!has[i]) continue;
+      const auto it = flat[i].find(k);
+      values.insert(it == flat[i].end() ? std::string("(absent)") : it->second);
     }
     if (values.size() < 2) continue;
     for (std::size_t i = 0; i < flat.size(); ++i) {
