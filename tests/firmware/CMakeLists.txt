@@ -49,11 +49,17 @@ if(GLEANMER_GDB_MULTIARCH)
             ${fw_dir}/gdb_target.elf ${GLEANMER_GDB_MULTIARCH})
   set_tests_properties(firmware.gdb.BreakContinueReadStepFinish PROPERTIES TIMEOUT 120
     LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
-  # gleanmer-vp --gdb 0: breakpoint, stepi, a watchpoint, continue; the same cycles as without gdb.
+  # gleanmer-vp --gdb 0: breakpoint, stepi, a software watchpoint, continue; the same cycles as without gdb.
   add_test(NAME firmware.gdb.VpCyclesUnchangedUnderGdb
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gdb_vp_cycles_test.sh $<TARGET_FILE:gleanmer-vp>
             ${fw_dir}/gdb_target.elf ${GLEANMER_GDB_MULTIARCH})
   set_tests_properties(firmware.gdb.VpCyclesUnchangedUnderGdb PROPERTIES TIMEOUT 120
+    LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+  # Hardware watch/rwatch/awatch (Z2-Z4) and monitor cycles; the same cycles as without gdb.
+  add_test(NAME firmware.gdb.HardwareWatchpointsKeepCycles
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gdb_hw_watch_test.sh $<TARGET_FILE:gleanmer-vp>
+            ${fw_dir}/gdb_target.elf ${GLEANMER_GDB_MULTIARCH})
+  set_tests_properties(firmware.gdb.HardwareWatchpointsKeepCycles PROPERTIES TIMEOUT 120
     LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
 else()
   message(STATUS "tests/firmware: gdb-multiarch not found: the GDB session test is not registered")

@@ -365,6 +365,10 @@ void CpuCore::run() {
       case HartExit::kBreakpoint:
         debuggerStop(kGdbSigTrap, true);
         break;
+      case HartExit::kWatchpoint:
+        watch_stop_ = true;
+        debuggerStop(kGdbSigTrap, false);
+        break;
       case HartExit::kEbreak:
         ebreak_stop_ = true;
         ebreak_resume_pc_ = hart_->pc();
@@ -418,7 +422,12 @@ void CpuCore::debuggerStop(int signal, bool breakpoint, bool report) {
     return;
   }
   syncTo(hart_->cycle());
-  if (report) gdb_->reportStop(signal, breakpoint);
+  if (report && watch_stop_) {
+    gdb_->reportWatchpoint(hart_->watchHit());
+  } else if (report) {
+    gdb_->reportStop(signal, breakpoint);
+  }
+  watch_stop_ = false;
   for (;;) {
     bool has_addr = false;
     std::uint32_t addr = 0;
@@ -429,6 +438,7 @@ void CpuCore::debuggerStop(int signal, bool breakpoint, bool report) {
     }
     if (action == GdbAction::kDetach) {
       hart_->clearBreakpoints();
+      hart_->clearWatchpoints();
       hart_->setEbreakToDebugger(false);
       return;
     }
@@ -460,7 +470,11 @@ void CpuCore::debuggerStop(int signal, bool breakpoint, bool report) {
       sig = kGdbSigSegv;
     }
     syncTo(hart_->cycle());
-    gdb_->reportStop(sig, e == HartExit::kBreakpoint);
+    if (e == HartExit::kWatchpoint) {
+      gdb_->reportWatchpoint(hart_->watchHit());
+    } else {
+      gdb_->reportStop(sig, e == HartExit::kBreakpoint);
+    }
   }
 }
 
@@ -511,6 +525,31 @@ void CpuCore::setBreakpoint(std::uint32_t addr, bool insert) {
   } else {
     hart_->removeBreakpoint(addr);
   }
+}
+
+bool CpuCore::setWatchpoint(WatchKind kind, std::uint32_t addr, std::uint32_t len, bool insert) {
+  if (insert) {
+    hart_->addWatchpoint(addr, len, kind);
+    return true;
+  }
+  return hart_->removeWatchpoint(addr, len, kind);
+}
+
+std::string CpuCore::monitor(const std::string& command) {
+  if (command == "help") {
+    return "Gleanmer VP monitor commands:\n"
+           "  cycles           CPU cycle, simulated time and retired instructions\n" +
+           monitor_help_;
+  }
+  if (command == "cycles") {
+    // The debugger stops with the CPU synchronised: its cycle is the SoC's time.
+    return fmt::format("cycles {} time {} instructions {}\n", hart_->cycle(),
+                       sc_core::sc_time_stamp().to_string(), hart_->instret());
+  }
+  if (monitor_handler_) {
+    if (auto text = monitor_handler_(command)) return *text;
+  }
+  return "unknown monitor command '" + command + "' (try 'monitor help')\n";
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -251,6 +251,17 @@ void GdbServer::reportStop(int signal, bool software_breakpoint) {
   sendPacket(last_stop_);
 }
 
+void GdbServer::reportWatchpoint(const WatchHit& hit) {
+  const char* kind = hit.kind == WatchKind::kWrite  ? "watch"
+                     : hit.kind == WatchKind::kRead ? "rwatch"
+                                                    : "awatch";
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "T%02x%s:%x;", static_cast<unsigned>(kGdbSigTrap), kind,
+                static_cast<unsigned>(hit.address));
+  last_stop_ = buf;
+  sendPacket(last_stop_);
+}
+
 void GdbServer::reportExit(int code) {
   char buf[8];
   std::snprintf(buf, sizeof(buf), "W%02x", static_cast<unsigned>(code) & 0xFFu);
@@ -373,11 +384,24 @@ std::string GdbServer::handle(GdbTarget& target, const std::string& p, bool& res
       return "";
     case 'Z':
     case 'z': {
-      if (p.size() < 3 || p[1] != '0' || p[2] != ',') return "";  // only software breakpoints
+      if (p.size() < 3 || p[1] < '0' || p[1] > '4' || p[2] != ',') return "";
       pos = 3;
-      if (!parseHex(p, pos, a)) return "E01";
-      target.setBreakpoint(static_cast<std::uint32_t>(a), p[0] == 'Z');
-      return "OK";
+      if (!parseHex(p, pos, a) || pos >= p.size() || p[pos] != ',' || !parseHex(p, ++pos, n)) {
+        return "E01";
+      }
+      const bool insert = p[0] == 'Z';
+      if (p[1] <= '1') {  // software or hardware breakpoint: both are the hart's breakpoints
+        target.setBreakpoint(static_cast<std::uint32_t>(a), insert);
+        return "OK";
+      }
+      const WatchKind kind = p[1] == '2'   ? WatchKind::kWrite
+                             : p[1] == '3' ? WatchKind::kRead
+                                           : WatchKind::kAccess;
+      if (n == 0 || n > 0x10000) return "E01";
+      return target.setWatchpoint(kind, static_cast<std::uint32_t>(a),
+                                  static_cast<std::uint32_t>(n), insert)
+                 ? "OK"
+                 : "E01";
     }
     case 'k':
       action = GdbAction::kKill;
@@ -421,9 +445,8 @@ std::string GdbServer::handle(GdbTarget& target, const std::string& p, bool& res
     std::vector<std::uint8_t> cmd;
     parseHexBytes(p, 6, cmd);
     const std::string command(cmd.begin(), cmd.end());
-    const std::string text = command == "help"
-                                 ? "Gleanmer VP gdb stub: no monitor commands besides 'help'.\n"
-                                 : "unknown monitor command '" + command + "' (try 'help')\n";
+    const std::string text = target.monitor(command);
+    if (text.empty()) return "OK";
     std::string out;
     for (const char ch : text)
       out += hexByte(static_cast<std::uint8_t>(ch));

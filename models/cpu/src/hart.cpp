@@ -28,6 +28,8 @@ const char* hartExitName(HartExit e) {
       return "ebreak";
     case HartExit::kFatal:
       return "fatal";
+    case HartExit::kWatchpoint:
+      return "watchpoint";
   }
   return "?";
 }

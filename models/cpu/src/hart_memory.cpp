@@ -59,7 +59,9 @@ Hart::MemStatus Hart::loadSlow(std::uint32_t addr, unsigned size, std::uint32_t&
                                std::uint32_t& stall) {
   if ((addr & (size - 1u)) != 0) {
     if (misaligned_ == MisalignedMode::kTrap) return MemStatus::kMisaligned;
-    return loadSplit(addr, size, value, stall);
+    const MemStatus st = loadSplit(addr, size, value, stall);
+    if (st == MemStatus::kOk && !watchpoints_.empty()) checkWatchpoints(addr, size, false);
+    return st;
   }
   if (pmp_active_ && !pmpAllows(addr, size, AccessType::kLoad)) {
     value = 0;
@@ -68,7 +70,7 @@ Hart::MemStatus Hart::loadSlow(std::uint32_t addr, unsigned size, std::uint32_t&
   }
   const std::uint64_t issue = cycle_;
   if (const DmiRegion* r = findDmi(addr, size, false)) {
-    if (!pmp_active_) refreshFastWindow(rd_, *r, false);
+    if (!pmp_active_ && watchpoints_.empty()) refreshFastWindow(rd_, *r, false);
     value = 0;
     std::memcpy(&value, r->host + (addr - r->base), size);
     stall = r->read_latency_cycles;
@@ -84,6 +86,7 @@ Hart::MemStatus Hart::loadSlow(std::uint32_t addr, unsigned size, std::uint32_t&
     }
   }
   stall_cycles_ += stall;
+  if (!watchpoints_.empty()) checkWatchpoints(addr, size, false);
   return MemStatus::kOk;
 }
 
@@ -91,7 +94,9 @@ Hart::MemStatus Hart::storeSlow(std::uint32_t addr, unsigned size, std::uint32_t
                                 std::uint32_t& stall) {
   if ((addr & (size - 1u)) != 0) {
     if (misaligned_ == MisalignedMode::kTrap) return MemStatus::kMisaligned;
-    return storeSplit(addr, size, value, stall);
+    const MemStatus st = storeSplit(addr, size, value, stall);
+    if (st == MemStatus::kOk && !watchpoints_.empty()) checkWatchpoints(addr, size, true);
+    return st;
   }
   if (pmp_active_ && !pmpAllows(addr, size, AccessType::kStore)) {
     stall = 0;
@@ -99,7 +104,7 @@ Hart::MemStatus Hart::storeSlow(std::uint32_t addr, unsigned size, std::uint32_t
   }
   const std::uint64_t issue = cycle_;
   if (const DmiRegion* r = findDmi(addr, size, true)) {
-    if (!pmp_active_) refreshFastWindow(wr_, *r, true);
+    if (!pmp_active_ && watchpoints_.empty()) refreshFastWindow(wr_, *r, true);
     std::memcpy(r->host + (addr - r->base), &value, size);
     stall = r->write_latency_cycles;
     last_dmi_write_.note(issue, addr);
@@ -114,6 +119,7 @@ Hart::MemStatus Hart::storeSlow(std::uint32_t addr, unsigned size, std::uint32_t
   }
   stall_cycles_ += stall;
   if (page_table_[addr >> kPageShift] != nullptr) invalidateSlots(addr, size);
+  if (!watchpoints_.empty()) checkWatchpoints(addr, size, true);
   if ((addr & ~3u) == tohost_word_ && size == 4) {
     if (value & 1u) {
       tohost_value_ = value;
@@ -224,6 +230,44 @@ bool Hart::storePiece(std::uint32_t addr, unsigned n, std::uint32_t value, std::
   }
   if (page_table_[addr >> kPageShift] != nullptr) invalidateSlots(addr, n);
   return true;
+}
+
+void Hart::addWatchpoint(std::uint32_t addr, std::uint32_t len, WatchKind kind) {
+  watchpoints_.push_back({addr, len == 0 ? 1u : len, kind});
+  // Loads and stores now take the slow path, where the watchpoints are checked.
+  rd_ = FastWindow{};
+  wr_ = FastWindow{};
+}
+
+bool Hart::removeWatchpoint(std::uint32_t addr, std::uint32_t len, WatchKind kind) {
+  if (len == 0) len = 1;
+  const auto it = std::find_if(watchpoints_.begin(), watchpoints_.end(), [&](const Watchpoint& w) {
+    return w.addr == addr && w.len == len && w.kind == kind;
+  });
+  if (it == watchpoints_.end()) return false;
+  watchpoints_.erase(it);
+  return true;
+}
+
+void Hart::clearWatchpoints() {
+  watchpoints_.clear();
+}
+
+void Hart::checkWatchpoints(std::uint32_t addr, unsigned size, bool write) {
+  const std::uint64_t lo = addr;
+  const std::uint64_t hi = lo + size;
+  for (const Watchpoint& w : watchpoints_) {
+    if (w.kind == (write ? WatchKind::kRead : WatchKind::kWrite)) continue;
+    const std::uint64_t wlo = w.addr;
+    const std::uint64_t whi = wlo + w.len;
+    if (lo >= whi || wlo >= hi) continue;
+    watch_hit_.kind = w.kind;
+    watch_hit_.address = static_cast<std::uint32_t>(std::max(lo, wlo));
+    exit_ = HartExit::kWatchpoint;
+    exit_pending_ = true;
+    limit_ = 0;
+    return;
+  }
 }
 
 void Hart::addDmiRegion(const DmiRegion& region) {

@@ -115,6 +115,14 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   void setBusErrorObserver(std::function<void(const BusErrorEvent&)> observer) {
     bus_error_observer_ = std::move(observer);
   }
+  // Extra `monitor` commands for gdb (the platform's devices): handler(command line) returns the
+  // text to print, or std::nullopt if the command is not its own. Runs while the simulation is
+  // frozen; it must not add simulated time.
+  void setMonitorHandler(std::function<std::optional<std::string>(const std::string&)> handler,
+                         std::string help) {
+    monitor_handler_ = std::move(handler);
+    monitor_help_ = std::move(help);
+  }
   const CpuStats& stats() const;  // retired instructions, cycles, per-class counts, sleep, ...
   const CpuConfig& config() const { return config_; }
   const bus::Clock& clock() const { return clock_; }
@@ -188,6 +196,8 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   std::size_t readMemory(std::uint32_t addr, std::uint8_t* data, std::size_t len) override;
   std::size_t writeMemory(std::uint32_t addr, const std::uint8_t* data, std::size_t len) override;
   void setBreakpoint(std::uint32_t addr, bool insert) override;
+  bool setWatchpoint(WatchKind kind, std::uint32_t addr, std::uint32_t len, bool insert) override;
+  std::string monitor(const std::string& command) override;
 
   void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
 
@@ -219,12 +229,15 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   bool budget_reached_ = false;
 
   std::function<void(const BusErrorEvent&)> bus_error_observer_;
+  std::function<std::optional<std::string>(const std::string&)> monitor_handler_;
+  std::string monitor_help_;
 
   std::unique_ptr<GdbServer> gdb_;
   std::chrono::steady_clock::time_point wall_start_;
   std::chrono::steady_clock::time_point last_poll_;
   std::uint32_t ebreak_resume_pc_ = 0;
   bool ebreak_stop_ = false;
+  bool watch_stop_ = false;  // the hart stopped on a watchpoint: debuggerStop reports it
 
   tlm::tlm_generic_payload gp_;
   bus::BusWaitExtension bus_wait_;          // attached to gp_: the router's wait for other masters

@@ -3,15 +3,18 @@
 // SC_THREAD, so the whole simulation is frozen while the debugger holds the target).
 //
 // Supported: ? g G p P m M (X answered as unsupported, so gdb falls back to M) c s (optional
-// address), Z0/z0 software breakpoints, Ctrl-C (0x03) while running, k / vKill, D (detach),
+// address), Z0/z0 software breakpoints (Z1/z1 hardware breakpoints are the same), Z2-Z4/z2-z4
+// write/read/access watchpoints (stop reply T05watch/rwatch/awatch:ADDR;), Ctrl-C (0x03) while running, k / vKill, D (detach),
 // qSupported (PacketSize, qXfer:features:read+, swbreak+), qXfer target.xml (riscv:rv32 with
 // x0-x31, pc and the machine CSRs at gdb's CSR numbering 65 + csr), qAttached, thread queries,
-// QStartNoAckMode, monitor (qRcmd) "help". Everything else answers the empty (unsupported)
+// QStartNoAckMode, monitor (qRcmd) commands (GdbTarget::monitor). Everything else answers the empty (unsupported)
 // packet, as the protocol asks.
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
+
+#include "gleanmer/cpu/hart.h"
 
 namespace gleanmer::cpu {
 
@@ -26,6 +29,11 @@ class GdbTarget {
   virtual std::size_t writeMemory(std::uint32_t addr, const std::uint8_t* data,
                                   std::size_t len) = 0;
   virtual void setBreakpoint(std::uint32_t addr, bool insert) = 0;
+  // False if the watchpoint cannot be inserted (or, on removal, was not there).
+  virtual bool setWatchpoint(WatchKind kind, std::uint32_t addr, std::uint32_t len,
+                             bool insert) = 0;
+  // A `monitor` command line; returns the text to print (ending in a newline).
+  virtual std::string monitor(const std::string& command) = 0;
 };
 
 enum class GdbAction { kContinue, kStep, kKill, kDetach };
@@ -56,6 +64,8 @@ class GdbServer {
   bool interruptRequested();
   // Reports that the target stopped (after c/s): sends a stop reply and remembers it for '?'.
   void reportStop(int signal, bool software_breakpoint = false);
+  // Reports a watchpoint stop (SIGTRAP with watch/rwatch/awatch and the data address).
+  void reportWatchpoint(const WatchHit& hit);
   // Reports that the program ended with `code`, then closes the connection.
   void reportExit(int code);
   void close();

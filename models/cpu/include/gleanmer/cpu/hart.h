@@ -38,6 +38,14 @@ enum class HartExit : std::uint8_t {
   kBreakpoint,  // pc is at a debugger breakpoint; the instruction there has not executed
   kEbreak,      // pc is at an ebreak and ebreak-to-debugger is on; it has not executed
   kFatal,       // the hart cannot make progress: see fatalMessage()
+  kWatchpoint,  // the instruction before pc accessed a watched range: see watchHit()
+};
+
+// What a debugger watchpoint stops on (gdb's Z2 write, Z3 read, Z4 access).
+enum class WatchKind : std::uint8_t { kWrite, kRead, kAccess };
+struct WatchHit {
+  WatchKind kind = WatchKind::kWrite;  // the watchpoint's kind
+  std::uint32_t address = 0;           // the first watched byte the access touched
 };
 const char* hartExitName(HartExit e);
 
@@ -190,6 +198,14 @@ class Hart {
   void addBreakpoint(std::uint32_t addr);
   void removeBreakpoint(std::uint32_t addr);
   void clearBreakpoints();
+  // Data watchpoints on [addr, addr + len): the instruction that accesses the range completes,
+  // then run() returns kWatchpoint. No cost while none is set: with one set, loads and stores
+  // take the slow path (as with PMP), which charges the same cycles as the inline DMI path.
+  void addWatchpoint(std::uint32_t addr, std::uint32_t len, WatchKind kind);
+  // False if there was no such watchpoint.
+  bool removeWatchpoint(std::uint32_t addr, std::uint32_t len, WatchKind kind);
+  void clearWatchpoints();
+  const WatchHit& watchHit() const { return watch_hit_; }
   // Resume from a breakpoint or debugger ebreak: the instruction at pc() executes once.
   void resumeOverBreakpoint() { bp_skip_pc_ = pc_; }
   // ebreak stops the hart (HartExit::kEbreak) instead of trapping, as with dcsr.ebreakm = 1.
@@ -363,6 +379,16 @@ class Hart {
   // without the debugger: resuming over the breakpoint executes it with its own cost and no new
   // fetch, so breakpoints leave the simulated cycles unchanged.
   std::map<std::uint32_t, Slot> bp_slots_;
+  struct Watchpoint {
+    std::uint32_t addr;
+    std::uint32_t len;
+    WatchKind kind;
+  };
+  std::vector<Watchpoint> watchpoints_;
+  WatchHit watch_hit_;
+  // Called after a successful load (write = false) or store: stops at the end of the instruction
+  // if it touched a watched range.
+  void checkWatchpoints(std::uint32_t addr, unsigned size, bool write);
   std::optional<std::uint32_t> bp_skip_pc_;
   bool ebreak_to_debugger_ = false;
   std::uint32_t tohost_value_ = 0;
