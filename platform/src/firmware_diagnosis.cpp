@@ -95,6 +95,35 @@ FirmwareDiagnosis::Target FirmwareDiagnosis::targetAt(std::uint32_t address) con
   return t;
 }
 
+std::vector<std::string> FirmwareDiagnosis::deviceRegisters(const std::string& device) const {
+  std::vector<std::string> lines;
+  if (device == "clint") {
+    const cpu::Clint& clint = soc_.clint();
+    lines.push_back(fmt::format("msip     = {}", clint.softwarePending() ? 1 : 0));
+    lines.push_back(fmt::format("mtimecmp = {:#x}", clint.mtimecmp()));
+    lines.push_back(
+        fmt::format("mtime    = {:#x}", clint.mtimeAt(sc_core::sc_time_stamp())));
+    return lines;
+  }
+  for (const bus::Region& r : soc_.router().addressMap().regions()) {
+    if (r.name != device) continue;
+    const Target t = targetAt(static_cast<std::uint32_t>(r.base));
+    if (t.device == nullptr) return lines;
+    for (const auto& [offset, reg] : t.device->registers()) {
+      const Target at{t.name, offset, t.device};
+      const std::string address = hex32(static_cast<std::uint32_t>(r.base - r.offset + offset));
+      if (reg.access == bus::RegisterAccess::kWriteOnly) {
+        lines.push_back(fmt::format("{} {} (write-only)", address, registerName(at)));
+      } else {
+        lines.push_back(fmt::format("{} {} = {:#x}", address, registerName(at),
+                                    peekRegister(*t.device, offset)));
+      }
+    }
+    return lines;
+  }
+  return lines;
+}
+
 std::string FirmwareDiagnosis::registerName(const Target& t) const {
   if (t.device == nullptr) return "";
   const auto it = t.device->registers().find(static_cast<std::uint32_t>(t.offset & ~3ull));

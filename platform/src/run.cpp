@@ -566,9 +566,33 @@ class PlatformRun {
     soc_->cpu().setResetPc(image_.entry);
     if (options_.gdb_port) {
       soc_->cpu().enableGdb(*options_.gdb_port);
+      soc_->cpu().setMonitorHandler(
+          [this](const std::string& command) { return monitorCommand(command); },
+          "  regs DEVICE      a device's registers (accel, intc, clint, console, ...), no side "
+          "effects\n"
+          "  diagnose         what the CPU and every master wait for (the hang diagnosis)\n");
       // The port gdb must connect to (the chosen one for --gdb 0), before the run waits for it.
       std::cout << "gdb: listening on port " << soc_->cpu().gdbPort() << std::endl;
     }
+  }
+
+  // gdb's `monitor` commands of the platform (CpuCore answers help and cycles itself).
+  std::optional<std::string> monitorCommand(const std::string& command) {
+    std::string text;
+    if (command == "diagnose") {
+      for (const std::string& line : diagnosis_->hang())
+        text += line + "\n";
+      return text;
+    }
+    if (command.rfind("regs", 0) == 0) {
+      const std::string device = command.size() > 5 ? command.substr(5) : "";
+      const std::vector<std::string> lines = diagnosis_->deviceRegisters(device);
+      if (lines.empty()) return "no device '" + device + "' with registers (try accel, intc, clint)\n";
+      for (const std::string& line : lines)
+        text += line + "\n";
+      return text;
+    }
+    return std::nullopt;
   }
 
   // The firmware's config block, the frames and the query stream.

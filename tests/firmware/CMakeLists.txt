@@ -61,6 +61,12 @@ if(GLEANMER_GDB_MULTIARCH)
             ${fw_dir}/gdb_target.elf ${GLEANMER_GDB_MULTIARCH})
   set_tests_properties(firmware.gdb.HardwareWatchpointsKeepCycles PROPERTIES TIMEOUT 120
     LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+  # Device registers written and read from gdb (console, CLINT), monitor regs/diagnose/cycles.
+  add_test(NAME firmware.gdb.DeviceRegistersAndMonitor
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gdb_device_test.sh $<TARGET_FILE:gleanmer-vp>
+            ${fw_dir}/gdb_target.elf ${GLEANMER_GDB_MULTIARCH})
+  set_tests_properties(firmware.gdb.DeviceRegistersAndMonitor PROPERTIES TIMEOUT 120
+    LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
 else()
   message(STATUS "tests/firmware: gdb-multiarch not found: the GDB session test is not registered")
 endif()

@@ -69,9 +69,26 @@ void RegisterDevice::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time&
 }
 
 unsigned int RegisterDevice::transport_dbg(tlm::tlm_generic_payload& gp) {
+  const unsigned int length = gp.get_data_length();
+  if (gp.is_write()) {
+    // A debugger's write: one register written as by the bus (its write callback and side
+    // effects), without latency and not counted as a slave error when refused.
+    const std::uint64_t address = gp.get_address();
+    auto it = registers_.find(static_cast<std::uint32_t>(address & ~std::uint64_t{3}));
+    if (it == registers_.end() || (address & 3) != 0 ||
+        (length != 1 && length != 2 && length != 4) ||
+        (it->second.widths & (1u << (length - 1))) == 0 ||
+        it->second.access == RegisterAccess::kReadOnly || !it->second.write) {
+      return 0;
+    }
+    std::uint32_t value = 0;
+    std::memcpy(&value, gp.get_data_ptr(), length);
+    if (!it->second.write(value)) return 0;
+    gp.set_response_status(tlm::TLM_OK_RESPONSE);
+    return length;
+  }
   if (!gp.is_read()) return 0;
   unsigned char* out = gp.get_data_ptr();
-  const unsigned int length = gp.get_data_length();
   for (unsigned int i = 0; i < length; ++i) {
     const std::uint64_t a = gp.get_address() + i;
     auto it = registers_.find(static_cast<std::uint32_t>(a & ~std::uint64_t{3}));

@@ -120,12 +120,22 @@ void Clint::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
 }
 
 unsigned int Clint::transport_dbg(tlm::tlm_generic_payload& gp) {
+  // A debugger's access: the same registers and side effects as b_transport (a write moves the
+  // timer or sets msip at the current time), no latency, not counted as an access.
   const unsigned size = gp.get_data_length();
+  const std::uint64_t offset = gp.get_address();
+  if ((size != 4 && size != 8) || (offset & (size - 1)) != 0) return 0;
   std::uint64_t value = 0;
-  if (!gp.is_read() || !readRegister(gp.get_address(), size, sc_core::sc_time_stamp(), value)) {
-    return 0;  // writes through the debug port are ignored
+  if (gp.is_read()) {
+    if (!readRegister(offset, size, sc_core::sc_time_stamp(), value)) return 0;
+    std::memcpy(gp.get_data_ptr(), &value, size);
+    return size;
   }
-  std::memcpy(gp.get_data_ptr(), &value, size);
+  if (!gp.is_write()) return 0;
+  std::memcpy(&value, gp.get_data_ptr(), size);
+  if (!writeRegister(offset, size, sc_core::sc_time_stamp(), value)) return 0;
+  ++generation_;
+  changed_.notify();
   return size;
 }
 

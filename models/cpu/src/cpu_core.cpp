@@ -1,5 +1,6 @@
 #include "gleanmer/cpu/cpu_core.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>

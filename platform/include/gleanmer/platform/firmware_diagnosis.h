@@ -32,6 +32,10 @@ class FirmwareDiagnosis {
 
   std::string busError(const cpu::BusErrorEvent& e) const;
   std::vector<std::string> hang() const;
+  // The named registers of a device ("clint" or a register device's bus region: "accel",
+  // "intc", "console", ...) with their values, read without side effects; empty if there is no
+  // such device. For gdb's `monitor regs DEVICE`.
+  std::vector<std::string> deviceRegisters(const std::string& device) const;
   // "function+0xoff at file:line" of a firmware address.
   std::string where(std::uint32_t pc) const { return source_.describe(pc); }
 

@@ -9,7 +9,8 @@
 //   - a write callback may refuse a value (returns false): SLVERR.
 // Every access adds `access_latency_cycles` of the device's Clock. Devices never grant DMI.
 // transport_dbg reads registers through their side-effect-free `peek` (or `read` when none is
-// given) and ignores writes.
+// given); a debug write of one whole register (the widths and rights above) calls its `write`,
+// with the same side effects as a bus write but no latency (a debugger setting a register).
 
 #include <tlm_utils/simple_target_socket.h>
 

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Device registers from gdb on gleanmer-vp: memory writes to a device go through the bus as debug
+# transactions with the device's side effects (console TX prints, CLINT mtimecmp takes the
+# value), reads have none; `monitor regs` and `monitor diagnose` answer; the run's cycles equal
+# the run without gdb. Usage: gdb_device_test.sh GLEANMER_VP ELF GDB
+set -euo pipefail
+vp=$1 elf=$2 gdb=$3
+work=$(mktemp -d)
+cleanup() {
+  if [ -n "${vp_pid:-}" ]; then kill "$vp_pid" 2>/dev/null || true; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+"$vp" run --elf "$elf" > "$work/plain.log" 2>&1
+"$vp" run --elf "$elf" --gdb 0 --max-seconds 60 > "$work/vp.log" 2>&1 &
+vp_pid=$!
+port=
+for _ in $(seq 200); do
+  port=$(sed -n 's/^gdb: listening on port \([0-9][0-9]*\)$/\1/p' "$work/vp.log")
+  [ -n "$port" ] && break
+  sleep 0.05
+done
+if [ -z "$port" ]; then
+  echo "FAIL: gleanmer-vp did not print its gdb port"; cat "$work/vp.log"; exit 1
+fi
+# Console TX is 0x30001000, STATUS 0x30001004; CLINT mtimecmp 0x02004000.
+cat > "$work/commands" <<GDB
+set pagination off
+set confirm off
+target remote 127.0.0.1:$port
+break accumulate
+continue
+monitor cycles
+set {int}0x30001000 = 0x47
+set {int}0x30001000 = 0x44
+set {int}0x30001000 = 0x42
+set {int}0x30001000 = 0x0a
+print/x *(int*)0x30001004
+set {int}0x02004000 = 0x7fff0000
+print/x *(int*)0x02004000
+monitor regs clint
+monitor regs intc
+monitor regs accel
+monitor regs nosuch
+monitor diagnose
+monitor cycles
+delete
+continue
+GDB
+timeout 60 "$gdb" -batch -nx -x "$work/commands" "$elf" > "$work/gdb.log" 2>&1 || true
+status=0
+wait "$vp_pid" || status=$?
+vp_pid=
+cat "$work/gdb.log"
+fail=0
+expect() { grep -qE -- "$1" "$2" || { echo "FAIL: $2 lacks: $1"; fail=1; }; }
+expect '\[fw\] GDB$' "$work/vp.log"
+expect '^\$1 = 0x1$' "$work/gdb.log"
+expect '^\$2 = 0x7fff0000$' "$work/gdb.log"
+expect '^mtimecmp = 0xffffffff7fff0000$' "$work/gdb.log"
+expect '^0x0c0000[0-9a-f]{2} [A-Z_]+ = 0x' "$work/gdb.log"
+expect '^0x2000[0-9a-f]{4} .+ = 0x' "$work/gdb.log"
+expect "^no device 'nosuch'" "$work/gdb.log"
+expect '^waiting: ' "$work/gdb.log"
+expect '\[fw\] total=30' "$work/vp.log"
+# The debugger's accesses add no time: both monitor cycles lines agree.
+[ "$(grep -cE '^cycles [0-9]+ ' "$work/gdb.log")" -eq 2 ] &&
+  [ "$(grep -E '^cycles [0-9]+ ' "$work/gdb.log" | sort -u | wc -l)" -eq 1 ] ||
+  { echo "FAIL: monitor cycles changed across debugger accesses"; fail=1; }
+[ "$status" -eq 0 ] || { echo "FAIL: gleanmer-vp under gdb exited $status"; fail=1; }
+cycles() { sed -n 's/.*instructions \([0-9]*\), cycles \([0-9]*\) .*/\1 \2/p' "$1"; }
+plain=$(cycles "$work/plain.log")
+debugged=$(cycles "$work/vp.log")
+echo "without gdb: instructions/cycles $plain; with gdb: $debugged"
+[ -n "$plain" ] && [ "$plain" = "$debugged" ] || { echo "FAIL: the cycles differ under gdb"; fail=1; }
+exit $fail
