@@ -101,8 +101,7 @@ std::vector<std::string> FirmwareDiagnosis::deviceRegisters(const std::string& d
     const cpu::Clint& clint = soc_.clint();
     lines.push_back(fmt::format("msip     = {}", clint.softwarePending() ? 1 : 0));
     lines.push_back(fmt::format("mtimecmp = {:#x}", clint.mtimecmp()));
-    lines.push_back(
-        fmt::format("mtime    = {:#x}", clint.mtimeAt(sc_core::sc_time_stamp())));
+    lines.push_back(fmt::format("mtime    = {:#x}", clint.mtimeAt(sc_core::sc_time_stamp())));
     return lines;
   }
   for (const bus::Region& r : soc_.router().addressMap().regions()) {

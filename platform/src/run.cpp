@@ -587,7 +587,8 @@ class PlatformRun {
     if (command.rfind("regs", 0) == 0) {
       const std::string device = command.size() > 5 ? command.substr(5) : "";
       const std::vector<std::string> lines = diagnosis_->deviceRegisters(device);
-      if (lines.empty()) return "no device '" + device + "' with registers (try accel, intc, clint)\n";
+      if (lines.empty())
+        return "no device '" + device + "' with registers (try accel, intc, clint)\n";
       for (const std::string& line : lines)
         text += line + "\n";
       return text;

@@ -118,7 +118,9 @@ int sc_main(int argc, char* argv[]) {
   auto* gdb_opt = run->add_option("--gdb", gdb_port,
                                   "wait for gdb on this TCP port (0 = any free port; the port is "
                                   "printed as 'gdb: listening on port N'); simulated cycles are "
-                                  "the same as without gdb")
+                                  "the same as without gdb; hardware watchpoints, device "
+                                  "registers by address, 'monitor help' lists the monitor "
+                                  "commands (docs/firmware.md)")
                       ->check(CLI::Range(0, 65535));
   auto* quantum_opt = run->add_option("--quantum-cycles", quantum,
                                       "temporal decoupling quantum (cpu.quantum_cycles)")

@@ -4,11 +4,11 @@
 //
 // Supported: ? g G p P m M (X answered as unsupported, so gdb falls back to M) c s (optional
 // address), Z0/z0 software breakpoints (Z1/z1 hardware breakpoints are the same), Z2-Z4/z2-z4
-// write/read/access watchpoints (stop reply T05watch/rwatch/awatch:ADDR;), Ctrl-C (0x03) while running, k / vKill, D (detach),
-// qSupported (PacketSize, qXfer:features:read+, swbreak+), qXfer target.xml (riscv:rv32 with
-// x0-x31, pc and the machine CSRs at gdb's CSR numbering 65 + csr), qAttached, thread queries,
-// QStartNoAckMode, monitor (qRcmd) commands (GdbTarget::monitor). Everything else answers the empty (unsupported)
-// packet, as the protocol asks.
+// write/read/access watchpoints (stop reply T05watch/rwatch/awatch:ADDR;), Ctrl-C (0x03) while
+// running, k / vKill, D (detach), qSupported (PacketSize, qXfer:features:read+, swbreak+),
+// qXfer target.xml (riscv:rv32 with x0-x31, pc and the machine CSRs at gdb's CSR numbering
+// 65 + csr), qAttached, thread queries, QStartNoAckMode, monitor (qRcmd: GdbTarget::monitor).
+// Everything else answers the empty (unsupported) packet, as the protocol asks.
 
 #include <cstddef>
 #include <cstdint>
