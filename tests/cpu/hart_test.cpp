@@ -765,6 +765,60 @@ TEST_F(HartTest, BreakpointsStopBeforeTheInstructionAndResumeOverIt) {
   EXPECT_EQ(hart_->reg(a0), 3u);
 }
 
+// Watchpoints stop after the access (the load's register is written, the store is in memory),
+// report the kind and the first watched byte touched, and leave the cycle count of the run
+// unchanged, with DMI (the fast path is left while one is set) and without.
+TEST_F(HartTest, WatchpointsStopAfterTheAccessWithoutChangingCycles) {
+  Program p;
+  p.li(s0, kData);
+  p.li(a0, 0x11223344);
+  p << sw(a0, 4, s0)   // 1: write of kData+4
+    << lw(a1, 8, s0)   // 2: read of kData+8
+    << sb(a0, 5, s0)   // 3: byte write inside kData+4..7
+    << lw(a2, 4, s0)   // 4: read of kData+4
+    << addi(a3, zero, 7) << ebreak();
+  load(p);
+  for (const bool dmi : {true, false}) {
+    SCOPED_TRACE(dmi ? "dmi" : "no dmi");
+    start(dmi);
+    ASSERT_EQ(runToEbreak(), HartExit::kEbreak);
+    const std::uint64_t plain_cycles = hart_->cycle();
+    const std::uint64_t plain_instret = hart_->instret();
+
+    start(dmi);
+    hart_->addWatchpoint(kData + 4, 4, WatchKind::kWrite);
+    hart_->addWatchpoint(kData + 8, 4, WatchKind::kRead);
+    std::vector<std::pair<WatchKind, std::uint32_t>> hits;
+    std::vector<std::uint32_t> pcs;
+    HartExit e;
+    while ((e = runToEbreak()) == HartExit::kWatchpoint) {
+      hits.emplace_back(hart_->watchHit().kind, hart_->watchHit().address);
+      pcs.push_back(hart_->pc());
+      if (hits.size() == 1) {
+        std::uint32_t stored = 0;
+        mem_.read(kData + 4, &stored, 4);
+        EXPECT_EQ(stored, 0x11223344u);  // the store completed before the stop
+      }
+      if (hits.size() == 2) {
+        hart_->removeWatchpoint(kData + 8, 4, WatchKind::kRead);
+        hart_->addWatchpoint(kData + 6, 1, WatchKind::kAccess);
+      }
+    }
+    ASSERT_EQ(e, HartExit::kEbreak);
+    ASSERT_EQ(hits.size(), 4u);
+    EXPECT_EQ(hits[0], std::make_pair(WatchKind::kWrite, kData + 4));
+    EXPECT_EQ(hits[1], std::make_pair(WatchKind::kRead, kData + 8));
+    EXPECT_EQ(hits[2], std::make_pair(WatchKind::kWrite, kData + 5));  // the sb, not kData+6
+    EXPECT_EQ(hits[3], std::make_pair(WatchKind::kAccess, kData + 6));  // the lw of kData+4..7
+    EXPECT_EQ(pcs[1], pcs[0] + 4);  // each stop is right after its instruction
+    EXPECT_EQ(hart_->reg(a2), 0x11224444u);
+    EXPECT_EQ(hart_->reg(a3), 7u);
+    EXPECT_EQ(hart_->cycle(), plain_cycles);
+    EXPECT_EQ(hart_->instret(), plain_instret);
+    EXPECT_FALSE(hart_->removeWatchpoint(kData + 8, 4, WatchKind::kRead));
+  }
+}
+
 TEST_F(HartTest, BreakRequestFromADeviceStopsAfterTheInstruction) {
   mem_.addDevice("dev", 0x20000000, 4, nullptr, [this](std::uint32_t, unsigned, std::uint32_t) {
     hart_->requestBreak();
