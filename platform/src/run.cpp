@@ -1,6 +1,7 @@
 // gleanmer-vp run: build the SoC, load the ELF, (with a frame source) fill the firmware's config
 // block and stream the frames, run, print the summary, map the stop reason to the process exit
 // code (exit_codes.h).
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -495,6 +496,7 @@ class PlatformRun {
     check("--save-map", options_.save_map, false);
     check("--vcd", options_.vcd, false);
     check("--trace-bus", options_.trace_bus, false);
+    check("--trace-insn", options_.trace_insn, false);
   }
 
   void openSource() {
@@ -662,6 +664,24 @@ class PlatformRun {
       });
       soc_->router().setTrace(&trace_->stream());
     }
+    if (!options_.trace_insn.empty()) {
+      insn_trace_ = std::make_unique<output_file::OutputFile>(options_.trace_insn);
+      insn_trace_->onFailure([] {
+        if (sc_core::sc_is_running()) sc_core::sc_stop();
+      });
+      insn_trace_->stream() << "# cycle pc function encoding next_pc written-registers\n";
+      soc_->cpu().setInstructionTrace(
+          [this](const cpu::TracedInstruction& t) {
+            std::string line = fmt::format("{} {:08x} {} {:0{}x} -> {:08x}", t.cycle, t.pc,
+                                           diagnosis_->where(t.pc), t.encoding,
+                                           (t.encoding & 3u) == 3u ? 8 : 4, t.next_pc);
+            if (!t.retired) line += " trap";
+            for (const auto& [reg, value] : t.written)
+              line += fmt::format(" x{}={:#x}", reg, value);
+            insn_trace_->stream() << line << '\n';
+          },
+          options_.trace_insn_start, options_.trace_insn_end);
+    }
     if (!options_.vcd.empty()) {
       vcd_ = std::make_unique<VcdTracer>(options_.vcd);
       addProbes(*vcd_, *soc_);
@@ -736,14 +756,18 @@ class PlatformRun {
     // traces are removed and run() reports the error (exit 123). Exceptions thrown after the
     // kernel's coroutine switches also upset AddressSanitizer's stack bookkeeping.
     if (trace_ && trace_->failed()) output_error_ = trace_->error();
+    if (insn_trace_ && insn_trace_->failed() && output_error_.empty())
+      output_error_ = insn_trace_->error();
     if (vcd_ && vcd_->failed() && output_error_.empty()) output_error_ = vcd_->error();
     if (!output_error_.empty()) {
       if (trace_) trace_->discard();
+      if (insn_trace_) insn_trace_->discard();
       if (vcd_) vcd_->discard();
       return;
     }
     // OutputFileError (the partial file removed) if the final flush, close or rename fails.
     if (trace_) trace_->commit();
+    if (insn_trace_) insn_trace_->commit();
     if (vcd_) vcd_->close();
   }
 
@@ -902,6 +926,7 @@ class PlatformRun {
   QueryStream queries_;
   // Observers (destroyed before the SoC, as they were taken after it).
   std::unique_ptr<output_file::OutputFile> trace_;
+  std::unique_ptr<output_file::OutputFile> insn_trace_;  // --trace-insn
   std::unique_ptr<VcdTracer> vcd_;
   std::unique_ptr<report::ProgressBar> progress_;
   std::uint64_t progress_frames_ = 0;

@@ -71,6 +71,13 @@ else()
   message(STATUS "tests/firmware: gdb-multiarch not found: the GDB session test is not registered")
 endif()
 
+# gleanmer-vp --trace-insn (whole run and a window): the lines, and the cycles of the run without.
+add_test(NAME firmware.trace.InstructionTraceKeepsCycles
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trace_insn_test.sh $<TARGET_FILE:gleanmer-vp>
+          ${fw_dir}/gdb_target.elf)
+set_tests_properties(firmware.trace.InstructionTraceKeepsCycles PROPERTIES TIMEOUT 120
+  LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+
 # firmware.sdk.TemplateBuildsAndRuns: the firmware/examples/template project configured and built
 # out of tree with only the SDK (build/<preset>/firmware/sdk), then run on gleanmer-vp.
 get_property(fw_sdk GLOBAL PROPERTY GLEANMER_FIRMWARE_SDK_DIR)

@@ -3,7 +3,8 @@
 //   gleanmer-vp run (--elf FILE | --scenario NAME|FILE | --tum DIR | --tartanair DIR) [--frames N]
 //                   [--elf FILE] [--config F] [--set k=v]... [--memory BASE:SIZE]...
 //                   [--max-cycles N] [--max-seconds S] [--gdb PORT] [--quantum-cycles N]
-//                   [--no-dmi] [--trace-bus FILE] [--vcd FILE] [--out DIR] [--fault KIND[@N]]
+//                   [--no-dmi] [--trace-bus FILE] [--trace-insn FILE [--trace-insn-window A:B]]
+//                   [--vcd FILE] [--out DIR] [--fault KIND[@N]]
 //                   [--log-level L]
 //   gleanmer-vp sweep ...    (docs/sweeps.md: runs `gleanmer-vp run` per configuration point,
 //                             locally or as a Slurm job array, then compares their reports)
@@ -19,6 +20,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <iostream>
+#include <stdexcept>
+#include <string>
 #include <systemc>
 
 #include "calibration_commands.h"
@@ -129,6 +132,15 @@ int sc_main(int argc, char* argv[]) {
                 "do not use DMI (cpu.dmi=false); same simulated cycles and bus figures");
   auto* trace_bus_opt = run->add_option("--trace-bus", options.trace_bus,
                                         "write one line per bus transaction to FILE");
+  auto* trace_insn_opt = run->add_option(
+      "--trace-insn", options.trace_insn,
+      "write one line per executed CPU instruction to FILE: start cycle, pc, function and source "
+      "line, encoding, next pc, 'trap' if it did not retire, registers it changed; the CPU then "
+      "steps one instruction at a time (slower on the host, same simulated cycles)");
+  std::string trace_window;
+  run->add_option("--trace-insn-window", trace_window,
+                  "START:END: trace only the instructions starting at CPU cycles [START, END)")
+      ->needs(trace_insn_opt);
   run->add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
@@ -180,6 +192,23 @@ int sc_main(int argc, char* argv[]) {
     for (const std::string& m : memories)
       options.memories.push_back(parseExtraMemory(m));
     if (gdb_opt->count() > 0) options.gdb_port = gdb_port;
+    if (!trace_window.empty()) {
+      const auto colon = trace_window.find(':');
+      std::size_t end_a = 0, end_b = 0;
+      try {
+        if (colon == std::string::npos) throw std::invalid_argument("no colon");
+        options.trace_insn_start = std::stoull(trace_window.substr(0, colon), &end_a);
+        options.trace_insn_end = std::stoull(trace_window.substr(colon + 1), &end_b);
+        if (end_a != colon || end_b != trace_window.size() - colon - 1 ||
+            options.trace_insn_end <= options.trace_insn_start) {
+          throw std::invalid_argument("bad window");
+        }
+      } catch (const std::exception&) {
+        std::cerr << "gleanmer-vp run: --trace-insn-window " << trace_window
+                  << ": expected START:END cycles with START < END\n";
+        return kExitBadInput;
+      }
+    }
     // --no-frame-cache also covers the scenario the run report opens again.
     if (!source.frame_cache) gleanmer::scenarios::setFrameCacheEnabled(false);
     if (!source.scenario.empty() || !source.tum_dir.empty() || !source.tartanair_dir.empty()) {
@@ -191,7 +220,7 @@ int sc_main(int argc, char* argv[]) {
     }
     // Output paths are checked before the run (platform::run); an empty one here would read as
     // "not asked for".
-    for (const CLI::Option* o : {out_opt, save_map_opt, vcd_opt, trace_bus_opt}) {
+    for (const CLI::Option* o : {out_opt, save_map_opt, vcd_opt, trace_bus_opt, trace_insn_opt}) {
       if (o->count() > 0 && o->as<std::string>().empty()) {
         std::cerr << "gleanmer-vp run: " << o->get_name() << ": the path is empty\n";
         return kExitBadInput;

@@ -352,7 +352,14 @@ void CpuCore::run() {
   unsigned poll_countdown = kHostPollEvery;
   while (stop_reason_ == StopReason::kNone) {
     updateInterruptLines();
-    const HartExit e = hart_->run(limitCycle());
+    HartExit e;
+    if (!trace_sink_ || hart_->cycle() >= trace_end_) {
+      e = hart_->run(limitCycle());
+    } else if (hart_->cycle() < trace_start_) {
+      e = hart_->run(std::min(limitCycle(), trace_start_));
+    } else {
+      e = tracedStep();
+    }
     switch (e) {
       case HartExit::kLimit:
       case HartExit::kBreak:
@@ -404,6 +411,33 @@ void CpuCore::run() {
   syncTo(hart_->cycle());
   if (gdb_ != nullptr && gdb_->connected()) gdb_->reportExit(exit_code_);
   sc_core::sc_stop();
+}
+
+HartExit CpuCore::tracedStep() {
+  TracedInstruction t;
+  t.cycle = hart_->cycle();
+  t.pc = hart_->pc();
+  std::uint8_t bytes[4] = {0, 0, 0, 0};
+  debugRead(t.pc, bytes, 2);
+  t.encoding = static_cast<std::uint32_t>(bytes[0] | (bytes[1] << 8));
+  if (instructionLength(static_cast<std::uint16_t>(t.encoding)) == 4) {
+    debugRead(t.pc + 2, bytes + 2, 2);
+    t.encoding |=
+        static_cast<std::uint32_t>(bytes[2] << 16) | (static_cast<std::uint32_t>(bytes[3]) << 24);
+  }
+  std::uint32_t before[32];
+  for (unsigned r = 0; r < 32; ++r)
+    before[r] = hart_->reg(r);
+  const std::uint64_t instret = hart_->instret();
+  const HartExit e = hart_->step();
+  t.next_pc = hart_->pc();
+  t.retired = hart_->instret() != instret;
+  for (unsigned r = 1; r < 32; ++r) {
+    if (hart_->reg(r) != before[r]) t.written.emplace_back(r, hart_->reg(r));
+  }
+  // A breakpoint or ebreak stop has not executed its instruction: nothing to report yet.
+  if (e != HartExit::kBreakpoint && e != HartExit::kEbreak) trace_sink_(t);
+  return e;
 }
 
 const CpuStats& CpuCore::stats() const {

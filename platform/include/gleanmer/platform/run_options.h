@@ -22,10 +22,13 @@ struct RunOptions {
   std::optional<std::uint64_t> max_cycles;         // --max-cycles N (overrides sim.max_cycles)
   std::optional<double> max_seconds;               // --max-seconds S (overrides sim.max_seconds)
   std::optional<int> gdb_port;                     // --gdb PORT
-  std::string trace_bus;                           // --trace-bus FILE
-  std::string vcd;                                 // --vcd FILE
-  std::string out_dir;   // --out DIR: summary.json, activity_construction/query.json
-  std::string save_map;  // --save-map FILE: the accelerator's map (gmmap map file format)
+  std::string trace_insn;                          // --trace-insn FILE ("" = none)
+  std::uint64_t trace_insn_start = 0;              // --trace-insn-window START:END (cycles)
+  std::uint64_t trace_insn_end = ~std::uint64_t{0};
+  std::string trace_bus;  // --trace-bus FILE
+  std::string vcd;        // --vcd FILE
+  std::string out_dir;    // --out DIR: summary.json, activity_construction/query.json
+  std::string save_map;   // --save-map FILE: the accelerator's map (gmmap map file format)
   // --stats-every N: after every N completed frames, one line on stderr with the host time of
   // those frames and the process's resident memory (long runs: flat memory, steady speed).
   std::uint64_t stats_every = 0;

@@ -68,6 +68,16 @@ struct BusErrorEvent {
   std::uint64_t cycle = 0;  // the CPU cycle it was issued at
 };
 
+// One executed instruction of the instruction trace (CpuCore::setInstructionTrace).
+struct TracedInstruction {
+  std::uint64_t cycle = 0;  // the cycle it started at
+  std::uint32_t pc = 0;
+  std::uint32_t encoding = 0;  // 16 bits for a compressed instruction
+  std::uint32_t next_pc = 0;   // the pc after it (a trap's vector if it trapped)
+  bool retired = true;         // false: it trapped, or an interrupt was taken before it
+  std::vector<std::pair<unsigned, std::uint32_t>> written;  // registers x1-x31 it changed
+};
+
 class Clint;
 
 class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbTarget {
@@ -114,6 +124,15 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   // must not add simulated time (the platform only formats a line).
   void setBusErrorObserver(std::function<void(const BusErrorEvent&)> observer) {
     bus_error_observer_ = std::move(observer);
+  }
+  // Instruction trace: every instruction that starts at a cycle in [start, end) is reported to
+  // `sink` after it executed. The CPU then runs one instruction at a time, which changes host
+  // speed only: the simulated cycles are those of the run without trace.
+  void setInstructionTrace(std::function<void(const TracedInstruction&)> sink, std::uint64_t start,
+                           std::uint64_t end) {
+    trace_sink_ = std::move(sink);
+    trace_start_ = start;
+    trace_end_ = end;
   }
   // Extra `monitor` commands for gdb (the platform's devices): handler(command line) returns the
   // text to print, or std::nullopt if the command is not its own. Runs while the simulation is
@@ -231,6 +250,10 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   std::function<void(const BusErrorEvent&)> bus_error_observer_;
   std::function<std::optional<std::string>(const std::string&)> monitor_handler_;
   std::string monitor_help_;
+  std::function<void(const TracedInstruction&)> trace_sink_;
+  std::uint64_t trace_start_ = 0;
+  std::uint64_t trace_end_ = 0;
+  HartExit tracedStep();  // one instruction, reported to trace_sink_
 
   std::unique_ptr<GdbServer> gdb_;
   std::chrono::steady_clock::time_point wall_start_;
