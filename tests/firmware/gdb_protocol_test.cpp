@@ -118,6 +118,17 @@ TEST(GdbProtocol, InterruptRegistersMemoryBreakpointsStepAndKill) {
     EXPECT_EQ(gdb.transact("M7000,4:78563412"), "OK");
     EXPECT_EQ(gdb.transact("m7000,4"), "78563412");
     EXPECT_EQ(gdb.transact("m40000000,4"), "E01");  // unmapped
+    // X: binary write, '}' escaping the next byte xor 0x20 ('}' itself and '#' here).
+    EXPECT_EQ(gdb.transact("X7004,0:"), "OK");  // gdb's probe for X support
+    EXPECT_EQ(gdb.transact(std::string("X7004,4:}]}\x03\x01\x02")), "OK");
+    EXPECT_EQ(gdb.transact("m7004,4"), "7d230102");
+    EXPECT_EQ(gdb.transact("X7004,2:\x01"), "E01");  // fewer bytes than the length
+    // Watchpoints: inserted and removed; removing one that is not there is an error.
+    EXPECT_EQ(gdb.transact("Z2,7000,4"), "OK");
+    EXPECT_EQ(gdb.transact("z2,7000,4"), "OK");
+    EXPECT_EQ(gdb.transact("z3,7000,4"), "E01");
+    EXPECT_EQ(gdb.transact("Z4,7000,0"), "E01");  // empty range
+    EXPECT_EQ(gdb.transact("Z5,7000,4"), "");     // not a breakpoint type
     const std::string xml = gdb.transact("qXfer:features:read:target.xml:0,fff");
     EXPECT_EQ(xml.rfind("l<?xml", 0), 0u);
     EXPECT_NE(xml.find("riscv:rv32"), std::string::npos);

@@ -373,6 +373,23 @@ std::string GdbServer::handle(GdbTarget& target, const std::string& p, bool& res
       if (target.writeMemory(static_cast<std::uint32_t>(a), bytes.data(), n) != n) return "E01";
       return "OK";
     }
+    case 'X': {  // binary write: '}' escapes the next byte (xor 0x20)
+      if (!parseHex(p, pos, a) || pos >= p.size() || p[pos] != ',' || !parseHex(p, ++pos, n) ||
+          pos >= p.size() || p[pos] != ':') {
+        return "E01";
+      }
+      std::vector<std::uint8_t> bytes;
+      for (++pos; pos < p.size(); ++pos) {
+        std::uint8_t b = static_cast<std::uint8_t>(p[pos]);
+        if (b == '}' && pos + 1 < p.size()) b = static_cast<std::uint8_t>(p[++pos]) ^ 0x20u;
+        bytes.push_back(b);
+      }
+      if (bytes.size() != n) return "E01";
+      if (n != 0 && target.writeMemory(static_cast<std::uint32_t>(a), bytes.data(), n) != n) {
+        return "E01";
+      }
+      return "OK";
+    }
     case 'c':
     case 's':
       if (parseHex(p, pos, a)) {

@@ -2,7 +2,7 @@
 // GdbServer: a GDB remote serial protocol stub over TCP (kernel-free; CpuCore drives it from its
 // SC_THREAD, so the whole simulation is frozen while the debugger holds the target).
 //
-// Supported: ? g G p P m M (X answered as unsupported, so gdb falls back to M) c s (optional
+// Supported: ? g G p P m M X (binary write) c s (optional
 // address), Z0/z0 software breakpoints (Z1/z1 hardware breakpoints are the same), Z2-Z4/z2-z4
 // write/read/access watchpoints (stop reply T05watch/rwatch/awatch:ADDR;), Ctrl-C (0x03) while
 // running, k / vKill, D (detach), qSupported (PacketSize, qXfer:features:read+, swbreak+),
