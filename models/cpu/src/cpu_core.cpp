@@ -1,5 +1,6 @@
 #include "gleanmer/cpu/cpu_core.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -351,7 +352,14 @@ void CpuCore::run() {
   unsigned poll_countdown = kHostPollEvery;
   while (stop_reason_ == StopReason::kNone) {
     updateInterruptLines();
-    const HartExit e = hart_->run(limitCycle());
+    HartExit e;
+    if (!trace_sink_ || hart_->cycle() >= trace_end_) {
+      e = hart_->run(limitCycle());
+    } else if (hart_->cycle() < trace_start_) {
+      e = hart_->run(std::min(limitCycle(), trace_start_));
+    } else {
+      e = tracedStep();
+    }
     switch (e) {
       case HartExit::kLimit:
       case HartExit::kBreak:
@@ -364,6 +372,10 @@ void CpuCore::run() {
         break;
       case HartExit::kBreakpoint:
         debuggerStop(kGdbSigTrap, true);
+        break;
+      case HartExit::kWatchpoint:
+        watch_stop_ = true;
+        debuggerStop(kGdbSigTrap, false);
         break;
       case HartExit::kEbreak:
         ebreak_stop_ = true;
@@ -401,6 +413,33 @@ void CpuCore::run() {
   sc_core::sc_stop();
 }
 
+HartExit CpuCore::tracedStep() {
+  TracedInstruction t;
+  t.cycle = hart_->cycle();
+  t.pc = hart_->pc();
+  std::uint8_t bytes[4] = {0, 0, 0, 0};
+  debugRead(t.pc, bytes, 2);
+  t.encoding = static_cast<std::uint32_t>(bytes[0] | (bytes[1] << 8));
+  if (instructionLength(static_cast<std::uint16_t>(t.encoding)) == 4) {
+    debugRead(t.pc + 2, bytes + 2, 2);
+    t.encoding |=
+        static_cast<std::uint32_t>(bytes[2] << 16) | (static_cast<std::uint32_t>(bytes[3]) << 24);
+  }
+  std::uint32_t before[32];
+  for (unsigned r = 0; r < 32; ++r)
+    before[r] = hart_->reg(r);
+  const std::uint64_t instret = hart_->instret();
+  const HartExit e = hart_->step();
+  t.next_pc = hart_->pc();
+  t.retired = hart_->instret() != instret;
+  for (unsigned r = 1; r < 32; ++r) {
+    if (hart_->reg(r) != before[r]) t.written.emplace_back(r, hart_->reg(r));
+  }
+  // A breakpoint or ebreak stop has not executed its instruction: nothing to report yet.
+  if (e != HartExit::kBreakpoint && e != HartExit::kEbreak) trace_sink_(t);
+  return e;
+}
+
 const CpuStats& CpuCore::stats() const {
   stats_ = hart_->stats();
   stats_.device_accesses = device_accesses_;
@@ -418,7 +457,12 @@ void CpuCore::debuggerStop(int signal, bool breakpoint, bool report) {
     return;
   }
   syncTo(hart_->cycle());
-  if (report) gdb_->reportStop(signal, breakpoint);
+  if (report && watch_stop_) {
+    gdb_->reportWatchpoint(hart_->watchHit());
+  } else if (report) {
+    gdb_->reportStop(signal, breakpoint);
+  }
+  watch_stop_ = false;
   for (;;) {
     bool has_addr = false;
     std::uint32_t addr = 0;
@@ -429,6 +473,7 @@ void CpuCore::debuggerStop(int signal, bool breakpoint, bool report) {
     }
     if (action == GdbAction::kDetach) {
       hart_->clearBreakpoints();
+      hart_->clearWatchpoints();
       hart_->setEbreakToDebugger(false);
       return;
     }
@@ -460,7 +505,11 @@ void CpuCore::debuggerStop(int signal, bool breakpoint, bool report) {
       sig = kGdbSigSegv;
     }
     syncTo(hart_->cycle());
-    gdb_->reportStop(sig, e == HartExit::kBreakpoint);
+    if (e == HartExit::kWatchpoint) {
+      gdb_->reportWatchpoint(hart_->watchHit());
+    } else {
+      gdb_->reportStop(sig, e == HartExit::kBreakpoint);
+    }
   }
 }
 
@@ -511,6 +560,31 @@ void CpuCore::setBreakpoint(std::uint32_t addr, bool insert) {
   } else {
     hart_->removeBreakpoint(addr);
   }
+}
+
+bool CpuCore::setWatchpoint(WatchKind kind, std::uint32_t addr, std::uint32_t len, bool insert) {
+  if (insert) {
+    hart_->addWatchpoint(addr, len, kind);
+    return true;
+  }
+  return hart_->removeWatchpoint(addr, len, kind);
+}
+
+std::string CpuCore::monitor(const std::string& command) {
+  if (command == "help") {
+    return "Gleanmer VP monitor commands:\n"
+           "  cycles           CPU cycle, simulated time and retired instructions\n" +
+           monitor_help_;
+  }
+  if (command == "cycles") {
+    // The debugger stops with the CPU synchronised: its cycle is the SoC's time.
+    return fmt::format("cycles {} time {} instructions {}\n", hart_->cycle(),
+                       sc_core::sc_time_stamp().to_string(), hart_->instret());
+  }
+  if (monitor_handler_) {
+    if (auto text = monitor_handler_(command)) return *text;
+  }
+  return "unknown monitor command '" + command + "' (try 'monitor help')\n";
 }
 
 // ---------------------------------------------------------------------------------------------

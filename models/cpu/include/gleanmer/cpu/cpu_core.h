@@ -68,6 +68,16 @@ struct BusErrorEvent {
   std::uint64_t cycle = 0;  // the CPU cycle it was issued at
 };
 
+// One executed instruction of the instruction trace (CpuCore::setInstructionTrace).
+struct TracedInstruction {
+  std::uint64_t cycle = 0;  // the cycle it started at
+  std::uint32_t pc = 0;
+  std::uint32_t encoding = 0;  // 16 bits for a compressed instruction
+  std::uint32_t next_pc = 0;   // the pc after it (a trap's vector if it trapped)
+  bool retired = true;         // false: it trapped, or an interrupt was taken before it
+  std::vector<std::pair<unsigned, std::uint32_t>> written;  // registers x1-x31 it changed
+};
+
 class Clint;
 
 class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbTarget {
@@ -114,6 +124,23 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   // must not add simulated time (the platform only formats a line).
   void setBusErrorObserver(std::function<void(const BusErrorEvent&)> observer) {
     bus_error_observer_ = std::move(observer);
+  }
+  // Instruction trace: every instruction that starts at a cycle in [start, end) is reported to
+  // `sink` after it executed. The CPU then runs one instruction at a time, which changes host
+  // speed only: the simulated cycles are those of the run without trace.
+  void setInstructionTrace(std::function<void(const TracedInstruction&)> sink, std::uint64_t start,
+                           std::uint64_t end) {
+    trace_sink_ = std::move(sink);
+    trace_start_ = start;
+    trace_end_ = end;
+  }
+  // Extra `monitor` commands for gdb (the platform's devices): handler(command line) returns the
+  // text to print, or std::nullopt if the command is not its own. Runs while the simulation is
+  // frozen; it must not add simulated time.
+  void setMonitorHandler(std::function<std::optional<std::string>(const std::string&)> handler,
+                         std::string help) {
+    monitor_handler_ = std::move(handler);
+    monitor_help_ = std::move(help);
   }
   const CpuStats& stats() const;  // retired instructions, cycles, per-class counts, sleep, ...
   const CpuConfig& config() const { return config_; }
@@ -188,6 +215,8 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   std::size_t readMemory(std::uint32_t addr, std::uint8_t* data, std::size_t len) override;
   std::size_t writeMemory(std::uint32_t addr, const std::uint8_t* data, std::size_t len) override;
   void setBreakpoint(std::uint32_t addr, bool insert) override;
+  bool setWatchpoint(WatchKind kind, std::uint32_t addr, std::uint32_t len, bool insert) override;
+  std::string monitor(const std::string& command) override;
 
   void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
 
@@ -219,12 +248,19 @@ class CpuCore : public sc_core::sc_module, private MemoryInterface, private GdbT
   bool budget_reached_ = false;
 
   std::function<void(const BusErrorEvent&)> bus_error_observer_;
+  std::function<std::optional<std::string>(const std::string&)> monitor_handler_;
+  std::string monitor_help_;
+  std::function<void(const TracedInstruction&)> trace_sink_;
+  std::uint64_t trace_start_ = 0;
+  std::uint64_t trace_end_ = 0;
+  HartExit tracedStep();  // one instruction, reported to trace_sink_
 
   std::unique_ptr<GdbServer> gdb_;
   std::chrono::steady_clock::time_point wall_start_;
   std::chrono::steady_clock::time_point last_poll_;
   std::uint32_t ebreak_resume_pc_ = 0;
   bool ebreak_stop_ = false;
+  bool watch_stop_ = false;  // the hart stopped on a watchpoint: debuggerStop reports it
 
   tlm::tlm_generic_payload gp_;
   bus::BusWaitExtension bus_wait_;          // attached to gp_: the router's wait for other masters
