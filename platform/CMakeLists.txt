@@ -8,6 +8,7 @@ gleanmer_library(platform
     src/interrupt_controller.cpp
     src/soc.cpp
     src/cpu_phase_activity.cpp
+    src/cpu_profile.cpp
     src/vcd.cpp
     src/run_summary.cpp
     src/config_block.cpp

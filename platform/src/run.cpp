@@ -23,6 +23,7 @@
 #include "gleanmer/output_file/output_file.h"
 #include "gleanmer/platform/config_block.h"
 #include "gleanmer/platform/exit_codes.h"
+#include "gleanmer/platform/cpu_profile.h"
 #include "gleanmer/platform/firmware_diagnosis.h"
 #include "gleanmer/platform/power_architecture.h"
 #include "gleanmer/platform/run_options.h"
@@ -506,6 +507,7 @@ class PlatformRun {
     check("--vcd", options_.vcd, false);
     check("--trace-bus", options_.trace_bus, false);
     check("--trace-insn", options_.trace_insn, false);
+    check("--profile", options_.profile, false);
   }
 
   void openSource() {
@@ -681,8 +683,18 @@ class PlatformRun {
         if (sc_core::sc_is_running()) sc_core::sc_stop();
       });
       insn_trace_->stream() << "# cycle pc function encoding next_pc written-registers\n";
+    }
+    if (!options_.profile.empty()) profile_ = std::make_unique<CpuProfile>(image_);
+    if (insn_trace_ || profile_) {
+      // The profile needs every instruction; the trace writes those of its window.
+      const std::uint64_t start = profile_ ? 0 : options_.trace_insn_start;
+      const std::uint64_t end = profile_ ? ~std::uint64_t{0} : options_.trace_insn_end;
       soc_->cpu().setInstructionTrace(
           [this](const cpu::TracedInstruction& t) {
+            if (profile_) profile_->onInstruction(t.cycle, t.pc, t.encoding, t.next_pc, t.retired);
+            if (!insn_trace_ || t.cycle < options_.trace_insn_start ||
+                t.cycle >= options_.trace_insn_end)
+              return;
             std::string line = fmt::format("{} {:08x} {} {:0{}x} -> {:08x}", t.cycle, t.pc,
                                            diagnosis_->where(t.pc), t.encoding,
                                            (t.encoding & 3u) == 3u ? 8 : 4, t.next_pc);
@@ -691,7 +703,7 @@ class PlatformRun {
               line += fmt::format(" x{}={:#x}", reg, value);
             insn_trace_->stream() << line << '\n';
           },
-          options_.trace_insn_start, options_.trace_insn_end);
+          start, end);
     }
     if (!options_.vcd.empty()) {
       vcd_ = std::make_unique<VcdTracer>(options_.vcd);
@@ -786,6 +798,10 @@ class PlatformRun {
     summarize();
     printEnd();
     if (!options_.out_dir.empty()) writeFiles();
+    if (profile_) {
+      profile_->finish(soc_->cpu().stats().cycles);
+      output_file::OutputFile::writeFile(options_.profile, profile_->text());
+    }
     if (!options_.save_map.empty()) {
       if (!soc_->accelerator().gm().hasMap()) {
         throw ConfigError("--save-map " + options_.save_map + ": the accelerator built no map");
@@ -938,6 +954,7 @@ class PlatformRun {
   // Observers (destroyed before the SoC, as they were taken after it).
   std::unique_ptr<output_file::OutputFile> trace_;
   std::unique_ptr<output_file::OutputFile> insn_trace_;  // --trace-insn
+  std::unique_ptr<CpuProfile> profile_;                  // --profile
   std::unique_ptr<VcdTracer> vcd_;
   std::unique_ptr<report::ProgressBar> progress_;
   std::uint64_t progress_frames_ = 0;

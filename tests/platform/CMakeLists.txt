@@ -210,6 +210,8 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
       gleanmer_add_gtest(test_platform_scenario SYSTEMC SOURCES scenario_test.cpp
         LIBS gleanmer::platform TIMEOUT 120)
       add_dependencies(test_platform_scenario gleanmer_firmware)
+      gleanmer_add_gtest(test_platform_cpu_profile SOURCES cpu_profile_test.cpp
+        LIBS gleanmer::platform)
       gleanmer_add_gtest(test_platform_cpu_energy SYSTEMC SOURCES cpu_energy_test.cpp
         LIBS gleanmer::platform TIMEOUT 120)
       add_dependencies(test_platform_cpu_energy gleanmer_firmware)
@@ -219,6 +221,11 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/wait_mode_energy.cmake)
       set_tests_properties(platform.cli.PollingCostsTheCpuEnergyItsInstructionsDo
                            PROPERTIES TIMEOUT 120)
+      add_test(NAME platform.cli.ProfileCyclesAddUpToTheRuns
+        COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp>
+                -DOUT=${CMAKE_CURRENT_BINARY_DIR}/profile_check
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/profile_check.cmake)
+      set_tests_properties(platform.cli.ProfileCyclesAddUpToTheRuns PROPERTIES TIMEOUT 120)
       gleanmer_add_gtest(test_platform_engines SYSTEMC SOURCES engines_bitexact_test.cpp
         LIBS gleanmer::platform TIMEOUT 240)
       add_dependencies(test_platform_engines gleanmer_firmware)

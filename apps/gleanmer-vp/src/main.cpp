@@ -144,6 +144,11 @@ int sc_main(int argc, char* argv[]) {
   run->add_option("--trace-insn-window", trace_window,
                   "START:END: trace only the instructions starting at CPU cycles [START, END)")
       ->needs(trace_insn_opt);
+  auto* profile_opt = run->add_option(
+      "--profile", options.profile,
+      "write the CPU's cycles and instructions per function and per call stack to FILE (flat "
+      "table, then folded stacks for flame-graph tools); they add up to the run's CPU cycles. "
+      "The CPU steps one instruction at a time (slower on the host, same simulated cycles)");
   run->add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
@@ -233,7 +238,8 @@ int sc_main(int argc, char* argv[]) {
     }
     // Output paths are checked before the run (platform::run); an empty one here would read as
     // "not asked for".
-    for (const CLI::Option* o : {out_opt, save_map_opt, vcd_opt, trace_bus_opt, trace_insn_opt}) {
+    for (const CLI::Option* o :
+         {out_opt, save_map_opt, vcd_opt, trace_bus_opt, trace_insn_opt, profile_opt}) {
       if (o->count() > 0 && o->as<std::string>().empty()) {
         std::cerr << "gleanmer-vp run: " << o->get_name() << ": the path is empty\n";
         return kExitBadInput;

@@ -237,7 +237,9 @@ ElfImage readElf(const std::string& path) {
         const auto it = is_global.find(sname);
         if (it != is_global.end() && (it->second || !global)) continue;
         is_global[sname] = global;
-        image.symbols[sname] = ElfSymbol{r.u32(e + 4), r.u32(e + 8)};
+        constexpr std::uint16_t kShnAbs = 0xfff1;
+        const bool code = shndx != kShnAbs && (stype == 2 || stype == 0);  // FUNC, NOTYPE
+        image.symbols[sname] = ElfSymbol{r.u32(e + 4), r.u32(e + 8), code};
       }
     }
   }

@@ -25,6 +25,7 @@ struct RunOptions {
   std::string trace_insn;                          // --trace-insn FILE ("" = none)
   std::uint64_t trace_insn_start = 0;              // --trace-insn-window START:END (cycles)
   std::uint64_t trace_insn_end = ~std::uint64_t{0};
+  std::string profile;  // --profile FILE: per-function and per-stack CPU cycles ("" = none)
   std::string trace_bus;  // --trace-bus FILE
   std::string vcd;        // --vcd FILE
   std::string out_dir;    // --out DIR: summary.json, activity_construction/query.json

@@ -34,6 +34,9 @@ struct Segment {
 struct ElfSymbol {
   std::uint32_t value = 0;
   std::uint32_t size = 0;
+  // A function or an untyped label (assembly entry points such as _start) in a section: may
+  // name code. Objects, absolute values (linker-script symbols) are not.
+  bool code = false;
 };
 
 struct ElfImage {
