@@ -55,6 +55,13 @@ if(GLEANMER_GDB_MULTIARCH)
             ${fw_dir}/gdb_target.elf ${GLEANMER_GDB_MULTIARCH})
   set_tests_properties(firmware.gdb.VpCyclesUnchangedUnderGdb PROPERTIES TIMEOUT 120
     LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
+  # The frame loop on two room frames under gdb (breakpoint, steps, next, a hardware watchpoint):
+  # the same instructions, cycles and console output as without gdb.
+  add_test(NAME firmware.gdb.FrameLoopCyclesUnchangedUnderGdb
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gdb_frame_loop_test.sh $<TARGET_FILE:gleanmer-vp>
+            ${fw_dir}/frame_loop.elf ${GLEANMER_GDB_MULTIARCH})
+  set_tests_properties(firmware.gdb.FrameLoopCyclesUnchangedUnderGdb PROPERTIES TIMEOUT 180
+    LABELS "firmware;cpu" ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE")
   # Hardware watch/rwatch/awatch (Z2-Z4) and monitor cycles; the same cycles as without gdb.
   add_test(NAME firmware.gdb.HardwareWatchpointsKeepCycles
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gdb_hw_watch_test.sh $<TARGET_FILE:gleanmer-vp>

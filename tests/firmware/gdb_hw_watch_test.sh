@@ -3,6 +3,7 @@
 # for `watch`, `rwatch` and `awatch`; each stops after the access with the value gdb expects, and
 # the final cycle count equals the run without gdb. Usage: gdb_hw_watch_test.sh GLEANMER_VP ELF GDB
 set -euo pipefail
+source "$(dirname "$0")/gdb_wait_port.sh"
 vp=$1 elf=$2 gdb=$3
 work=$(mktemp -d)
 cleanup() {
@@ -14,12 +15,7 @@ trap cleanup EXIT
 "$vp" run --elf "$elf" > "$work/plain.log" 2>&1
 "$vp" run --elf "$elf" --gdb 0 --max-seconds 60 > "$work/vp.log" 2>&1 &
 vp_pid=$!
-port=
-for _ in $(seq 200); do
-  port=$(sed -n 's/^gdb: listening on port \([0-9][0-9]*\)$/\1/p' "$work/vp.log")
-  [ -n "$port" ] && break
-  sleep 0.05
-done
+port=$(wait_gdb_port "$work/vp.log")
 if [ -z "$port" ]; then
   echo "FAIL: gleanmer-vp did not print its gdb port"; cat "$work/vp.log"; exit 1
 fi

@@ -3,6 +3,7 @@
 # continues to it, reads the argument and a global, steps, finishes (return value), reads a CSR,
 # and lets the program run to its exit. Usage: gdb_session_test.sh TESTBENCH ELF GDB
 set -euo pipefail
+source "$(dirname "$0")/gdb_wait_port.sh"
 tb=$1
 elf=$2
 gdb=$3
@@ -15,12 +16,7 @@ trap cleanup EXIT
 
 "$tb" --elf "$elf" --gdb 0 --max-seconds 60 > "$work/tb.log" 2>&1 &
 tb_pid=$!
-port=
-for _ in $(seq 200); do
-  port=$(sed -n 's/^gdb: listening on port \([0-9][0-9]*\)$/\1/p' "$work/tb.log")
-  [ -n "$port" ] && break
-  sleep 0.05
-done
+port=$(wait_gdb_port "$work/tb.log")
 if [ -z "$port" ]; then
   echo "FAIL: the test bench did not open a gdb port"; cat "$work/tb.log"; exit 1
 fi
