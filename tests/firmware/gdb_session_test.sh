@@ -3,19 +3,13 @@
 # continues to it, reads the argument and a global, steps, finishes (return value), reads a CSR,
 # and lets the program run to its exit. Usage: gdb_session_test.sh TESTBENCH ELF GDB
 set -euo pipefail
-source "$(dirname "$0")/gdb_wait_port.sh"
 tb=$1
 elf=$2
 gdb=$3
-work=$(mktemp -d)
-cleanup() {
-  if [ -n "${tb_pid:-}" ]; then kill "$tb_pid" 2>/dev/null || true; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
+source "$(dirname "$0")/gdb_test_lib.sh"
 
 "$tb" --elf "$elf" --gdb 0 --max-seconds 60 > "$work/tb.log" 2>&1 &
-tb_pid=$!
+vp_pid=$!
 port=$(wait_gdb_port "$work/tb.log")
 if [ -z "$port" ]; then
   echo "FAIL: the test bench did not open a gdb port"; cat "$work/tb.log"; exit 1
@@ -41,8 +35,8 @@ continue
 GDB
 timeout 60 "$gdb" -batch -nx -x "$work/commands" "$elf" > "$work/gdb.log" 2>&1 || true
 status=0
-wait "$tb_pid" || status=$?
-tb_pid=
+wait "$vp_pid" || status=$?
+vp_pid=
 
 fail=0
 expect() {
