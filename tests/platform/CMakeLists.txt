@@ -210,7 +210,8 @@ if(GLEANMER_RV_GCC AND GLEANMER_BUILD_FIRMWARE)
       gleanmer_add_gtest(test_platform_scenario SYSTEMC SOURCES scenario_test.cpp
         LIBS gleanmer::platform TIMEOUT 120)
       add_dependencies(test_platform_scenario gleanmer_firmware)
-      gleanmer_add_gtest(test_platform_cpu_profile SOURCES cpu_profile_test.cpp
+      # Kernel-free, but the platform library links SystemC: the SystemC test main.
+      gleanmer_add_gtest(test_platform_cpu_profile SYSTEMC SOURCES cpu_profile_test.cpp
         LIBS gleanmer::platform)
       gleanmer_add_gtest(test_platform_cpu_energy SYSTEMC SOURCES cpu_energy_test.cpp
         LIBS gleanmer::platform TIMEOUT 120)
