@@ -674,8 +674,7 @@ class PlatformRun {
       trace_->onFailure([] {
         if (sc_core::sc_is_running()) sc_core::sc_stop();
       });
-      soc_->router().writeTraceHeader(trace_->stream());
-      soc_->router().setTrace(&trace_->stream());
+      soc_->router().setTrace(&trace_->stream(), true);
     }
     if (!options_.trace_insn.empty()) {
       insn_trace_ = std::make_unique<output_file::OutputFile>(options_.trace_insn);
