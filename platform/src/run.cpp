@@ -781,16 +781,18 @@ class PlatformRun {
     if (insn_trace_ && insn_trace_->failed() && output_error_.empty())
       output_error_ = insn_trace_->error();
     if (vcd_ && vcd_->failed() && output_error_.empty()) output_error_ = vcd_->error();
+    // The final flush, close or rename fails the same way (the partial file removed).
+    auto keep = [this](bool ok, const std::string& error) {
+      if (!ok && output_error_.empty()) output_error_ = error;
+    };
+    if (output_error_.empty() && trace_) keep(trace_->tryCommit(), trace_->error());
+    if (output_error_.empty() && insn_trace_) keep(insn_trace_->tryCommit(), insn_trace_->error());
+    if (output_error_.empty() && vcd_) keep(vcd_->tryClose(), vcd_->error());
     if (!output_error_.empty()) {
       if (trace_) trace_->discard();
       if (insn_trace_) insn_trace_->discard();
       if (vcd_) vcd_->discard();
-      return;
     }
-    // OutputFileError (the partial file removed) if the final flush, close or rename fails.
-    if (trace_) trace_->commit();
-    if (insn_trace_) insn_trace_->commit();
-    if (vcd_) vcd_->close();
   }
 
   void report() {

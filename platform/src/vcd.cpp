@@ -145,11 +145,8 @@ VcdTracer::VcdTracer(const std::string& path)
 }
 
 VcdTracer::~VcdTracer() {
-  try {
-    close();
-  } catch (const output_file::OutputFileError&) {
-    // Destroyed while unwinding or after a failed close(): the partial file is already gone.
-  }
+  // Destroyed while unwinding or after a failed close(): the partial file is already gone.
+  (void)tryClose();
 }
 
 void VcdTracer::add(const std::string& scope, const std::string& name, unsigned width,
@@ -177,14 +174,18 @@ void VcdTracer::sampleNow() {
 }
 
 void VcdTracer::close() {
-  if (closed_) return;
+  if (!tryClose()) throw output_file::OutputFileError(file_->error());
+}
+
+bool VcdTracer::tryClose() {
+  if (closed_) return !file_->failed();
   closed_ = true;
   if (started_) {
     sampleNow();
     writer_->sample(pending_time_, values_);
     sc_core::sc_get_curr_simcontext()->remove_trace_file(hook_.get());
   }
-  file_->commit();
+  return file_->tryCommit();
 }
 
 bool VcdTracer::failed() const {

@@ -84,23 +84,25 @@ class OutputFile::Buffer : public std::streambuf {
   bool direct() const { return temporary_.empty() && target_.empty(); }
   void onFailure(std::function<void()> f) { on_failure_ = std::move(f); }
 
-  void commit() {
-    if (committed_) return;
+  // False (error() names the problem, the temporary removed) if a write, the close or the
+  // rename failed.
+  bool tryCommit() {
+    if (committed_) return true;
     drain();
     if (fd_ >= 0 && ::close(fd_) != 0 && !failed()) fail(errno);
     fd_ = -1;
     if (failed()) {
-      const std::string message = error_;
       discard();
-      throw OutputFileError(message);
+      return false;
     }
     if (!temporary_.empty() && ::rename(temporary_.c_str(), target_.c_str()) != 0) {
-      const int err = errno;
+      error_ = path_ + ": cannot rename the finished file into place: " + reason(errno);
       discard();
-      throw OutputFileError(path_ + ": cannot rename the finished file into place: " + reason(err));
+      return false;
     }
     temporary_.clear();
     committed_ = true;
+    return true;
   }
 
   void discard() {
@@ -196,7 +198,11 @@ void OutputFile::onFailure(std::function<void()> callback) {
 }
 
 void OutputFile::commit() {
-  buffer_->commit();
+  if (!buffer_->tryCommit()) throw OutputFileError(buffer_->error());
+}
+
+bool OutputFile::tryCommit() {
+  return buffer_->tryCommit();
 }
 
 void OutputFile::discard() {

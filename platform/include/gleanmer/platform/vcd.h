@@ -62,6 +62,8 @@ class VcdTracer {
   // Samples once more at the final time and finishes the file; OutputFileError if a write
   // failed (the partial file is removed). The destructor closes too, without throwing.
   void close();
+  // The same without an exception: false (error() says why) where close() would throw.
+  bool tryClose();
   // A write failed during the run (error() is its one-line message naming the file).
   bool failed() const;
   const std::string& error() const;

@@ -50,6 +50,10 @@ class OutputFile {
   // Flushes, closes and renames onto the target; OutputFileError (temporary removed) if any
   // write, the close or the rename failed. A second call does nothing.
   void commit();
+  // The same without an exception: false (error() says why, the temporary removed) where
+  // commit() would throw. For callers that must not throw, e.g. after SystemC's coroutines ran
+  // (AddressSanitizer loses track of the stack when an exception is thrown there).
+  bool tryCommit();
   // Removes the temporary without committing (also what the destructor does).
   void discard();
 
