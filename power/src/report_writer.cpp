@@ -128,6 +128,7 @@ std::string reportMarkdown(const RunReport& r) {
     }
     md << "\n\"calibrated\": the scene the corner's factor was fitted on; \"predicted\": not "
           "fitted on this scene.\n";
+    if (const std::string caveat = paperCaveat(r); !caveat.empty()) md << "\n" << caveat << "\n";
   }
 
   if (r.construction) phaseTables(md, *r.construction, r);

@@ -1,6 +1,7 @@
 #include "gleanmer/power/run_report.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
@@ -154,6 +155,22 @@ void addPaperRows(RunReport& r) {
   }
 }
 
+std::string paperCaveat(const RunReport& r) {
+  if (r.paper.empty() || r.throughput.sequence_frames == 0 ||
+      r.throughput.frames >= r.throughput.sequence_frames) {
+    return "";
+  }
+  const double share =
+      100.0 * static_cast<double>(r.throughput.frames) / static_cast<double>(r.throughput.sequence_frames);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f", share);
+  return "This run covered " + std::to_string(r.throughput.frames) + " of the sequence's " +
+         std::to_string(r.throughput.sequence_frames) + " frames (" + buf +
+         " %); the paper's figures are for the whole sequence. The map size grows, and the "
+         "throughput and power averages move, over the frames not run: run the whole sequence "
+         "(no --frames) to compare them.";
+}
+
 void addTableVersions(RunReport& r, const EnergyTable& t) {
   for (const auto& [file, hash] : t.files)
     r.versions["power." + std::filesystem::path(file).filename().string()] = hash;
@@ -292,6 +309,7 @@ ojson toJson(const RunReport& r) {
                      {"cps", opt(r.cps())},
                      {"fps_explicit", opt(r.throughput.fps)},
                      {"cps_explicit", opt(r.throughput.cps)},
+                     {"sequence_frames", r.throughput.sequence_frames},
                      {"energy_per_frame_uj", opt(r.energyPerFrameUj())},
                      {"energy_per_query_nj", opt(r.energyPerQueryNj())}};
   ojson power = ojson::object();
@@ -379,6 +397,10 @@ RunReport runReportFromJson(const json& j) {
   r.throughput.queries = cnt(t, "queries", "throughput");
   r.throughput.fps = optNum(t, "fps_explicit", "throughput");
   r.throughput.cps = optNum(t, "cps_explicit", "throughput");
+  // Older reports have no sequence length.
+  if (t.is_object() && t.contains("sequence_frames")) {
+    r.throughput.sequence_frames = cnt(t, "sequence_frames", "throughput");
+  }
   const json& power = at(j, "power", "");
   if (!at(power, "construction", "power").is_null()) {
     r.construction = phaseFromJson(power.at("construction"), "power.construction");

@@ -30,6 +30,7 @@ RunReport fixedReport() {
   r.label = "accel.cache.size_kb-44";
   r.throughput.frames = 20;
   r.throughput.queries = 4000;
+  r.throughput.sequence_frames = 1360;
   PhaseReport c;
   c.corner = "construction";
   c.vdd_v = 0.85;
@@ -119,6 +120,22 @@ TEST(ReportWriter, DerivedFiguresComeFromThePhases) {
   other.paper.clear();
   addPaperRows(other);
   EXPECT_TRUE(other.paper.empty());
+}
+
+TEST(ReportWriter, PaperComparisonSaysWhenTheRunCoveredPartOfTheSequence) {
+  RunReport r = fixedReport();
+  const std::string caveat = paperCaveat(r);
+  EXPECT_NE(caveat.find("covered 20 of the sequence's 1360 frames (1.5 %)"), std::string::npos)
+      << caveat;
+  EXPECT_NE(reportMarkdown(r).find(caveat), std::string::npos);
+  r.throughput.frames = 1360;  // the whole sequence
+  EXPECT_EQ(paperCaveat(r), "");
+  r.throughput.frames = 20;
+  r.throughput.sequence_frames = 0;  // not known (a recorded sequence, an older report)
+  EXPECT_EQ(paperCaveat(r), "");
+  r.throughput.sequence_frames = 1360;
+  r.paper.clear();  // no paper figures for this scene: nothing to qualify
+  EXPECT_EQ(paperCaveat(r), "");
 }
 
 TEST(ReportWriter, JsonRoundTrips) {

@@ -124,6 +124,9 @@ struct ThroughputReport {
   // from the phases' simulated time.
   std::optional<double> fps;
   std::optional<double> cps;
+  // Frames in the whole sequence the scenario stands for (the paper's figures are for the
+  // whole sequence); 0 when unknown.
+  Count sequence_frames = 0;
 };
 
 struct AreaLine {
@@ -196,6 +199,10 @@ struct PaperFigures {
 std::optional<PaperFigures> paperFigures(const std::string& scenario);
 // Adds the rows for which both the report and the paper have a figure.
 void addPaperRows(RunReport& report);
+// The sentence the paper comparison carries when the run covered fewer frames than the
+// sequence the paper's figures are for (empty otherwise): the map grows and the averages move
+// over the rest of the sequence.
+std::string paperCaveat(const RunReport& report);
 
 // Records the content hash of every table file the energy table was read from
 // (versions["power.<file name>"] = FNV-1a 64 hex), so a report names the exact tables.
