@@ -674,7 +674,8 @@ class PlatformRun {
       trace_->onFailure([] {
         if (sc_core::sc_is_running()) sc_core::sc_stop();
       });
-      soc_->router().setTrace(&trace_->stream(), true);
+      soc_->router().writeTraceHeader(trace_->stream());
+      soc_->router().setTrace(&trace_->stream());
     }
     if (!options_.trace_insn.empty()) {
       insn_trace_ = std::make_unique<output_file::OutputFile>(options_.trace_insn);

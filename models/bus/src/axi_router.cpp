@@ -492,10 +492,6 @@ void AxiRouter::trace(std::uint32_t master, const tlm::tlm_generic_payload& gp,
                       std::uint64_t done, std::uint64_t busy) const {
   if (trace_ == nullptr) return;
   std::ostream& os = *trace_;
-  if (trace_header_pending_) {
-    trace_header_pending_ = false;
-    writeTraceHeader(os);
-  }
   os << issue << ' ' << grant << ' ' << done << ' ' << masters_[master].config.name << ' '
      << (target != nullptr ? target->name : std::string("-")) << ' '
      << (gp.is_write() ? 'W' : 'R') << " 0x" << std::hex << std::setw(8) << std::setfill('0')

@@ -150,12 +150,7 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   // issue, grant and done cycle of the bus clock, master, target ("-" when no target decodes the
   // address), R/W, address, bytes, AXI bursts, beats, wait (grant - issue), busy (cycles on
   // the channel), and the AXI response (OKAY, SLVERR, DECERR).
-  // With `header`, writeTraceHeader's lines go first, written with the first transaction (inside
-  // the simulation, so a failing file stops the run as any trace line does).
-  void setTrace(std::ostream* trace, bool header = false) {
-    trace_ = trace;
-    trace_header_pending_ = header;
-  }
+  void setTrace(std::ostream* trace) { trace_ = trace; }
   void writeTraceHeader(std::ostream& os) const;
   // Prints the per-master and per-target statistics as a table.
   void printStats(std::ostream& os) const;
@@ -267,7 +262,6 @@ class AxiRouter : public sc_core::sc_module, public DmiBooking {
   std::vector<std::unique_ptr<ChannelState>> write_channels_;
   DmiBookingLedger dmi_ledger_;
   std::ostream* trace_ = nullptr;
-  mutable bool trace_header_pending_ = false;  // written by the const trace()
 };
 
 }  // namespace gleanmer::bus
