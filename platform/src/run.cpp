@@ -36,6 +36,35 @@
 #include "gleanmer/scenarios/explored_waypoints.h"
 #include "gleanmer/scenarios/prefetch_source.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <pthread.h>
+#include <sanitizer/common_interface_defs.h>
+#endif
+
+namespace {
+
+// AddressSanitizer tracks the stack it unpoisons when an exception is thrown. The kernel's
+// coroutines switch stacks without telling it (the distribution's SystemC is not built with
+// the sanitizer's fiber hooks), so after sc_start it can take a coroutine's stack for the main
+// one: it then skips the unpoisoning on the next throw and reports a false stack overflow.
+// Declaring a switch back onto the main thread's own stack puts its bounds right again.
+// Nothing happens in builds without the sanitizer.
+void resyncSanitizerStack() {
+#if defined(__SANITIZE_ADDRESS__)
+  pthread_attr_t attr;
+  if (pthread_getattr_np(pthread_self(), &attr) != 0) return;
+  void* bottom = nullptr;
+  std::size_t size = 0;
+  if (pthread_attr_getstack(&attr, &bottom, &size) == 0 && bottom != nullptr && size > 0) {
+    __sanitizer_start_switch_fiber(nullptr, bottom, size);
+    __sanitizer_finish_switch_fiber(nullptr, nullptr, nullptr);
+  }
+  pthread_attr_destroy(&attr);
+#endif
+}
+
+}  // namespace
+
 namespace gleanmer::platform {
 
 namespace {
@@ -770,6 +799,7 @@ class PlatformRun {
     run_start_ = start_;
     stats_block_cpu_ = std::clock();
     sc_core::sc_start();
+    resyncSanitizerStack();
     end_ = SteadyClock::now();
     if (progress_) progress_->finish();
     wall_ = secondsBetween(start_, end_);

@@ -99,6 +99,14 @@ endif()
 gleanmer_cli_test(BusTraceToFullDevice 123
   "gleanmer-vp: /dev/full: cannot write: No space left on device"
   run --scenario room --frames 2 --trace-bus /dev/full)
+# Files written after the simulation fail the same way (and, under AddressSanitizer, the
+# exception thrown after the kernel's coroutines ran is not taken for a stack overflow).
+gleanmer_cli_test(ProfileToFullDevice 123
+  "gleanmer-vp: /dev/full: cannot write: No space left on device"
+  run --scenario room --frames 2 --profile /dev/full)
+gleanmer_cli_test(SaveMapToFullDevice 123
+  "/dev/full: cannot write: No space left on device"
+  run --scenario room --frames 2 --save-map /dev/full)
 add_test(NAME platform.cli.OutputPathsRefusedBeforeTheRun
   COMMAND ${CMAKE_COMMAND} -DVP=$<TARGET_FILE:gleanmer-vp>
           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/output_paths -P ${CMAKE_CURRENT_SOURCE_DIR}/output_paths.cmake)
