@@ -62,3 +62,7 @@ if(GLEANMER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The Python package gleanmer_vp (python/, docs/python.md): on by default when pybind11 and a
+# Python 3 with numpy are found (GLEANMER_BUILD_PYTHON).
+add_subdirectory(python)
