@@ -203,14 +203,15 @@ def _point_value(text, grid_values):
     return text
 
 
-def sweep(grid=None, scenario="room", frames=None, jobs=2, file=None, config=None, metrics=None,
+def sweep(grid=None, scenario=None, frames=None, jobs=2, file=None, config=None, metrics=None,
           out=None, baseline=None, check=True, timeout=None):
     """`gleanmer-vp sweep` over `grid` ({key: [values]}; the first key varies slowest), `jobs`
-    points at a time. Returns one row (dict) per point in grid order: its settings (under
-    "settings" and as top-level keys), "point", "ok", "exit_code", "error", "baseline" (the comparison's baseline column), the comparison's
-    metric values (the CLI's numbers: fps, cps, energy_per_query_nj, ...), "report" and
-    "summary" (dicts). file: a sweep file (power/sweeps/*.json) whose axes the grid extends or
-    replaces. check=True raises RunError (with .rows) when a point failed.
+    points at a time, on `scenario` (default: the sweep file's, else room). Returns one row
+    (dict) per point in grid order: its settings (under "settings" and as top-level keys),
+    "point", "ok", "exit_code", "error", "baseline" (the comparison's baseline point), the
+    comparison's metric values (the CLI's numbers: fps, cps, energy_per_query_nj, ...),
+    "report" and "summary" (dicts). file: a sweep file (power/sweeps/*.json) whose axes the grid
+    extends or replaces. check=True raises RunError (with .rows) when a point failed.
     """
     if grid is None:
         grid = {}
@@ -219,7 +220,8 @@ def sweep(grid=None, scenario="room", frames=None, jobs=2, file=None, config=Non
                          f"not {type(grid).__name__}")
     if not grid and file is None:
         raise InputError("sweep: give a grid ({key: [values]}) or a sweep file")
-    scenario = check_scenario(scenario)
+    if scenario is not None or file is None:
+        scenario = check_scenario("room" if scenario is None else scenario)
     frames = check_frames(frames)
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"jobs must be a whole number >= 1, not {jobs!r}")
@@ -246,8 +248,9 @@ def sweep(grid=None, scenario="room", frames=None, jobs=2, file=None, config=Non
         raise InputError(f"file: {os.fspath(file)}: no such file")
     with tempfile.TemporaryDirectory(prefix="gleanmer_vp-sweep-") as tmp:
         folder = os.path.abspath(os.fspath(out)) if out is not None else os.path.join(tmp, "sweep")
-        argv = [vp_path(), "sweep", "--scenario", scenario, "--out", folder, "--jobs", str(jobs),
-                "--quiet"]
+        argv = [vp_path(), "sweep", "--out", folder, "--jobs", str(jobs), "--quiet"]
+        if scenario is not None:
+            argv += ["--scenario", scenario]
         if file is not None:
             argv += ["--file", os.path.abspath(file)]
         if frames is not None:

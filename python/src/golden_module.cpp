@@ -123,11 +123,9 @@ py::tuple query(GoldenMap& map, const py::array_t<float, py::array::c_style | py
   const float* p = pts.data();
   for (py::ssize_t i = 0; i < n; ++i)
     xs[static_cast<std::size_t>(i)] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
-  std::vector<gm::Occupancy> out;
-  {
-    py::gil_scoped_release release;
-    out = map.query(xs);
-  }
+  // The GIL stays held: a query updates the map's counters, so two threads must not query one
+  // map at once.
+  const std::vector<gm::Occupancy> out = map.query(xs);
   if (single) return py::make_tuple(out[0].occupancy, out[0].variance);
   py::array_t<float> occ(n), var(n);
   auto o = occ.mutable_unchecked<1>();
