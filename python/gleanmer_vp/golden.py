@@ -45,14 +45,17 @@ def check_scenario(scenario):
     return s
 
 
+_MAX_FRAMES = 100000000  # the CLI's --frames range
+
+
 def check_frames(frames):
-    """InputError unless `frames` is None (all of the source's frames) or an int >= 1."""
+    """InputError unless `frames` is None (all of the source's frames) or an int in [1, 1e8]."""
     if frames is None:
         return None
     if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)):
         raise InputError(f"frames must be a whole number >= 1 or None, not {frames!r}")
-    if frames < 1:
-        raise InputError(f"frames must be >= 1, not {frames}")
+    if not 1 <= frames <= _MAX_FRAMES:
+        raise InputError(f"frames must be in [1, {_MAX_FRAMES}], not {frames}")
     return int(frames)
 
 

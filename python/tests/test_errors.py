@@ -36,6 +36,8 @@ def test_failed_run_raises_run_error_with_exit_code():
     lambda: gleanmer_vp.run("room", frames=0),
     lambda: gleanmer_vp.run("room", frames=-3),
     lambda: gleanmer_vp.run("room", frames=1.5),
+    lambda: gleanmer_vp.run("room", frames=10**12),
+    lambda: gleanmer_vp.run(42, frames=1),
     lambda: gleanmer_vp.run("room", frames=1, set=["accel.cache.size_kb", 44]),
     lambda: gleanmer_vp.run("room", frames=1, set={"accel.cache.size_kb": [44]}),
     lambda: gleanmer_vp.sweep({"accel.regression.batch": []}, frames=1),
@@ -44,6 +46,8 @@ def test_failed_run_raises_run_error_with_exit_code():
     lambda: gleanmer_vp.golden("room", frames=0),
     lambda: gleanmer_vp.golden("room", frames=1, slope="sideways"),
     lambda: gleanmer_vp.golden("room", frames=1, colour="blue"),
+    lambda: gleanmer_vp.golden("room", frames=1, free_bases_rays=5),
+    lambda: gleanmer_vp.golden(frames=1, tum="/nowhere/tum"),
 ])
 def test_bad_input_raises_input_error(call):
     with pytest.raises(gleanmer_vp.InputError):
