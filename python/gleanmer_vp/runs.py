@@ -203,22 +203,41 @@ def _point_value(text, grid_values):
     return text
 
 
+def _axis(option, key, values):
+    """--set/--zip key=v1,v2,... of one axis, and its values as a list."""
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        values = [values]
+    values = list(values)
+    if not values:
+        raise InputError(f"grid: {key}: no values")
+    texts = [_value_text(key, v) for v in values]
+    if any("," in t for t in texts):
+        raise InputError(f"grid: {key}: a value may not contain a comma")
+    return [option, f"{key}={','.join(texts)}"], values
+
+
 def sweep(grid=None, scenario=None, frames=None, jobs=2, file=None, config=None, metrics=None,
-          out=None, baseline=None, check=True, timeout=None):
+          out=None, baseline=None, check=True, timeout=None, zip=None):  # noqa: A002
     """`gleanmer-vp sweep` over `grid` ({key: [values]}; the first key varies slowest), `jobs`
     points at a time, on `scenario` (default: the sweep file's, else room). Returns one row
     (dict) per point in grid order: its settings (under "settings" and as top-level keys),
     "point", "ok", "exit_code", "error", "baseline" (the comparison's baseline point), the
     comparison's metric values (the CLI's numbers: fps, cps, energy_per_query_nj, ...),
     "report" and "summary" (dicts). file: a sweep file (power/sweeps/*.json) whose axes the grid
-    extends or replaces. check=True raises RunError (with .rows) when a point failed.
+    extends or replaces. zip: {key: [values]} whose keys move together, value k with value
+    k, as one axis (--zip: e.g. a cache size with its ways). check=True raises RunError (with
+    .rows) when a point failed.
     """
     if grid is None:
         grid = {}
     if not isinstance(grid, dict):
         raise InputError(f"grid must be a dict of configuration keys to lists of values, "
                          f"not {type(grid).__name__}")
-    if not grid and file is None:
+    if zip is not None and not isinstance(zip, dict):
+        raise InputError(f"zip must be a dict of configuration keys to lists of values, "
+                         f"not {type(zip).__name__}")
+    zip = zip or {}
+    if not grid and not zip and file is None:
         raise InputError("sweep: give a grid ({key: [values]}) or a sweep file")
     if scenario is not None or file is None:
         scenario = check_scenario("room" if scenario is None else scenario)
@@ -227,17 +246,12 @@ def sweep(grid=None, scenario=None, frames=None, jobs=2, file=None, config=None,
         raise InputError(f"jobs must be a whole number >= 1, not {jobs!r}")
     axes = []
     every_value = {}
-    for k, values in grid.items():
-        if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
-            values = [values]
-        values = list(values)
-        if not values:
-            raise InputError(f"grid: {k}: no values")
-        texts = [_value_text(k, v) for v in values]
-        if any("," in t for t in texts):
-            raise InputError(f"grid: {k}: a value may not contain a comma")
-        axes += ["--set", f"{k}={','.join(texts)}"]
-        every_value[k] = values
+    for option, axes_dict in (("--set", grid), ("--zip", zip)):
+        for k, values in axes_dict.items():
+            args, every_value[k] = _axis(option, k, values)
+            axes += args
+    if len({len(every_value[k]) for k in zip}) > 1:
+        raise InputError("zip: every key needs the same number of values")
     configs = _config_args(config)
     # Every key and value first, in one gleanmer-vp call (each --set is checked as it is read):
     # the first refused one raises with the line `gleanmer-vp run` prints; the sweep's own check

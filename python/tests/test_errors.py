@@ -42,6 +42,7 @@ def test_failed_run_raises_run_error_with_exit_code():
     lambda: gleanmer_vp.run("room", frames=1, set={"accel.cache.size_kb": [44]}),
     lambda: gleanmer_vp.sweep({"accel.regression.batch": []}, frames=1),
     lambda: gleanmer_vp.sweep([1, 2], frames=1),
+    lambda: gleanmer_vp.sweep(zip={"accel.cache.size_kb": [0, 8], "accel.cache.ways": [11]}),
     lambda: gleanmer_vp.golden("nowhere", frames=1),
     lambda: gleanmer_vp.golden("room", frames=0),
     lambda: gleanmer_vp.golden("room", frames=1, slope="sideways"),

@@ -31,3 +31,10 @@ def test_sweep_bad_value_raises_the_clis_line():
         assert str(e).startswith("gleanmer-vp: --set: key 'accel.regression.batch' = many")
     else:
         raise AssertionError("a bad value was swept")
+
+
+def test_zip_moves_its_keys_together():
+    rows = gleanmer_vp.sweep({"accel.regression.batch": [16]}, frames=1, metrics=["cps"],
+                             zip={"accel.cache.size_kb": [0, 8], "accel.cache.ways": [11, 2]})
+    assert [(r["accel.cache.size_kb"], r["accel.cache.ways"]) for r in rows] == [(0, 11), (8, 2)]
+    assert rows[1]["report"]["config"]["accel"]["cache"]["ways"] == 2
