@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "gleanmer/output_file/output_file.h"
+#include "gleanmer/report/html.h"
 #include "gleanmer/report/svg.h"
 
 namespace gleanmer::power {
@@ -253,6 +256,7 @@ std::string frameTimeSvg(const RunReport& r) {
   c.title = "Construction time per frame";
   c.x_label = "frame";
   c.y_label = "ms";
+  c.integer_x = true;
   report::LineSeries s;
   s.name = f("%.0f MHz", r.frame_clock_hz / 1e6);
   for (std::size_t i = 0; i < r.frame_cycles.size(); ++i) {
@@ -281,6 +285,63 @@ std::string cacheHitRateSvg(const RunReport& r) {
   return report::barChartSvg(c);
 }
 
+namespace {
+
+// The file's bytes, or nullopt when it cannot be read.
+std::optional<std::string> readBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// The plots of the report by file name: the same bytes as the .svg files beside report.md.
+std::map<std::string, std::string> reportPlots(const RunReport& r) {
+  std::map<std::string, std::string> plots;
+  if (r.construction || r.query) plots["power_per_engine.svg"] = powerPerEngineSvg(r);
+  if (!r.frame_cycles.empty()) plots["frame_time.svg"] = frameTimeSvg(r);
+  if (!r.caches.empty()) plots["cache_hit_rate.svg"] = cacheHitRateSvg(r);
+  return plots;
+}
+
+std::string reportHtml(const RunReport& r, const std::filesystem::path& dir,
+                       const std::map<std::string, std::string>& plots) {
+  const report::ImageResolver pictures = [&](const std::string& src, const std::string& alt) {
+    if (const auto it = plots.find(src); it != plots.end()) return it->second;
+    // Pictures written by others into the folder (the occupancy cross-section), by file name
+    // only: a report never embeds a file from elsewhere.
+    if (dir.empty() || src.empty() || src.find('/') != std::string::npos) return std::string();
+    const std::optional<std::string> bytes = readBytes(dir / src);
+    if (!bytes) return std::string();
+    const std::string ext = std::filesystem::path(src).extension().string();
+    if (ext == ".png") return report::pngImage(*bytes, alt);
+    if (ext == ".svg" && bytes->rfind("<svg", 0) == 0) return *bytes;
+    return std::string();
+  };
+  // The page shows the plots right after the headline tables, before the long per-engine and
+  // per-action tables; report.md keeps them at the end.
+  std::string md = reportMarkdown(r);
+  const std::size_t plot_section = md.find("\n## Plots\n");
+  const std::size_t engines = md.find("\n## Power breakdown per engine");
+  if (plot_section != std::string::npos && engines != std::string::npos && engines < plot_section) {
+    const std::size_t end = md.find("\n## ", plot_section + 1);
+    const std::string section =
+        md.substr(plot_section, end == std::string::npos ? end : end - plot_section);
+    md.erase(plot_section, section.size());
+    md.insert(engines, section);
+  }
+  return report::htmlPage(
+      "Run report: " + (r.scenario.empty() ? std::string("(no scenario)") : r.scenario),
+      report::markdownToHtml(md, pictures));
+}
+
+}  // namespace
+
+std::string reportHtml(const RunReport& r, const std::filesystem::path& dir) {
+  return reportHtml(r, dir, reportPlots(r));
+}
+
 void writeTextFile(const std::filesystem::path& path, const std::string& text) {
   output_file::OutputFile::writeFile(path.string(), text);
 }
@@ -295,11 +356,12 @@ std::vector<std::filesystem::path> writeReport(const RunReport& r,
     writeTextFile(dir / name, text);
     files.push_back(dir / name);
   };
+  const std::map<std::string, std::string> plots = reportPlots(r);
   put("report.json", reportJsonText(r));
   put("report.md", reportMarkdown(r));
-  if (r.construction || r.query) put("power_per_engine.svg", powerPerEngineSvg(r));
-  if (!r.frame_cycles.empty()) put("frame_time.svg", frameTimeSvg(r));
-  if (!r.caches.empty()) put("cache_hit_rate.svg", cacheHitRateSvg(r));
+  put("report.html", reportHtml(r, dir, plots));
+  for (const char* name : {"power_per_engine.svg", "frame_time.svg", "cache_hit_rate.svg"})
+    if (const auto it = plots.find(name); it != plots.end()) put(name, it->second);
   return files;
 }
 

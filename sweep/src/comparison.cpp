@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "gleanmer/power/report_writer.h"
+#include "gleanmer/report/html.h"
 #include "gleanmer/report/svg.h"
 
 namespace gleanmer::sweep {
@@ -105,7 +106,8 @@ std::vector<std::vector<Setting>> differingSettings(
     if (!reports[i] || !reports[i]->contains("config")) continue;
     has[i] = true;
     flatten(reports[i]->at("config"), "", flat[i]);
-    for (const auto& [k, v] : flat[i]) keys.insert(k);
+    for (const auto& [k, v] : flat[i])
+      keys.insert(k);
   }
   std::vector<std::vector<Setting>> out(reports.size());
   for (const std::string& k : keys) {
@@ -133,8 +135,8 @@ std::vector<RatioRange> parseRatioRanges(const nlohmann::json& paper) {
   if (!r.is_object()) throw SweepError("paper.ratio_range: expected {metric: [low, high]}");
   for (const auto& [key, range] : r.items()) {
     (void)selectMetrics({key});  // throws for an unknown metric key
-    if (!range.is_array() || range.size() != 2 || !range[0].is_number() ||
-        !range[1].is_number() || range[0].get<double>() > range[1].get<double>()) {
+    if (!range.is_array() || range.size() != 2 || !range[0].is_number() || !range[1].is_number() ||
+        range[0].get<double>() > range[1].get<double>()) {
       throw SweepError("paper.ratio_range." + key + ": expected [low, high] with low <= high");
     }
     out.push_back({key, range[0].get<double>(), range[1].get<double>()});
@@ -201,6 +203,41 @@ std::string settingsText(const std::vector<Setting>& s) {
 }
 
 }  // namespace
+
+std::vector<std::string> columnLabels(const Comparison& c) {
+  // Each key by its shortest dotted suffix that no other key of the comparison shares.
+  std::set<std::string> keys;
+  for (const auto& settings : c.settings)
+    for (const Setting& s : settings)
+      keys.insert(s.key);
+  std::map<std::string, std::string> short_key;
+  for (const std::string& k : keys) {
+    std::size_t at = k.size();
+    for (;;) {
+      at = at == 0 ? std::string::npos : k.rfind('.', at - 1);
+      const std::string suffix = at == std::string::npos ? k : k.substr(at + 1);
+      const bool unique = std::none_of(keys.begin(), keys.end(), [&](const std::string& o) {
+        return o != k &&
+               (o == suffix || (o.size() > suffix.size() &&
+                                o.compare(o.size() - suffix.size(), suffix.size(), suffix) == 0 &&
+                                o[o.size() - suffix.size() - 1] == '.'));
+      });
+      if (unique || at == std::string::npos) {
+        short_key[k] = suffix;
+        break;
+      }
+    }
+  }
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < c.names.size(); ++i) {
+    std::string t;
+    if (i < c.settings.size())
+      for (const Setting& s : c.settings[i])
+        t += (t.empty() ? "" : ", ") + short_key[s.key] + "=" + s.value;
+    labels.push_back(t.empty() ? c.names[i] : t);
+  }
+  return labels;
+}
 
 std::string comparisonMarkdown(const Comparison& c) {
   std::ostringstream md;
@@ -316,8 +353,9 @@ nlohmann::ordered_json comparisonJson(const Comparison& c) {
 
 std::string comparisonSvg(const Comparison& c) {
   report::BarChart chart;
+  const std::vector<std::string> labels = columnLabels(c);
   chart.title =
-      c.title + (c.partial.empty() ? "" : " (PARTIAL)") + ": ratio to " + c.names[c.baseline];
+      c.title + (c.partial.empty() ? "" : " (PARTIAL)") + ": ratio to " + labels[c.baseline];
   chart.y_label = "ratio to baseline";
   chart.reference_line = 1;
   std::vector<std::size_t> shown;
@@ -331,7 +369,7 @@ std::string comparisonSvg(const Comparison& c) {
     chart.categories.push_back(c.metrics[m].key);
   for (std::size_t i = 0; i < c.names.size(); ++i) {
     report::BarSeries s;
-    s.name = std::to_string(i);
+    s.name = labels[i];
     for (std::size_t m : shown) {
       const auto r = c.ratio(m, i);
       s.values.push_back(r ? *r : std::numeric_limits<double>::quiet_NaN());
@@ -341,15 +379,79 @@ std::string comparisonSvg(const Comparison& c) {
   return report::barChartSvg(chart);
 }
 
+namespace {
+
+std::optional<std::size_t> metricIndex(const Comparison& c, const std::string& key) {
+  for (std::size_t m = 0; m < c.metrics.size(); ++m) {
+    if (c.metrics[m].key != key) continue;
+    for (const auto& v : c.values[m])
+      if (v) return m;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string paretoSvg(const Comparison& c) {
+  // Construction first (the paper's headline figure), then the query phase.
+  const std::pair<const char*, std::vector<const char*>> axes[] = {
+      {"fps", {"energy_per_frame_uj", "construction_mw"}},
+      {"cps", {"energy_per_query_nj", "query_mw"}}};
+  for (const auto& [x_key, y_keys] : axes) {
+    const auto xm = metricIndex(c, x_key);
+    if (!xm) continue;
+    for (const char* y_key : y_keys) {
+      const auto ym = metricIndex(c, y_key);
+      if (!ym) continue;
+      const Metric& X = c.metrics[*xm];
+      const Metric& Y = c.metrics[*ym];
+      report::ScatterChart chart;
+      chart.title = c.title + (c.partial.empty() ? "" : " (PARTIAL)") + ": " + Y.label +
+                    " against " + X.label;
+      chart.x_label = X.label + (X.unit.empty() ? "" : " (" + X.unit + ")");
+      chart.y_label = Y.label + (Y.unit.empty() ? "" : " (" + Y.unit + ")");
+      chart.x_higher_is_better = X.higher_is_better;
+      chart.y_higher_is_better = Y.higher_is_better;
+      const std::vector<std::string> labels = columnLabels(c);
+      for (std::size_t i = 0; i < c.names.size(); ++i) {
+        const auto& x = c.values[*xm][i];
+        const auto& y = c.values[*ym][i];
+        chart.points.push_back({labels[i], x ? *x : std::numeric_limits<double>::quiet_NaN(),
+                                y ? *y : std::numeric_limits<double>::quiet_NaN()});
+      }
+      return report::scatterChartSvg(chart);
+    }
+  }
+  return std::string();
+}
+
+std::string comparisonHtml(const Comparison& c) {
+  std::string body = report::markdownToHtml(comparisonMarkdown(c), nullptr);
+  body += "<h2>Plots</h2>\n";
+  body +=
+      report::figure(comparisonSvg(c), "each metric as a ratio to the baseline (dashed line at 1)");
+  const std::string pareto = paretoSvg(c);
+  if (!pareto.empty())
+    body += report::figure(pareto, "energy against throughput; filled points: the Pareto front");
+  return report::htmlPage(c.title + (c.partial.empty() ? "" : " (PARTIAL)"), body);
+}
+
 std::vector<std::filesystem::path> writeComparison(const Comparison& c,
                                                    const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-  power::writeTextFile(dir / "comparison.md", comparisonMarkdown(c));
-  power::writeTextFile(dir / "comparison.json", comparisonJson(c).dump(2) + "\n");
-  power::writeTextFile(dir / "comparison.svg", comparisonSvg(c));
-  return {dir / "comparison.md", dir / "comparison.json", dir / "comparison.svg"};
+  std::vector<std::filesystem::path> files;
+  auto put = [&](const char* name, const std::string& text) {
+    power::writeTextFile(dir / name, text);
+    files.push_back(dir / name);
+  };
+  put("comparison.md", comparisonMarkdown(c));
+  put("comparison.json", comparisonJson(c).dump(2) + "\n");
+  put("comparison.svg", comparisonSvg(c));
+  if (const std::string pareto = paretoSvg(c); !pareto.empty()) put("pareto.svg", pareto);
+  put("comparison.html", comparisonHtml(c));
+  return files;
 }
 
 }  // namespace gleanmer::sweep

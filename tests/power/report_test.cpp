@@ -158,15 +158,45 @@ TEST(ReportWriter, AbsentFiguresAreNullAndDashes) {
 TEST(ReportWriter, WritesTheFilesWithData) {
   const auto dir = testing::scratchDir("out");
   const auto files = writeReport(fixedReport(), dir / "run");
-  ASSERT_EQ(files.size(), 5u);
-  for (const char* name : {"report.json", "report.md", "power_per_engine.svg", "frame_time.svg",
-                           "cache_hit_rate.svg"}) {
+  ASSERT_EQ(files.size(), 6u);
+  for (const char* name : {"report.json", "report.md", "report.html", "power_per_engine.svg",
+                           "frame_time.svg", "cache_hit_rate.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "run" / name)) << name;
   }
   RunReport empty;
   const auto few = writeReport(empty, dir / "empty");
-  EXPECT_EQ(few.size(), 2u);  // json and md only: no data for plots
+  EXPECT_EQ(few.size(), 3u);  // json, md and html only: no data for plots
   EXPECT_THROW(writeReport(empty, "/proc/no/such/dir"), std::runtime_error);
+}
+
+int countOf(const std::string& s, const std::string& what);
+
+// report.html is report.md on one page: the same numbers, the plots inline, the cross-section
+// from the report's folder (SVG inline, PNG as a data: URI), nothing fetched.
+TEST(ReportWriter, HtmlHasTheMarkdownsNumbersAndThePicturesInline) {
+  RunReport r = fixedReport();
+  const auto dir = testing::scratchDir("html");
+  const std::string html = reportHtml(r, dir);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(html.find("<td class=\"num\">333.3 fps</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td class=\"num\">3.750 (calibrated)</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"num\">66.0 KB</td>"), std::string::npos);  // map in buffer
+  EXPECT_NE(html.find(powerPerEngineSvg(r)), std::string::npos);
+  EXPECT_NE(html.find(frameTimeSvg(r)), std::string::npos);
+  EXPECT_NE(html.find(cacheHitRateSvg(r)), std::string::npos);
+  EXPECT_NE(html.find("(picture cross_section.png not available)"), std::string::npos);
+  EXPECT_NE(html.find("&quot;size_kb&quot;: 44"), std::string::npos);  // the configuration
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("https:"), std::string::npos);
+  writeTextFile(dir / "cross_section.png", std::string("\x89PNG\r\n", 6));
+  EXPECT_NE(reportHtml(r, dir).find("src=\"data:image/png;base64,iVBORw0K\""), std::string::npos);
+  r.cross_section_png = "cross_section.svg";
+  writeTextFile(dir / "cross_section.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\">cut</svg>\n");
+  EXPECT_NE(
+      reportHtml(r, dir).find("<figure>\n<svg xmlns=\"http://www.w3.org/2000/svg\">cut</svg>"),
+      std::string::npos);
+  r.cross_section_png = "../cross_section.svg";  // only files of the report's own folder
+  EXPECT_EQ(reportHtml(r, dir / "sub").find(">cut<"), std::string::npos);
 }
 
 int countOf(const std::string& s, const std::string& what) {

@@ -238,7 +238,19 @@ TEST(SweepRunner, FourPointsRunInParallelAndCompare) {
   EXPECT_NEAR(*c.ratio(1, 3), 4.0, 1e-9);
   EXPECT_NEAR(*c.ratio(2, 3), 1.0, 1e-9);
   const auto files = writeComparison(c, dir / "out");
-  EXPECT_EQ(files.size(), 3u);
+  EXPECT_EQ(files.size(), 5u);  // md, json, svg, pareto.svg, html
+  // The plots name the runs by their settings, the keys shortened to what tells them apart.
+  const std::string svg = testing::readText(dir / "out" / "comparison.svg");
+  EXPECT_NE(svg.find(">size_kb=44, batch=16</text>"), std::string::npos) << svg;
+  const std::string pareto = testing::readText(dir / "out" / "pareto.svg");
+  EXPECT_NE(pareto.find("size_kb=0, batch=1</text>"), std::string::npos) << pareto;
+  EXPECT_NE(pareto.find("construction throughput (fps)"), std::string::npos);
+  const std::string html = testing::readText(dir / "out" / "comparison.html");
+  EXPECT_NE(html.find(svg), std::string::npos);
+  EXPECT_NE(html.find(pareto), std::string::npos);
+  EXPECT_NE(html.find("<td>construction throughput (fps)</td><td class=\"num\">100</td>"),
+            std::string::npos)
+      << html;
   const std::string md = testing::readText(dir / "out" / "comparison.md");
   EXPECT_NE(md.find("| construction throughput (fps) | 100 | 100 (1x) | 200 (2x) | 200 (2x) |"),
             std::string::npos)
@@ -392,7 +404,7 @@ TEST(SweepCli, RefusedPointsAreListedBeforeAnyPointRuns) {
   o.check_point = [&](const std::vector<std::string>&, const std::vector<std::string>& sets) {
     checked.push_back(sets.at(0));
     return sets.at(0).ends_with("=8") || sets.at(0).ends_with("=64") ? std::string("no fit")
-                                                                       : std::string();
+                                                                     : std::string();
   };
   EXPECT_EQ(runSweepCommand(o, out, err), kCommandBadInput);
   EXPECT_EQ(checked.size(), 4u);

@@ -1,6 +1,14 @@
 #pragma once
-// A small SVG writer for the report plots (bar, line and tornado charts). Output is deterministic:
-// fixed number formatting, no timestamps, elements in input order.
+// A small SVG writer for the report plots (bar, line, scatter and tornado charts). Output is
+// deterministic: fixed number formatting, no timestamps, elements in input order.
+//
+// Layout rules (bar, line and scatter charts): axis ticks are "nice" (1, 2 or 5 x 10^k; integer
+// axes only integers), margins come from the estimated widths of the labels they hold, legends sit
+// between the title and the plot, value labels turn vertical or are left out when they would touch
+// each other. Every <text> of these charts carries a class (title, legend, tick-x, tick-y,
+// axis-label, category, value, point-label, point-key), x, y, font-size and text-anchor (and
+// rotate(a x y) when turned), so a reader of the file can recompute its box with
+// estimatedTextWidth.
 #include <string>
 #include <vector>
 
@@ -31,7 +39,32 @@ struct LineChart {
   std::string x_label;
   std::string y_label;
   std::vector<LineSeries> series;
+  bool integer_x = false;  // x ticks at integers only (frame numbers)
 };
+
+// Points with a label each (e.g. one per sweep point: energy against throughput). The points that
+// no other point beats on both axes form the Pareto front: drawn filled and joined by a dashed
+// line (class="pareto"); the others hollow (class="dominated"). A label that finds no free place
+// next to its point is replaced by its number, and the numbers are listed under the plot.
+struct ScatterPoint {
+  std::string label;
+  double x = 0;
+  double y = 0;
+};
+
+struct ScatterChart {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::vector<ScatterPoint> points;  // NaN coordinates = not drawn
+  bool x_higher_is_better = true;    // e.g. fps
+  bool y_higher_is_better = false;   // e.g. energy per frame
+};
+
+// front[i]: no other point is at least as good on both axes and better on one. NaN points are
+// never on the front.
+std::vector<bool> paretoFront(const std::vector<ScatterPoint>& points, bool x_higher_is_better,
+                              bool y_higher_is_better);
 
 // An occupancy map slice (e.g. the cross-section of a Gaussian map at one height): one cell per
 // value, coloured as the paper's Fig. 9 (0 free blue -> 0.5 unexplored yellow -> 1 occupied red,
@@ -69,7 +102,17 @@ std::string barChartSvg(const BarChart& chart);
 // Throws std::invalid_argument when values.size() != rows * columns.
 std::string occupancyGridSvg(const OccupancyGrid& grid);
 std::string lineChartSvg(const LineChart& chart);
+std::string scatterChartSvg(const ScatterChart& chart);
 std::string tornadoChartSvg(const TornadoChart& chart);
 std::string svgEscape(const std::string& text);
+
+// The width in px the charts assume for `text` (UTF-8) at `font_size` in a sans-serif font: a
+// per-character estimate on the wide side (narrow punctuation, wide capitals and m/w).
+double estimatedTextWidth(const std::string& text, double font_size);
+
+// Tick values for an axis over [lo, hi]: a step of 1, 2 or 5 x 10^k giving at most `max_ticks`
+// ticks (at least 1 when `integer`), from a multiple of the step at or below lo to one at or above
+// hi. lo == hi gives a range of one step around it.
+std::vector<double> niceTicks(double lo, double hi, int max_ticks, bool integer);
 
 }  // namespace gleanmer::report

@@ -1,7 +1,8 @@
 #pragma once
 // Comparison of two or more run reports side by side, with ratios against a baseline column
-// (docs/power.md "Sweeps and comparisons"): comparison.md (table), comparison.json and
-// comparison.svg (one group per metric, bars = value / baseline value).
+// (docs/power.md "Sweeps and comparisons"): comparison.md (table), comparison.json,
+// comparison.svg (one group per metric, bars = value / baseline value), pareto.svg (energy against
+// throughput, the Pareto front marked) and comparison.html (all of it on one self-contained page).
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -81,8 +82,17 @@ std::vector<std::vector<Setting>> differingSettings(
 
 std::string comparisonMarkdown(const Comparison& c);
 nlohmann::ordered_json comparisonJson(const Comparison& c);
+// Per column, what the plots call it: its settings with each key shortened to the last dotted
+// part(s) that tell it from the others ("size_kb=16, batch=4"), or its name when it has none.
+std::vector<std::string> columnLabels(const Comparison& c);
 std::string comparisonSvg(const Comparison& c);
-// Writes comparison.md, comparison.json, comparison.svg into dir; returns the paths.
+// Energy (or power) against throughput, one point per column labelled with columnLabels: fps
+// against energy per frame (else construction mW), else cps against energy per query (else query
+// mW). "" when the comparison has no such pair of metrics.
+std::string paretoSvg(const Comparison& c);
+std::string comparisonHtml(const Comparison& c);
+// Writes comparison.md, comparison.json, comparison.svg, pareto.svg (when paretoSvg has one) and
+// comparison.html into dir; returns the paths.
 std::vector<std::filesystem::path> writeComparison(const Comparison& c,
                                                    const std::filesystem::path& dir);
 
