@@ -206,10 +206,18 @@ std::string settingsText(const std::vector<Setting>& s) {
 
 std::vector<std::string> columnLabels(const Comparison& c) {
   // Each key by its shortest dotted suffix that no other key of the comparison shares.
-  std::set<std::string> keys;
+  // Keys that have one value in every column (a --zip partner held fixed) tell no column apart:
+  // left out, unless no key differs.
+  std::map<std::string, std::set<std::string>> values;
   for (const auto& settings : c.settings)
     for (const Setting& s : settings)
-      keys.insert(s.key);
+      values[s.key].insert(s.value);
+  std::set<std::string> keys;
+  for (const auto& [k, v] : values)
+    if (v.size() > 1) keys.insert(k);
+  if (keys.empty())
+    for (const auto& [k, v] : values)
+      keys.insert(k);
   std::map<std::string, std::string> short_key;
   for (const std::string& k : keys) {
     std::size_t at = k.size();
@@ -233,7 +241,7 @@ std::vector<std::string> columnLabels(const Comparison& c) {
     std::string t;
     if (i < c.settings.size())
       for (const Setting& s : c.settings[i])
-        t += (t.empty() ? "" : ", ") + short_key[s.key] + "=" + s.value;
+        if (keys.count(s.key)) t += (t.empty() ? "" : ", ") + short_key[s.key] + "=" + s.value;
     labels.push_back(t.empty() ? c.names[i] : t);
   }
   return labels;

@@ -245,6 +245,12 @@ TEST(SweepRunner, FourPointsRunInParallelAndCompare) {
   const std::string pareto = testing::readText(dir / "out" / "pareto.svg");
   EXPECT_NE(pareto.find("size_kb=0, batch=1</text>"), std::string::npos) << pareto;
   EXPECT_NE(pareto.find("construction throughput (fps)"), std::string::npos);
+  Comparison fixed = c;  // a setting with one value everywhere names no column
+  for (auto& settings : fixed.settings)
+    settings.push_back({"accel.cache.ways", "11"});
+  EXPECT_EQ(columnLabels(fixed)[3], "size_kb=44, batch=16");
+  fixed.settings.assign(fixed.settings.size(), {});
+  EXPECT_EQ(columnLabels(fixed)[1], c.names[1]);
   const std::string html = testing::readText(dir / "out" / "comparison.html");
   EXPECT_NE(html.find(svg), std::string::npos);
   EXPECT_NE(html.find(pareto), std::string::npos);

@@ -82,8 +82,9 @@ std::vector<std::vector<Setting>> differingSettings(
 
 std::string comparisonMarkdown(const Comparison& c);
 nlohmann::ordered_json comparisonJson(const Comparison& c);
-// Per column, what the plots call it: its settings with each key shortened to the last dotted
-// part(s) that tell it from the others ("size_kb=16, batch=4"), or its name when it has none.
+// Per column, what the plots call it: its settings that differ between columns, each key
+// shortened to the last dotted part(s) that tell it from the others ("size_kb=16, batch=4"), or
+// its name when it has none.
 std::vector<std::string> columnLabels(const Comparison& c);
 std::string comparisonSvg(const Comparison& c);
 // Energy (or power) against throughput, one point per column labelled with columnLabels: fps
