@@ -505,7 +505,7 @@ void addCompareCommand(CLI::App& app) {
       "compare", "put two or more run reports side by side with ratios to a baseline");
   sub->add_option("reports", o->reports, "report.json files or run folders")->required();
   sub->add_option("--baseline", o->baseline, "index of the baseline report (default 0)");
-  sub->add_option("--out", o->out, "write comparison.md/json/svg here instead of printing");
+  sub->add_option("--out", o->out, "write comparison.md/json/svg/html and pareto.svg here instead of printing");
   sub->add_option("--metric", o->metrics,
                   "metric key to compare (repeatable; default: all but the host's wall_seconds)");
   sub->add_option("--title", o->title, "title of the comparison");

@@ -90,7 +90,8 @@ int sc_main(int argc, char* argv[]) {
       "write a VCD waveform (CPU sleeping, interrupt lines, engine busy, FIFO levels)");
   auto* out_opt = run->add_option(
       "--out", options.out_dir,
-      "write summary.json, activity_construction.json and activity_query.json into DIR");
+      "write summary.json, activity_construction.json, activity_query.json and the run report "
+      "(report.json, report.md, report.html, plots) into DIR");
   auto* save_map_opt =
       run->add_option("--save-map", options.save_map,
                       "save the map the accelerator built in the golden model's map file format");
