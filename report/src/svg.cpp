@@ -745,17 +745,16 @@ std::string occupancyGridSvg(const OccupancyGrid& g) {
   os << "</g>\n";
   os << "<rect x=\"" << num(x0) << "\" y=\"" << num(y0) << "\" width=\"" << num(w) << "\" height=\""
      << num(h) << "\" fill=\"none\" stroke=\"black\"/>\n";
-  os << "<text x=\"" << num(x0) << "\" y=\"" << num(y0 + h + 16) << "\">x " << general(g.x_min)
-     << " m</text>\n";
-  os << "<text x=\"" << num(x0 + w) << "\" y=\"" << num(y0 + h + 16) << "\" text-anchor=\"end\">x "
-     << general(g.x_max) << " m</text>\n";
-  os << "<text x=\"" << num(x0 - 6) << "\" y=\"" << num(y0 + 12) << "\" text-anchor=\"end\">y "
-     << general(g.y_max) << "</text>\n";
-  os << "<text x=\"" << num(x0 - 6) << "\" y=\"" << num(y0 + h) << "\" text-anchor=\"end\">y "
-     << general(g.y_min) << "</text>\n";
-  os << "<text x=\"" << num(kWidth / 2) << "\" y=\"" << num(kHeight - 14)
-     << "\" text-anchor=\"middle\">occupancy: free 0 (blue), unexplored 0.5 (yellow), occupied 1 "
-        "(red)</text>\n";
+  // The extent in metres, to the centimetre.
+  auto metres = [](const char* axis, double v) { return std::string(axis) + " " + num(v) + " m"; };
+  put(os, {x0, y0 + h + 16, metres("x", g.x_min), 12, "start", 0, ""}, "tick-x");
+  put(os, {x0 + w, y0 + h + 16, metres("x", g.x_max), 12, "end", 0, ""}, "tick-x");
+  put(os, {x0 - 6, y0 + 12, metres("y", g.y_max), 12, "end", 0, ""}, "tick-y");
+  put(os, {x0 - 6, y0 + h, metres("y", g.y_min), 12, "end", 0, ""}, "tick-y");
+  put(os,
+      {kWidth / 2, kHeight - 14,
+       "occupancy: free 0 (blue), unexplored 0.5 (yellow), occupied 1 (red)", 12, "middle", 0, ""},
+      "axis-label");
   os << "</svg>\n";
   return os.str();
 }

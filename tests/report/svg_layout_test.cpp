@@ -358,5 +358,21 @@ TEST(Pareto, CrowdedPointsAreNumberedAndListed) {
   expectReadable(svg);
 }
 
+TEST(SvgLayout, OccupancyGridNamesItsExtentInMetres) {
+  OccupancyGrid g;
+  g.title = "Occupancy cross-section at z = 1.60 m";
+  g.columns = 3;
+  g.rows = 2;
+  g.x_min = 3.027341;
+  g.x_max = 6.189652;
+  g.y_min = -0.360841;
+  g.y_max = 3.027341;
+  g.values = {0, 0.5, 1, 1, 0.5, 0};
+  const std::string svg = occupancyGridSvg(g);
+  EXPECT_EQ(ofClass(svg, "tick-x"), (std::vector<std::string>{"x 3.03 m", "x 6.19 m"}));
+  EXPECT_EQ(ofClass(svg, "tick-y"), (std::vector<std::string>{"y 3.03 m", "y -0.36 m"}));
+  expectReadable(svg);
+}
+
 }  // namespace
 }  // namespace gleanmer::report
