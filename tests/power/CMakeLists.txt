@@ -13,13 +13,15 @@ gleanmer_add_gtest(test_power_report SYSTEMC SOURCES report_test.cpp
   LIBS gleanmer::power gleanmer::report gleanmer::platform TIMEOUT 30)
 target_compile_definitions(test_power_report PRIVATE
   GLEANMER_POWER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+target_include_directories(test_power_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/report)
 
 # The fake runner stands in for `gleanmer-vp run` in the sweep tests.
 add_executable(power_fake_runner fake_runner.cpp)
 target_link_libraries(power_fake_runner PRIVATE gleanmer::power gleanmer_warnings)
 gleanmer_add_gtest(test_power_sweep SOURCES sweep_test.cpp
-  LIBS gleanmer::power gleanmer::sweep gleanmer::apps_common CLI11::CLI11 TIMEOUT 60)
+  LIBS gleanmer::power gleanmer::sweep gleanmer::report gleanmer::apps_common CLI11::CLI11 TIMEOUT 60)
 add_dependencies(test_power_sweep power_fake_runner)
+target_include_directories(test_power_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests/report)
 target_compile_definitions(test_power_sweep PRIVATE
   GLEANMER_FAKE_RUNNER="$<TARGET_FILE:power_fake_runner>"
   GLEANMER_POWER_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/power/sweeps")

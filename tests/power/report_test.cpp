@@ -11,6 +11,7 @@
 #include "gleanmer/power/report_writer.h"
 #include "gleanmer/report/progress_bar.h"
 #include "gleanmer/report/svg.h"
+#include "svg_text_boxes.h"
 #include "test_util.h"
 
 namespace gleanmer::power {
@@ -239,6 +240,26 @@ TEST(Svg, ReportPlotsNameTheirContent) {
   const std::string cache = cacheHitRateSvg(r);
   EXPECT_NE(cache.find("reads: 90"), std::string::npos) << cache;
   EXPECT_NE(frameTimeSvg(r).find("Construction time per frame"), std::string::npos);
+}
+
+// The report's plots keep their texts apart and inside, the frame axis has integer ticks, the
+// legends name the phases.
+TEST(Svg, ReportPlotsAreReadable) {
+  RunReport r = fixedReport();
+  // As many engines as the chip has, with values from 3 mW down to a few µW.
+  r.construction->engines.clear();
+  for (const char* e : {"cpu", "sram", "depth_decoder", "ss", "sf", "fgbg", "fusion", "rtree",
+                        "cache", "glb", "interconnect", "regression", "io"})
+    r.construction->engines.push_back(
+        {e, 10, 3.0 / (1 + r.construction->engines.size() * 7.0), 5, 1, 1, 1});
+  r.frame_cycles.assign(37, 375000);
+  for (const std::string& svg : {powerPerEngineSvg(r), frameTimeSvg(r), cacheHitRateSvg(r)}) {
+    svg_check::expectReadable(svg);
+  }
+  for (const std::string& t : svg_check::ofClass(frameTimeSvg(r), "tick-x"))
+    EXPECT_EQ(t.find('.'), std::string::npos) << t;
+  EXPECT_EQ(svg_check::ofClass(cacheHitRateSvg(r), "legend"),
+            (std::vector<std::string>{"construction", "query"}));
 }
 
 TEST(Svg, OccupancyGridColoursAndRuns) {

@@ -12,6 +12,7 @@
 #include "gleanmer/power/energy_table.h"
 #include "gleanmer/power/table_error.h"
 #include "gleanmer/sweep/comparison.h"
+#include "svg_text_boxes.h"
 #include "test_util.h"
 
 namespace gleanmer::power {
@@ -251,6 +252,8 @@ TEST(SweepRunner, FourPointsRunInParallelAndCompare) {
   EXPECT_EQ(columnLabels(fixed)[3], "size_kb=44, batch=16");
   fixed.settings.assign(fixed.settings.size(), {});
   EXPECT_EQ(columnLabels(fixed)[1], c.names[1]);
+  gleanmer::report::svg_check::expectReadable(svg);
+  gleanmer::report::svg_check::expectReadable(pareto);
   const std::string html = testing::readText(dir / "out" / "comparison.html");
   EXPECT_NE(html.find(svg), std::string::npos);
   EXPECT_NE(html.find(pareto), std::string::npos);
