@@ -22,6 +22,9 @@ std::string knownList() {
   return s;
 }
 
+// How loadScenario names the file of a built-in (Scenario::source()).
+constexpr std::string_view kBuiltinSuffix = ".json (built-in)";
+
 const std::string_view* findBuiltin(const std::string& name) {
   for (const auto& [n, text] : detail::embeddedScenarios()) {
     if (n == name) return &text;
@@ -53,7 +56,7 @@ std::string builtinScenarioDescription(const std::string& name) {
 
 std::unique_ptr<Scenario> loadScenario(const std::string& name_or_json_path) {
   if (const auto* text = findBuiltin(name_or_json_path)) {
-    return Scenario::fromJson(std::string(*text), name_or_json_path + ".json (built-in)");
+    return Scenario::fromJson(std::string(*text), name_or_json_path + std::string(kBuiltinSuffix));
   }
   std::error_code ec;
   if (std::filesystem::exists(name_or_json_path, ec)) return Scenario::fromFile(name_or_json_path);
@@ -63,6 +66,18 @@ std::unique_ptr<Scenario> loadScenario(const std::string& name_or_json_path) {
 
 std::unique_ptr<FrameSource> openScenario(const std::string& name_or_json_path) {
   return loadScenario(name_or_json_path);
+}
+
+std::string scenarioLoadName(const Scenario& sc) {
+  const std::string& file = sc.source();
+  if (file.empty()) return "";
+  if (file.size() > kBuiltinSuffix.size() && file.ends_with(kBuiltinSuffix)) {
+    const std::string name = file.substr(0, file.size() - kBuiltinSuffix.size());
+    if (findBuiltin(name)) return name;
+  }
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(file, ec);
+  return ec ? file : abs.lexically_normal().string();
 }
 
 }  // namespace gleanmer::scenarios

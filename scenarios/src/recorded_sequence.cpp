@@ -6,12 +6,17 @@
 #include <stdexcept>
 
 #include "gleanmer/scenarios/input_error.h"
+#include "gleanmer/scenarios/scenario.h"
 
 namespace gleanmer::scenarios::detail {
 
 RecordedSequence::RecordedSequence(const char* layout, std::string name, gmmap::CameraIntrinsics k,
                                    float scale, gmmap::GmmapParams params)
     : layout_(layout), name_(std::move(name)), k_(k), scale_(scale), params_(params) {}
+
+const Scene* RecordedSequence::scene() const {
+  return ground_truth_ ? ground_truth_->scene() : nullptr;
+}
 
 void RecordedSequence::checkFrameIndex(int index) const {
   if (index < 0 || index >= frameCount()) {

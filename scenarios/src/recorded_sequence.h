@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,10 @@
 #include "gleanmer/gmmap/types.h"
 #include "gleanmer/scenarios/frame_source.h"
 #include "text_io.h"
+
+namespace gleanmer::scenarios {
+class Scenario;
+}
 
 namespace gleanmer::scenarios::detail {
 
@@ -31,6 +36,11 @@ class RecordedSequence : public FrameSource {
   std::string name() const override { return name_; }
   const gmmap::CameraIntrinsics& intrinsics() const override { return k_; }
   const gmmap::GmmapParams& params() const override { return params_; }
+  // The exact ground truth of an export of a scenario (setGroundTruth), else nullptr.
+  const Scene* scene() const override;
+  void setGroundTruth(std::shared_ptr<const Scenario> scenario) {
+    ground_truth_ = std::move(scenario);
+  }
 
  protected:
   // std::out_of_range "<layout> sequence '<name>': frame <index> out of range [0, <count>)"
@@ -42,6 +52,7 @@ class RecordedSequence : public FrameSource {
   gmmap::CameraIntrinsics k_;
   float scale_;
   gmmap::GmmapParams params_;
+  std::shared_ptr<const Scenario> ground_truth_;
 };
 
 // The sequence's name when its gleanmer.json gives none: the folder's name.

@@ -22,6 +22,16 @@ void writeSidecar(const std::string& dir, const std::string& layout, const Seque
   j["depth_scale"] = jsonFloat(s.depth_scale);
   j["gmmap"] = gmmapParamsToJson(s.params);
   if (!s.timestamps_s.empty()) j["timestamps_s"] = s.timestamps_s;
+  if (!s.scenario.empty()) {
+    const auto v = [](const Eigen::Vector3f& x) {
+      return nlohmann::json::array({jsonFloat(x.x()), jsonFloat(x.y()), jsonFloat(x.z())});
+    };
+    j["scenario"] = s.scenario;
+    j["scene"] = {{"primitives", s.scene.primitives},
+                  {"ground_planes", s.scene.ground_planes},
+                  {"bounds_min", v(s.scene.bounds_min)},
+                  {"bounds_max", v(s.scene.bounds_max)}};
+  }
   writeTextFile((std::filesystem::path(dir) / kSidecarName).string(), j.dump(2) + "\n");
 }
 
@@ -60,6 +70,16 @@ std::optional<SequenceSidecar> readSidecar(const std::string& dir, const std::st
       }
     }
     s.timestamps_s = ts;
+  }
+  if (o.has("scenario")) {
+    s.scenario = o.string("scenario");
+    if (s.scenario.empty()) o.fail("scenario", "is empty");
+    const JsonObject sc = o.object("scene");
+    s.scene.primitives = static_cast<std::size_t>(sc.integer("primitives", 0, 100000000));
+    s.scene.ground_planes = static_cast<std::size_t>(sc.integer("ground_planes", 0, 100000000));
+    s.scene.bounds_min = sc.vec3("bounds_min");
+    s.scene.bounds_max = sc.vec3("bounds_max");
+    sc.finish();
   }
   o.finish();
   return s;

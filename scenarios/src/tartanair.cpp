@@ -164,7 +164,8 @@ std::unique_ptr<FrameSource> openTartanAir(const std::string& dir, float depth_s
                                              std::move(ts));
 }
 
-void writeTartanAir(const FrameSource& src, const std::string& dir, int frames) {
+void writeTartanAir(const FrameSource& src, const std::string& dir, int frames,
+                    const ExportProgress& progress) {
   const int n = frames < 0 ? src.frameCount() : std::min(frames, src.frameCount());
   detail::makeDirectories((fs::path(dir) / "depth_left").string());
   const Eigen::Matrix3f w = nedFromSceneWorld();
@@ -191,6 +192,7 @@ void writeTartanAir(const FrameSource& src, const std::string& dir, int frames) 
         static_cast<double>(q.y()), static_cast<double>(q.z()), static_cast<double>(q.w()));
     poses += line;
     ts.push_back(f.timestamp_s);
+    if (progress) progress(i + 1, n);
   }
   detail::writeTextFile((fs::path(dir) / "pose_left.txt").string(), poses);
   detail::SequenceSidecar s;

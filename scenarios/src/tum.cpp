@@ -8,8 +8,11 @@
 #include <filesystem>
 #include <sstream>
 
+#include "gleanmer/scenarios/builtin_scenarios.h"
+#include "gleanmer/scenarios/depth_colormap.h"
 #include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/png_io.h"
+#include "gleanmer/scenarios/scenario.h"
 #include "recorded_sequence.h"
 #include "sequence_sidecar.h"
 #include "text_io.h"
@@ -81,6 +84,37 @@ std::vector<StampedPose> readGroundTruth(const std::string& path) {
   std::stable_sort(poses.begin(), poses.end(),
                    [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
   return poses;
+}
+
+detail::SceneFingerprint fingerprintOf(const Scene& scene) {
+  detail::SceneFingerprint f;
+  f.primitives = scene.primitiveCount();
+  f.ground_planes = scene.planeCount();
+  f.bounds_min = scene.bounds().min();
+  f.bounds_max = scene.bounds().max();
+  return f;
+}
+
+// The scenario gleanmer.json names, if it loads and its scene is still the exported one (a
+// warning otherwise: the sequence is then read without exact ground truth).
+std::shared_ptr<const Scenario> groundTruthScenario(const std::string& dir,
+                                                    const detail::SequenceSidecar& s) {
+  std::unique_ptr<Scenario> sc;
+  try {
+    sc = loadScenario(s.scenario);
+  } catch (const InputError& e) {
+    spdlog::warn("TUM {}: gleanmer.json names scenario '{}', which does not load ({}): no exact "
+                 "ground truth",
+                 dir, s.scenario, e.what());
+    return nullptr;
+  }
+  if (!(fingerprintOf(*sc->scene()) == s.scene)) {
+    spdlog::warn("TUM {}: the scene of scenario '{}' is no longer the exported one ({} primitives "
+                 "now, {} at export, or other bounds): no exact ground truth",
+                 dir, s.scenario, sc->scene()->primitiveCount(), s.scene.primitives);
+    return nullptr;
+  }
+  return sc;
 }
 
 std::string formatTime(double t) {
@@ -161,24 +195,48 @@ std::unique_ptr<FrameSource> openTum(const std::string& dir, float max_dt_s) {
                  dir, listed - static_cast<int>(frames.size()), listed, max_dt_s);
   }
   spdlog::debug("TUM {}: {} frames, {}x{}, scale {}", dir, frames.size(), k.width, k.height, scale);
-  return std::make_unique<TumSequence>(name, k, scale, params, std::move(frames));
+  auto seq = std::make_unique<TumSequence>(name, k, scale, params, std::move(frames));
+  if (sidecar && !sidecar->scenario.empty()) seq->setGroundTruth(groundTruthScenario(dir, *sidecar));
+  return seq;
 }
 
-void writeTum(const FrameSource& src, const std::string& dir, int frames) {
+std::string tumSequenceScenario(const std::string& dir) {
+  const auto sidecar = detail::readSidecar(dir, "tum", gmmap::presetByName("tum"));
+  return sidecar ? sidecar->scenario : std::string();
+}
+
+void writeTum(const FrameSource& src, const std::string& dir, int frames,
+              const ExportProgress& progress) {
   const int n = frames < 0 ? src.frameCount() : std::min(frames, src.frameCount());
   detail::makeDirectories((fs::path(dir) / "depth").string());
-  std::string depth_txt = "# depth maps\n# file: '" + src.name() +
-                          "' (written by gleanmer-scene)\n# timestamp filename\n";
-  std::string gt_txt = "# ground truth trajectory\n# file: '" + src.name() +
-                       "' (written by gleanmer-scene)\n# timestamp tx ty tz qx qy qz qw\n";
+  detail::makeDirectories((fs::path(dir) / "rgb").string());
+  const std::string written_by = "# file: '" + src.name() + "' (written by gleanmer-scene)\n";
+  std::string depth_txt = "# depth maps\n" + written_by + "# timestamp filename\n";
+  std::string rgb_txt = "# color images\n" + written_by + "# timestamp filename\n";
+  std::string gt_txt =
+      "# ground truth trajectory\n" + written_by + "# timestamp tx ty tz qx qy qz qw\n";
+  std::string assoc_txt;  // associate.py prints no header
+  // The colour images are the depth colour map up to the first frame's farthest depth (as
+  // gleanmer-scene render's preview), the same scale for every frame.
+  float colour_range = 0.5f;
   float scale = 0.0f;
   for (int i = 0; i < n; ++i) {
     const Frame f = src.frame(i);
-    if (i == 0) scale = f.depth.scale;
+    if (i == 0) {
+      scale = f.depth.scale;
+      const auto far = std::max_element(f.depth.units.begin(), f.depth.units.end());
+      if (far != f.depth.units.end() && scale > 0.0f)
+        colour_range = std::max(colour_range, static_cast<float>(*far) / scale);
+    }
     const std::string ts = formatTime(f.timestamp_s);
     const std::string rel = "depth/" + ts + ".png";
+    const std::string rgb_rel = "rgb/" + ts + ".png";
     writePng16((fs::path(dir) / rel).string(), f.depth.width, f.depth.height, f.depth.units);
+    writePngRgb8((fs::path(dir) / rgb_rel).string(), f.depth.width, f.depth.height,
+                 colourMapDepth(f.depth, colour_range));
     depth_txt += ts + " " + rel + "\n";
+    rgb_txt += ts + " " + rgb_rel + "\n";
+    assoc_txt += ts + " " + rgb_rel + " " + ts + " " + rel + "\n";
     const Eigen::Quaternionf q = detail::printedQuaternion(f.pose.rotation);
     char line[256];
     std::snprintf(
@@ -187,14 +245,21 @@ void writeTum(const FrameSource& src, const std::string& dir, int frames) {
         static_cast<double>(f.pose.translation.z()), static_cast<double>(q.x()),
         static_cast<double>(q.y()), static_cast<double>(q.z()), static_cast<double>(q.w()));
     gt_txt += line;
+    if (progress) progress(i + 1, n);
   }
   detail::writeTextFile((fs::path(dir) / "depth.txt").string(), depth_txt);
+  detail::writeTextFile((fs::path(dir) / "rgb.txt").string(), rgb_txt);
+  detail::writeTextFile((fs::path(dir) / "associations.txt").string(), assoc_txt);
   detail::writeTextFile((fs::path(dir) / "groundtruth.txt").string(), gt_txt);
   detail::SequenceSidecar s;
   s.name = src.name();
   s.intrinsics = src.intrinsics();
   s.depth_scale = n > 0 ? scale : 5000.0f;
   s.params = src.params();
+  if (const auto* sc = dynamic_cast<const Scenario*>(&src.innermost())) {
+    s.scenario = scenarioLoadName(*sc);
+    if (!s.scenario.empty()) s.scene = fingerprintOf(*sc->scene());
+  }
   detail::writeSidecar(dir, "tum", s);
 }
 

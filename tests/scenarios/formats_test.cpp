@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,9 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "gleanmer/scenarios/builtin_scenarios.h"
 #include "gleanmer/scenarios/input_error.h"
@@ -184,7 +188,10 @@ TEST(Tum, RoundTripOfRoom) {
   EXPECT_EQ(back->intrinsics().fx, room->intrinsics().fx);
   EXPECT_EQ(back->intrinsics().cy, room->intrinsics().cy);
   EXPECT_EQ(back->params().max_depth, room->params().max_depth);
-  EXPECT_EQ(back->scene(), nullptr);
+  // The export names the scenario: its scene is the sequence's exact ground truth.
+  ASSERT_NE(back->scene(), nullptr);
+  EXPECT_EQ(back->scene()->primitiveCount(), room->scene()->primitiveCount());
+  EXPECT_EQ(gs::tumSequenceScenario(dir.str()), "room");
   for (int i = 0; i < 6; ++i) {
     const gs::Frame a = room->frame(i);
     const gs::Frame b = back->frame(i);
@@ -197,6 +204,147 @@ TEST(Tum, RoundTripOfRoom) {
   EXPECT_TRUE(fs::exists(dir / "depth.txt"));
   EXPECT_TRUE(fs::exists(dir / "groundtruth.txt"));
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "depth"), fs::directory_iterator{}), 6);
+}
+
+// One "timestamp rest..." data line of a TUM list file.
+struct Stamped {
+  double t;
+  std::vector<std::string> fields;
+};
+
+std::vector<Stamped> readTumList(const std::string& path) {
+  std::vector<Stamped> out;
+  std::istringstream in(readAll(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    Stamped s;
+    ls >> s.t;
+    std::string f;
+    while (ls >> f)
+      s.fields.push_back(f);
+    out.push_back(s);
+  }
+  return out;
+}
+
+// The TUM benchmark's associate.py: every pair (a, b) with |t_a - t_b| < max_difference, taken
+// greedily from the closest, each timestamp used once; the matches sorted by t_a.
+std::vector<std::pair<std::size_t, std::size_t>> associate(const std::vector<Stamped>& a,
+                                                           const std::vector<Stamped>& b,
+                                                           double max_difference) {
+  std::vector<std::tuple<double, std::size_t, std::size_t>> candidates;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const double d = std::fabs(a[i].t - b[j].t);
+      if (d < max_difference) candidates.emplace_back(d, i, j);
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<bool> used_a(a.size()), used_b(b.size());
+  std::vector<std::pair<std::size_t, std::size_t>> matches;
+  for (const auto& [d, i, j] : candidates) {
+    if (used_a[i] || used_b[j]) continue;
+    used_a[i] = used_b[j] = true;
+    matches.emplace_back(i, j);
+  }
+  std::sort(matches.begin(), matches.end());
+  return matches;
+}
+
+TEST(Tum, ExportReadsAsTheBenchmarkDoes) {
+  // What a TUM-benchmark tool does with the export: associate rgb.txt with depth.txt and
+  // depth.txt with groundtruth.txt within 0.02 s, then open every listed image.
+  TempDir dir;
+  const auto room = gs::loadScenario("room");
+  constexpr int kFrames = 5;
+  int calls = 0;
+  gs::writeTum(*room, dir.str(), kFrames, [&](int done, int total) {
+    EXPECT_EQ(done, ++calls);
+    EXPECT_EQ(total, kFrames);
+  });
+  EXPECT_EQ(calls, kFrames);
+  const auto rgb = readTumList(dir / "rgb.txt");
+  const auto depth = readTumList(dir / "depth.txt");
+  const auto gt = readTumList(dir / "groundtruth.txt");
+  ASSERT_EQ(rgb.size(), static_cast<std::size_t>(kFrames));
+  ASSERT_EQ(depth.size(), static_cast<std::size_t>(kFrames));
+  ASSERT_EQ(gt.size(), static_cast<std::size_t>(kFrames));
+  EXPECT_EQ(readAll(dir / "rgb.txt").rfind("# color images\n", 0), 0u);
+  const auto rgb_depth = associate(rgb, depth, 0.02);
+  const auto depth_gt = associate(depth, gt, 0.02);
+  ASSERT_EQ(rgb_depth.size(), static_cast<std::size_t>(kFrames));
+  ASSERT_EQ(depth_gt.size(), static_cast<std::size_t>(kFrames));
+  for (std::size_t i = 0; i < rgb_depth.size(); ++i) {
+    EXPECT_EQ(rgb_depth[i], std::make_pair(i, i));
+    EXPECT_EQ(depth_gt[i], std::make_pair(i, i));
+    EXPECT_EQ(gt[i].fields.size(), 7u);
+  }
+  // associations.txt is associate.py's output for rgb.txt and depth.txt.
+  const auto assoc = readTumList(dir / "associations.txt");
+  ASSERT_EQ(assoc.size(), static_cast<std::size_t>(kFrames));
+  for (std::size_t i = 0; i < assoc.size(); ++i) {
+    ASSERT_EQ(assoc[i].fields.size(), 3u);
+    EXPECT_EQ(assoc[i].t, rgb[i].t);
+    EXPECT_EQ(assoc[i].fields[0], rgb[i].fields.at(0));
+    EXPECT_EQ(std::stod(assoc[i].fields[1]), depth[i].t);
+    EXPECT_EQ(assoc[i].fields[2], depth[i].fields.at(0));
+  }
+  // Every listed file is a readable PNG of the camera's size: RGB colour, 16-bit depth.
+  const auto& k = room->intrinsics();
+  for (int i = 0; i < kFrames; ++i) {
+    int w = 0, h = 0;
+    const auto colour = gs::readPngRgb8(dir / rgb[i].fields.at(0), w, h);
+    EXPECT_EQ(w, k.width);
+    EXPECT_EQ(h, k.height);
+    EXPECT_EQ(colour.size(), static_cast<std::size_t>(w) * h * 3);
+    // Not a blank image: the depth colour map has more than one colour.
+    EXPECT_NE(std::count(colour.begin(), colour.end(), colour[0]),
+              static_cast<std::ptrdiff_t>(colour.size()));
+    gs::readPng16(dir / depth[i].fields.at(0), w, h);
+    EXPECT_EQ(w, k.width);
+    EXPECT_EQ(h, k.height);
+  }
+  // And our reader gives back the same frames.
+  const auto back = gs::openTum(dir.str());
+  ASSERT_EQ(back->frameCount(), kFrames);
+  for (int i = 0; i < kFrames; ++i)
+    EXPECT_EQ(back->frame(i).depth.units, room->frame(i).depth.units) << "frame " << i;
+}
+
+TEST(Tum, ExportOfAScenarioFileNamesItsAbsolutePath) {
+  TempDir dir;
+  const std::string file = dir / "my_room.json";
+  writeAll(file, gs::builtinScenarioJson("room"));
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.str());
+  const auto sc = gs::loadScenario("my_room.json");  // relative: the sidecar stores it absolute
+  gs::writeTum(*sc, dir / "seq", 2);
+  fs::current_path(cwd);
+  EXPECT_EQ(gs::tumSequenceScenario(dir / "seq"), fs::path(file).lexically_normal().string());
+  ASSERT_NE(gs::openTum(dir / "seq")->scene(), nullptr);
+}
+
+TEST(Tum, ExportWhoseSceneChangedHasNoExactGroundTruth) {
+  // The sidecar's scene fingerprint must match the scenario as loaded now; otherwise (or if the
+  // scenario no longer loads) the sequence reads without a scene, with a warning.
+  TempDir dir;
+  const auto room = gs::loadScenario("room");
+  gs::writeTum(*room, dir.str(), 2);
+  const std::string sidecar = readAll(dir / "gleanmer.json");
+  std::string edited = sidecar;
+  const std::string count = "\"primitives\": " + std::to_string(room->scene()->primitiveCount());
+  ASSERT_NE(edited.find(count), std::string::npos) << sidecar;
+  edited.replace(edited.find(count), count.size(), "\"primitives\": 3");
+  writeAll(dir / "gleanmer.json", edited);
+  EXPECT_EQ(gs::openTum(dir.str())->scene(), nullptr);
+  edited = sidecar;
+  edited.replace(edited.find("\"scenario\": \"room\""), 18, "\"scenario\": \"/no/such.json\"");
+  writeAll(dir / "gleanmer.json", edited);
+  EXPECT_EQ(gs::openTum(dir.str())->scene(), nullptr);
+  writeAll(dir / "gleanmer.json", sidecar);
+  EXPECT_NE(gs::openTum(dir.str())->scene(), nullptr);
 }
 
 TEST(Tum, DefaultsAndNearestTimestampAssociation) {

@@ -18,6 +18,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "accuracy.h"
@@ -33,6 +34,7 @@
 #include "gleanmer/scenarios/input_error.h"
 #include "gleanmer/scenarios/png_io.h"
 #include "gleanmer/scenarios/source_options.h"
+#include "gleanmer/scenarios/tum.h"
 
 namespace gm = gleanmer::gmmap;
 namespace gs = gleanmer::scenarios;
@@ -352,7 +354,19 @@ class RefRun {
     const gr::LabelSet exact = gr::exactLabels(*src_, ev, o_.accuracy);
     acc["exact_labels"] =
         exact.points.empty() ? json(nullptr) : aucJson(gr::evaluateAuc(*map_, exact, batch));
+    if (!exact.points.empty()) acc["exact_labels"]["geometry"] = exactLabelGeometry();
     report_["accuracy"] = acc;
+  }
+
+  // Whose scene the exact labels come from: the scenario's own, or, for an exported TUM sequence,
+  // that of the scenario its gleanmer.json names (said in the log, since the source is recorded).
+  std::string exactLabelGeometry() const {
+    if (o_.source.tum_dir.empty()) return report_["source"].get<std::string>();
+    const std::string g = "scenario " + gs::tumSequenceScenario(o_.source.tum_dir) + " (named by " +
+                          (std::filesystem::path(o_.source.tum_dir) / "gleanmer.json").string() +
+                          ")";
+    spdlog::info("exact labels: the geometry of {}", g);
+    return g;
   }
 
   void measureSpeed() {
@@ -558,15 +572,18 @@ class RefRun {
                 gm::nodeRecordBytes(gm::NumberFormat::kFloat19));
   }
 
-  static void printAccuracy(const json& a) {
+  void printAccuracy(const json& a) const {
     const auto auc = [](const json& labels) {
       return labels["auc"].is_null() ? std::nan("") : labels["auc"].get<double>();
     };
     std::printf("  ROC-AUC           %.4f ray labels (%zu)", auc(a["ray_labels"]),
                 a["ray_labels"]["labels"].get<std::size_t>());
     if (!a["exact_labels"].is_null()) {
-      std::printf(", %.4f exact labels (%zu)", auc(a["exact_labels"]),
+      std::printf(", %.4f exact labels (%zu", auc(a["exact_labels"]),
                   a["exact_labels"]["labels"].get<std::size_t>());
+      if (!o_.source.tum_dir.empty())
+        std::printf("; geometry of %s", a["exact_labels"]["geometry"].get<std::string>().c_str());
+      std::printf(")");
     }
     std::printf("\n");
   }
@@ -616,6 +633,20 @@ class RefRun {
   bool has_bounds_ = false;
 };
 
+// The --help default of an option that overrides a GMMap parameter: the source's parameters, and
+// the value every preset gives it (a scenario file's gmmap overrides may set another).
+template <class Field>
+std::string presetDefault(Field field) {
+  std::set<std::string> values;
+  for (const char* preset : {"tum", "soulcity", "gascola"})
+    values.insert(field(gm::presetByName(preset)));
+  std::string v;
+  for (const auto& x : values)
+    v += (v.empty() ? "" : "|") + x;
+  return "default: the source's parameters, " + v +
+         (values.size() == 1 ? " in every preset" : " by preset");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -626,32 +657,58 @@ int main(int argc, char** argv) {
   Options o;
   gleanmer::apps::addSourceOptions(app, o.source);
   app.add_option("--free-bases", o.free_bases,
-                 "Free Gaussian bases: pixel-rays (GMMap) or occupied-gaussians (Gleanmer)")
+                 "Free Gaussian bases: pixel-rays (GMMap) or occupied-gaussians (Gleanmer) (" +
+                     presetDefault([](const gm::GmmapParams& p) {
+                       return std::string(gm::toString(p.free_bases));
+                     }) +
+                     ")")
       ->check(CLI::IsMember({"pixel-rays", "occupied-gaussians"}));
   app.add_option("--free-bases-rays", o.free_bases_rays,
-                 "K representative rays per occupied Gaussian (1, 6 or 7)")
+                 "K representative rays per occupied Gaussian (1, 6 or 7) (" +
+                     presetDefault([](const gm::GmmapParams& p) {
+                       return std::to_string(p.free_bases_rays);
+                     }) +
+                     ")")
       ->check(CLI::IsMember({1, 6, 7}));
   app.add_option("--slope", o.slope,
-                 "SS stage-2 slope: exact, or approximate (value from --slope-lag pixels earlier)")
+                 "SS stage-2 slope: exact, or approximate (value from --slope-lag pixels earlier) "
+                 "(" +
+                     presetDefault([](const gm::GmmapParams& p) {
+                       return std::string(gm::toString(p.slope));
+                     }) +
+                     ")")
       ->check(CLI::IsMember({"exact", "approximate"}));
   app.add_option("--slope-lag", o.slope_lag,
-                 "Pixels (cycles) of the approximate slope's lag (default 4)")
+                 "Pixels (cycles) of the approximate slope's lag (" +
+                     presetDefault([](const gm::GmmapParams& p) {
+                       return std::to_string(p.slope_lag_pixels);
+                     }) +
+                     ")")
       ->check(CLI::Range(1, 16));
   app.add_option("--number-format", o.number_format,
-                 "Stored Gaussian fields: float32 or float19 (covariance stays float32)")
+                 "Stored Gaussian fields: float32 or float19 (covariance stays float32) (" +
+                     presetDefault([](const gm::GmmapParams& p) {
+                       return std::string(gm::toString(p.number_format));
+                     }) +
+                     ")")
       ->check(CLI::IsMember({"float32", "float19"}));
   app.add_option("--query-batch", o.query_batch,
-                 "Coordinates per batch query (1 = one at a time; default 16)")
+                 "Coordinates per batch query (1 = one at a time) (" +
+                     presetDefault([](const gm::GmmapParams& p) {
+                       return std::to_string(p.query_batch);
+                     }) +
+                     ")")
       ->check(CLI::Range(1, 1024));
   app.add_option("--capacity-kb", o.capacity_kb,
                  "Map storage capacity in KiB (the chip's global buffer: 512)")
       ->check(CLI::Range(1u, 4u * 1024u * 1024u - 1u))
       ->capture_default_str();
-  app.add_option("--out", o.out_dir, "Output folder: report.json and cross_section.png");
-  app.add_option("--save-map", o.save_map, "Write the map to this file");
+  app.add_option("--out", o.out_dir,
+                 "Output folder: report.json and cross_section.png (default: none, no files)");
+  app.add_option("--save-map", o.save_map, "Write the map to this file (default: none)");
   app.add_option("--load-map", o.load_map,
                  "Load a map file instead of building one (the source is then used for the "
-                 "accuracy labels only)");
+                 "accuracy labels only) (default: none, the map is built)");
   app.add_option("--cross-section-z", o.cross_z,
                  "Height (world z, metres) of the cross-section PNG (default: middle of the map)");
   app.add_option("--cross-section-resolution", o.cross_resolution,

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>  // isatty
+
 #include "gleanmer/apps/bad_input.h"
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/output_file/output_file.h"
@@ -294,13 +296,27 @@ void cmdRender(const gs::SourceOptions& opts, const std::string& out, int every,
       out.c_str(), every, every == 1 ? "st" : "th", save_depth ? ", depth/*.png" : "");
 }
 
+// Frames between progress lines when stderr is not a terminal (logs stay short).
+constexpr int kProgressEvery = 100;
+
 void cmdExport(const gs::SourceOptions& opts, const std::string& format, const std::string& out) {
-  const auto src = gs::openSource(opts);
+  // The next frames render on other threads while this one writes files (same bytes either way).
+  const auto src = gs::prefetch(gs::openSource(opts));
   const auto t0 = std::chrono::steady_clock::now();
+  const bool terminal = isatty(fileno(stderr)) != 0;
+  const gs::ExportProgress progress = [&](int done, int total) {
+    if (terminal) {
+      std::fprintf(stderr, "\rgleanmer-scene: export frame %d/%d", done, total);
+      if (done == total) std::fputc('\n', stderr);
+    } else if (done % kProgressEvery == 0 && done < total) {
+      std::fprintf(stderr, "gleanmer-scene: export frame %d/%d\n", done, total);
+    }
+    std::fflush(stderr);
+  };
   if (format == "tum") {
-    gs::writeTum(*src, out);
+    gs::writeTum(*src, out, -1, progress);
   } else {
-    gs::writeTartanAir(*src, out);
+    gs::writeTartanAir(*src, out, -1, progress);
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("gleanmer-scene: exported %d frames of '%s' in %s layout to %s/ (%.1f s)\n",
@@ -351,9 +367,11 @@ int main(int argc, char** argv) {
   std::string export_out;
   std::string format;
   auto* exp = app.add_subcommand("export",
-                                 "Write the frames in the TUM RGB-D or TartanAir layout "
+                                 "Write the frames in the TUM RGB-D layout (depth/, rgb/ as the "
+                                 "depth colour map, depth.txt, rgb.txt, associations.txt, "
+                                 "groundtruth.txt) or the TartanAir layout, plus gleanmer.json "
                                  "(for other mapping tools, or to read back with "
-                                 "--tum/--tartanair)");
+                                 "--tum/--tartanair); progress on stderr");
   gleanmer::apps::addSourceOptions(*exp, export_opts);
   exp->add_option("--format", format, "Layout: tum|tartanair")
       ->required()

@@ -21,5 +21,8 @@ std::string builtinScenarioDescription(const std::string& name);
 // is invalid).
 std::unique_ptr<Scenario> loadScenario(const std::string& name_or_json_path);
 std::unique_ptr<FrameSource> openScenario(const std::string& name_or_json_path);
+// What loadScenario takes to load `sc` again: its built-in name, or the absolute path of its
+// file; "" for a scenario built in code.
+std::string scenarioLoadName(const Scenario& sc);
 
 }  // namespace gleanmer::scenarios

@@ -18,6 +18,7 @@
 #include <memory>
 #include <string>
 
+#include "gleanmer/scenarios/export_progress.h"
 #include "gleanmer/scenarios/frame_source.h"
 
 namespace gleanmer::scenarios {
@@ -26,8 +27,11 @@ namespace gleanmer::scenarios {
 inline constexpr double kTartanAirFrameRateHz = 10.0;
 
 std::unique_ptr<FrameSource> openTartanAir(const std::string& dir, float depth_scale = 1000.0f);
-// Writes the first `frames` frames (-1 = all) of `src` into `dir` (created if needed).
-void writeTartanAir(const FrameSource& src, const std::string& dir, int frames = -1);
+// Writes the first `frames` frames (-1 = all) of `src` into `dir` (created if needed), calling
+// `progress(done, total)` after each frame. The export names no scenario: its NED world is not
+// the scene's (nedFromSceneWorld), so a scene's exact labels would not line up with its poses.
+void writeTartanAir(const FrameSource& src, const std::string& dir, int frames = -1,
+                    const ExportProgress& progress = {});
 
 // M: optical camera axes -> NED body axes (body = M * optical).
 Eigen::Matrix3f nedBodyFromOptical();
