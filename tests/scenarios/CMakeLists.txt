@@ -78,4 +78,35 @@ set_tests_properties(scenarios_cli.List scenarios_cli.RenderRoom scenarios_cli.E
   scenarios_cli.UnknownScenarioMessage scenarios_cli.ExclusiveSources scenarios_cli.MissingTumFolder
   scenarios_cli.OutputFolderRefused PROPERTIES TIMEOUT 120 LABELS scenarios)
 
+# Every option of the tools' --help that takes a value shows its default (--tum and --tartanair
+# are the alternatives to --scenario's default room).
+set(help_exempt "--tum;--tartanair")
+add_test(NAME scenarios_cli.SceneHelpShowsDefaults
+  COMMAND ${CMAKE_COMMAND} "-DCMD=${scene_tool}" "-DEXEMPT=${help_exempt}"
+          "-DEXPECT=--log-level|=warn" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_help_defaults.cmake)
+foreach(sub info render export)
+  add_test(NAME scenarios_cli.SceneHelpShowsDefaults_${sub}
+    COMMAND ${CMAKE_COMMAND} "-DCMD=${scene_tool};${sub}" "-DEXEMPT=${help_exempt}"
+            "-DEXPECT=--scenario|default: room;--frames|default: all"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_help_defaults.cmake)
+  list(APPEND help_tests scenarios_cli.SceneHelpShowsDefaults_${sub})
+endforeach()
+set_tests_properties(scenarios_cli.SceneHelpShowsDefaults ${help_tests} PROPERTIES TIMEOUT 60
+  LABELS scenarios)
+if(TARGET gleanmer-ref)
+  set(ref_tool $<TARGET_FILE:gleanmer-ref>)
+  add_test(NAME scenarios_cli.RefHelpShowsDefaults
+    COMMAND ${CMAKE_COMMAND} "-DCMD=${ref_tool}" "-DEXEMPT=${help_exempt}"
+            "-DEXPECT=--free-bases|pixel-rays in every preset;--free-bases-rays|7 in every preset;\
+--slope|exact in every preset;--slope-lag|4 in every preset;--number-format|float32 in every \
+preset;--query-batch|16 in every preset;--capacity-kb|=65536;--queries|=200000;--log-level|=info"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_help_defaults.cmake)
+  # gleanmer-ref --tum on an export of room: the exact labels of room's own geometry.
+  add_test(NAME scenarios_cli.ExportOfAScenarioKeepsExactLabels
+    COMMAND ${CMAKE_COMMAND} -DSCENE=${scene_tool} -DREF=${ref_tool} -DOUT=${cli_out}/labels
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_export_labels.cmake)
+  set_tests_properties(scenarios_cli.RefHelpShowsDefaults
+    scenarios_cli.ExportOfAScenarioKeepsExactLabels PROPERTIES TIMEOUT 120 LABELS scenarios)
+endif()
+
 gleanmer_isolate_frame_cache()

@@ -1,4 +1,5 @@
-# Exports 3 frames of room in both layouts, then reads them back with info and render.
+# Exports 3 frames of room in both layouts, then reads them back with info and render. The TUM
+# export has the benchmark's files besides depth.txt; a short export to a pipe logs nothing.
 file(REMOVE_RECURSE ${OUT})
 foreach(format tum tartanair)
   execute_process(COMMAND ${TOOL} export --scenario room --frames 3 --format ${format}
@@ -6,6 +7,21 @@ foreach(format tum tartanair)
     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0 OR NOT out MATCHES "exported 3 frames of 'room' in ${format} layout")
     message(FATAL_ERROR "export ${format} failed (${rc}): ${out} ${err}")
+  endif()
+  if(NOT err STREQUAL "")
+    message(FATAL_ERROR "export ${format} of 3 frames wrote to stderr: ${err}")
+  endif()
+  if(format STREQUAL "tum")
+    foreach(f rgb.txt associations.txt depth.txt groundtruth.txt gleanmer.json)
+      if(NOT EXISTS ${OUT}/tum/${f})
+        message(FATAL_ERROR "export tum: no ${f}")
+      endif()
+    endforeach()
+    file(GLOB rgb ${OUT}/tum/rgb/*.png)
+    list(LENGTH rgb n_rgb)
+    if(NOT n_rgb EQUAL 3)
+      message(FATAL_ERROR "export tum: ${n_rgb} colour images, expected 3")
+    endif()
   endif()
   execute_process(COMMAND ${TOOL} info --${format} ${OUT}/${format} --json
     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
