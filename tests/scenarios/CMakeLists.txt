@@ -109,4 +109,14 @@ preset;--query-batch|16 in every preset;--capacity-kb|=65536;--queries|=200000;-
     scenarios_cli.ExportOfAScenarioKeepsExactLabels PROPERTIES TIMEOUT 120 LABELS scenarios)
 endif()
 
+# scripts/get-dataset against a local server (127.0.0.1 only): layout, checksum, resume, errors.
+find_program(GLEANMER_PYTHON3 python3)
+find_program(GLEANMER_CURL curl)
+if(GLEANMER_PYTHON3 AND GLEANMER_CURL)
+  add_test(NAME scenarios_cli.GetDataset
+    COMMAND ${GLEANMER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/get_dataset_test.py
+            ${PROJECT_SOURCE_DIR}/scripts/get-dataset ${scene_tool} ${cli_out}/get_dataset)
+  set_tests_properties(scenarios_cli.GetDataset PROPERTIES TIMEOUT 300 LABELS scenarios)
+endif()
+
 gleanmer_isolate_frame_cache()
