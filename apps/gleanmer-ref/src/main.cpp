@@ -354,14 +354,15 @@ class RefRun {
     const gr::LabelSet exact = gr::exactLabels(*src_, ev, o_.accuracy);
     acc["exact_labels"] =
         exact.points.empty() ? json(nullptr) : aucJson(gr::evaluateAuc(*map_, exact, batch));
-    if (!exact.points.empty()) acc["exact_labels"]["geometry"] = exactLabelGeometry();
+    // A recorded source with a scene is a TUM export of a scenario: say whose scene it is.
+    if (!exact.points.empty() && !o_.source.tum_dir.empty())
+      acc["exact_labels"]["geometry"] = exportGeometry();
     report_["accuracy"] = acc;
   }
 
-  // Whose scene the exact labels come from: the scenario's own, or, for an exported TUM sequence,
-  // that of the scenario its gleanmer.json names (said in the log, since the source is recorded).
-  std::string exactLabelGeometry() const {
-    if (o_.source.tum_dir.empty()) return report_["source"].get<std::string>();
+  // The scenario an exported TUM sequence's gleanmer.json names, whose scene gives its exact
+  // labels (also logged).
+  std::string exportGeometry() const {
     const std::string g = "scenario " + gs::tumSequenceScenario(o_.source.tum_dir) + " (named by " +
                           (std::filesystem::path(o_.source.tum_dir) / "gleanmer.json").string() +
                           ")";
