@@ -82,7 +82,7 @@ set_tests_properties(scenarios_cli.List scenarios_cli.RenderRoom scenarios_cli.E
 # are the alternatives to --scenario's default room).
 set(help_exempt "--tum;--tartanair")
 add_test(NAME scenarios_cli.SceneHelpShowsDefaults
-  COMMAND ${CMAKE_COMMAND} "-DCMD=${scene_tool}" "-DEXEMPT=${help_exempt}"
+  COMMAND ${CMAKE_COMMAND} "-DCMD=${scene_tool}" "-DEXEMPT=${help_exempt}" -DMIN_OPTIONS=1
           "-DEXPECT=--log-level|=warn" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_help_defaults.cmake)
 foreach(sub info render export)
   add_test(NAME scenarios_cli.SceneHelpShowsDefaults_${sub}

@@ -119,12 +119,16 @@ TEST(SourceOptions, RecordedSequences) {
   const auto tum = gs::openSource(parse({"--tum", (dir.path / "tum").string(), "--frames", "2"}));
   EXPECT_EQ(tum->frameCount(), 2);
   EXPECT_EQ(tum->frame(1).depth.units, room->frame(1).depth.units);
-  EXPECT_EQ(tum->scene(), nullptr);
+  // A TUM export of a scenario has the scenario's scene, through the --frames limit too; a
+  // TartanAir export has none (its NED world is not the scene's).
+  ASSERT_NE(tum->scene(), nullptr);
+  EXPECT_EQ(tum->scene()->primitiveCount(), room->scene()->primitiveCount());
 
   // TartanAir takes the depth scale of gleanmer.json (room: 5000) unless --depth-scale is given.
   const auto ta = gs::openSource(parse({"--tartanair", (dir.path / "ta").string()}));
   EXPECT_EQ(ta->frame(0).depth.scale, 5000.0f);
   EXPECT_EQ(ta->frame(0).depth.units, room->frame(0).depth.units);
+  EXPECT_EQ(ta->scene(), nullptr);
   const auto ta1000 =
       gs::openSource(parse({"--tartanair", (dir.path / "ta").string(), "--depth-scale", "1000"}));
   EXPECT_EQ(ta1000->frame(0).depth.scale, 1000.0f);
