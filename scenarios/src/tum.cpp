@@ -103,15 +103,17 @@ std::shared_ptr<const Scenario> groundTruthScenario(const std::string& dir,
   try {
     sc = loadScenario(s.scenario);
   } catch (const InputError& e) {
-    spdlog::warn("TUM {}: gleanmer.json names scenario '{}', which does not load ({}): no exact "
-                 "ground truth",
-                 dir, s.scenario, e.what());
+    spdlog::warn(
+        "TUM {}: gleanmer.json names scenario '{}', which does not load ({}): no exact "
+        "ground truth",
+        dir, s.scenario, e.what());
     return nullptr;
   }
   if (!(fingerprintOf(*sc->scene()) == s.scene)) {
-    spdlog::warn("TUM {}: the scene of scenario '{}' is no longer the exported one ({} primitives "
-                 "now, {} at export, or other bounds): no exact ground truth",
-                 dir, s.scenario, sc->scene()->primitiveCount(), s.scene.primitives);
+    spdlog::warn(
+        "TUM {}: the scene of scenario '{}' is no longer the exported one ({} primitives "
+        "now, {} at export, or other bounds): no exact ground truth",
+        dir, s.scenario, sc->scene()->primitiveCount(), s.scene.primitives);
     return nullptr;
   }
   return sc;
@@ -196,7 +198,8 @@ std::unique_ptr<FrameSource> openTum(const std::string& dir, float max_dt_s) {
   }
   spdlog::debug("TUM {}: {} frames, {}x{}, scale {}", dir, frames.size(), k.width, k.height, scale);
   auto seq = std::make_unique<TumSequence>(name, k, scale, params, std::move(frames));
-  if (sidecar && !sidecar->scenario.empty()) seq->setGroundTruth(groundTruthScenario(dir, *sidecar));
+  if (sidecar && !sidecar->scenario.empty())
+    seq->setGroundTruth(groundTruthScenario(dir, *sidecar));
   return seq;
 }
 

@@ -693,12 +693,11 @@ int main(int argc, char** argv) {
                      }) +
                      ")")
       ->check(CLI::IsMember({"float32", "float19"}));
-  app.add_option("--query-batch", o.query_batch,
-                 "Coordinates per batch query (1 = one at a time) (" +
-                     presetDefault([](const gm::GmmapParams& p) {
-                       return std::to_string(p.query_batch);
-                     }) +
-                     ")")
+  app.add_option(
+         "--query-batch", o.query_batch,
+         "Coordinates per batch query (1 = one at a time) (" +
+             presetDefault([](const gm::GmmapParams& p) { return std::to_string(p.query_batch); }) +
+             ")")
       ->check(CLI::Range(1, 1024));
   app.add_option("--capacity-kb", o.capacity_kb,
                  "Map storage capacity in KiB (the chip's global buffer: 512)")

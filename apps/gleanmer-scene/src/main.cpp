@@ -1,6 +1,7 @@
 // gleanmer-scene: list, inspect, render and export scenarios and recorded sequences.
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>  // isatty
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -12,8 +13,6 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <unistd.h>  // isatty
 
 #include "gleanmer/apps/bad_input.h"
 #include "gleanmer/apps/source_options_cli.h"
