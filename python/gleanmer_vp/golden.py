@@ -119,6 +119,42 @@ class GoldenMap:
             raise InputError(str(e)) from None
         return (occ, var) if variance else occ
 
+    def cross_section(self, z, resolution=0.05, bounds=None, max_cells=4_000_000):
+        """Occupancy probability on the horizontal plane at height ``z`` (metres).
+
+        Returns (grid, extent): grid (ny, nx) float32, row 0 at y0, column 0 at x0, one cell per
+        ``resolution`` metres, sampled at the cells' centres; extent (x0, x1, y0, y1). ``bounds``
+        (x0, x1, y0, y1) defaults to the Gaussians' boxes. More than ``max_cells`` cells is an
+        InputError (a resolution too fine for the area), not an allocation that never ends.
+        """
+        if not isinstance(resolution, (int, float)) or not math.isfinite(resolution) or resolution <= 0:
+            raise InputError(f"cross_section: resolution must be a positive number of metres, got {resolution!r}")
+        if not isinstance(z, (int, float)) or not math.isfinite(z):
+            raise InputError(f"cross_section: z must be a finite height in metres, got {z!r}")
+        if bounds is None:
+            if len(self) == 0:
+                raise InputError("cross_section: the map has no Gaussians; give bounds=(x0, x1, y0, y1)")
+            lo = self.boxes[:, 0, :2].min(axis=0)
+            hi = self.boxes[:, 1, :2].max(axis=0)
+            bounds = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
+        try:
+            x0, x1, y0, y1 = (float(b) for b in bounds)
+        except (TypeError, ValueError):
+            raise InputError(f"cross_section: bounds must be (x0, x1, y0, y1), got {bounds!r}") from None
+        if not all(math.isfinite(b) for b in (x0, x1, y0, y1)) or x1 <= x0 or y1 <= y0:
+            raise InputError(f"cross_section: bounds must be finite with x0 < x1 and y0 < y1, got {bounds!r}")
+        nx = max(1, math.ceil((x1 - x0) / resolution))
+        ny = max(1, math.ceil((y1 - y0) / resolution))
+        if nx * ny > max_cells:
+            raise InputError(f"cross_section: {nx} x {ny} cells at {resolution} m is more than "
+                             f"max_cells={max_cells}; use a coarser resolution or smaller bounds")
+        xs = x0 + (np.arange(nx, dtype=np.float64) + 0.5) * resolution
+        ys = y0 + (np.arange(ny, dtype=np.float64) + 0.5) * resolution
+        gx, gy = np.meshgrid(xs, ys)
+        pts = np.stack([gx.ravel(), gy.ravel(), np.full(gx.size, float(z))], axis=1)
+        grid = self.query(pts).reshape(ny, nx)
+        return grid, (x0, x0 + nx * resolution, y0, y0 + ny * resolution)
+
     def __repr__(self):
         return (f"GoldenMap({self.source}, {self.frames} frames: {self.occupied_count} occupied, "
                 f"{self.free_count} free Gaussians, {self.fps:.1f} fps)")

@@ -65,3 +65,27 @@ def test_query_refuses_bad_points(room2):
         room2.query([[0.0, np.nan, 0.0]])
     with pytest.raises(gleanmer_vp.InputError, match=r"shape \(M, 3\)"):
         room2.query([[0.0, 1.0]])
+
+
+def test_cross_section_is_the_query_on_a_grid(room2):
+    occupied = room2.means[room2.occupied]
+    z = float(occupied[0, 2])
+    grid, (x0, x1, y0, y1) = room2.cross_section(z, resolution=0.1)
+    ny, nx = grid.shape
+    assert nx == round((x1 - x0) / 0.1) and ny == round((y1 - y0) / 0.1)
+    # Cell (i, j) is the query at its centre; row 0 is y0.
+    i, j = ny // 3, nx // 2
+    at = room2.query([[x0 + (j + 0.5) * 0.1, y0 + (i + 0.5) * 0.1, z]])
+    assert grid[i, j] == pytest.approx(float(at[0]))
+    assert grid.min() >= 0.0 and grid.max() <= 1.0
+    # The plane through an occupied Gaussian's mean sees occupied space somewhere.
+    assert grid.max() > 0.5
+
+
+def test_cross_section_refuses_bad_input(room2):
+    with pytest.raises(gleanmer_vp.InputError, match="resolution"):
+        room2.cross_section(1.0, resolution=0)
+    with pytest.raises(gleanmer_vp.InputError, match="max_cells"):
+        room2.cross_section(1.0, resolution=1e-4)
+    with pytest.raises(gleanmer_vp.InputError, match="bounds"):
+        room2.cross_section(1.0, bounds=(1, 0, 0, 1))
