@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -261,6 +262,80 @@ TEST(GleanmerRef, LoadMapAcceptsTheGoldenMaps) {
     EXPECT_EQ(l.exit_code, 0) << opts << ": " << l.out;
   }
   fs::remove_all(d);
+}
+
+TEST(GleanmerRef, OctomapBaselineIsReportedBesideGmmap) {
+  const CliRun g = runTool(kSmall + " --json");
+  ASSERT_EQ(g.exit_code, 0) << g.out;
+  const CliRun r = runTool(kSmall + " --json --baseline octomap --resolution 0.05,0.10");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto jg = nlohmann::json::parse(g.out);
+  const auto j = nlohmann::json::parse(r.out);
+  // GMMap's map and accuracy do not change with a baseline beside it.
+  EXPECT_EQ(j["map"], jg["map"]);
+  EXPECT_EQ(j["accuracy"], jg["accuracy"]);
+  EXPECT_FALSE(jg.contains("octomap_baseline"));
+  const auto& ob = j["octomap_baseline"];
+  EXPECT_NEAR(ob["sensor_model"]["prob_hit"].get<double>(), 0.7, 1e-6);  // float log-odds
+  EXPECT_NEAR(ob["sensor_model"]["prob_miss"].get<double>(), 0.4, 1e-6);
+  EXPECT_EQ(ob["unknown_occupancy"], 0.5);
+  ASSERT_EQ(ob["maps"].size(), 2u);
+  for (const auto& m : ob["maps"]) {
+    EXPECT_EQ(m["frames"], 3);
+    EXPECT_GT(m["points_inserted"].get<double>(), 0.0);
+    EXPECT_GT(m["map"]["memory_usage_bytes"].get<double>(), 0.0);
+    EXPECT_GT(m["map"]["bt_bytes"].get<double>(), 0.0);
+    EXPECT_GT(m["map"]["nodes"].get<double>(), m["map"]["leaf_nodes"].get<double>());
+    EXPECT_GT(m["speed"]["construction_fps"].get<double>(), 0.0);
+    EXPECT_EQ(m["speed"]["query"]["coordinates"], 2000);
+    EXPECT_GT(m["speed"]["query"]["cps_single"].get<double>(), 0.0);
+    // Scored on GMMap's labels: the same counts, an AUC better than chance.
+    for (const char* kind : {"ray_labels", "exact_labels"}) {
+      EXPECT_EQ(m["accuracy"][kind]["labels"], j["accuracy"][kind]["labels"]) << kind;
+      const double auc = m["accuracy"][kind]["auc"].get<double>();
+      EXPECT_GT(auc, 0.5) << kind;
+      EXPECT_LE(auc, 1.0) << kind;
+    }
+    EXPECT_DOUBLE_EQ(m["over_gmmap"]["memory_usage_over_metric"].get<double>(),
+                     m["map"]["memory_usage_bytes"].get<double>() /
+                         j["map"]["metric"]["total_bytes"].get<double>());
+  }
+  const auto& fine = ob["maps"][0];
+  const auto& coarse = ob["maps"][1];
+  EXPECT_DOUBLE_EQ(fine["resolution_m"].get<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(coarse["resolution_m"].get<double>(), 0.1);
+  EXPECT_GT(fine["map"]["memory_usage_bytes"].get<double>(),
+            coarse["map"]["memory_usage_bytes"].get<double>());
+  EXPECT_GT(fine["map"]["bt_bytes"].get<double>(), coarse["map"]["bt_bytes"].get<double>());
+  // The table has one OctoMap column per resolution.
+  const CliRun t = runTool(kSmall + " --baseline octomap --resolution 0.05,0.10");
+  ASSERT_EQ(t.exit_code, 0) << t.out;
+  EXPECT_NE(t.out.find("OctoMap 0.05 m"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("OctoMap 0.1 m"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("ROC-AUC ray labels"), std::string::npos) << t.out;
+}
+
+TEST(GleanmerRef, OctomapBaselineRefusesBadResolutionsAndOutgrownBudgets) {
+  for (const std::string bad :
+       {"0", "-0.05", "abc", "0.05x", "nan", "0.0005", "20", "0.005", "0.05,", ",0.1", "''"}) {
+    const CliRun r = runTool("--scenario room --frames 1 --baseline octomap --resolution " + bad);
+    EXPECT_EQ(r.exit_code, kExitBadInput) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("error: --resolution"), std::string::npos) << bad << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << bad << ": " << r.out;
+  }
+  // Only with the baseline, and never on a loaded map (the octree needs the frames).
+  CliRun r = runTool("--scenario room --frames 1 --resolution 0.05");
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
+  r = runTool("--baseline octomap --load-map m.glmap");
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
+  r = runTool("--scenario room --frames 1 --baseline gmmap");
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.out;
+  // An octree beyond its node budget stops the run with exit 3 (the map does not fit).
+  r = runTool("--scenario room --frames 2 --no-accuracy --queries 0 --baseline octomap "
+              "--octomap-max-nodes 1000");
+  EXPECT_EQ(r.exit_code, 3) << r.out;
+  EXPECT_NE(r.out.find("frame 0: the OctoMap baseline at 0.05"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("beyond its budget of 1000"), std::string::npos) << r.out;
 }
 
 }  // namespace

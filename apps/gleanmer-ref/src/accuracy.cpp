@@ -75,6 +75,16 @@ LabelSet exactLabels(const scenarios::FrameSource& src, const std::vector<int>& 
 }
 
 AucResult evaluateAuc(gm::HostMap& map, const LabelSet& labels, int batch) {
+  gm::HostRegressor reg(map);
+  std::vector<gm::Occupancy> occ(labels.points.size());
+  reg.queryAll(labels.points, batch, occ);
+  std::vector<float> p(occ.size());
+  for (std::size_t i = 0; i < occ.size(); ++i)
+    p[i] = occ[i].occupancy;
+  return scoreAuc(labels, p);
+}
+
+AucResult scoreAuc(const LabelSet& labels, std::span<const float> occupancy) {
   AucResult r;
   r.labels = labels.points.size();
   r.positives = labels.positives;
@@ -82,12 +92,9 @@ AucResult evaluateAuc(gm::HostMap& map, const LabelSet& labels, int batch) {
     r.auc = std::nan("");
     return r;
   }
-  gm::HostRegressor reg(map);
-  std::vector<gm::Occupancy> occ(labels.points.size());
-  reg.queryAll(labels.points, batch, occ);
   std::vector<gm::ScoredLabel> scored(labels.points.size());
-  for (std::size_t i = 0; i < occ.size(); ++i)
-    scored[i] = {occ[i].occupancy, labels.occupied[i]};
+  for (std::size_t i = 0; i < scored.size(); ++i)
+    scored[i] = {occupancy[i], labels.occupied[i]};
   r.auc = gm::rocAuc(scored);
   return r;
 }

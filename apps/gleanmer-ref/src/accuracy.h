@@ -8,6 +8,7 @@
 //                (and checked free with Scene::occupied), the true surface point is occupied.
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "gleanmer/gmmap/host.h"
@@ -48,5 +49,7 @@ struct AucResult {
   std::size_t positives = 0;
 };
 AucResult evaluateAuc(gmmap::HostMap& map, const LabelSet& labels, int batch);
+// The same score for any map: occupancy[i] is the map's answer at labels.points[i] (a baseline's).
+AucResult scoreAuc(const LabelSet& labels, std::span<const float> occupancy);
 
 }  // namespace gleanmer::ref

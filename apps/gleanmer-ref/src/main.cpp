@@ -3,6 +3,7 @@
 // fps and query cps on this host, writes an occupancy cross-section PNG and optionally the map.
 // docs/gmmap.md describes every option and output.
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -19,11 +20,13 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "accuracy.h"
 #include "cross_section.h"
 #include "gleanmer/apps/bad_input.h"
 #include "gleanmer/apps/source_options_cli.h"
+#include "gleanmer/baselines/octomap_baseline.h"
 #include "gleanmer/gmmap/host.h"
 #include "gleanmer/gmmap/map_file.h"
 #include "gleanmer/gmmap/query_workload.h"
@@ -37,6 +40,7 @@
 namespace gm = gleanmer::gmmap;
 namespace gs = gleanmer::scenarios;
 namespace gr = gleanmer::ref;
+namespace gb = gleanmer::baselines;
 namespace of = gleanmer::output_file;
 using json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
@@ -44,7 +48,8 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr int kExitError = gleanmer::apps::kExitBadInput;  // bad input, file or option value
-constexpr int kExitBufferFull = 3;                         // the map does not fit --capacity-kb
+// The map does not fit --capacity-kb, or an OctoMap baseline outgrew --octomap-max-nodes.
+constexpr int kExitBufferFull = 3;
 
 struct Options {
   gs::SourceOptions source;
@@ -74,7 +79,47 @@ struct Options {
   bool json_stdout = false;
   bool skip_bad_frames = false;
   std::string log_level = "info";
+  // The OctoMap baseline (--baseline octomap): one octree per resolution.
+  bool octomap = false;
+  std::vector<double> octomap_resolutions;
+  std::size_t octomap_max_nodes = gb::kDefaultOctomapMaxNodes;
 };
+
+// --resolution: comma-separated voxel edges in metres. Throws gm::InputError with a one-line
+// reason for an empty item, a non-number, a value <= 0, an absurd one (< 1 mm or > 10 m) or one
+// below the baseline's minimum.
+std::vector<double> parseResolutions(const std::string& text) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string what = "--resolution '" + item + "'";
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || !std::isfinite(v))
+      throw gm::InputError(what + ": not a number (metres, e.g. 0.05 or 0.05,0.10)");
+    if (!(v > 0.0)) throw gm::InputError(what + ": the resolution must be > 0 m");
+    if (v < 0.001 || v > 10.0)
+      throw gm::InputError(what + ": absurd voxel edge (accepted: " +
+                           fmt::format("{}", gb::kMinOctomapResolution) + " to " +
+                           fmt::format("{}", gb::kMaxOctomapResolution) + " m)");
+    if (v < gb::kMinOctomapResolution)
+      throw gm::InputError(what + ": below the baseline's minimum of " +
+                           fmt::format("{}", gb::kMinOctomapResolution) +
+                           " m (one frame's free-space update alone would take gigabytes)");
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
 
 // Whether the decoder keeps some pixel of `depth`: d = units / scale > 0 and not beyond
 // max_depth (DepthDecoder's rule; a wrongly sized image is left to the builder's check).
@@ -175,6 +220,7 @@ class RefRun {
     describeMap();
     measureAccuracy();
     measureSpeed();
+    measureBaselines();
     addCounters();
     writeOutputs();
     if (o_.json_stdout) {
@@ -216,6 +262,11 @@ class RefRun {
     gm::GmmapParams p = src_->params();
     applyOptions(o_, p);
     map_ = std::make_unique<gm::HostMap>(storage_, src_->intrinsics(), p);
+    for (const double r : o_.octomap_resolutions) {
+      octomaps_.push_back({std::make_unique<gb::OctomapBaseline>(r, src_->intrinsics(), p.max_depth,
+                                                                 o_.octomap_max_nodes),
+                           0.0, 0, 0});
+    }
     gm::HostMapBuilder builder(*map_);
     Clock::time_point stage_start;
     gm::ConstructionStage current = gm::ConstructionStage::kDone;
@@ -272,7 +323,23 @@ class RefRun {
     }
     build_s_ += seconds(Clock::now() - t0);
     ++frames_done_;
+    integrateBaselines(f, i);
     return true;
+  }
+
+  // The frame GMMap just integrated, into every OctoMap baseline (timed apart from GMMap).
+  void integrateBaselines(const gs::Frame& f, int i) {
+    for (Octomap& b : octomaps_) {
+      const Clock::time_point t0 = Clock::now();
+      try {
+        b.points += b.map->integrate(f.depth, f.pose);
+      } catch (const gb::NodeBudgetError& e) {
+        throw gb::NodeBudgetError("frame " + std::to_string(i) + ": " + e.what() +
+                                  " (use a coarser --resolution or raise --octomap-max-nodes)");
+      }
+      b.build_s += seconds(Clock::now() - t0);
+      ++b.frames;
+    }
   }
 
   void describeMap() {
@@ -344,12 +411,14 @@ class RefRun {
     if (o_.no_accuracy || !src_) return;
     const int batch = map_->params().query_batch;
     const std::vector<int> ev = gr::evaluationFrames(src_->frameCount(), o_.accuracy.frames);
-    const gr::LabelSet ray = gr::rayLabels(*src_, ev, o_.accuracy);
+    ray_labels_ = gr::rayLabels(*src_, ev, o_.accuracy);
+    const gr::LabelSet& ray = ray_labels_;
     json acc = {{"frames", ev},
                 {"pixel_stride", o_.accuracy.pixel_stride},
                 {"spacing_m", o_.accuracy.spacing_m},
                 {"ray_labels", aucJson(gr::evaluateAuc(*map_, ray, batch))}};
-    const gr::LabelSet exact = gr::exactLabels(*src_, ev, o_.accuracy);
+    exact_labels_ = gr::exactLabels(*src_, ev, o_.accuracy);
+    const gr::LabelSet& exact = exact_labels_;
     acc["exact_labels"] =
         exact.points.empty() ? json(nullptr) : aucJson(gr::evaluateAuc(*map_, exact, batch));
     report_["accuracy"] = acc;
@@ -420,7 +489,8 @@ class RefRun {
   void measureQueries() {
     const int batch = map_->params().query_batch;
     json workload;
-    const std::vector<gm::Vec3> qs = queryWorkload(workload);
+    query_coords_ = queryWorkload(workload);
+    const std::vector<gm::Vec3>& qs = query_coords_;
     std::vector<gm::Occupancy> out(qs.size());
     gm::HostRegressor rb(*map_), r1(*map_);
     const Clock::time_point t0 = Clock::now();
@@ -461,6 +531,77 @@ class RefRun {
         {"unexplored_share", share(c.unexplored)},
         {"free_share", share(c.free_n)},
         {"occupied_share", share(c.occupied_n)}};
+  }
+
+  // The OctoMap baselines beside GMMap: the same labelled points for ROC-AUC and the same query
+  // coordinates for queries/s (one coordinate at a time: OctoMap has no batch query).
+  void measureBaselines() {
+    if (octomaps_.empty()) return;
+    const gb::OctomapSensorModel sm = octomaps_.front().map->sensorModel();
+    const double gmmap_metric = static_cast<double>(ms_.metricBytes());
+    const double gmmap_float32 =
+        static_cast<double>(arenaBytesIn(ms_, gm::NumberFormat::kFloat32));
+    json maps = json::array();
+    for (Octomap& b : octomaps_) {
+      const gb::OctomapBaseline& m = *b.map;
+      const auto mem = static_cast<double>(m.memoryUsageBytes());
+      const auto bt = static_cast<double>(m.binaryFileBytes());
+      json j = {{"resolution_m", m.resolution()},
+                {"frames", b.frames},
+                {"points_inserted", b.points},
+                {"map",
+                 {{"nodes", m.nodes()},
+                  {"leaf_nodes", m.leafNodes()},
+                  {"memory_usage_bytes", m.memoryUsageBytes()},
+                  {"bt_bytes", static_cast<std::uint64_t>(bt)}}},
+                {"over_gmmap",
+                 {{"memory_usage_over_metric", num(mem / gmmap_metric)},
+                  {"bt_over_metric", num(bt / gmmap_metric)},
+                  {"memory_usage_over_float32_records", num(mem / gmmap_float32)},
+                  {"bt_over_float32_records", num(bt / gmmap_float32)}}}};
+      json speed = json::object();
+      if (b.frames > 0 && b.build_s > 0.0) {
+        speed["construction_fps"] = b.frames / b.build_s;
+        speed["construction_s"] = b.build_s;
+      }
+      if (!query_coords_.empty()) {
+        std::vector<float> occ(query_coords_.size());
+        const Clock::time_point t0 = Clock::now();
+        const std::size_t unknown = m.queryAll(query_coords_, occ);
+        const double t = seconds(Clock::now() - t0);
+        const double n = static_cast<double>(query_coords_.size());
+        speed["query"] = {{"coordinates", query_coords_.size()},
+                          {"cps_single", n / t},
+                          {"unknown_share", static_cast<double>(unknown) / n}};
+      }
+      j["speed"] = speed;
+      if (report_.contains("accuracy")) {
+        const auto auc = [&](const gr::LabelSet& labels) {
+          std::vector<float> occ(labels.points.size());
+          m.queryAll(labels.points, occ);
+          return aucJson(gr::scoreAuc(labels, occ));
+        };
+        j["accuracy"] = {
+            {"ray_labels", auc(ray_labels_)},
+            {"exact_labels", exact_labels_.points.empty() ? json(nullptr) : auc(exact_labels_)}};
+      }
+      maps.push_back(j);
+    }
+    report_["octomap_baseline"] = {
+        {"octomap_version", gb::OctomapBaseline::octomapVersion()},
+        {"insertion",
+         "insertPointCloud of every pixel GMMap keeps (0 < depth <= max_depth), back-projected "
+         "with the same intrinsics and pose, from the camera centre, no max range, no "
+         "discretisation, lazy_eval off"},
+        {"sensor_model",
+         {{"prob_hit", sm.prob_hit},
+          {"prob_miss", sm.prob_miss},
+          {"clamping_min", sm.clamping_min},
+          {"clamping_max", sm.clamping_max},
+          {"occupancy_threshold", sm.occupancy_threshold}}},
+        {"unknown_occupancy", 0.5},
+        {"max_nodes", o_.octomap_max_nodes},
+        {"maps", maps}};
   }
 
   void addCounters() {
@@ -528,6 +669,63 @@ class RefRun {
                   outputs_["cross_section"]["z_m"].get<double>());
     }
     if (outputs_.contains("map_file")) std::printf("  map file          %s\n", o_.save_map.c_str());
+    if (report_.contains("octomap_baseline")) printBaselines(report_["octomap_baseline"]);
+  }
+
+  // GMMap and one column per OctoMap resolution.
+  void printBaselines(const json& ob) const {
+    const json& sm = ob["sensor_model"];
+    std::printf(
+        "OctoMap baseline  OctoMap %s, default sensor model (hit %.2f, miss %.2f, clamping %.4f "
+        "to %.4f, threshold %.2f); unknown space scores 0.5, as GMMap's unexplored prior\n",
+        ob["octomap_version"].get<std::string>().c_str(), sm["prob_hit"].get<double>(),
+        sm["prob_miss"].get<double>(), sm["clamping_min"].get<double>(),
+        sm["clamping_max"].get<double>(), sm["occupancy_threshold"].get<double>());
+    const json& maps = ob["maps"];
+    const auto row = [&](const char* name, const std::string& gmmap, auto cell) {
+      std::printf("  %-22s %18s", name, gmmap.c_str());
+      for (const json& m : maps)
+        std::printf(" %18s", cell(m).c_str());
+      std::printf("\n");
+    };
+    const auto f = [](const json& v, const char* format) {
+      return v.is_number() ? fmt::format(fmt::runtime(format), v.get<double>()) : std::string("-");
+    };
+    const auto at = [](const json& j, std::initializer_list<const char*> path) {
+      const json* p = &j;
+      for (const char* k : path) {
+        if (!p->is_object() || !p->contains(k)) return json(nullptr);
+        p = &(*p)[k];
+      }
+      return *p;
+    };
+    std::printf("  %-22s %18s", "", "GMMap");
+    for (const json& m : maps)
+      std::printf(" %18s", fmt::format("OctoMap {:.3g} m", m["resolution_m"].get<double>()).c_str());
+    std::printf("\n");
+    const double metric_kb = static_cast<double>(ms_.metricBytes()) / 1024.0;
+    row("map KB (metric/memory)", fmt::format("{:.2f}", metric_kb), [&](const json& m) {
+      return fmt::format("{:.2f}", m["map"]["memory_usage_bytes"].get<double>() / 1024.0);
+    });
+    row("file KB (float32/.bt)",
+        fmt::format("{:.2f}",
+                    static_cast<double>(arenaBytesIn(ms_, gm::NumberFormat::kFloat32)) / 1024.0),
+        [&](const json& m) {
+          return fmt::format("{:.2f}", m["map"]["bt_bytes"].get<double>() / 1024.0);
+        });
+    row("memory / GMMap metric", "1", [&](const json& m) {
+      return f(m["over_gmmap"]["memory_usage_over_metric"], "{:.1f}x");
+    });
+    row(".bt / GMMap metric", "-",
+        [&](const json& m) { return f(m["over_gmmap"]["bt_over_metric"], "{:.1f}x"); });
+    row("construction fps", f(at(speed_, {"construction_fps"}), "{:.1f}"),
+        [&](const json& m) { return f(at(m, {"speed", "construction_fps"}), "{:.1f}"); });
+    row("queries/s (single)", f(at(speed_, {"query", "cps_single"}), "{:.0f}"),
+        [&](const json& m) { return f(at(m, {"speed", "query", "cps_single"}), "{:.0f}"); });
+    row("ROC-AUC ray labels", f(at(report_, {"accuracy", "ray_labels", "auc"}), "{:.4f}"),
+        [&](const json& m) { return f(at(m, {"accuracy", "ray_labels", "auc"}), "{:.4f}"); });
+    row("ROC-AUC exact labels", f(at(report_, {"accuracy", "exact_labels", "auc"}), "{:.4f}"),
+        [&](const json& m) { return f(at(m, {"accuracy", "exact_labels", "auc"}), "{:.4f}"); });
   }
 
   void printMap() const {
@@ -614,6 +812,16 @@ class RefRun {
   // The map's bounds (queries, cross-section).
   gm::Box3 bounds_;
   bool has_bounds_ = false;
+  // What the baselines are scored and timed on: GMMap's labels and query coordinates.
+  gr::LabelSet ray_labels_, exact_labels_;
+  std::vector<gm::Vec3> query_coords_;
+  struct Octomap {
+    std::unique_ptr<gb::OctomapBaseline> map;
+    double build_s = 0.0;
+    std::size_t points = 0;
+    int frames = 0;
+  };
+  std::vector<Octomap> octomaps_;
 };
 
 }  // namespace
@@ -706,6 +914,27 @@ int main(int argc, char** argv) {
   app.add_flag("--json", o.json_stdout, "Print the JSON report instead of the table");
   app.add_flag("--skip-bad-frames", o.skip_bad_frames,
                "Warn and skip frames that are bad input (empty, bad pose) instead of failing");
+  std::string baseline_name;
+  CLI::Option* baseline =
+      app.add_option("--baseline", baseline_name,
+                     "Also build a comparison map from the same frames and poses and report it "
+                     "beside GMMap (table and --json): octomap (OctoMap's occupancy octree, its "
+                     "default sensor model; scored on the same labels and query coordinates)")
+          ->check(CLI::IsMember({"octomap"}))
+          ->excludes(app.get_option("--load-map"));
+  std::string resolutions = "0.05";
+  app.add_option("--resolution", resolutions,
+                 fmt::format("With --baseline octomap: voxel edges in metres, comma-separated, one "
+                             "octree each (e.g. 0.05,0.10; {} to {} m)",
+                             gb::kMinOctomapResolution, gb::kMaxOctomapResolution))
+      ->needs(baseline)
+      ->capture_default_str();
+  app.add_option("--octomap-max-nodes", o.octomap_max_nodes,
+                 "With --baseline octomap: stop with an error (exit 3) when an octree holds more "
+                 "nodes than this (about 32 B each)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40))
+      ->needs(baseline)
+      ->capture_default_str();
   app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error|off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
@@ -721,12 +950,24 @@ int main(int argc, char** argv) {
       return kExitError;
     }
   }
+  o.octomap = baseline_name == "octomap";
+  if (o.octomap) {
+    try {
+      o.octomap_resolutions = parseResolutions(resolutions);
+    } catch (const gm::InputError& e) {
+      std::fprintf(stderr, "gleanmer-ref: error: %s\n", e.what());
+      return kExitError;
+    }
+  }
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   spdlog::set_pattern("gleanmer-ref: %l: %v");
   if (o.json_stdout && o.log_level == "info") spdlog::set_level(spdlog::level::warn);
   try {
     return RefRun(o).run();
   } catch (const gm::BufferFullError& e) {
+    std::fprintf(stderr, "gleanmer-ref: error: %s\n", e.what());
+    return kExitBufferFull;
+  } catch (const gb::NodeBudgetError& e) {
     std::fprintf(stderr, "gleanmer-ref: error: %s\n", e.what());
     return kExitBufferFull;
   } catch (const gm::InputError& e) {
