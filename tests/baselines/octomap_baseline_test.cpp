@@ -78,6 +78,8 @@ TEST(OctomapBaseline, CoarserVoxelsTakeLessMemory) {
   EXPECT_GT(fine.memoryUsageBytes(), coarse.memoryUsageBytes());
   EXPECT_GT(fine.binaryFileBytes(), coarse.binaryFileBytes());
   EXPECT_GT(coarse.binaryFileBytes(), 100u);  // header + data
+  EXPECT_GT(fine.fullFileBytes(), coarse.fullFileBytes());
+  EXPECT_GT(fine.fullFileBytes(), fine.binaryFileBytes());  // a float per node, not 2 bits
   EXPECT_GT(fine.nodes(), fine.leafNodes());
   // Writing the .bt leaves the tree's probabilities as they were.
   const float before = fine.occupancy({0.0f, 0.0f, 1.0f});

@@ -285,6 +285,7 @@ TEST(GleanmerRef, OctomapBaselineIsReportedBesideGmmap) {
     EXPECT_GT(m["points_inserted"].get<double>(), 0.0);
     EXPECT_GT(m["map"]["memory_usage_bytes"].get<double>(), 0.0);
     EXPECT_GT(m["map"]["bt_bytes"].get<double>(), 0.0);
+    EXPECT_GT(m["map"]["ot_bytes"].get<double>(), m["map"]["bt_bytes"].get<double>());
     EXPECT_GT(m["map"]["nodes"].get<double>(), m["map"]["leaf_nodes"].get<double>());
     EXPECT_GT(m["speed"]["construction_fps"].get<double>(), 0.0);
     EXPECT_EQ(m["speed"]["query"]["coordinates"], 2000);

@@ -546,6 +546,7 @@ class RefRun {
       const gb::OctomapBaseline& m = *b.map;
       const auto mem = static_cast<double>(m.memoryUsageBytes());
       const auto bt = static_cast<double>(m.binaryFileBytes());
+      const auto ot = static_cast<double>(m.fullFileBytes());
       json j = {{"resolution_m", m.resolution()},
                 {"frames", b.frames},
                 {"points_inserted", b.points},
@@ -553,10 +554,12 @@ class RefRun {
                  {{"nodes", m.nodes()},
                   {"leaf_nodes", m.leafNodes()},
                   {"memory_usage_bytes", m.memoryUsageBytes()},
-                  {"bt_bytes", static_cast<std::uint64_t>(bt)}}},
+                  {"bt_bytes", static_cast<std::uint64_t>(bt)},
+                  {"ot_bytes", static_cast<std::uint64_t>(ot)}}},
                 {"over_gmmap",
                  {{"memory_usage_over_metric", num(mem / gmmap_metric)},
                   {"bt_over_metric", num(bt / gmmap_metric)},
+                  {"ot_over_metric", num(ot / gmmap_metric)},
                   {"memory_usage_over_float32_records", num(mem / gmmap_float32)},
                   {"bt_over_float32_records", num(bt / gmmap_float32)}}}};
       json speed = json::object();
@@ -713,11 +716,16 @@ class RefRun {
         [&](const json& m) {
           return fmt::format("{:.2f}", m["map"]["bt_bytes"].get<double>() / 1024.0);
         });
+    row("file KB (.ot)", "-", [&](const json& m) {
+      return fmt::format("{:.2f}", m["map"]["ot_bytes"].get<double>() / 1024.0);
+    });
     row("memory / GMMap metric", "1", [&](const json& m) {
       return f(m["over_gmmap"]["memory_usage_over_metric"], "{:.1f}x");
     });
     row(".bt / GMMap metric", "-",
-        [&](const json& m) { return f(m["over_gmmap"]["bt_over_metric"], "{:.1f}x"); });
+        [&](const json& m) { return f(m["over_gmmap"]["bt_over_metric"], "{:.2f}x"); });
+    row(".ot / GMMap metric", "-",
+        [&](const json& m) { return f(m["over_gmmap"]["ot_over_metric"], "{:.1f}x"); });
     row("construction fps", f(at(speed_, {"construction_fps"}), "{:.1f}"),
         [&](const json& m) { return f(at(m, {"speed", "construction_fps"}), "{:.1f}"); });
     row("queries/s (single)", f(at(speed_, {"query", "cps_single"}), "{:.0f}"),

@@ -115,23 +115,40 @@ std::size_t OctomapBaseline::leafNodes() const { return impl_->tree.getNumLeafNo
 
 std::size_t OctomapBaseline::memoryUsageBytes() const { return impl_->tree.memoryUsage(); }
 
+namespace {
+
+// The headers of OctoMap's two file formats (AbstractOccupancyOcTree::writeBinaryConst and
+// AbstractOcTree::write), written here because Debian's liboctomap prints progress to stderr from
+// those functions (it would land in gleanmer-ref's output); writeBinaryData and writeData are
+// header templates, compiled here without that debug output. The bytes are the same.
+void writeFileHeader(std::ostream& s, const octomap::OcTree& t, const char* first_line) {
+  s << first_line
+    << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n";
+  s << "id " << t.getTreeType() << std::endl;
+  s << "size " << t.size() << std::endl;
+  s << "res " << t.getResolution() << std::endl;
+  s << "data" << std::endl;
+}
+
+}  // namespace
+
 std::size_t OctomapBaseline::binaryFileBytes() const {
-  // OcTree::writeBinary: maximum likelihood, prune, then writeBinaryConst's header and data.
-  // The header is written here because Debian's liboctomap prints progress to stderr from
-  // writeBinaryConst (it would land in gleanmer-ref's output); writeBinaryData is the header
-  // template, compiled here without that debug output.
+  // OcTree::writeBinary: maximum likelihood and prune (on a copy), then the binary stream.
   octomap::OcTree copy(impl_->tree);
   copy.toMaxLikelihood();
   copy.prune();
   std::ostringstream s(std::ios::binary);
-  s << "# Octomap OcTree binary file"
-    << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n";
-  s << "id " << copy.getTreeType() << std::endl;
-  s << "size " << copy.size() << std::endl;
-  s << "res " << copy.getResolution() << std::endl;
-  s << "data" << std::endl;
+  writeFileHeader(s, copy, "# Octomap OcTree binary file");
   copy.writeBinaryData(s);
   if (!s) throw std::runtime_error("OctoMap could not write its binary stream");
+  return s.str().size();
+}
+
+std::size_t OctomapBaseline::fullFileBytes() const {
+  std::ostringstream s(std::ios::binary);
+  writeFileHeader(s, impl_->tree, "# Octomap OcTree file");
+  impl_->tree.writeData(s);
+  if (!s) throw std::runtime_error("OctoMap could not write its stream");
   return s.str().size();
 }
 

@@ -64,9 +64,11 @@ class OctomapBaseline {
   std::size_t leafNodes() const;
   // OcTree::memoryUsage(): the octree's nodes and child arrays in memory.
   std::size_t memoryUsageBytes() const;
-  // Size of the .bt file OcTree::writeBinary writes (maximum-likelihood, pruned), taken from a
-  // copy so this tree keeps its probabilities.
+  // Size of the .bt file OcTree::writeBinary writes: maximum likelihood, pruned, occupied / free
+  // per leaf only (no probabilities); taken from a copy, so this tree keeps its probabilities.
   std::size_t binaryFileBytes() const;
+  // Size of the .ot file OcTree::write writes: every node with its log-odds (float).
+  std::size_t fullFileBytes() const;
   static std::string octomapVersion();
 
  private:
