@@ -927,7 +927,8 @@ int main(int argc, char** argv) {
       app.add_option("--baseline", baseline_name,
                      "Also build a comparison map from the same frames and poses and report it "
                      "beside GMMap (table and --json): octomap (OctoMap's occupancy octree, its "
-                     "default sensor model; scored on the same labels and query coordinates)")
+                     "default sensor model; scored on the same labels and query coordinates, unknown "
+                     "space as 0.5; default: none)")
           ->check(CLI::IsMember({"octomap"}))
           ->excludes(app.get_option("--load-map"));
   std::string resolutions = "0.05";
@@ -939,7 +940,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--octomap-max-nodes", o.octomap_max_nodes,
                  "With --baseline octomap: stop with an error (exit 3) when an octree holds more "
-                 "nodes than this (about 32 B each)")
+                 "nodes than this (about 28 B of memoryUsage each)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40))
       ->needs(baseline)
       ->capture_default_str();

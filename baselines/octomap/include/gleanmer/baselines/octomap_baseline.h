@@ -21,7 +21,7 @@ namespace gleanmer::baselines {
 // pixels), and OctoMap's 16-bit keys span only +-32768 voxels per axis.
 inline constexpr double kMinOctomapResolution = 0.01;
 inline constexpr double kMaxOctomapResolution = 10.0;
-// Default octree size limit: about 1 GB of nodes.
+// Default octree size limit: about 0.8 GB of nodes (memoryUsage() is about 28 B per node).
 inline constexpr std::size_t kDefaultOctomapMaxNodes = 30'000'000;
 
 // The octree outgrew its node budget (the run stops: the baseline does not fit).
