@@ -51,6 +51,22 @@ fs::path tempDir(const std::string& name) {
 const std::string kSmall =
     "--scenario room --frames 3 --queries 2000 --auc-frames 2 --auc-stride 16";
 
+TEST(GleanmerRef, LogLinesNeverMixIntoTheJson) {
+  // stdout alone (stderr dropped): debug logging prints a line per frame, on stderr.
+  const std::string cmd = std::string(GLEANMER_REF_PATH) +
+                          " --scenario room --frames 2 --no-accuracy --queries 0 --json"
+                          " --log-level debug 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p))
+    out += buf.data();
+  ASSERT_EQ(pclose(p), 0) << out;
+  EXPECT_EQ(out.find("gleanmer-ref: debug"), std::string::npos) << out;
+  EXPECT_EQ(nlohmann::json::parse(out)["frames"], 2);
+}
+
 TEST(GleanmerRef, ReportsMapSizeAccuracySpeedAndWritesOutputs) {
   const fs::path d = tempDir("report");
   const CliRun r =

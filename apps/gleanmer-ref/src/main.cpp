@@ -4,6 +4,7 @@
 // docs/gmmap.md describes every option and output.
 
 #include <fmt/format.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -1025,6 +1026,8 @@ int main(int argc, char** argv) {
       return kExitError;
     }
   }
+  // Log lines go to stderr: stdout carries the table or, with --json, the JSON document alone.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("gleanmer-ref"));
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   spdlog::set_pattern("gleanmer-ref: %l: %v");
   if (o.json_stdout && o.log_level == "info") spdlog::set_level(spdlog::level::warn);
