@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "gleanmer/gmmap/depth_decoder.h"
+#include "gleanmer/gmmap/param_overrides.h"
 #include "gleanmer/gmmap/errors.h"
 
 namespace gleanmer::python {
@@ -12,25 +14,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// Whether the decoder keeps some pixel of `depth` (gleanmer-ref's rule: a frame without one is
-// valid input that adds nothing).
-bool hasValidPixel(const gm::RawDepthImage& depth, float max_depth) {
-  if (!(depth.scale > 0.0f)) return true;
-  for (const std::uint16_t u : depth.units) {
-    const float d = static_cast<float>(u) / depth.scale;
-    if (d > 0.0f && d <= max_depth) return true;
-  }
-  return false;
-}
-
 void applyOptions(const GoldenOptions& o, gm::GmmapParams& p) {
-  if (!o.free_bases.empty()) p.free_bases = gm::freeBasesMethodFromString(o.free_bases);
-  if (o.free_bases_rays > 0) p.free_bases_rays = o.free_bases_rays;
-  if (!o.slope.empty()) p.slope = gm::slopeModeFromString(o.slope);
-  if (o.slope_lag > 0) p.slope_lag_pixels = o.slope_lag;
-  if (!o.number_format.empty()) p.number_format = gm::numberFormatFromString(o.number_format);
-  if (o.query_batch > 0) p.query_batch = o.query_batch;
-  gm::validateParams(p);
+  gm::applyOverrides(
+      {o.free_bases, o.free_bases_rays, o.slope, o.slope_lag, o.number_format, o.query_batch}, p);
 }
 
 }  // namespace
@@ -51,7 +37,7 @@ GoldenMap::GoldenMap(const GoldenOptions& options)
 
 bool GoldenMap::integrateFrame(gm::HostMapBuilder& builder, const gs::FrameSource& src, int i) {
   const gs::Frame f = src.frame(i);
-  if (!hasValidPixel(f.depth, map_->params().max_depth)) return true;
+  if (!gm::hasValidPixel(f.depth, map_->params().max_depth)) return true;
   const Clock::time_point t0 = Clock::now();
   try {
     builder.integrate(f.depth, f.pose);

@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "gleanmer/report/svg.h"
+
 namespace gleanmer::report {
 
 namespace {
@@ -82,27 +84,7 @@ bool imageLine(std::string_view line, std::string& alt, std::string& src) {
 }  // namespace
 
 std::string htmlEscape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  return svgEscape(text);  // the same characters need escaping in both
 }
 
 std::string base64(const std::string& bytes) {

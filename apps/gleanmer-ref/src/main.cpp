@@ -29,6 +29,8 @@
 #include "gleanmer/apps/bad_input.h"
 #include "gleanmer/apps/source_options_cli.h"
 #include "gleanmer/baselines/octomap_baseline.h"
+#include "gleanmer/gmmap/depth_decoder.h"
+#include "gleanmer/gmmap/param_overrides.h"
 #include "gleanmer/gmmap/host.h"
 #include "gleanmer/gmmap/map_file.h"
 #include "gleanmer/gmmap/query_workload.h"
@@ -124,17 +126,6 @@ std::vector<double> parseResolutions(const std::string& text) {
   return out;
 }
 
-// Whether the decoder keeps some pixel of `depth`: d = units / scale > 0 and not beyond
-// max_depth (DepthDecoder's rule; a wrongly sized image is left to the builder's check).
-bool hasValidPixel(const gm::RawDepthImage& depth, float max_depth) {
-  if (!(depth.scale > 0.0f)) return true;
-  for (const std::uint16_t u : depth.units) {
-    const float d = static_cast<float>(u) / depth.scale;
-    if (d > 0.0f && d <= max_depth) return true;
-  }
-  return false;
-}
-
 double seconds(Clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
@@ -196,13 +187,8 @@ std::uint64_t arenaBytesIn(const gm::MapSize& m, gm::NumberFormat f) {
 }
 
 void applyOptions(const Options& o, gm::GmmapParams& p) {
-  if (!o.free_bases.empty()) p.free_bases = gm::freeBasesMethodFromString(o.free_bases);
-  if (o.free_bases_rays > 0) p.free_bases_rays = o.free_bases_rays;
-  if (!o.slope.empty()) p.slope = gm::slopeModeFromString(o.slope);
-  if (o.slope_lag > 0) p.slope_lag_pixels = o.slope_lag;
-  if (!o.number_format.empty()) p.number_format = gm::numberFormatFromString(o.number_format);
-  if (o.query_batch > 0) p.query_batch = o.query_batch;
-  gm::validateParams(p);
+  gm::applyOverrides(
+      {o.free_bases, o.free_bases_rays, o.slope, o.slope_lag, o.number_format, o.query_batch}, p);
 }
 
 // One run of the tool as named steps, in the order their results enter the report (its key
@@ -304,7 +290,7 @@ class RefRun {
   // as in gleanmer-vp, whose accelerator decodes it to no points (docs/scenarios.md).
   bool integrateFrame(gm::HostMapBuilder& builder, int i) {
     const gs::Frame f = src_->frame(i);
-    if (!hasValidPixel(f.depth, map_->params().max_depth)) {
+    if (!gm::hasValidPixel(f.depth, map_->params().max_depth)) {
       spdlog::warn(
           "frame {}: no valid depth pixel (all {} pixels are 0 or beyond max_depth {} m); "
           "it adds nothing to the map",

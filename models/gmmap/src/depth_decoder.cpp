@@ -9,6 +9,15 @@
 
 namespace gleanmer::gmmap {
 
+bool hasValidPixel(const RawDepthImage& depth, float max_depth) {
+  if (!(depth.scale > 0.0f)) return true;
+  for (const std::uint16_t u : depth.units) {
+    const float d = static_cast<float>(u) / depth.scale;
+    if (d > 0.0f && d <= max_depth) return true;
+  }
+  return false;
+}
+
 DepthDecoder::DepthDecoder(const CameraIntrinsics& k, float max_depth)
     : k_(k), max_depth_(max_depth) {
   ray_x_.resize(static_cast<std::size_t>(k.width));

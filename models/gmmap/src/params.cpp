@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "gleanmer/gmmap/errors.h"
+#include "gleanmer/gmmap/param_overrides.h"
 #include "gleanmer/gmmap/types.h"
 
 namespace gleanmer::gmmap {
@@ -27,6 +28,16 @@ void requireNonNegative(float v, const char* key) {
 }
 
 }  // namespace
+
+void applyOverrides(const ParamOverrides& o, GmmapParams& p) {
+  if (!o.free_bases.empty()) p.free_bases = freeBasesMethodFromString(o.free_bases);
+  if (o.free_bases_rays > 0) p.free_bases_rays = o.free_bases_rays;
+  if (!o.slope.empty()) p.slope = slopeModeFromString(o.slope);
+  if (o.slope_lag > 0) p.slope_lag_pixels = o.slope_lag;
+  if (!o.number_format.empty()) p.number_format = numberFormatFromString(o.number_format);
+  if (o.query_batch > 0) p.query_batch = o.query_batch;
+  validateParams(p);
+}
 
 void validateParams(const GmmapParams& p) {
   requirePositive(p.max_depth, "max_depth");

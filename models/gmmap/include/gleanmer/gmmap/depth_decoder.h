@@ -22,6 +22,11 @@ struct RowPoint {
   int u = 0;  // column
 };
 
+// Whether the decoder keeps some pixel of `depth` (units / scale > 0 and not beyond max_depth).
+// A frame without one adds nothing to a map; a bad scale is left to the decoder's own check
+// (true).
+bool hasValidPixel(const RawDepthImage& depth, float max_depth);
+
 class DepthDecoder {
  public:
   DepthDecoder(const CameraIntrinsics& k, float max_depth);
