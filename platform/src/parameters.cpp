@@ -136,6 +136,14 @@ const config::Fields<SocConfig>& SocConfig::fields() {
           number<S>("power.arch.io_fifo_entries",
                     at(&S::power_arch, &power::ArchitectureAssumptions::io_fifo_entries), "entries",
                     1, 1 << 20, "query and result FIFO depth"),
+          config::choice<S>(
+              "power.arch.clock_gating",
+              at(&S::power_arch, &power::ArchitectureAssumptions::clock_gating),
+              {{"accelerator", power::ClockGating::kAccelerator},
+               {"engine", power::ClockGating::kEngine}},
+              "where the accelerator's clock is gated: accelerator = its clock runs through a "
+              "whole construction or query phase (every engine's registers are clocked); "
+              "engine = each engine's clock runs only while it is busy (docs/power.md)"),
       },
       nest<S>("cpu.", &S::cpu, cpu::CpuConfig::fields()),
       nest<S>("bus.", &S::bus, bus::RouterConfig::fields()),

@@ -8,6 +8,10 @@
 
 namespace gleanmer::power {
 
+const char* clockGatingName(ClockGating g) {
+  return g == ClockGating::kEngine ? "engine" : "accelerator";
+}
+
 const char* fgbgMethodName(FgbgMethod m) {
   return m == FgbgMethod::kSegments ? "segments" : "gaussians";
 }
@@ -57,6 +61,7 @@ nlohmann::ordered_json Architecture::toJson() const {
   j["power.arch.fusion_local_gaussians"] = fusion_local_gaussians;
   j["power.arch.fusion_local_nodes"] = fusion_local_nodes;
   j["power.arch.io_fifo_entries"] = io_fifo_entries;
+  j["power.arch.clock_gating"] = clockGatingName(clock_gating);
   return j;
 }
 

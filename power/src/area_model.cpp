@@ -220,6 +220,12 @@ std::vector<std::string> AreaModel::components() const {
   return out;
 }
 
+double AreaModel::cellMm2(const std::string& unit) const {
+  auto it = unit_um2_.find(unit);
+  if (it == unit_um2_.end()) throw TableError(source_, "units_um2." + unit, "unknown unit");
+  return it->second * 1e-6 * logic_factor_;
+}
+
 namespace {
 
 // A copy count or unit count of the area table, for `arch`; an unknown structure key (an

@@ -276,6 +276,69 @@ StateEnergy readState(const json& s, const std::string& key, const std::string& 
   return e;
 }
 
+// The "clock" block: a literal density ("pj_per_cycle_per_logic_mm2"), or the density derived
+// from the flip-flops of the logic: register_area_share of a mm2 of logic is flip-flops of the
+// area table's "dff" cell, clocked_share of them take the clock in a cycle the clock runs, and
+// each costs flip_flop_fj (its clock pin, its internal clock buffers and its share of the clock
+// tree) at the actions file's reference node and voltage, scaled to the corner like the logic.
+// Every derived parameter is checked against its plausible range.
+double readClock(const json& ck, const std::string& file, const AreaModel& area_model,
+                 EnergyTable& t) {
+  t.clock_provenance = text(ck, "provenance", file, "clock");
+  if (ck.contains("pj_per_cycle_per_logic_mm2")) {
+    t.clock_pj_per_cycle_per_logic_mm2 = number(ck, "pj_per_cycle_per_logic_mm2", file, "clock");
+    if (t.clock_pj_per_cycle_per_logic_mm2 < 0)
+      throw TableError(file, "clock.pj_per_cycle_per_logic_mm2", "must be >= 0");
+    return t.clock_pj_per_cycle_per_logic_mm2;
+  }
+  const json& plausible = member(ck, "plausible", file, "clock");
+  auto param = [&](const char* name) {
+    const double v = number(ck, name, file, "clock");
+    const std::string key = std::string("clock.plausible.") + name;
+    const json& r = member(plausible, name, file, "clock.plausible");
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
+        r[0].get<double>() > r[1].get<double>()) {
+      throw TableError(file, key, "expected [low, high]");
+    }
+    if (v < r[0].get<double>() || v > r[1].get<double>()) {
+      throw TableError(file, std::string("clock.") + name,
+                       fmtNum(v) + " is outside its plausible range [" +
+                           fmtNum(r[0].get<double>()) + ", " + fmtNum(r[1].get<double>()) + "]");
+    }
+    return v;
+  };
+  const double ff_fj = param("flip_flop_fj");
+  const double share = param("register_area_share");
+  const double clocked = param("clocked_share");
+  const double dff_mm2 = area_model.cellMm2("dff");
+  if (dff_mm2 <= 0) throw TableError(area_model.source(), "units_um2.dff", "must be > 0");
+  const double ff_pj = ff_fj * 1e-3 * t.node_factor;
+  const double per_mm2 = share / dff_mm2 * clocked * ff_pj;
+  t.clock_pj_per_cycle_per_logic_mm2 = per_mm2;
+  t.clock_provenance += "; derived: " + fmtNum(share) + " of the logic area in flip-flops of " +
+                        fmtNum(dff_mm2 * 1e6) + " um2 = " + fmtNum(share / dff_mm2) +
+                        " per mm2, " + fmtNum(clocked) + " of them clocked, " + fmtNum(ff_fj) +
+                        " fJ each at the reference node x " + fmtNum(t.node_factor) + " = " +
+                        fmtNum(per_mm2) + " pJ per cycle per mm2";
+  return per_mm2;
+}
+
+// Accelerator-level clock gating: an accelerator engine's registers take the clock in every
+// cycle of the phase, busy or not, so its idle state costs the clock of its active state.
+void clockWholePhase(const AreaBreakdown& area, EnergyTable& t) {
+  for (const ComponentArea& c : area.components) {
+    if (!c.accelerator) continue;
+    const StateEnergy* active = t.findState(c.component, PowerState::kActive);
+    const StateEnergy* idle = t.findState(c.component, PowerState::kIdle);
+    if (!active || !idle) continue;
+    StateEnergy e = *idle;
+    e.clock_pj_per_cycle = active->clock_pj_per_cycle;
+    e.provenance += "; the accelerator's clock runs through the whole phase "
+                    "(power.arch.clock_gating = accelerator): the active state's clock";
+    t.setState(std::move(e));
+  }
+}
+
 // Every component with actions needs both power states, so leakage is never silently 0.
 void checkStatesComplete(const EnergyTable& t, const std::string& file) {
   for (const std::string& comp : t.components()) {
@@ -319,9 +382,7 @@ EnergyTable loadEnergyTable(const std::filesystem::path& path, const Architectur
   density.logic_leak = number(lk, "logic_mw_per_mm2", file, "leakage");
   density.sram_leak = number(lk, "sram_mw_per_mm2", file, "leakage");
   t.leakage_provenance = text(lk, "provenance", file, "leakage");
-  const json& ck = member(j, "clock", file, "");
-  density.clock = number(ck, "pj_per_cycle_per_logic_mm2", file, "clock");
-  t.clock_provenance = text(ck, "provenance", file, "clock");
+  density.clock = readClock(member(j, "clock", file, ""), file, area_model, t);
 
   const ActionDerivation derive(lib, arch, t, actions_file);
   for (const ActionRecipe& r : lib.actions())
@@ -335,6 +396,7 @@ EnergyTable loadEnergyTable(const std::filesystem::path& path, const Architectur
     t.setState(readState(states[i], key, file, t, area, area_file, density));
   }
   checkStatesComplete(t, file);
+  if (arch.clock_gating == ClockGating::kAccelerator) clockWholePhase(area, t);
   return t;
 }
 

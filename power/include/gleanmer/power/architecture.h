@@ -24,6 +24,15 @@ enum class FgbgMethod {
 };
 const char* fgbgMethodName(FgbgMethod m);
 
+// Where the accelerator's clock is gated (config key power.arch.clock_gating): the clock energy
+// of an accelerator engine is charged in the cycles its clock runs.
+enum class ClockGating {
+  kEngine,      // "engine": each engine's clock runs only while that engine is busy
+  kAccelerator  // "accelerator": the accelerator's clock runs through a whole construction or
+                // query phase, so every engine's registers are clocked while any engine works
+};
+const char* clockGatingName(ClockGating g);
+
 // The microarchitecture assumptions of the energy and area model (documented in docs/power.md;
 // config keys power.arch.*, registered by the platform).
 struct ArchitectureAssumptions {
@@ -35,6 +44,7 @@ struct ArchitectureAssumptions {
   int fusion_local_gaussians = 256;  // local Gaussian buffer [power.arch.fusion_local_gaussians]
   int fusion_local_nodes = 64;       // local R-tree node buffer     [power.arch.fusion_local_nodes]
   int io_fifo_entries = 16;          // query/result FIFO depth      [power.arch.io_fifo_entries]
+  ClockGating clock_gating = ClockGating::kAccelerator;  //        [power.arch.clock_gating]
 };
 
 struct Architecture : ArchitectureAssumptions {

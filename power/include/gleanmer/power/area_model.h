@@ -74,6 +74,9 @@ class AreaModel {
   const DatapathLibrary& library() const { return library_; }
   const std::string& source() const { return source_; }
   std::vector<std::string> components() const;
+  // One cell of a unit of units_um2 ("dff") at the target node, without the logic overhead.
+  // Throws TableError for an unknown unit.
+  double cellMm2(const std::string& unit) const;
   // Provenance texts for the report: "logic_scaling", "sram", "logic_overhead", "unit:<name>",
   // "component:<name>".
   const std::map<std::string, std::string>& provenance() const { return provenance_; }

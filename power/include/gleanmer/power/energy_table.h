@@ -58,6 +58,9 @@ class EnergyTable {
   std::string scaling_provenance;
   std::string leakage_provenance;
   std::string clock_provenance;
+  // Clock energy per cycle per mm2 of clocked logic at this corner (flip-flop clocking and the
+  // clock tree), from the corner file's "clock" block.
+  double clock_pj_per_cycle_per_logic_mm2 = 0;
   std::string source;                        // the corner file
   std::map<std::string, std::string> files;  // every file read -> FNV-1a 64 content hash
   Architecture architecture;
