@@ -111,7 +111,13 @@ CalibrationEntry calibrate(Calibration& calibration, const Activity& run, const 
   e.model_mw_before = f.model_mw_before;
   std::ostringstream os;
   os << "fitted on " << scenario << ": model " << f.model_mw_before << " mW (dynamic "
-     << f.dynamic_mw << " + leakage " << f.leakage_mw << ") before, factor on dynamic energy";
+     << f.dynamic_mw << " + leakage " << f.leakage_mw << ") before, factor on the dynamic energy of actions and clock";
+  if (f.factor < kFactorPlausibleMin || f.factor > kFactorPlausibleMax) {
+    os << "; the factor is outside its plausible range " << kFactorPlausibleMin << "-"
+       << kFactorPlausibleMax << ": the tables "
+       << (f.factor > kFactorPlausibleMax ? "miss energy" : "count energy twice")
+       << " at this corner (a model gap)";
+  }
   e.provenance = os.str();
   calibration.corners[e.corner] = e;
   return e;

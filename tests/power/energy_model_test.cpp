@@ -19,6 +19,15 @@ const EnergyTable& constructionTable() {
   return t;
 }
 
+const EnergyTable& engineGatedTable() {
+  static const EnergyTable t = [] {
+    Architecture a = chipArchitecture();
+    a.clock_gating = ClockGating::kEngine;
+    return loadEnergyTable(defaultCornerFile("construction"), a);
+  }();
+  return t;
+}
+
 // A construction phase touching several components, with residency.
 Activity sampleActivity() {
   Activity a("construction", 400000);
@@ -125,7 +134,13 @@ TEST(EnergyModel, LeakageScalesWithSimulatedTime) {
   const EnergyBreakdown b2 = evaluateEnergy(a2, constructionTable());
   EXPECT_NEAR(b2.leakage_pj, 2 * b1.leakage_pj, 1e-9 * b1.leakage_pj);
   EXPECT_EQ(b2.dynamic_pj, b1.dynamic_pj);
-  EXPECT_EQ(b2.clock_pj, b1.clock_pj);  // the active cycles did not change
+  // With engines gated, the active cycles did not change, so neither did the clock; with the
+  // accelerator's clock running through the phase, twice the phase is twice its engines' clock.
+  EXPECT_EQ(evaluateEnergy(a2, engineGatedTable()).clock_pj,
+            evaluateEnergy(a1, engineGatedTable()).clock_pj);
+  EXPECT_NEAR(b2.components.at("regression").clock_pj,
+              2 * b1.components.at("regression").clock_pj,
+              1e-9 * b1.components.at("regression").clock_pj);
   // Leakage power is constant: total leakage mW of the table over either phase.
   double table_leak_mw = 0;
   for (const std::string& c : constructionTable().components())
@@ -133,16 +148,39 @@ TEST(EnergyModel, LeakageScalesWithSimulatedTime) {
   EXPECT_NEAR(b2.leakage_pj * 1e-12 / b2.seconds * 1e3, table_leak_mw, 1e-9);
 }
 
-TEST(EnergyModel, ClockEnergyFollowsActiveResidency) {
+TEST(EnergyModel, ClockEnergyFollowsActiveResidencyWhenEnginesAreGated) {
   Activity a = sampleActivity();
-  const EnergyBreakdown b0 = evaluateEnergy(a, constructionTable());
+  const EnergyBreakdown b0 = evaluateEnergy(a, engineGatedTable());
   a.addResidency("ss", PowerState::kActive, 1000);
-  const EnergyBreakdown b1 = evaluateEnergy(a, constructionTable());
+  const EnergyBreakdown b1 = evaluateEnergy(a, engineGatedTable());
   const double per_cycle =
-      constructionTable().findState("ss", PowerState::kActive)->clock_pj_per_cycle;
+      engineGatedTable().findState("ss", PowerState::kActive)->clock_pj_per_cycle;
   EXPECT_GT(per_cycle, 0);
   EXPECT_NEAR(b1.components.at("ss").clock_pj - b0.components.at("ss").clock_pj, 1000 * per_cycle,
               1e-9 * per_cycle * 1000);
+}
+
+// With the accelerator's clock gated only between phases (the chip's default), every engine is
+// clocked for the whole phase: an engine that never works (the regression unit in construction)
+// costs its clock all the same, and more busy cycles of an engine change no clock energy.
+TEST(EnergyModel, AcceleratorClockRunsThroughThePhase) {
+  Activity a = sampleActivity();
+  const EnergyBreakdown b0 = evaluateEnergy(a, constructionTable());
+  const double phase = static_cast<double>(a.elapsedCycles());
+  for (const char* comp : {"ss", "regression", "rtree"}) {
+    const double per_cycle =
+        constructionTable().findState(comp, PowerState::kActive)->clock_pj_per_cycle;
+    EXPECT_GT(per_cycle, 0) << comp;
+    EXPECT_NEAR(b0.components.at(comp).clock_pj, per_cycle * phase, 1e-9 * per_cycle * phase)
+        << comp;
+  }
+  a.addResidency("ss", PowerState::kActive, 1000);
+  const EnergyBreakdown b1 = evaluateEnergy(a, constructionTable());
+  EXPECT_EQ(b1.components.at("ss").clock_pj, b0.components.at("ss").clock_pj);
+  // The CPU is outside the accelerator: its clock follows its own residency either way.
+  EXPECT_EQ(b0.components.at("cpu").clock_pj,
+            evaluateEnergy(sampleActivity(), engineGatedTable()).components.at("cpu").clock_pj);
+  EXPECT_GT(b0.clock_pj, evaluateEnergy(sampleActivity(), engineGatedTable()).clock_pj);
 }
 
 TEST(EnergyModel, UnknownComponentIsAnError) {
@@ -205,9 +243,25 @@ TEST(Calibration, FitReachesTheTargetAndIsAppliedAsAPrediction) {
   EXPECT_EQ(cal.factor("query"), 1.0);
 }
 
+TEST(Calibration, AFactorOutsideItsPlausibleRangeIsSaid) {
+  const Activity room = sampleActivity();
+  const double mw = evaluateEnergy(room, constructionTable()).averageMw();
+  Calibration cal;
+  const CalibrationEntry inside = calibrate(cal, room, constructionTable(), "room", mw, "x");
+  EXPECT_EQ(inside.provenance.find("plausible"), std::string::npos) << inside.provenance;
+  const CalibrationEntry high = calibrate(cal, room, constructionTable(), "room", 5 * mw, "x");
+  EXPECT_GT(high.factor, kFactorPlausibleMax);
+  EXPECT_NE(high.provenance.find("outside its plausible range 0.5-2: the tables miss energy"),
+            std::string::npos)
+      << high.provenance;
+  const CalibrationEntry low = calibrate(cal, room, constructionTable(), "room", 0.3 * mw, "x");
+  EXPECT_LT(low.factor, kFactorPlausibleMin);
+  EXPECT_NE(low.provenance.find("count energy twice"), std::string::npos) << low.provenance;
+}
+
 TEST(Calibration, ImpossibleTargetsAreErrors) {
-  Activity idle("construction", 1000000);  // leakage only
-  EXPECT_THROW(fitCalibration(idle, constructionTable(), 3.7), std::invalid_argument);
+  Activity idle("construction", 1000000);  // leakage only, with the engines' clocks gated
+  EXPECT_THROW(fitCalibration(idle, engineGatedTable(), 3.7), std::invalid_argument);
   EXPECT_THROW(fitCalibration(sampleActivity(), constructionTable(), 1e-9), std::invalid_argument);
   Activity no_time("construction", 0);
   no_time.add(vocab::kSsAccept, 1);

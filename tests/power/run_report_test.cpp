@@ -53,9 +53,9 @@ std::set<std::string> engineNames(const json& phase) {
   return names;
 }
 
-double engineUj(const json& phase, const std::string& name) {
+double engineUj(const json& phase, const std::string& name, const char* part = "energy_uj") {
   for (const json& e : phase.at("engines"))
-    if (e.at("component") == name) return e.at("energy_uj").get<double>();
+    if (e.at("component") == name) return e.at(part).get<double>();
   ADD_FAILURE() << "no engine row " << name;
   return 0;
 }
@@ -124,9 +124,12 @@ TEST(RunReport, RoomRunThroughTheEnergyModelAtEachCorner) {
     EXPECT_TRUE(engineNames(c).count(name)) << "construction row " << name;
     EXPECT_TRUE(engineNames(q).count(name)) << "query row " << name;
   }
+  // The work is in the engines that did it (dynamic energy); the clock of the accelerator runs
+  // through each phase, so every engine has clock energy in both.
   for (const char* name : {"depth_decoder", "ss", "sf", "fusion", "rtree"})
-    EXPECT_GT(engineUj(c, name), engineUj(c, "regression")) << name;
-  EXPECT_GT(engineUj(q, "regression"), engineUj(q, "ss"));
+    EXPECT_GT(engineUj(c, name, "dynamic_uj"), engineUj(c, "regression", "dynamic_uj")) << name;
+  EXPECT_GT(engineUj(q, "regression", "dynamic_uj"), engineUj(q, "ss", "dynamic_uj"));
+  EXPECT_GT(engineUj(q, "ss", "clock_uj"), 0);
 
   // Throughput as the accelerator measured it; energy per frame / query from the phases.
   const json& t = r.at("throughput");

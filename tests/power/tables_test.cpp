@@ -7,6 +7,7 @@
 #include <set>
 
 #include "chip_architecture.h"
+#include "gleanmer/power/area_model.h"
 #include "gleanmer/power/datapath.h"
 #include "gleanmer/power/energy_table.h"
 #include "gleanmer/power/table_error.h"
@@ -48,7 +49,13 @@ TEST(Tables, EveryRowHasAProvenanceForEveryCornerAndArchitecture) {
         EXPECT_FALSE(s.provenance.empty()) << k.first;
         EXPECT_GE(s.leak_mw, 0);
         if (k.second == PowerState::kIdle) {
-          EXPECT_EQ(s.clock_pj_per_cycle, 0) << k.first;
+          // The idle state's clock is gated, unless the component is an accelerator engine
+          // whose clock runs through the phase (accelerator-level gating, the chip's default).
+          const double active = t.findState(k.first, PowerState::kActive)->clock_pj_per_cycle;
+          const bool engine_clock = arch.clock_gating == ClockGating::kAccelerator &&
+                                    k.first != "cpu" && k.first != "sram" && k.first != "glb" &&
+                                    k.first != "interconnect" && k.first != "io";
+          EXPECT_EQ(s.clock_pj_per_cycle, engine_clock ? active : 0) << k.first;
         }
       }
       EXPECT_FALSE(t.peripheral_provenance.empty());
@@ -117,6 +124,59 @@ TEST(Tables, ArchitectureKnobsMoveTheirRowsOnly) {
             g.findAction("regression", "evaluation")->pj);
   EXPECT_GT(f.findAction("fusion", "point_evaluation")->pj,
             g.findAction("fusion", "point_evaluation")->pj);
+}
+
+// The clock density is the flip-flops of a mm2 of logic times the clocked share times the energy
+// of one flip-flop's clock at the corner; a component's clock is its logic area times that.
+TEST(Tables, ClockEnergyFollowsTheFlipFlopsOfTheLogic) {
+  const EnergyTable c = loadEnergyTable(defaultCornerFile("construction"), chipArchitecture());
+  const nlohmann::json ck = readJson(defaultCornerFile("construction"))["clock"];
+  const double dff_mm2 = 4.522e-6 * 0.19;  // area.json: NanGate DFF_X1 x the 45 -> 16 nm factor
+  const double expected = ck["register_area_share"].get<double>() / dff_mm2 *
+                          ck["clocked_share"].get<double>() * ck["flip_flop_fj"].get<double>() *
+                          1e-3 * c.node_factor;
+  EXPECT_NEAR(c.clock_pj_per_cycle_per_logic_mm2, expected, 1e-9 * expected);
+  const AreaBreakdown area =
+      AreaModel::load(defaultCornerFile("construction").parent_path() / "area.json")
+          .evaluate(chipArchitecture());
+  const double ss_mm2 = area.find("ss")->logic_mm2;
+  EXPECT_NEAR(c.findState("ss", PowerState::kActive)->clock_pj_per_cycle, ss_mm2 * expected,
+              1e-9 * ss_mm2 * expected);
+
+  // Twice the clocked share, twice the clock; a literal density is taken as it is.
+  const auto dir = copyTables("clock");
+  nlohmann::json j = readJson(dir / "construction.json");
+  j["clock"]["clocked_share"] = 2 * ck["clocked_share"].get<double>();
+  writeJson(dir / "construction.json", j);
+  const EnergyTable c2 = loadEnergyTable(dir / "construction.json", chipArchitecture());
+  EXPECT_NEAR(c2.clock_pj_per_cycle_per_logic_mm2, 2 * expected, 1e-9 * expected);
+  j["clock"] = {{"pj_per_cycle_per_logic_mm2", 10}, {"provenance", "literal"}};
+  writeJson(dir / "construction.json", j);
+  const EnergyTable c3 = loadEnergyTable(dir / "construction.json", chipArchitecture());
+  EXPECT_EQ(c3.clock_pj_per_cycle_per_logic_mm2, 10);
+  EXPECT_NEAR(c3.findState("ss", PowerState::kActive)->clock_pj_per_cycle, ss_mm2 * 10, 1e-12);
+}
+
+// Engine-level gating clocks an accelerator engine only while it is busy; accelerator-level
+// gating clocks it in every cycle of the phase. Components outside the accelerator keep their
+// gated idle state either way.
+TEST(Tables, ClockGatingDecidesTheIdleStatesClock) {
+  Architecture engine = chipArchitecture();
+  engine.clock_gating = ClockGating::kEngine;
+  Architecture whole = chipArchitecture();
+  whole.clock_gating = ClockGating::kAccelerator;
+  for (const char* corner : {"construction", "query"}) {
+    const EnergyTable e = loadEnergyTable(defaultCornerFile(corner), engine);
+    const EnergyTable w = loadEnergyTable(defaultCornerFile(corner), whole);
+    for (const char* comp : {"ss", "fusion", "rtree", "regression", "cache"}) {
+      const double active = w.findState(comp, PowerState::kActive)->clock_pj_per_cycle;
+      EXPECT_EQ(e.findState(comp, PowerState::kIdle)->clock_pj_per_cycle, 0) << comp;
+      EXPECT_EQ(w.findState(comp, PowerState::kIdle)->clock_pj_per_cycle, active) << comp;
+      EXPECT_EQ(e.findState(comp, PowerState::kActive)->clock_pj_per_cycle, active) << comp;
+    }
+    EXPECT_GT(w.findState("ss", PowerState::kIdle)->clock_pj_per_cycle, 0);
+    EXPECT_EQ(w.findState("cpu", PowerState::kIdle)->clock_pj_per_cycle, 0);
+  }
 }
 
 TEST(Tables, OverridesReplaceARowWithTheirProvenance) {
@@ -243,6 +303,20 @@ TEST(MalformedTables, MissingUnitAreaIsNamed) {
   a["units_um2"].erase("fp19_mul");
   writeJson(dir / "area.json", a);
   expectOneLine(loadError(dir / "construction.json"), "area.json", "units_um2.fp19_mul");
+}
+
+TEST(MalformedTables, ClockParameterOutsideItsPlausibleRangeIsNamed) {
+  const auto dir = copyTables("clockrange");
+  nlohmann::json c = readJson(dir / "construction.json");
+  c["clock"]["clocked_share"] = 1.5;
+  writeJson(dir / "construction.json", c);
+  expectOneLine(loadError(dir / "construction.json"), "construction.json",
+                "clock.clocked_share: 1.5 is outside its plausible range [0.2, 1]");
+  c["clock"]["clocked_share"] = 0.5;
+  c["clock"]["plausible"].erase("flip_flop_fj");
+  writeJson(dir / "construction.json", c);
+  expectOneLine(loadError(dir / "construction.json"), "construction.json",
+                "clock.plausible.flip_flop_fj: missing");
 }
 
 TEST(MalformedTables, MissingFileIsNamed) {

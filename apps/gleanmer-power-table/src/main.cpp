@@ -96,6 +96,14 @@ int sc_main(int argc, char** argv) {
       }
       std::printf("%s: model %.4f mW before, target %.4f mW (%s): factor %.6g\n", corner.c_str(),
                   e.model_mw_before, target, source.c_str(), e.factor);
+      if (e.factor < kFactorPlausibleMin || e.factor > kFactorPlausibleMax) {
+        std::fprintf(stderr,
+                     "gleanmer-power-table: warning: factor %.6g is outside its plausible range "
+                     "%g-%g: the tables %s at the %s corner (a model gap, not a calibration)\n",
+                     e.factor, kFactorPlausibleMin, kFactorPlausibleMax,
+                     e.factor > kFactorPlausibleMax ? "miss energy" : "count energy twice",
+                     corner.c_str());
+      }
       if (write) {
         cal.save(cal_path);
         std::printf("written to %s\n", cal_path.string().c_str());

@@ -41,6 +41,11 @@ class Calibration {
 // factor was fitted on), "predicted" (factor fitted on another scene), "uncalibrated".
 std::string calibrationStatus(const CalibrationEntry* entry, const std::string& scenario);
 
+// A factor outside [kFactorPlausibleMin, kFactorPlausibleMax] says the tables miss energy of the
+// corner (k above) or count some twice (k below): a model gap to report, not a calibration.
+inline constexpr double kFactorPlausibleMin = 0.5;
+inline constexpr double kFactorPlausibleMax = 2.0;
+
 struct CalibrationFit {
   double factor = 1;
   double model_mw_before = 0;  // k = 1
@@ -54,7 +59,8 @@ struct CalibrationFit {
 // leakage alone above the target).
 CalibrationFit fitCalibration(const Activity& run, const EnergyTable& table, double target_mw);
 
-// Fits and records the entry for the table's corner in `calibration`.
+// Fits and records the entry for the table's corner in `calibration`; a factor outside the
+// plausible range is said in the entry's provenance.
 CalibrationEntry calibrate(Calibration& calibration, const Activity& run, const EnergyTable& table,
                            const std::string& scenario, double target_mw,
                            const std::string& target_source);
