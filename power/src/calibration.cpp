@@ -111,7 +111,8 @@ CalibrationEntry calibrate(Calibration& calibration, const Activity& run, const 
   e.model_mw_before = f.model_mw_before;
   std::ostringstream os;
   os << "fitted on " << scenario << ": model " << f.model_mw_before << " mW (dynamic "
-     << f.dynamic_mw << " + leakage " << f.leakage_mw << ") before, factor on the dynamic energy of actions and clock";
+     << f.dynamic_mw << " + leakage " << f.leakage_mw
+     << ") before, factor on the dynamic energy of actions and clock";
   if (f.factor < kFactorPlausibleMin || f.factor > kFactorPlausibleMax) {
     os << "; the factor is outside its plausible range " << kFactorPlausibleMin << "-"
        << kFactorPlausibleMax << ": the tables "

@@ -316,8 +316,8 @@ double readClock(const json& ck, const std::string& file, const AreaModel& area_
   const double per_mm2 = share / dff_mm2 * clocked * ff_pj;
   t.clock_pj_per_cycle_per_logic_mm2 = per_mm2;
   t.clock_provenance += "; derived: " + fmtNum(share) + " of the logic area in flip-flops of " +
-                        fmtNum(dff_mm2 * 1e6) + " um2 = " + fmtNum(share / dff_mm2) +
-                        " per mm2, " + fmtNum(clocked) + " of them clocked, " + fmtNum(ff_fj) +
+                        fmtNum(dff_mm2 * 1e6) + " um2 = " + fmtNum(share / dff_mm2) + " per mm2, " +
+                        fmtNum(clocked) + " of them clocked, " + fmtNum(ff_fj) +
                         " fJ each at the reference node x " + fmtNum(t.node_factor) + " = " +
                         fmtNum(per_mm2) + " pJ per cycle per mm2";
   return per_mm2;
@@ -333,8 +333,9 @@ void clockWholePhase(const AreaBreakdown& area, EnergyTable& t) {
     if (!active || !idle) continue;
     StateEnergy e = *idle;
     e.clock_pj_per_cycle = active->clock_pj_per_cycle;
-    e.provenance += "; the accelerator's clock runs through the whole phase "
-                    "(power.arch.clock_gating = accelerator): the active state's clock";
+    e.provenance +=
+        "; the accelerator's clock runs through the whole phase "
+        "(power.arch.clock_gating = accelerator): the active state's clock";
     t.setState(std::move(e));
   }
 }

@@ -3,6 +3,7 @@
 #include "gleanmer/config/json_reader.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -90,7 +91,8 @@ TEST(JsonReader, CommentsOnlyWhenAllowed) {
 }
 
 TEST(JsonReader, FileChecks) {
-  const fs::path dir = fs::temp_directory_path() / "gleanmer_json_reader_test";
+  const fs::path dir =
+      fs::temp_directory_path() / ("gleanmer_json_reader_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const auto fileError = [](const fs::path& p) -> std::string {

@@ -2,6 +2,7 @@
 // determinism, a second storage policy, buffer-full rollback, bad input, map files, the query
 // workload and ROC-AUC.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -300,7 +301,8 @@ TEST_P(MapFormats, MapFileRoundTripAndBadFiles) {
   HostMap map(storage, qvga(), params());
   buildMap(map);
   const std::string path = (std::filesystem::temp_directory_path() /
-                            ("gleanmer_map_test_" + std::string(toString(GetParam())) + ".glmap"))
+                            ("gleanmer_map_test_" + std::string(toString(GetParam())) + "_" +
+                             std::to_string(::getpid()) + ".glmap"))
                                .string();
   saveMap(map, path);
   HostByteStorage storage2(8u << 20);

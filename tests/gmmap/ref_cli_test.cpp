@@ -2,6 +2,7 @@
 // report, the PNG and the map file, and the errors and exit codes of bad input.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -42,7 +43,8 @@ CliRun runTool(const std::string& args) {
 }
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gleanmer_ref_test_" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("gleanmer_ref_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -1,11 +1,12 @@
 // Energy conservation and the checks of the energy model (docs/power.md "Energy model").
-#include "chip_architecture.h"
 #include "gleanmer/power/energy_model.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 
+#include "chip_architecture.h"
 #include "gleanmer/power/calibration.h"
 #include "gleanmer/power/table_error.h"
 #include "gleanmer/power/vocabulary.h"
@@ -138,8 +139,7 @@ TEST(EnergyModel, LeakageScalesWithSimulatedTime) {
   // accelerator's clock running through the phase, twice the phase is twice its engines' clock.
   EXPECT_EQ(evaluateEnergy(a2, engineGatedTable()).clock_pj,
             evaluateEnergy(a1, engineGatedTable()).clock_pj);
-  EXPECT_NEAR(b2.components.at("regression").clock_pj,
-              2 * b1.components.at("regression").clock_pj,
+  EXPECT_NEAR(b2.components.at("regression").clock_pj, 2 * b1.components.at("regression").clock_pj,
               1e-9 * b1.components.at("regression").clock_pj);
   // Leakage power is constant: total leakage mW of the table over either phase.
   double table_leak_mw = 0;
@@ -276,7 +276,8 @@ TEST(Calibration, ShippedFileLoadsAndRoundTrips) {
   EXPECT_EQ(cal.find("query")->target_mw, 5.7);
   Calibration fitted = cal;
   calibrate(fitted, sampleActivity(), constructionTable(), "room", 3.7, "paper Fig. 8");
-  const auto path = std::filesystem::temp_directory_path() / "gleanmer_power_calibration_rt.json";
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("gleanmer_power_calibration_rt_" + std::to_string(::getpid()) + ".json");
   fitted.save(path);
   const Calibration back = Calibration::load(path);
   EXPECT_DOUBLE_EQ(back.factor("construction"), fitted.factor("construction"));
