@@ -293,6 +293,8 @@ AreaBreakdown AreaModel::evaluate(const Architecture& arch) const {
     if (c.accelerator) out.accelerator_mm2 += c.totalMm2();
     out.components.push_back(std::move(c));
   }
+  if (auto it = unit_um2_.find("nand2"); it != unit_um2_.end() && it->second > 0)
+    out.gate_equivalents = out.logic_mm2 / cellMm2("nand2");
   return out;
 }
 

@@ -196,7 +196,10 @@ std::string reportMarkdown(const RunReport& r) {
     }
     md << "| **total** | | " << f("%.2f", r.area->sram_kb) << " | | **"
        << f("%.4f", r.area->total_mm2) << "** |\n";
-    md << "\nAccelerator " << f("%.4f", r.area->accelerator_mm2) << " mm².\n";
+    md << "\nAccelerator " << f("%.4f", r.area->accelerator_mm2) << " mm². Logic "
+       << f("%.4f", r.area->logic_mm2) << " mm², " << f("%.2f", r.area->logic_gates / 1e6)
+       << " M gates (NAND2 equivalents); on-chip SRAM " << f("%.1f", r.area->sram_kb)
+       << " KB.\n";
   }
 
   md << "\n## Host\n\n| wall time | simulation speed |\n|---|---|\n";

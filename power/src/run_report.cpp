@@ -93,6 +93,8 @@ AreaReport makeAreaReport(const AreaBreakdown& area) {
   r.total_mm2 = area.total_mm2;
   r.accelerator_mm2 = area.accelerator_mm2;
   r.sram_kb = area.sram_kb;
+  r.logic_mm2 = area.logic_mm2;
+  r.logic_gates = area.gate_equivalents;
   for (const ComponentArea& c : area.components)
     r.components.push_back({c.component, c.accelerator, c.logic_mm2, c.sram_kb, c.sram_mm2});
   return r;
@@ -354,6 +356,8 @@ ojson toJson(const RunReport& r) {
     j["area"] = {{"total_mm2", r.area->total_mm2},
                  {"accelerator_mm2", r.area->accelerator_mm2},
                  {"sram_kb", r.area->sram_kb},
+                 {"logic_mm2", r.area->logic_mm2},
+                 {"logic_gates", r.area->logic_gates},
                  {"components", r.area->components}};
   } else {
     j["area"] = nullptr;
@@ -445,6 +449,9 @@ RunReport runReportFromJson(const json& j) {
     a.total_mm2 = num(area, "total_mm2", "area");
     a.accelerator_mm2 = num(area, "accelerator_mm2", "area");
     a.sram_kb = num(area, "sram_kb", "area");
+    // Reports written before the gate count have neither field.
+    if (area.contains("logic_mm2")) a.logic_mm2 = num(area, "logic_mm2", "area");
+    if (area.contains("logic_gates")) a.logic_gates = num(area, "logic_gates", "area");
     const json& comps = at(area, "components", "area");
     for (std::size_t i = 0; i < comps.size(); ++i) {
       const std::string k = "area.components[" + std::to_string(i) + "]";

@@ -36,6 +36,8 @@ const std::vector<Metric>& headlineMetrics() {
       {"auc", "ROC-AUC (ray labels)", "", "/accuracy/auc_ray", 1, true},
       {"accelerator_mm2", "accelerator area", "mm²", "/area/accelerator_mm2", 1, false},
       {"area_mm2", "chip area estimate", "mm²", "/area/total_mm2", 1, false},
+      {"logic_gates", "logic gates (NAND2 equivalents)", "M", "/area/logic_gates", 1e-6, false},
+      {"sram_kb", "on-chip SRAM", "KB", "/area/sram_kb", 1, false},
       {"wall_seconds", "host wall time", "s", "/host/wall_seconds", 1, false, true},
   };
   return m;

@@ -89,6 +89,20 @@ TEST(AreaModel, PartsSumToTheComponentAndTotals) {
   EXPECT_GT(b.sram_kb, 512 + 32 + 44);
 }
 
+// The gate count is the logic over one NAND2 cell at 16 nm, and grows with the logic it counts.
+TEST(AreaModel, GateCountIsTheLogicInNand2Cells) {
+  const AreaBreakdown chip = model().evaluate(chipArchitecture());
+  const double nand2_mm2 = 0.798e-6 * 0.19;
+  EXPECT_NEAR(chip.gate_equivalents, chip.logic_mm2 / nand2_mm2, 1e-6 * chip.gate_equivalents);
+  EXPECT_GT(chip.gate_equivalents, 1e6);  // a chip of some million gates, as the paper's 3.2 M
+  Architecture wide = chipArchitecture();
+  wide.structure["accel.ss.pixels_per_cycle"] = 2;
+  const AreaBreakdown w = model().evaluate(wide);
+  EXPECT_NEAR(w.gate_equivalents - chip.gate_equivalents, (w.logic_mm2 - chip.logic_mm2) / nand2_mm2,
+              1e-6 * chip.gate_equivalents);
+  EXPECT_GT(w.gate_equivalents, chip.gate_equivalents);
+}
+
 TEST(AreaModel, FullyAssociativeCacheIsOneSetOfEveryLine) {
   // accel.cache.ways = 0 resolves to all 704 lines of the 44 KB cache as ways of one set.
   Architecture fa = chipArchitecture();

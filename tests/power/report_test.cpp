@@ -74,8 +74,9 @@ RunReport fixedReport() {
   r.host.simulated_cycles_per_second = 3300000;
   r.frame_clock_hz = 125e6;
   r.frame_cycles = {375000, 380000, 370000, 390000};
-  r.area = AreaReport{
-      2.5, 1.25, 620.5, {{"ss", true, 0.125, 2.75, 0.0075}, {"glb", false, 0, 512, 1.3125}}};
+  r.area = AreaReport{2.5,    1.25,
+                      620.5,  0.125,
+                      824426, {{"ss", true, 0.125, 2.75, 0.0075}, {"glb", false, 0, 512, 1.3125}}};
   addPaperRows(r);
   r.versions = {{"gleanmer-vp", "0.1.0"}, {"tables", "0123456789abcdef"}};
   r.config = nlohmann::ordered_json::parse(

@@ -51,6 +51,8 @@ struct AreaBreakdown {
   double logic_mm2 = 0;
   double sram_mm2 = 0;
   double sram_kb = 0;
+  // The logic as a gate count: logic mm2 over the area table's "nand2" cell (0 without one).
+  double gate_equivalents = 0;
   const ComponentArea* find(const std::string& component) const;
 };
 

@@ -141,6 +141,8 @@ struct AreaReport {
   double total_mm2 = 0;
   double accelerator_mm2 = 0;
   double sram_kb = 0;
+  double logic_mm2 = 0;
+  double logic_gates = 0;  // NAND2 equivalents of logic_mm2
   std::vector<AreaLine> components;
 };
 AreaReport makeAreaReport(const AreaBreakdown& area);
