@@ -175,6 +175,7 @@ void fillSummary(RunSummary& s, Soc& soc, const scenarios::FrameSource* source) 
   s.interrupts = st.interrupts;
   io::HostLink& host = soc.hostLink();
   s.frames_in_source = source != nullptr ? source->frameCount() : 0;
+  s.frames_in_sequence = source != nullptr ? source->innermost().frameCount() : 0;
   s.frames_sent = static_cast<int>(host.frames().size());
   for (const accel::AccelFrameRecord& r : soc.accelerator().frames()) {
     if (r.kind != accel::AccelFrameRecord::Kind::kFrame) continue;  // queries, flushes

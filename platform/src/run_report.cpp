@@ -140,14 +140,7 @@ power::RunReport makeRunReport(const RunSummary& s, const PhaseActivities& acts,
   r.config = nlohmann::ordered_json(config.toJson());
   // The paper's figures are for a whole sequence: the report says when the run covered less.
   if (power::paperFigures(r.scenario)) {
-    scenarios::SourceOptions whole;
-    whole.scenario = s.source.substr(std::string("scenario ").size());
-    try {
-      r.throughput.sequence_frames =
-          static_cast<power::Count>(std::max(scenarios::openSource(whole)->frameCount(), 0));
-    } catch (const std::exception&) {
-      // The run opened it: a scenario file changed since only loses the caveat.
-    }
+    r.throughput.sequence_frames = static_cast<power::Count>(std::max(s.frames_in_sequence, 0));
   }
   power::addPaperRows(r);
 

@@ -121,6 +121,7 @@ nlohmann::json RunSummary::toJson() const {
         {"interrupts", interrupts}}},
       {"frames",
        {{"in_source", frames_in_source},
+        {"in_sequence", frames_in_sequence},
         {"sent", frames_sent},
         {"done", framesDone()},
         {"mean_cycles", meanFrameCycles()},

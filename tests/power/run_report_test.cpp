@@ -83,6 +83,11 @@ TEST(RunReport, RoomRunThroughTheEnergyModelAtEachCorner) {
   const json r = readJson(dir / "report.json");
   EXPECT_EQ(r.at("report_format"), "gleanmer-run-report/1");
   EXPECT_EQ(r.at("scenario"), "room");
+  // The run took 3 of the room sequence's frames; the report knows the whole sequence's length
+  // from the run's own source (the paper caveat), and so does the summary.
+  EXPECT_EQ(r.at("throughput").at("frames").get<int>(), 3);
+  EXPECT_EQ(r.at("throughput").at("sequence_frames").get<int>(), 1360);
+  EXPECT_EQ(readJson(dir / "summary.json").at("frames").at("in_sequence").get<int>(), 1360);
 
   // Each phase at its own corner.
   const json& c = r.at("power").at("construction");
@@ -236,7 +241,9 @@ TEST(RunReport, PhaseWithoutTimeIsAbsent) {
   s.accel.construction_fps = 300;
   PhaseActivities acts{power::Activity("construction", 1000), power::Activity("query", 0)};
   acts.construction.add(power::vocab::kSsAccept, 100);
+  s.frames_in_sequence = 1360;
   const power::RunReport r = makeRunReport(s, acts, Config{});
+  EXPECT_EQ(r.throughput.sequence_frames, 1360u);  // from the summary, not from the scenario
   ASSERT_TRUE(r.construction.has_value());
   EXPECT_FALSE(r.query.has_value());
   EXPECT_EQ(r.construction->corner, "construction");

@@ -109,6 +109,7 @@ struct RunSummary {
   std::uint64_t interrupts = 0;
   // Frames.
   int frames_in_source = 0;
+  int frames_in_sequence = 0;  // of the whole sequence under --frames and the other wrappers
   int frames_sent = 0;
   std::vector<FrameSummary> frames;
   // IO.
