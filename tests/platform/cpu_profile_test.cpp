@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 using gleanmer::cpu::ElfImage;
 using gleanmer::cpu::ElfSymbol;
 using gleanmer::cpu::Segment;
@@ -62,4 +64,47 @@ TEST(CpuProfile, CyclesAndStacksFollowCallsReturnsAndTraps) {
   EXPECT_EQ(s.at("_start;main;leaf"), 12u);
   EXPECT_EQ(s.at("_start;main;leaf;handler"), 1u);
   EXPECT_NE(p.text().find("_start;main;leaf;handler 1\n"), std::string::npos);
+}
+
+// Call stacks deeper than the profile keeps lose their outermost callers, and the stacks still
+// add up to the run's cycles; an address below every symbol is a function of its own address.
+TEST(CpuProfile, DeepStacksKeepTheirInnermostFramesAndUnnamedCodeIsByAddress) {
+  ElfImage im = image();
+  im.symbols.erase("_start");
+  im.symbols["a"] = ElfSymbol{0x400, 0x10, true};
+  im.symbols["b"] = ElfSymbol{0x500, 0x10, true};
+  CpuProfile p(im);
+  std::uint64_t cycle = 0;
+  p.onInstruction(cycle++, 0x010, kNop, 0x014, true);    // 0x00000010: no symbol below it
+  p.onInstruction(cycle++, 0x014, kJalRa, 0x400, true);  // 0x00000014 calls a
+  const int calls = 70;                                  // a -> b -> a -> ... 70 deep
+  for (int i = 0; i < calls; ++i) {
+    const std::uint32_t pc = i % 2 == 0 ? 0x400 : 0x500;
+    p.onInstruction(cycle++, pc, kJalRa, i % 2 == 0 ? 0x500 : 0x400, true);
+  }
+  p.onInstruction(cycle++, 0x400, kNop, 0x404, true);  // the innermost function
+  p.finish(cycle);
+  std::uint64_t sum = 0;
+  std::size_t deepest = 0;
+  int trimmed = 0;  // stacks of the full depth that lost their outer frames
+  for (const auto& [key, cycles] : p.stacks()) {
+    sum += cycles;
+    const auto names = static_cast<std::size_t>(std::count(key.begin(), key.end(), ';')) + 1;
+    deepest = std::max(deepest, names);
+    if (names == 65 && key.rfind("0x00000014;", 0) != 0) ++trimmed;
+  }
+  EXPECT_EQ(sum, p.totalCycles());
+  EXPECT_EQ(p.totalCycles(), cycle);
+  EXPECT_EQ(deepest, 65u);  // 64 callers and the function, never more
+  // The stack reaches 64 callers at the 64th call; the 7 calls after it drop an outer frame each
+  // (0x00000014, then a, b, ...), so the last 7 calls and the last instruction run in stacks
+  // that start below 0x00000014: "a;b;..." and "b;a;..." alternately, 2 distinct keys.
+  EXPECT_EQ(trimmed, 2);
+  EXPECT_EQ(p.stacks().at("0x00000010"), 1u);
+  EXPECT_EQ(p.stacks().at("0x00000014"), 1u);
+  EXPECT_EQ(p.stacks().at("0x00000014;a"), 1u);
+  const auto flat = p.flat();
+  ASSERT_EQ(flat.size(), 4u);  // a, b and the two addresses
+  EXPECT_EQ(flat[0].function, "a");
+  EXPECT_EQ(flat[0].instructions, 36u);  // 35 calls and the last instruction
 }

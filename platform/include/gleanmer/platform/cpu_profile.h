@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "gleanmer/cpu/elf_loader.h"
@@ -32,7 +33,7 @@ class CpuProfile {
   };
   std::vector<Entry> flat() const;  // most cycles first, then by name
   // "caller;callee;...;function" -> cycles spent in the last function with that stack.
-  const std::map<std::string, std::uint64_t>& stacks() const { return stacks_; }
+  std::map<std::string, std::uint64_t> stacks() const;
   std::uint64_t totalCycles() const { return total_; }
   std::uint64_t totalInstructions() const { return instructions_; }
 
@@ -43,16 +44,31 @@ class CpuProfile {
   std::string functionAt(std::uint32_t pc) const;
 
  private:
+  // Functions and call stacks are numbered as they are first seen, so an instruction costs a
+  // symbol search and two hash lookups, not strings; the names are built for the output only.
+  struct StackNode {
+    int parent = -1;  // -1: the root (no caller)
+    int function = -1;
+    std::uint64_t cycles = 0;
+    bool closed = false;  // an instruction of it ended: it is a stack of the output
+  };
   void close(std::uint64_t end_cycle);
+  int functionIdAt(std::uint32_t pc);
+  int nodeOf(int parent, int function);  // the stack `parent`, then `function`
+  std::string stackKey(int node) const;
 
-  std::vector<std::pair<std::uint32_t, std::string>> symbols_;  // by address
-  std::vector<std::string> stack_;  // callers of the current function
-  bool open_ = false;               // an instruction waits for its end
+  std::vector<std::pair<std::uint32_t, std::string>> symbols_;  // by address; id = index
+  std::vector<std::string> names_;                              // by function id (symbols first)
+  std::unordered_map<std::uint32_t, int> unnamed_;              // pc below every symbol -> id
+  std::vector<Entry> flat_;                                     // by function id
+  std::vector<StackNode> nodes_;
+  std::unordered_map<std::uint64_t, int> children_;  // (parent + 1) << 32 | function -> node
+  std::vector<int> stack_;        // callers of the current function (function ids)
+  std::vector<int> stack_nodes_;  // the node of each prefix of stack_
+  bool open_ = false;             // an instruction waits for its end
   std::uint64_t open_cycle_ = 0;
-  std::string open_function_;
-  std::string open_key_;
-  std::map<std::string, Entry> flat_;
-  std::map<std::string, std::uint64_t> stacks_;
+  int open_function_ = -1;
+  int open_node_ = -1;
   std::uint64_t total_ = 0;
   std::uint64_t instructions_ = 0;
 };
