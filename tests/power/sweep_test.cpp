@@ -165,7 +165,7 @@ TEST(SweepFiles, ShippedFilesLoadAndName) {
       EXPECT_TRUE(swept) << e.path() << " " << key;
     }
   }
-  EXPECT_EQ(n, 5);
+  EXPECT_EQ(n, 6);
 }
 
 TEST(SweepFiles, MalformedFileNamesFileAndKey) {
