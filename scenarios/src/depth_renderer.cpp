@@ -29,39 +29,30 @@ inline int pickNeighbour(float here, float minus, float plus) {
   return ok_p ? 1 : 0;
 }
 
-// Steps 5-9 of one row: the per-pixel uniforms and normals come from the frame's hashes, the
-// row is padded with its first and last pixel repeated (a missing neighbour is never an edge).
-struct SensorRow {
-  const float* padded;
-  const float* up;
-  const float* down;
-  const std::uint8_t* lost;
-  const float* u01;
-  const float* normal;
-  int width;
-};
-
 struct SensorConstants {
   bool edges = false, disparity = false, output_step = false;
   float p_drop = 0.0f, p_drop_or_edge = 0.0f;
   float a = 0.0f, b = 0.0f, rel = 0.0f, scale = 1.0f;
   const SensorModel* sensor = nullptr;
+  // With disparity steps: steps 7-9 per disparity level below disparity_levels (the renderer's
+  // table), for the lanes.
+  const std::uint16_t* disparity_units = nullptr;
+  int disparity_levels = 0;
 };
 
-// Pixel u of the row, as the scalar code always computed it.
-inline std::uint16_t sensorPixel(const SensorConstants& k, const SensorRow& in, int u) {
-  const float d = in.padded[u + 1];
+// Steps 5-9 of pixel u, as the scalar code always computed it: `d` its true depth, `left` ..
+// `down` its neighbours' (a missing neighbour repeats the pixel, which is never an edge), `r`
+// its hash (bits 0-15 decide dropout, bits 16-63 make the noise).
+inline std::uint16_t sensorPixel(const SensorConstants& k, float d, float left, float right,
+                                 float up, float down, bool lost, std::uint64_t r) {
   if (d == 0.0f) return 0;
-  const float left = in.padded[u];
-  const float right = in.padded[u + 2];
   const float jump = k.rel * d;
-  const bool edge = (left == 0.0f) | (right == 0.0f) | (in.up[u] == 0.0f) | (in.down[u] == 0.0f) |
+  const bool edge = (left == 0.0f) | (right == 0.0f) | (up == 0.0f) | (down == 0.0f) |
                     (std::fabs(left - d) > jump) | (std::fabs(right - d) > jump) |
-                    (std::fabs(in.up[u] - d) > jump) | (std::fabs(in.down[u] - d) > jump);
-  const float u01 = in.u01[u];
-  const bool drop =
-      (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) | (in.lost[u] != 0);
-  float noisy = d + (k.a + k.b * d * d) * in.normal[u];
+                    (std::fabs(up - d) > jump) | (std::fabs(down - d) > jump);
+  const float u01 = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
+  const bool drop = (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) | lost;
+  float noisy = d + (k.a + k.b * d * d) * approxNormal3(r >> 16);
   if (k.disparity) noisy = k.sensor->quantiseDisparity(noisy);
   if (k.output_step) noisy = k.sensor->roundToOutputStep(noisy);
   // Round half up; noise pushing the depth below zero, or beyond 16 bits, gives no return.
@@ -69,6 +60,133 @@ inline std::uint16_t sensorPixel(const SensorConstants& k, const SensorRow& in, 
   const bool valid = (units >= 1.0f) & (units < 65536.0f) & !drop;
   const float clamped = std::min(std::max(units, 0.0f), 65535.0f);  // a defined conversion
   return valid ? static_cast<std::uint16_t>(static_cast<int>(clamped)) : std::uint16_t{0};
+}
+
+// What steps 3-9 need of one frame; the threads share it.
+struct SensorFrame {
+  SensorConstants k;
+  int w = 0, h = 0;
+  const float* z = nullptr;                 // true depth, row-major
+  const std::uint16_t* material = nullptr;  // per pixel; nullptr when materials do not matter
+  std::uint64_t key = 0;                    // frameKey of the pixel hashes
+  const float* ray_x = nullptr;             // per column
+  const float* ray_y = nullptr;             // per row
+  const float* ray_x_padded = nullptr;      // ray_x with a 0 before and after
+  const float* zero_row = nullptr;          // w zeros: the neighbours beyond the image for step 4
+  // Step 3: fx times the projector baseline; 0 = no shadow.
+  float fb = 0.0f;
+  // Step 4.
+  bool weak = false, grazing = false;
+  float cos_end = 0.0f, cos_span = 0.0f, cos2_start = 0.0f, cos2_end = 0.0f;
+  const float* return_probability = nullptr;  // per material index, with `material`
+  int cell = 1;
+  float inv_cell = 1.0f;
+  const float* noise_rows = nullptr;  // the noise field along lattice row j: noise_rows + j w
+};
+
+// One thread's row buffers.
+struct SensorRowScratch {
+  std::vector<float> zero_padded, edge_padded;  // the row with 0 / its end pixels beyond its ends
+  std::vector<float> shadow_column;             // step 3: the projector column of each pixel
+  std::vector<std::uint8_t> lost;               // steps 3(-4): pixels lost for physical reasons
+  std::vector<std::uint64_t> hash;              // one per pixel
+  std::vector<float> drop, noisy;               // the lanes' passes: drop masks, noisy depths
+  void resize(int w) {
+    const auto n = static_cast<std::size_t>(w);
+    zero_padded.resize(n + 2);
+    edge_padded.resize(n + 2);
+    shadow_column.resize(n);
+    lost.resize(n);
+    hash.resize(n);
+    drop.resize(n);
+    noisy.resize(n);
+  }
+};
+
+// Step 3 for one row (see markProjectorShadowRows).
+void shadowRow(const float* row, int width, float fb, std::uint8_t* out) {
+  // The projector at x = b sees the camera's pixel u (depth z) at column u - fx b / z (same row:
+  // camera and projector are rectified along x). Walking away from the projector's side (right
+  // to left for b > 0), a point is visible to the projector only if its projector column is left
+  // of every column seen so far: otherwise a surface nearer to the projector covers it.
+  if (fb > 0.0f) {
+    float seen = std::numeric_limits<float>::infinity();  // smallest projector column so far
+    for (int u = width - 1; u >= 0; --u) {
+      const float d = row[u];
+      if (d == 0.0f) continue;
+      const float col = static_cast<float>(u) - fb / d;
+      if (col >= seen) {
+        out[u] = 1;
+      } else {
+        seen = col;
+      }
+    }
+  } else {
+    float seen = -std::numeric_limits<float>::infinity();  // largest projector column so far
+    for (int u = 0; u < width; ++u) {
+      const float d = row[u];
+      if (d == 0.0f) continue;
+      const float col = static_cast<float>(u) - fb / d;
+      if (col <= seen) {
+        out[u] = 1;
+      } else {
+        seen = col;
+      }
+    }
+  }
+}
+
+// Step 4 for pixel u of row v (true depth d != 0, not lost in step 3): whether its weak return
+// is lost.
+bool weakReturnLost(const SensorFrame& f, const float* row, const float* up, const float* down,
+                    int v, int u) {
+  const std::size_t p = static_cast<std::size_t>(v) * f.w + u;
+  const float d = row[u];
+  float s = f.k.sensor->farFactor(d);
+  if (f.material) s *= f.return_probability[f.material[p]];
+  if (f.grazing && s > 0.0f) {
+    // Surface normal from the back-projected neighbours (the one with the smaller depth change
+    // on each axis, so a silhouette does not bend the normal).
+    const float a = f.ray_x[u];
+    const float b = f.ray_y[v];
+    const float zl = u > 0 ? row[u - 1] : 0.0f;
+    const float zr = u + 1 < f.w ? row[u + 1] : 0.0f;
+    const float zt = up ? up[u] : 0.0f;
+    const float zb = down ? down[u] : 0.0f;
+    const int du = pickNeighbour(d, zl, zr);
+    const int dv = pickNeighbour(d, zt, zb);
+    if (du != 0 && dv != 0) {
+      const float zu = du < 0 ? zl : zr;
+      const float zv = dv < 0 ? zt : zb;
+      const float au = f.ray_x[u + du];
+      const float bv = f.ray_y[v + dv];
+      // tu = P(u + du) - P(u), tv = P(v + dv) - P(v), P = z (a, b, 1); n = tu x tv.
+      const float tux = au * zu - a * d, tuy = b * (zu - d), tuz = zu - d;
+      const float tvx = a * (zv - d), tvy = bv * zv - b * d, tvz = zv - d;
+      const float nx = tuy * tvz - tuz * tvy;
+      const float ny = tuz * tvx - tux * tvz;
+      const float nz = tux * tvy - tuy * tvx;
+      const float nn = nx * nx + ny * ny + nz * nz;
+      const float dot = (nx * a + ny * b + nz) * d;
+      const float pp = (a * a + b * b + 1.0f) * d * d;
+      const float dot2 = dot * dot;
+      // cos^2 = dot^2 / (nn pp), compared without dividing; the ramp needs the cosine.
+      if (nn > 0.0f && dot2 < f.cos2_start * nn * pp) {
+        if (dot2 <= f.cos2_end * nn * pp) {
+          s = 0.0f;
+        } else {
+          const float c = std::sqrt(dot2 / (nn * pp));
+          s *= (c - f.cos_end) / f.cos_span;
+        }
+      }
+    }
+  }
+  if (!(s < 1.0f)) return false;
+  const int j = v / f.cell;
+  const float fv = static_cast<float>(v - j * f.cell) * f.inv_cell;
+  const float top = f.noise_rows[static_cast<std::size_t>(j) * f.w + u];
+  const float bottom = f.noise_rows[static_cast<std::size_t>(j + 1) * f.w + u];
+  return !(top + (bottom - top) * fv < s);
 }
 
 #if defined(__SSE2__)
@@ -100,83 +218,46 @@ inline __m128 nonZeroBytes4(const std::uint8_t* bytes) {
   const __m128i wide = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(word), zero), zero);
   return _mm_castsi128_ps(_mm_cmpgt_epi32(wide, zero));
 }
-#endif
 
-// The row four pixels at a time: the same IEEE operations in the same order as sensorPixel, with
-// selects instead of branches (SSE2, the baseline x86-64 ISA); the rest one at a time.
-void sensorRow(const SensorConstants& k, const SensorRow& in, std::uint16_t* out) {
+// Step 3 for one row, the projector columns four at a time (the same division) and the walk
+// without branches: a pixel without depth gets column +-infinity, which never moves the bound
+// (its lost flag does not matter: it has no return anyway).
+void shadowRowLanes(const float* row, int width, float fb, float* column, std::uint8_t* out) {
+  const __m128 fb4 = _mm_set1_ps(fb);
+  const __m128 none = _mm_set1_ps(fb > 0.0f ? std::numeric_limits<float>::infinity()
+                                            : -std::numeric_limits<float>::infinity());
+  const __m128 step = _mm_set1_ps(4.0f);
+  __m128 index = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
   int u = 0;
-#if defined(__SSE2__)
-  const __m128 zero = _mm_setzero_ps();
-  const __m128 sign = _mm_set1_ps(-0.0f);
-  const __m128 rel = _mm_set1_ps(k.rel);
-  const __m128 p_drop = _mm_set1_ps(k.p_drop);
-  const __m128 p_drop_or_edge = _mm_set1_ps(k.p_drop_or_edge);
-  const __m128 edges = _mm_castsi128_ps(_mm_set1_epi32(k.edges ? -1 : 0));
-  const __m128 a = _mm_set1_ps(k.a);
-  const __m128 b = _mm_set1_ps(k.b);
-  const __m128 scale = _mm_set1_ps(k.scale);
-  const __m128 half = _mm_set1_ps(0.5f);
-  const __m128 one = _mm_set1_ps(1.0f);
-  const __m128 top = _mm_set1_ps(65536.0f);
-  const __m128 max_units = _mm_set1_ps(65535.0f);
-  const __m128 dk = _mm_set1_ps(k.sensor->disparity_step_per_m2);
-  const __m128 step = _mm_set1_ps(k.sensor->output_step_m);
-  const __m128i bias = _mm_set1_epi32(32768);
-  const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
-  for (; u + 8 <= in.width; u += 8) {
-    __m128i units32[2];
-    for (int half_i = 0; half_i < 2; ++half_i) {
-      const int x = u + 4 * half_i;
-      const __m128 d = _mm_loadu_ps(in.padded + x + 1);
-      const __m128 left = _mm_loadu_ps(in.padded + x);
-      const __m128 right = _mm_loadu_ps(in.padded + x + 2);
-      const __m128 upd = _mm_loadu_ps(in.up + x);
-      const __m128 downd = _mm_loadu_ps(in.down + x);
-      const __m128 jump = _mm_mul_ps(rel, d);
-      auto far = [&](__m128 n) {
-        return _mm_cmpgt_ps(_mm_andnot_ps(sign, _mm_sub_ps(n, d)), jump);
-      };
-      const __m128 edge =
-          _mm_or_ps(_mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(left, zero), _mm_cmpeq_ps(right, zero)),
-                              _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
-                    _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
-      const __m128 u01 = _mm_loadu_ps(in.u01 + x);
-      const __m128 lost = nonZeroBytes4(in.lost + x);
-      const __m128 drop = _mm_or_ps(
-          _mm_or_ps(_mm_cmplt_ps(u01, p_drop),
-                    _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
-          lost);
-      __m128 noisy = _mm_add_ps(d, _mm_mul_ps(_mm_add_ps(a, _mm_mul_ps(_mm_mul_ps(b, d), d)),
-                                              _mm_loadu_ps(in.normal + x)));
-      if (k.disparity) {
-        // quantiseDisparity: z itself if z <= 0; 0 beyond the last level.
-        const __m128 level = floor4(_mm_add_ps(_mm_div_ps(one, _mm_mul_ps(dk, noisy)), half));
-        const __m128 q =
-            _mm_and_ps(_mm_cmpge_ps(level, one), _mm_div_ps(one, _mm_mul_ps(dk, level)));
-        noisy = select4(_mm_cmpgt_ps(noisy, zero), q, noisy);
-      }
-      if (k.output_step) {
-        noisy = _mm_mul_ps(floor4(_mm_add_ps(_mm_div_ps(noisy, step), half)), step);
-      }
-      const __m128 units = _mm_add_ps(_mm_mul_ps(noisy, scale), half);
-      const __m128 valid =
-          _mm_andnot_ps(_mm_or_ps(drop, _mm_cmpeq_ps(d, zero)),
-                        _mm_and_ps(_mm_cmpge_ps(units, one), _mm_cmplt_ps(units, top)));
-      // std::min(std::max(units, 0), 65535): max/min differ from std:: only in the sign of a
-      // zero, which the conversion does not see.
-      const __m128 clamped = _mm_min_ps(_mm_max_ps(units, zero), max_units);
-      units32[half_i] = _mm_and_si128(_mm_cvttps_epi32(clamped), _mm_castps_si128(valid));
-    }
-    // 0..65535 to 16 bits with the signed saturating pack: shift to -32768..32767 and back.
-    const __m128i packed =
-        _mm_packs_epi32(_mm_sub_epi32(units32[0], bias), _mm_sub_epi32(units32[1], bias));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), _mm_xor_si128(packed, flip));
+  for (; u + 4 <= width; u += 4) {
+    const __m128 d = _mm_loadu_ps(row + u);
+    const __m128 col = _mm_sub_ps(index, _mm_div_ps(fb4, d));
+    _mm_storeu_ps(column + u, select4(_mm_cmpeq_ps(d, _mm_setzero_ps()), none, col));
+    index = _mm_add_ps(index, step);
   }
-#endif
-  for (; u < in.width; ++u)
-    out[u] = sensorPixel(k, in, u);
+  for (; u < width; ++u) {
+    const float d = row[u];
+    column[u] = d == 0.0f ? (fb > 0.0f ? std::numeric_limits<float>::infinity()
+                                       : -std::numeric_limits<float>::infinity())
+                          : static_cast<float>(u) - fb / d;
+  }
+  if (fb > 0.0f) {
+    float seen = std::numeric_limits<float>::infinity();
+    for (int x = width - 1; x >= 0; --x) {
+      const float col = column[x];
+      out[x] = col >= seen;
+      seen = std::min(seen, col);
+    }
+  } else {
+    float seen = -std::numeric_limits<float>::infinity();
+    for (int x = 0; x < width; ++x) {
+      const float col = column[x];
+      out[x] = col <= seen;
+      seen = std::max(seen, col);
+    }
+  }
 }
+#endif
 
 }  // namespace
 
@@ -198,6 +279,20 @@ DepthRenderer::DepthRenderer(const Scene& scene, const SensorModel& sensor, std:
       RayLength& len = ray_length_[static_cast<std::size_t>(v) * k.width + u];
       len.n = std::sqrt(x * x + y * y + 1.0f);
       len.inv_n = 1.0f / len.n;
+    }
+  }
+  // sensorPixel's steps 7-9 from a level d: z = 1 / (k d), 0 for d = 0.
+  if (sensor_.disparity_step_per_m2 > 0.0f) {
+    disparity_units_.resize(kDisparityLevels);
+    const float dk = sensor_.disparity_step_per_m2;
+    for (int level = 0; level < kDisparityLevels; ++level) {
+      const auto d = static_cast<float>(level);
+      const float z = sensor_.roundToOutputStep(d >= 1.0f ? 1.0f / (dk * d) : 0.0f);
+      const float units = z * sensor_.depth_scale + 0.5f;
+      const bool valid = (units >= 1.0f) & (units < 65536.0f);
+      const float clamped = std::min(std::max(units, 0.0f), 65535.0f);
+      disparity_units_[static_cast<std::size_t>(level)] =
+          valid ? static_cast<std::uint16_t>(static_cast<int>(clamped)) : std::uint16_t{0};
     }
   }
 }
@@ -437,43 +532,288 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
 
 namespace {
 
-// markProjectorShadow for rows [v_begin, v_end).
-void markProjectorShadowRows(const std::vector<float>& z, int width, int v_begin, int v_end,
-                             float fx, float baseline_m, std::vector<std::uint8_t>& lost) {
-  // The projector at x = b sees the camera's pixel u (depth z) at column u - fx b / z (same row:
-  // camera and projector are rectified along x). Walking away from the projector's side (right
-  // to left for b > 0), a point is visible to the projector only if its projector column is left
-  // of every column seen so far: otherwise a surface nearer to the projector covers it.
-  const float fb = fx * baseline_m;
-  if (fb == 0.0f) return;
-  for (int v = v_begin; v < v_end; ++v) {
-    const float* row = z.data() + static_cast<std::size_t>(v) * width;
-    std::uint8_t* out = lost.data() + static_cast<std::size_t>(v) * width;
-    if (fb > 0.0f) {
-      float seen = std::numeric_limits<float>::infinity();  // smallest projector column so far
-      for (int u = width - 1; u >= 0; --u) {
-        const float d = row[u];
-        if (d == 0.0f) continue;
-        const float col = static_cast<float>(u) - fb / d;
-        if (col >= seen) {
-          out[u] = 1;
+#if defined(__SSE2__)
+// Steps 4-9 of row v eight pixels at a time, up to the last full eight (returned): the scalar
+// operations in their order on every pixel, with selects for their branches (a pixel's weak-return
+// test is computed whether or not it is needed; only the selected lanes count). Step 4's loss is
+// or-ed into the pixel's drop directly: a lost pixel is never examined again.
+int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16_t* out) {
+  const SensorConstants& k = f.k;
+  const int w = f.w;
+  const float* row = f.z + static_cast<std::size_t>(v) * w;
+  const float* zp = s.zero_padded.data();
+  const float* ep = s.edge_padded.data();
+  // Step 4's neighbours beyond the image are 0; step 5's repeat the pixel (never an edge).
+  const float* weak_up = v > 0 ? row - w : f.zero_row;
+  const float* weak_down = v + 1 < f.h ? row + w : f.zero_row;
+  const float* edge_up = v > 0 ? row - w : row;
+  const float* edge_down = v + 1 < f.h ? row + w : row;
+  const std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;
+  const std::uint8_t* lost = s.lost.data();
+  const std::uint64_t* hash = s.hash.data();
+
+  const __m128 zero = _mm_setzero_ps();
+  const __m128 all = _mm_castsi128_ps(_mm_set1_epi32(-1));
+  const __m128 one = _mm_set1_ps(1.0f);
+  const __m128 half = _mm_set1_ps(0.5f);
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  // Step 4.
+  const SensorModel& sensor = *k.sensor;
+  const bool far_on = sensor.weak_far_end_m > 0.0f;
+  const __m128 far_start = _mm_set1_ps(sensor.weak_far_start_m);
+  const __m128 far_end = _mm_set1_ps(sensor.weak_far_end_m);
+  const __m128 far_span = _mm_set1_ps(sensor.weak_far_end_m - sensor.weak_far_start_m);
+  const __m128 bb = _mm_set1_ps(f.ray_y[v]);
+  const __m128 b_minus = _mm_set1_ps(v > 0 ? f.ray_y[v - 1] : 0.0f);
+  const __m128 b_plus = _mm_set1_ps(v + 1 < f.h ? f.ray_y[v + 1] : 0.0f);
+  const __m128 c2s = _mm_set1_ps(f.cos2_start);
+  const __m128 c2e = _mm_set1_ps(f.cos2_end);
+  const __m128 ce = _mm_set1_ps(f.cos_end);
+  const __m128 cspan = _mm_set1_ps(f.cos_span);
+  const int j = v / f.cell;
+  const __m128 fv = _mm_set1_ps(static_cast<float>(v - j * f.cell) * f.inv_cell);
+  const float* noise_top = f.weak ? f.noise_rows + static_cast<std::size_t>(j) * w : nullptr;
+  const float* noise_bottom = f.weak ? noise_top + w : nullptr;
+  // pickNeighbour: -1 (mask `minus`) or +1 (mask `plus`), neither if both are 0.
+  auto pick = [&](__m128 here, __m128 m, __m128 p, __m128& minus, __m128& plus) {
+    const __m128 ok_m = _mm_cmpneq_ps(m, zero);
+    const __m128 ok_p = _mm_cmpneq_ps(p, zero);
+    const __m128 closer = _mm_cmple_ps(_mm_andnot_ps(sign, _mm_sub_ps(m, here)),
+                                       _mm_andnot_ps(sign, _mm_sub_ps(p, here)));
+    minus = _mm_and_ps(ok_m, _mm_or_ps(_mm_andnot_ps(ok_p, all), closer));
+    plus = _mm_andnot_ps(minus, ok_p);
+  };
+  // Steps 5-9.
+  const __m128 rel = _mm_set1_ps(k.rel);
+  const __m128 p_drop = _mm_set1_ps(k.p_drop);
+  const __m128 p_drop_or_edge = _mm_set1_ps(k.p_drop_or_edge);
+  const __m128 edges = _mm_castsi128_ps(_mm_set1_epi32(k.edges ? -1 : 0));
+  const __m128 a = _mm_set1_ps(k.a);
+  const __m128 b = _mm_set1_ps(k.b);
+  const __m128 scale = _mm_set1_ps(k.scale);
+  const __m128 top = _mm_set1_ps(65536.0f);
+  const __m128 max_units = _mm_set1_ps(65535.0f);
+  const __m128 dk = _mm_set1_ps(sensor.disparity_step_per_m2);
+  const __m128 out_step = _mm_set1_ps(sensor.output_step_m);
+  const __m128 levels = _mm_set1_ps(static_cast<float>(k.disparity_levels));
+  const __m128i low16 = _mm_set1_epi32(0xFFFF);
+  const __m128 inv65536 = _mm_set1_ps(1.0f / 65536.0f);
+  const __m128 normal_offset = _mm_set1_ps(1.5f);
+  const __m128 two = _mm_set1_ps(2.0f);
+  const __m128i bias = _mm_set1_epi32(32768);
+  const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
+
+  // Three passes over the row, each short enough for the out-of-order core to overlap its
+  // iterations (one pass of all steps is bound by its long chain of dependent operations).
+  const int end = w - w % 8;
+  float* drop_mask = s.drop.data();  // all ones where the pixel returns nothing
+  float* noisy_row = s.noisy.data();
+  // Step 3's and 4's losses.
+  for (int x = 0; x < end; x += 4) {
+    const __m128 d = _mm_loadu_ps(zp + x + 1);
+    __m128 drop = nonZeroBytes4(lost + x);
+    if (f.weak) {
+      // SensorModel::farFactor.
+      __m128 sig = one;
+      if (far_on) {
+        const __m128 near = _mm_cmple_ps(d, far_start);
+        const __m128 beyond_far = _mm_cmpge_ps(d, far_end);
+        // The ramp's division only where a lane is on the ramp.
+        const __m128 ramp = _mm_movemask_ps(_mm_or_ps(near, beyond_far)) == 0xF
+                                ? zero
+                                : _mm_div_ps(_mm_sub_ps(far_end, d), far_span);
+        sig = select4(near, one, select4(beyond_far, zero, ramp));
+      }
+      if (mat) {
+        sig = _mm_mul_ps(sig, _mm_setr_ps(f.return_probability[mat[x]],
+                                          f.return_probability[mat[x + 1]],
+                                          f.return_probability[mat[x + 2]],
+                                          f.return_probability[mat[x + 3]]));
+      }
+      if (f.grazing) {
+        const __m128 ax = _mm_loadu_ps(f.ray_x_padded + x + 1);
+        const __m128 zl = _mm_loadu_ps(zp + x);
+        const __m128 zr = _mm_loadu_ps(zp + x + 2);
+        const __m128 zt = _mm_loadu_ps(weak_up + x);
+        const __m128 zb = _mm_loadu_ps(weak_down + x);
+        __m128 du_m, du_p, dv_m, dv_p;
+        pick(d, zl, zr, du_m, du_p);
+        pick(d, zt, zb, dv_m, dv_p);
+        const __m128 both = _mm_and_ps(_mm_or_ps(du_m, du_p), _mm_or_ps(dv_m, dv_p));
+        const __m128 zu = select4(du_m, zl, zr);
+        const __m128 zv = select4(dv_m, zt, zb);
+        const __m128 au = select4(du_m, _mm_loadu_ps(f.ray_x_padded + x),
+                                  _mm_loadu_ps(f.ray_x_padded + x + 2));
+        const __m128 bv = select4(dv_m, b_minus, b_plus);
+        const __m128 tux = _mm_sub_ps(_mm_mul_ps(au, zu), _mm_mul_ps(ax, d));
+        const __m128 tuy = _mm_mul_ps(bb, _mm_sub_ps(zu, d));
+        const __m128 tuz = _mm_sub_ps(zu, d);
+        const __m128 tvx = _mm_mul_ps(ax, _mm_sub_ps(zv, d));
+        const __m128 tvy = _mm_sub_ps(_mm_mul_ps(bv, zv), _mm_mul_ps(bb, d));
+        const __m128 tvz = _mm_sub_ps(zv, d);
+        const __m128 nx = _mm_sub_ps(_mm_mul_ps(tuy, tvz), _mm_mul_ps(tuz, tvy));
+        const __m128 ny = _mm_sub_ps(_mm_mul_ps(tuz, tvx), _mm_mul_ps(tux, tvz));
+        const __m128 nz = _mm_sub_ps(_mm_mul_ps(tux, tvy), _mm_mul_ps(tuy, tvx));
+        const __m128 nn =
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)), _mm_mul_ps(nz, nz));
+        const __m128 dot =
+            _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, ax), _mm_mul_ps(ny, bb)), nz), d);
+        const __m128 pp = _mm_mul_ps(
+            _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, ax), _mm_mul_ps(bb, bb)), one), d),
+            d);
+        const __m128 dot2 = _mm_mul_ps(dot, dot);
+        const __m128 grazes =
+            _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(sig, zero), both),
+                       _mm_and_ps(_mm_cmpgt_ps(nn, zero),
+                                  _mm_cmplt_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2s, nn), pp))));
+        const __m128 beyond = _mm_cmple_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2e, nn), pp));
+        // The ramp (a square root and two divisions) only where a lane is on it.
+        if (_mm_movemask_ps(_mm_andnot_ps(beyond, grazes)) != 0) {
+          const __m128 c = _mm_sqrt_ps(_mm_div_ps(dot2, _mm_mul_ps(nn, pp)));
+          const __m128 ramp = _mm_mul_ps(sig, _mm_div_ps(_mm_sub_ps(c, ce), cspan));
+          sig = select4(grazes, select4(beyond, zero, ramp), sig);
         } else {
-          seen = col;
+          sig = select4(grazes, zero, sig);
         }
       }
-    } else {
-      float seen = -std::numeric_limits<float>::infinity();  // largest projector column so far
-      for (int u = 0; u < width; ++u) {
-        const float d = row[u];
-        if (d == 0.0f) continue;
-        const float col = static_cast<float>(u) - fb / d;
-        if (col <= seen) {
-          out[u] = 1;
-        } else {
-          seen = col;
-        }
-      }
+      const __m128 nt = _mm_loadu_ps(noise_top + x);
+      const __m128 nb = _mm_loadu_ps(noise_bottom + x);
+      const __m128 n = _mm_add_ps(nt, _mm_mul_ps(_mm_sub_ps(nb, nt), fv));
+      drop = _mm_or_ps(drop, _mm_andnot_ps(_mm_cmplt_ps(n, sig), _mm_cmplt_ps(sig, one)));
     }
+    _mm_storeu_ps(drop_mask + x, drop);
+  }
+  // Steps 5-6: dropout and noise.
+  for (int x = 0; x < end; x += 4) {
+    const __m128 d = _mm_loadu_ps(zp + x + 1);
+    __m128 drop = _mm_loadu_ps(drop_mask + x);
+    // Step 5: the edge test against the four neighbours.
+    const __m128 left = _mm_loadu_ps(ep + x);
+    const __m128 right = _mm_loadu_ps(ep + x + 2);
+    const __m128 upd = _mm_loadu_ps(edge_up + x);
+    const __m128 downd = _mm_loadu_ps(edge_down + x);
+    const __m128 jump = _mm_mul_ps(rel, d);
+    auto far = [&](__m128 nb) {
+      return _mm_cmpgt_ps(_mm_andnot_ps(sign, _mm_sub_ps(nb, d)), jump);
+    };
+    const __m128 edge =
+        _mm_or_ps(_mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(left, zero), _mm_cmpeq_ps(right, zero)),
+                            _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
+                  _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
+    // The four hashes' low and high 32 bits.
+    const __m128 h01 = _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(hash + x)));
+    const __m128 h23 =
+        _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(hash + x + 2)));
+    const __m128i lo = _mm_castps_si128(_mm_shuffle_ps(h01, h23, _MM_SHUFFLE(2, 0, 2, 0)));
+    const __m128i hi = _mm_castps_si128(_mm_shuffle_ps(h01, h23, _MM_SHUFFLE(3, 1, 3, 1)));
+    const __m128 u01 = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(lo, low16)), inv65536);
+    // approxNormal3(r >> 16): the 16-bit fields at bits 16, 32 and 48 (sums exact in floats).
+    const __m128i sum = _mm_add_epi32(_mm_add_epi32(_mm_srli_epi32(lo, 16), _mm_and_si128(hi, low16)),
+                                      _mm_srli_epi32(hi, 16));
+    const __m128 normal = _mm_mul_ps(
+        _mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_cvtepi32_ps(sum), normal_offset), inv65536),
+                   normal_offset),
+        two);
+    drop = _mm_or_ps(
+        _mm_or_ps(_mm_cmplt_ps(u01, p_drop),
+                  _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
+        drop);
+    __m128 noisy =
+        _mm_add_ps(d, _mm_mul_ps(_mm_add_ps(a, _mm_mul_ps(_mm_mul_ps(b, d), d)), normal));
+    _mm_storeu_ps(drop_mask + x, _mm_or_ps(drop, _mm_cmpeq_ps(d, zero)));
+    _mm_storeu_ps(noisy_row + x, noisy);
+  }
+  // Steps 7-9, eight pixels to one store.
+  for (int u = 0; u < end; u += 8) {
+    __m128i units32[2];
+    for (int half_i = 0; half_i < 2; ++half_i) {
+      const int x = u + 4 * half_i;
+      __m128 noisy = _mm_loadu_ps(noisy_row + x);
+      const __m128 drop = _mm_loadu_ps(drop_mask + x);
+      if (k.disparity_units) {
+        // Steps 7-9 from the table where every returning lane's level is in it.
+        const __m128 level = floor4(_mm_add_ps(_mm_div_ps(one, _mm_mul_ps(dk, noisy)), half));
+        const __m128 in_table = _mm_and_ps(_mm_cmpgt_ps(noisy, zero), _mm_cmplt_ps(level, levels));
+        if (_mm_movemask_ps(_mm_or_ps(in_table, drop)) == 0xF) {
+          alignas(16) std::int32_t index[4];
+          _mm_store_si128(reinterpret_cast<__m128i*>(index),
+                          _mm_cvttps_epi32(_mm_and_ps(in_table, level)));
+          const std::uint16_t* t = k.disparity_units;
+          units32[half_i] = _mm_andnot_si128(_mm_castps_si128(drop),
+                                             _mm_setr_epi32(t[index[0]], t[index[1]],
+                                                            t[index[2]], t[index[3]]));
+          continue;
+        }
+      }
+      if (k.disparity) {
+        // quantiseDisparity: z itself if z <= 0; 0 beyond the last level.
+        const __m128 level = floor4(_mm_add_ps(_mm_div_ps(one, _mm_mul_ps(dk, noisy)), half));
+        const __m128 q =
+            _mm_and_ps(_mm_cmpge_ps(level, one), _mm_div_ps(one, _mm_mul_ps(dk, level)));
+        noisy = select4(_mm_cmpgt_ps(noisy, zero), q, noisy);
+      }
+      if (k.output_step) {
+        noisy = _mm_mul_ps(floor4(_mm_add_ps(_mm_div_ps(noisy, out_step), half)), out_step);
+      }
+      const __m128 units = _mm_add_ps(_mm_mul_ps(noisy, scale), half);
+      const __m128 valid =
+          _mm_andnot_ps(drop,
+                        _mm_and_ps(_mm_cmpge_ps(units, one), _mm_cmplt_ps(units, top)));
+      // std::min(std::max(units, 0), 65535): max/min differ from std:: only in the sign of a
+      // zero, which the conversion does not see.
+      const __m128 clamped = _mm_min_ps(_mm_max_ps(units, zero), max_units);
+      units32[half_i] = _mm_and_si128(_mm_cvttps_epi32(clamped), _mm_castps_si128(valid));
+    }
+    // 0..65535 to 16 bits with the signed saturating pack: shift to -32768..32767 and back.
+    const __m128i packed =
+        _mm_packs_epi32(_mm_sub_epi32(units32[0], bias), _mm_sub_epi32(units32[1], bias));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), _mm_xor_si128(packed, flip));
+  }
+  return end;
+}
+#endif
+
+// Steps 3-9 of row v into `out` (w pixels); with `lanes`, the SSE2 paths (the same pixels).
+void sensorRow(const SensorFrame& f, int v, bool lanes, SensorRowScratch& s, std::uint16_t* out) {
+  const int w = f.w;
+  const float* row = f.z + static_cast<std::size_t>(v) * w;
+  s.resize(w);
+  s.zero_padded[0] = 0.0f;
+  std::copy(row, row + w, s.zero_padded.begin() + 1);
+  s.zero_padded[static_cast<std::size_t>(w) + 1] = 0.0f;
+  s.edge_padded[0] = row[0];
+  std::copy(row, row + w, s.edge_padded.begin() + 1);
+  s.edge_padded[static_cast<std::size_t>(w) + 1] = row[w - 1];
+  // Step 3: pixels the projector does not illuminate.
+  std::uint8_t* lost = s.lost.data();
+  bool lost_done = false;
+#if defined(__SSE2__)
+  if (lanes && f.fb != 0.0f) {
+    shadowRowLanes(row, w, f.fb, s.shadow_column.data(), lost);
+    lost_done = true;
+  }
+#endif
+  if (!lost_done) {
+    std::fill(s.lost.begin(), s.lost.end(), std::uint8_t{0});
+    if (f.fb != 0.0f) shadowRow(row, w, f.fb, lost);
+  }
+  const std::size_t p0 = static_cast<std::size_t>(v) * w;
+  for (int u = 0; u < w; ++u)
+    s.hash[static_cast<std::size_t>(u)] = itemHash(f.key, p0 + static_cast<std::size_t>(u));
+  int u = 0;
+#if defined(__SSE2__)
+  if (lanes) u = sensorRowLanes(f, v, s, out);
+#endif
+  const float* up = v > 0 ? row - w : nullptr;
+  const float* down = v + 1 < f.h ? row + w : nullptr;
+  for (; u < w; ++u) {
+    const float d = row[u];
+    bool lost_u = lost[u] != 0;
+    // Step 4: weak returns.
+    if (f.weak && d != 0.0f && !lost_u) lost_u = weakReturnLost(f, row, up, down, v, u);
+    out[u] = sensorPixel(f.k, d, s.edge_padded[static_cast<std::size_t>(u)],
+                         s.edge_padded[static_cast<std::size_t>(u) + 2], up ? up[u] : d,
+                         down ? down[u] : d, lost_u, s.hash[static_cast<std::size_t>(u)]);
   }
 }
 
@@ -482,7 +822,12 @@ void markProjectorShadowRows(const std::vector<float>& z, int width, int v_begin
 void DepthRenderer::markProjectorShadow(const std::vector<float>& z, int width, int height,
                                         float fx, float baseline_m,
                                         std::vector<std::uint8_t>& lost) {
-  markProjectorShadowRows(z, width, 0, height, fx, baseline_m, lost);
+  const float fb = fx * baseline_m;
+  if (fb == 0.0f) return;
+  for (int v = 0; v < height; ++v) {
+    const std::size_t p0 = static_cast<std::size_t>(v) * width;
+    shadowRow(z.data() + p0, width, fb, lost.data() + p0);
+  }
 }
 
 float DepthRenderer::weakLattice(int i, int j, int frame_index) const {
@@ -511,243 +856,6 @@ float DepthRenderer::weakReturnNoise(int u, int v, int frame_index) const {
   return top + (bottom - top) * fv;
 }
 
-// Step 4: weak returns (range, material, grazing angle) lost where the frame's smooth noise
-// field is not below the return strength.
-void DepthRenderer::markWeakReturns(const std::vector<float>& z,
-                                    const std::vector<std::uint16_t>* material, int frame_index,
-                                    std::vector<std::uint8_t>& lost, int v_begin, int v_end) const {
-  const int w = sensor_.intrinsics.width;
-  const int h = sensor_.intrinsics.height;
-  const bool use_materials = material != nullptr;
-  const std::uint16_t* mat = use_materials ? material->data() : nullptr;
-  const bool grazing = sensor_.grazing_end_deg > 0.0f;
-  constexpr float kDeg = 3.14159265358979f / 180.0f;
-  const float cos_start = std::cos(sensor_.grazing_start_deg * kDeg);
-  const float cos_end = std::cos(sensor_.grazing_end_deg * kDeg);
-  const float cos_span = cos_start - cos_end;
-  const float cos2_start = cos_start * cos_start;
-  const float cos2_end = cos_end * cos_end;
-  const std::vector<Material>& materials = scene_.materials();
-  // The noise field's lattice for this frame (weakReturnNoise computes the same values).
-  const int cell = std::max(1, sensor_.weak_blob_px);
-  const int lw = w / cell + 2;
-  const int lh = h / cell + 2;
-  thread_local std::vector<float> lattice;
-  lattice.resize(static_cast<std::size_t>(lw) * lh);
-  // Only the lattice rows that rows [v_begin, v_end) interpolate between.
-  const int j_end = v_end > v_begin ? std::min(lh, (v_end - 1) / cell + 2) : 0;
-  for (int j = v_begin / cell; j < j_end; ++j)
-    for (int i = 0; i < lw; ++i)
-      lattice[static_cast<std::size_t>(j) * lw + i] = weakLattice(i, j, frame_index);
-  const float inv_cell = 1.0f / static_cast<float>(cell);
-  // Per column: its lattice cell and the fraction across it (as the per-pixel code computes them).
-  thread_local std::vector<int> column_cell;
-  thread_local std::vector<float> column_fraction;
-  thread_local int columns_cell = 0;  // the cell size the two tables are for
-  if (columns_cell != cell || column_cell.size() != static_cast<std::size_t>(w)) {
-    column_cell.resize(static_cast<std::size_t>(w));
-    column_fraction.resize(static_cast<std::size_t>(w));
-    for (int u = 0; u < w; ++u) {
-      const int i = u / cell;
-      column_cell[static_cast<std::size_t>(u)] = i;
-      column_fraction[static_cast<std::size_t>(u)] = static_cast<float>(u - i * cell) * inv_cell;
-    }
-    columns_cell = cell;
-  }
-  for (int v = v_begin; v < v_end; ++v) {
-    const float* row = z.data() + static_cast<std::size_t>(v) * w;
-    const float* up = v > 0 ? row - w : nullptr;
-    const float* down = v + 1 < h ? row + w : nullptr;
-    const float b = ray_y_[static_cast<std::size_t>(v)];
-    const int j = v / cell;
-    const float fv = static_cast<float>(v - j * cell) * inv_cell;
-    const float* l0 = lattice.data() + static_cast<std::size_t>(j) * lw;
-    const float* l1 = l0 + lw;
-    int u_done = 0;
-#if defined(__SSE2__)
-    {
-      // Four pixels at a time: the scalar loop's operations, in its order, on every pixel, with
-      // selects for its branches (a pixel's noise value and normal are computed whether or not
-      // they are needed; only the selected lanes count). Neighbours outside the image are 0.
-      const std::size_t wp = static_cast<std::size_t>(w) + 2;
-      thread_local std::vector<float> zp, zup, zdown, rx, noise, prob;
-      zp.assign(wp, 0.0f);
-      std::copy(row, row + w, zp.begin() + 1);
-      zup.assign(wp, 0.0f);
-      if (up) std::copy(up, up + w, zup.begin() + 1);
-      zdown.assign(wp, 0.0f);
-      if (down) std::copy(down, down + w, zdown.begin() + 1);
-      rx.assign(wp, 0.0f);
-      std::copy(ray_x_.begin(), ray_x_.end(), rx.begin() + 1);
-      noise.resize(static_cast<std::size_t>(w));
-      for (int u = 0; u < w; ++u) {
-        const int i = column_cell[static_cast<std::size_t>(u)];
-        const float fu = column_fraction[static_cast<std::size_t>(u)];
-        const float top = l0[i] + (l0[i + 1] - l0[i]) * fu;
-        const float bottom = l1[i] + (l1[i + 1] - l1[i]) * fu;
-        noise[static_cast<std::size_t>(u)] = top + (bottom - top) * fv;
-      }
-      if (use_materials) {
-        prob.resize(static_cast<std::size_t>(w));
-        for (int u = 0; u < w; ++u) {
-          prob[static_cast<std::size_t>(u)] =
-              materials[mat[static_cast<std::size_t>(v) * w + u]].return_probability;
-        }
-      }
-      const __m128 zero = _mm_setzero_ps();
-      const __m128 one = _mm_set1_ps(1.0f);
-      const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7FFFFFFF));
-      const bool far_on = sensor_.weak_far_end_m > 0.0f;
-      const __m128 far_start = _mm_set1_ps(sensor_.weak_far_start_m);
-      const __m128 far_end = _mm_set1_ps(sensor_.weak_far_end_m);
-      const __m128 far_span = _mm_set1_ps(sensor_.weak_far_end_m - sensor_.weak_far_start_m);
-      const __m128 bb = _mm_set1_ps(b);
-      const __m128 b_minus = _mm_set1_ps(v > 0 ? ray_y_[static_cast<std::size_t>(v) - 1] : 0.0f);
-      const __m128 b_plus = _mm_set1_ps(v + 1 < h ? ray_y_[static_cast<std::size_t>(v) + 1] : 0.0f);
-      const __m128 c2s = _mm_set1_ps(cos2_start);
-      const __m128 c2e = _mm_set1_ps(cos2_end);
-      const __m128 ce = _mm_set1_ps(cos_end);
-      const __m128 cspan = _mm_set1_ps(cos_span);
-      auto sel = [](__m128 m, __m128 x, __m128 y) {
-        return _mm_or_ps(_mm_and_ps(m, x), _mm_andnot_ps(m, y));
-      };
-      // pickNeighbour: -1 (mask `minus`) or +1 (mask `plus`), neither if both are 0.
-      auto pick = [&](__m128 here, __m128 m, __m128 p, __m128& minus, __m128& plus) {
-        const __m128 ok_m = _mm_cmpneq_ps(m, zero);
-        const __m128 ok_p = _mm_cmpneq_ps(p, zero);
-        const __m128 closer = _mm_cmple_ps(_mm_and_ps(abs_mask, _mm_sub_ps(m, here)),
-                                           _mm_and_ps(abs_mask, _mm_sub_ps(p, here)));
-        minus = _mm_and_ps(
-            ok_m, _mm_or_ps(_mm_andnot_ps(ok_p, _mm_castsi128_ps(_mm_set1_epi32(-1))), closer));
-        plus = _mm_andnot_ps(minus, ok_p);
-      };
-      std::uint8_t* lost_row = lost.data() + static_cast<std::size_t>(v) * w;
-      for (; u_done + 4 <= w; u_done += 4) {
-        const int u = u_done;
-        const __m128 d = _mm_loadu_ps(zp.data() + u + 1);
-        const __m128 active =
-            _mm_andnot_ps(_mm_or_ps(_mm_cmpeq_ps(d, zero), nonZeroBytes4(lost_row + u)),
-                          _mm_castsi128_ps(_mm_set1_epi32(-1)));
-        // SensorModel::farFactor.
-        __m128 s = one;
-        if (far_on) {
-          const __m128 near = _mm_cmple_ps(d, far_start);
-          const __m128 beyond_far = _mm_cmpge_ps(d, far_end);
-          // The ramp's division only where a lane is on the ramp.
-          const __m128 ramp = _mm_movemask_ps(_mm_or_ps(near, beyond_far)) == 0xF
-                                  ? zero
-                                  : _mm_div_ps(_mm_sub_ps(far_end, d), far_span);
-          s = sel(near, one, sel(beyond_far, zero, ramp));
-        }
-        if (use_materials) s = _mm_mul_ps(s, _mm_loadu_ps(prob.data() + u));
-        if (grazing) {
-          const __m128 a = _mm_loadu_ps(rx.data() + u + 1);
-          const __m128 zl = _mm_loadu_ps(zp.data() + u);
-          const __m128 zr = _mm_loadu_ps(zp.data() + u + 2);
-          const __m128 zt = _mm_loadu_ps(zup.data() + u + 1);
-          const __m128 zb = _mm_loadu_ps(zdown.data() + u + 1);
-          __m128 du_m, du_p, dv_m, dv_p;
-          pick(d, zl, zr, du_m, du_p);
-          pick(d, zt, zb, dv_m, dv_p);
-          const __m128 both = _mm_and_ps(_mm_or_ps(du_m, du_p), _mm_or_ps(dv_m, dv_p));
-          const __m128 zu = sel(du_m, zl, zr);
-          const __m128 zv = sel(dv_m, zt, zb);
-          const __m128 au = sel(du_m, _mm_loadu_ps(rx.data() + u), _mm_loadu_ps(rx.data() + u + 2));
-          const __m128 bv = sel(dv_m, b_minus, b_plus);
-          const __m128 tux = _mm_sub_ps(_mm_mul_ps(au, zu), _mm_mul_ps(a, d));
-          const __m128 tuy = _mm_mul_ps(bb, _mm_sub_ps(zu, d));
-          const __m128 tuz = _mm_sub_ps(zu, d);
-          const __m128 tvx = _mm_mul_ps(a, _mm_sub_ps(zv, d));
-          const __m128 tvy = _mm_sub_ps(_mm_mul_ps(bv, zv), _mm_mul_ps(bb, d));
-          const __m128 tvz = _mm_sub_ps(zv, d);
-          const __m128 nx = _mm_sub_ps(_mm_mul_ps(tuy, tvz), _mm_mul_ps(tuz, tvy));
-          const __m128 ny = _mm_sub_ps(_mm_mul_ps(tuz, tvx), _mm_mul_ps(tux, tvz));
-          const __m128 nz = _mm_sub_ps(_mm_mul_ps(tux, tvy), _mm_mul_ps(tuy, tvx));
-          const __m128 nn =
-              _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)), _mm_mul_ps(nz, nz));
-          const __m128 dot =
-              _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, a), _mm_mul_ps(ny, bb)), nz), d);
-          const __m128 pp = _mm_mul_ps(
-              _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(bb, bb)), one), d), d);
-          const __m128 dot2 = _mm_mul_ps(dot, dot);
-          const __m128 nnpp = _mm_mul_ps(nn, pp);
-          const __m128 grazes =
-              _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(s, zero), both),
-                         _mm_and_ps(_mm_cmpgt_ps(nn, zero),
-                                    _mm_cmplt_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2s, nn), pp))));
-          const __m128 beyond = _mm_cmple_ps(dot2, _mm_mul_ps(_mm_mul_ps(c2e, nn), pp));
-          // The ramp (a square root and two divisions) only where a lane is on it.
-          if (_mm_movemask_ps(_mm_andnot_ps(beyond, grazes)) != 0) {
-            const __m128 c = _mm_sqrt_ps(_mm_div_ps(dot2, nnpp));
-            const __m128 ramp = _mm_mul_ps(s, _mm_div_ps(_mm_sub_ps(c, ce), cspan));
-            s = sel(grazes, sel(beyond, zero, ramp), s);
-          } else {
-            s = sel(grazes, zero, s);
-          }
-        }
-        const __m128 n = _mm_loadu_ps(noise.data() + u);
-        const __m128 lose =
-            _mm_and_ps(active, _mm_andnot_ps(_mm_cmplt_ps(n, s), _mm_cmplt_ps(s, one)));
-        const int bits = _mm_movemask_ps(lose);
-        for (int i = 0; i < 4; ++i)
-          if (bits & (1 << i)) lost_row[u + i] = 1;
-      }
-    }
-#endif
-    for (int u = u_done; u < w; ++u) {
-      const std::size_t p = static_cast<std::size_t>(v) * w + u;
-      const float d = row[u];
-      if (d == 0.0f || lost[p]) continue;
-      float s = sensor_.farFactor(d);
-      if (use_materials) s *= materials[mat[p]].return_probability;
-      if (grazing && s > 0.0f) {
-        // Surface normal from the back-projected neighbours (the one with the smaller depth
-        // change on each axis, so a silhouette does not bend the normal).
-        const float a = ray_x_[static_cast<std::size_t>(u)];
-        const float zl = u > 0 ? row[u - 1] : 0.0f;
-        const float zr = u + 1 < w ? row[u + 1] : 0.0f;
-        const float zt = up ? up[u] : 0.0f;
-        const float zb = down ? down[u] : 0.0f;
-        const int du = pickNeighbour(d, zl, zr);
-        const int dv = pickNeighbour(d, zt, zb);
-        if (du != 0 && dv != 0) {
-          const int un = u + du;
-          const float zu = du < 0 ? zl : zr;
-          const float zv = dv < 0 ? zt : zb;
-          const float au = ray_x_[static_cast<std::size_t>(un)];
-          const float bv = ray_y_[static_cast<std::size_t>(v + dv)];
-          // tu = P(u + du) - P(u), tv = P(v + dv) - P(v), P = z (a, b, 1); n = tu x tv.
-          const float tux = au * zu - a * d, tuy = b * (zu - d), tuz = zu - d;
-          const float tvx = a * (zv - d), tvy = bv * zv - b * d, tvz = zv - d;
-          const float nx = tuy * tvz - tuz * tvy;
-          const float ny = tuz * tvx - tux * tvz;
-          const float nz = tux * tvy - tuy * tvx;
-          const float nn = nx * nx + ny * ny + nz * nz;
-          const float dot = (nx * a + ny * b + nz) * d;
-          const float pp = (a * a + b * b + 1.0f) * d * d;
-          const float dot2 = dot * dot;
-          // cos^2 = dot^2 / (nn pp), compared without dividing; the ramp needs the cosine.
-          if (nn > 0.0f && dot2 < cos2_start * nn * pp) {
-            if (dot2 <= cos2_end * nn * pp) {
-              s = 0.0f;
-            } else {
-              const float c = std::sqrt(dot2 / (nn * pp));
-              s *= (c - cos_end) / cos_span;
-            }
-          }
-        }
-      }
-      if (s < 1.0f) {
-        const int i = u / cell;
-        const float fu = static_cast<float>(u - i * cell) * inv_cell;
-        const float top = l0[i] + (l0[i + 1] - l0[i]) * fu;
-        const float bottom = l1[i] + (l1[i + 1] - l1[i]) * fu;
-        if (!(top + (bottom - top) * fv < s)) lost[p] = 1;
-      }
-    }
-  }
-}
-
 gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_index,
                                            const RenderExecution& execution) const {
   const int w = sensor_.intrinsics.width;
@@ -755,17 +863,12 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   // Per-thread scratch: avoids fresh allocations (and their page faults) per frame.
   thread_local std::vector<float> z_scratch;
   thread_local std::vector<std::uint16_t> mat_scratch;
-  thread_local std::vector<std::uint8_t> lost_scratch;
+  thread_local std::vector<float> ray_x_scratch, zero_scratch, noise_scratch, probability_scratch;
   // References the helper threads can use (a thread_local named in them would be their own).
   std::vector<float>& z = z_scratch;
   std::vector<std::uint16_t>& mat = mat_scratch;
-  std::vector<std::uint8_t>& lost = lost_scratch;
   const bool use_materials = sensor_.material_returns && scene_.materials().size() > 1;
   renderTrueDepth(pose, z, use_materials ? &mat : nullptr, execution);
-
-  const bool shadow = sensor_.projector_baseline_m != 0.0f;
-  const bool weak = sensor_.weakReturns();
-  lost.assign(z.size(), 0);
 
   gmmap::RawDepthImage img;
   img.width = w;
@@ -773,7 +876,8 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   img.scale = sensor_.depth_scale;
   img.units.assign(z.size(), 0);
 
-  SensorConstants k;
+  SensorFrame f;
+  SensorConstants& k = f.k;
   k.sensor = &sensor_;
   k.edges = sensor_.edge_threshold > 0.0f && sensor_.edge_dropout_probability > 0.0f;
   k.p_drop = sensor_.dropout_probability;
@@ -787,41 +891,67 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   k.scale = sensor_.depth_scale;
   k.disparity = sensor_.disparity_step_per_m2 > 0.0f;
   k.output_step = sensor_.output_step_m > 0.0f;
-  const std::uint64_t key = frameKey(seed_, static_cast<std::uint64_t>(frame_index));
-  // Steps 3-9 for rows [v_begin, v_end): each row needs only the true depth (complete by now)
-  // and its own lost pixels, so row ranges run in parallel.
-  auto sensorRows = [&](int v_begin, int v_end) {
-    // Steps 3-4: pixels the sensor loses for physical reasons (shadow, weak signal).
-    if (shadow) {
-      markProjectorShadowRows(z, w, v_begin, v_end, sensor_.intrinsics.fx,
-                              sensor_.projector_baseline_m, lost);
+  if (!disparity_units_.empty()) {
+    k.disparity_units = disparity_units_.data();
+    k.disparity_levels = kDisparityLevels;
+  }
+  f.w = w;
+  f.h = h;
+  f.z = z.data();
+  f.material = use_materials ? mat.data() : nullptr;
+  f.key = frameKey(seed_, static_cast<std::uint64_t>(frame_index));
+  f.ray_x = ray_x_.data();
+  f.ray_y = ray_y_.data();
+  ray_x_scratch.assign(static_cast<std::size_t>(w) + 2, 0.0f);
+  std::copy(ray_x_.begin(), ray_x_.end(), ray_x_scratch.begin() + 1);
+  f.ray_x_padded = ray_x_scratch.data();
+  zero_scratch.assign(static_cast<std::size_t>(w), 0.0f);
+  f.zero_row = zero_scratch.data();
+  f.fb = sensor_.projector_baseline_m != 0.0f
+             ? sensor_.intrinsics.fx * sensor_.projector_baseline_m
+             : 0.0f;
+  f.weak = sensor_.weakReturns();
+  if (f.weak) {
+    f.grazing = sensor_.grazing_end_deg > 0.0f;
+    constexpr float kDeg = 3.14159265358979f / 180.0f;
+    const float cos_start = std::cos(sensor_.grazing_start_deg * kDeg);
+    f.cos_end = std::cos(sensor_.grazing_end_deg * kDeg);
+    f.cos_span = cos_start - f.cos_end;
+    f.cos2_start = cos_start * cos_start;
+    f.cos2_end = f.cos_end * f.cos_end;
+    if (use_materials) {
+      probability_scratch.clear();
+      for (const Material& m : scene_.materials())
+        probability_scratch.push_back(m.return_probability);
+      f.return_probability = probability_scratch.data();
     }
-    if (weak) markWeakReturns(z, use_materials ? &mat : nullptr, frame_index, lost, v_begin, v_end);
-    thread_local std::vector<float> padded, u01, normal;
-    padded.resize(static_cast<std::size_t>(w) + 2);
-    u01.resize(static_cast<std::size_t>(w));
-    normal.resize(static_cast<std::size_t>(w));
-    for (int v = v_begin; v < v_end; ++v) {
-      const float* row = z.data() + static_cast<std::size_t>(v) * w;
-      padded[0] = row[0];
-      std::copy(row, row + w, padded.begin() + 1);
-      padded[static_cast<std::size_t>(w) + 1] = row[w - 1];
-      // One hash per pixel: bits 0-15 decide dropout, bits 16-63 make the noise.
-      const std::size_t p0 = static_cast<std::size_t>(v) * w;
+    // The noise field along every lattice row (weakReturnNoise computes the same values): a
+    // pixel's value is interpolated between the rows above and below it.
+    f.cell = std::max(1, sensor_.weak_blob_px);
+    f.inv_cell = 1.0f / static_cast<float>(f.cell);
+    const int lw = w / f.cell + 2;
+    const int lh = h / f.cell + 2;
+    noise_scratch.resize(static_cast<std::size_t>(lh) * w);
+    std::vector<float> lattice(static_cast<std::size_t>(lw));
+    for (int j = 0; j < lh; ++j) {
+      for (int i = 0; i < lw; ++i)
+        lattice[static_cast<std::size_t>(i)] = weakLattice(i, j, frame_index);
+      float* out = noise_scratch.data() + static_cast<std::size_t>(j) * w;
       for (int u = 0; u < w; ++u) {
-        const std::uint64_t r = itemHash(key, p0 + static_cast<std::size_t>(u));
-        u01[static_cast<std::size_t>(u)] = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
-        normal[static_cast<std::size_t>(u)] = approxNormal3(r >> 16);
+        const int i = u / f.cell;
+        const float fu = static_cast<float>(u - i * f.cell) * f.inv_cell;
+        const float l0 = lattice[static_cast<std::size_t>(i)];
+        out[u] = l0 + (lattice[static_cast<std::size_t>(i) + 1] - l0) * fu;
       }
-      const SensorRow in{padded.data(),
-                         v > 0 ? row - w : row,      // a missing neighbour repeats the pixel,
-                         v + 1 < h ? row + w : row,  // which is never an edge
-                         lost.data() + p0,
-                         u01.data(),
-                         normal.data(),
-                         w};
-      sensorRow(k, in, img.units.data() + p0);
     }
+    f.noise_rows = noise_scratch.data();
+  }
+  const bool lanes = execution.lanes;
+  // Steps 3-9 for rows [v_begin, v_end): each row needs only the true depth (complete by now).
+  auto sensorRows = [&](int v_begin, int v_end) {
+    thread_local SensorRowScratch scratch;
+    for (int v = v_begin; v < v_end; ++v)
+      sensorRow(f, v, lanes, scratch, img.units.data() + static_cast<std::size_t>(v) * w);
   };
   const int threads = std::min(std::max(execution.threads, 1), std::max(h, 1));
   if (threads == 1) {

@@ -18,6 +18,9 @@ struct RenderExecution {
   int threads = 1;
   // Rays cast in packets of eight (SSE2 lanes); false casts them one at a time (the reference).
   bool packets = true;
+  // The sensor steps (3-9) four pixels at a time (SSE2 lanes); false computes one pixel at a
+  // time (the reference).
+  bool lanes = true;
 };
 
 class DepthRenderer {
@@ -61,11 +64,6 @@ class DepthRenderer {
   float weakLattice(int i, int j, int frame_index) const;
 
  private:
-  // Step 4 for rows [v_begin, v_end): marks the weak returns lost in `lost` (`material`:
-  // per-pixel material indices, or nullptr when materials do not matter).
-  void markWeakReturns(const std::vector<float>& z, const std::vector<std::uint16_t>* material,
-                       int frame_index, std::vector<std::uint8_t>& lost, int v_begin,
-                       int v_end) const;
   // Steps 1-2 (depth_renderer.cpp): one frame's rays and outputs; the rays of one packet; one
   // row of tiles (pixel rows v0 .. v0 + kTile - 1).
   struct TrueDepthFrame;
@@ -87,6 +85,10 @@ class DepthRenderer {
     float inv_n;  // its inverse
   };
   std::vector<RayLength> ray_length_;  // per pixel, row-major
+  // With disparity steps: the 16-bit value (0 = no return) of each disparity level below
+  // kDisparityLevels, after steps 7-9 (the level's depth, output rounding, quantisation).
+  static constexpr int kDisparityLevels = 4096;
+  std::vector<std::uint16_t> disparity_units_;
 };
 
 }  // namespace gleanmer::scenarios
