@@ -5,6 +5,7 @@ gleanmer_add_gtest(test_scenarios_json SOURCES scenario_json_test.cpp LIBS glean
 gleanmer_add_gtest(test_scenarios_formats SOURCES formats_test.cpp LIBS gleanmer::scenarios)
 gleanmer_add_gtest(test_scenarios_sensor SOURCES sensor_realism_test.cpp LIBS gleanmer::scenarios)
 gleanmer_add_gtest(test_scenarios_packet_cast SOURCES packet_cast_test.cpp LIBS gleanmer::scenarios)
+gleanmer_add_gtest(test_scenarios_sensor_lanes SOURCES sensor_lanes_test.cpp LIBS gleanmer::scenarios)
 gleanmer_add_gtest(test_scenarios_waypoints SOURCES explored_waypoints_test.cpp
   LIBS gleanmer::scenarios)
 gleanmer_add_gtest(test_scenarios_frame_cache SOURCES frame_cache_test.cpp
