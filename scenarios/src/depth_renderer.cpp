@@ -33,6 +33,7 @@ struct SensorConstants {
   bool edges = false, disparity = false, output_step = false;
   float p_drop = 0.0f, p_drop_or_edge = 0.0f;
   float a = 0.0f, b = 0.0f, rel = 0.0f, scale = 1.0f;
+  bool random = true;  // any noise or dropout: the pixels' hashes matter
   const SensorModel* sensor = nullptr;
   // With disparity steps: steps 7-9 per disparity level below disparity_levels (the renderer's
   // table), for the lanes.
@@ -450,8 +451,9 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
                                     const RenderExecution& execution) const {
   const int w = sensor_.intrinsics.width;
   const int h = sensor_.intrinsics.height;
-  z.assign(static_cast<std::size_t>(w) * h, 0.0f);
-  if (material) material->assign(z.size(), 0);
+  // Every pixel is stored by its tile: no clearing.
+  z.resize(static_cast<std::size_t>(w) * h);
+  if (material) material->resize(z.size());
   TrueDepthFrame f;
   f.c0 = pose.rotation.col(0);
   f.c1 = pose.rotation.col(1);
@@ -683,8 +685,13 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
     }
     _mm_storeu_ps(drop_mask + x, drop);
   }
-  // Steps 5-6: dropout and noise.
-  for (int x = 0; x < end; x += 4) {
+  // Steps 5-6: dropout and noise; without either, the true depth (d + 0 * normal is d).
+  for (int x = 0; x < end && !k.random; x += 4) {
+    const __m128 d = _mm_loadu_ps(zp + x + 1);
+    _mm_storeu_ps(drop_mask + x, _mm_or_ps(_mm_loadu_ps(drop_mask + x), _mm_cmpeq_ps(d, zero)));
+    _mm_storeu_ps(noisy_row + x, d);
+  }
+  for (int x = 0; x < end && k.random; x += 4) {
     const __m128 d = _mm_loadu_ps(zp + x + 1);
     __m128 drop = _mm_loadu_ps(drop_mask + x);
     // Step 5: the edge test against the four neighbours.
@@ -798,7 +805,13 @@ void sensorRow(const SensorFrame& f, int v, bool lanes, SensorRowScratch& s, std
     if (f.fb != 0.0f) shadowRow(row, w, f.fb, lost);
   }
   const std::size_t p0 = static_cast<std::size_t>(v) * w;
-  for (int u = 0; u < w; ++u)
+#if defined(__SSE2__)
+  // The lanes need no hashes when the sensor draws nothing.
+  const int hash_from = lanes && !f.k.random ? w - w % 8 : 0;
+#else
+  const int hash_from = 0;
+#endif
+  for (int u = hash_from; u < w; ++u)
     s.hash[static_cast<std::size_t>(u)] = itemHash(f.key, p0 + static_cast<std::size_t>(u));
   int u = 0;
 #if defined(__SSE2__)
@@ -891,6 +904,7 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   k.scale = sensor_.depth_scale;
   k.disparity = sensor_.disparity_step_per_m2 > 0.0f;
   k.output_step = sensor_.output_step_m > 0.0f;
+  k.random = k.a != 0.0f || k.b != 0.0f || k.p_drop > 0.0f || k.edges;
   if (!disparity_units_.empty()) {
     k.disparity_units = disparity_units_.data();
     k.disparity_levels = kDisparityLevels;
