@@ -6,6 +6,7 @@
 
 #include "primitive_packet_math.h"
 #include "scene_hit.h"
+#include "terrain_packet_math.h"
 
 namespace gleanmer::scenarios {
 namespace {
@@ -252,6 +253,10 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
         if (lanes) {
           hit = _mm_and_ps(active[g],
                            detail::hitCanonical4(p, local_origin_[k], rays[g], t_best[g], t));
+        } else if (p.kind == PrimitiveKind::kTerrainTile) {
+          const auto field = static_cast<std::size_t>(p.field);
+          hit = detail::hitTerrainTile4(scene_.fields_[field], scene_.field_inv_cell_[field], p,
+                                        origin_, rays[g], t_best[g], active[g], t);
         } else {
           alignas(16) float tl[4];
           alignas(16) std::int32_t hl[4];

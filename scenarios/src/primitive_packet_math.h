@@ -3,8 +3,8 @@
 // for boxes, ellipsoids and cylinders with, in every lane, the IEEE operations of
 // primitive_math.h in the same order (branches become lane masks), so a lane's result is the
 // scalar call's float for that ray. Eigen's three-term sums (dot, squaredNorm, a 3x3 matrix times
-// a vector) add as x0 + (x1 + x2); the lanes do the same. Cones and terrain tiles have no lane
-// form here: the caller casts them one ray at a time.
+// a vector) add as x0 + (x1 + x2); the lanes do the same. Cones have no lane form: the caller
+// casts them one ray at a time; terrain tiles have theirs in terrain_packet_math.h.
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
