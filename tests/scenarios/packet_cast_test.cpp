@@ -208,6 +208,58 @@ TEST(PacketCast, TiesResolveAsSingleRays) {
   expectSamePixels(renderer, pose, "coincident primitives");
 }
 
+// A height field alone (random heights, a flat patch, a cliff), cast at from poses that stress
+// the terrain lanes: steeply down, grazing low over it, along a grid axis and along the cell
+// diagonals (a pixel column with a ray component exactly 0, or with equal x and y), up from below
+// its bottom, and up from above its top (no hits).
+TEST(PacketCast, TerrainAtHardPoses) {
+  gs::HeightField field;
+  field.origin = Eigen::Vector2f(-10.0f, -10.0f);
+  field.cell = 0.5f;
+  field.nx = field.ny = 41;
+  field.bottom = -1.0f;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> height(0.0f, 2.0f);
+  for (int j = 0; j < field.ny; ++j) {
+    for (int i = 0; i < field.nx; ++i) {
+      float h = height(rng);
+      if (i >= 10 && i < 20 && j >= 10 && j < 20) h = 0.5f;  // flat
+      if (i >= 30) h += 3.0f;                                // cliff
+      field.heights.push_back(h);
+    }
+  }
+  gs::SceneBuilder builder;
+  builder.addTerrain(field);
+  const gs::Scene scene = std::move(builder).build();
+  gs::SensorModel sensor;
+  sensor.intrinsics = {160, 120, 100.0f, 100.0f, 80.0f, 60.0f};  // column 80: x = 0 exactly
+  sensor.max_range_m = 40.0f;
+  const gs::DepthRenderer renderer(scene, sensor, 1);
+  struct View {
+    const char* what;
+    Vector3f position, forward;
+    bool hits;
+  };
+  for (const View& view : {View{"down", {0.3f, 0.2f, 6.0f}, {0.2f, 0.1f, -1.0f}, true},
+                           View{"grazing", {-8.0f, 0.1f, 2.3f}, {1.0f, 0.02f, -0.05f}, true},
+                           View{"along x", {-9.0f, 0.0f, 1.5f}, {1.0f, 0.0f, -0.2f}, true},
+                           View{"diagonal", {-9.0f, -9.0f, 3.0f}, {1.0f, 1.0f, -0.3f}, true},
+                           View{"from below", {0.0f, 0.0f, -2.0f}, {0.3f, 0.1f, 1.0f}, true},
+                           View{"above, up", {0.0f, 0.0f, 10.0f}, {0.3f, 0.2f, 1.0f}, false}}) {
+    const auto pose = lookAlong(view.position, view.forward);
+    const TrueDepth ref = trueDepth(renderer, pose, {.threads = 1, .packets = false});
+    int returns = 0;
+    for (float v : ref.z)
+      returns += v > 0.0f;
+    if (view.hits) {
+      EXPECT_GT(returns, 2000) << view.what;
+    } else {
+      EXPECT_EQ(returns, 0) << view.what;
+    }
+    expectSamePixels(renderer, pose, std::string("terrain ") + view.what);
+  }
+}
+
 // The sensor image (steps 1-9) on two threads is the one-thread image.
 TEST(PacketCast, SensorImageOnTwoThreads) {
   for (const char* name : {"room", "forest"}) {
