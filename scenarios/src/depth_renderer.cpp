@@ -403,6 +403,10 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
   };
   float n, inv_n;
   CoherentRayCaster::Packet packet;
+#if defined(__SSE2__)
+  const __m128 max_z4 = _mm_set1_ps(f.max_z);
+  const __m128 min_z4 = _mm_set1_ps(f.min_z);
+#endif
   const int v1 = std::min(v0 + kTile, f.h) - 1;
   for (int u0 = 0; u0 < w; u0 += kTile) {
     const int u1 = std::min(u0 + kTile, w) - 1;
@@ -426,8 +430,32 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
               float inv[kRays];
               packetRays(f, u, v, packet, inv);
               caster.castPacket(packet, hint);
+#if defined(__SSE2__)
+              // `store` four rays at a time, without its branches.
+              for (int g = 0; g < kRays; g += 4) {
+                std::uint8_t hit_bytes[4];
+                for (int i = 0; i < 4; ++i)
+                  hit_bytes[i] = packet.hit[g + i] ? 1 : 0;
+                const __m128 depth = _mm_mul_ps(_mm_load_ps(packet.t + g), _mm_loadu_ps(inv + g));
+                const __m128 bad = _mm_or_ps(
+                    _mm_or_ps(_mm_cmpgt_ps(depth, max_z4), _mm_cmplt_ps(depth, min_z4)),
+                    _mm_cmpngt_ps(depth, _mm_setzero_ps()));
+                const __m128 ok = _mm_andnot_ps(bad, nonZeroBytes4(hit_bytes));
+                _mm_storeu_ps(out + u + g, _mm_and_ps(ok, depth));
+                if (mat) {
+                  const int bits = _mm_movemask_ps(ok);
+                  for (int i = 0; i < 4; ++i) {
+                    const std::uint32_t prim = packet.primitive[g + i];
+                    mat[u + g + i] = ((bits >> i) & 1) && prim != CoherentRayCaster::kNoPrimitive
+                                         ? scene_.primitiveMaterial(prim)
+                                         : std::uint16_t{0};
+                  }
+                }
+              }
+#else
               for (int i = 0; i < kRays; ++i)
                 store(out, mat, u + i, packet.hit[i], packet.t[i], inv[i], packet.primitive[i]);
+#endif
               if (stepDone()) return true;
             }
           }
