@@ -104,7 +104,27 @@ struct SensorRowScratch {
   }
 };
 
-// Step 3 for one row (see markProjectorShadowRows).
+// The SSE2 lanes also compiled for AVX2 CPUs, picked at load time: the same 128-bit operations in
+// the three-operand VEX encoding (fewer register copies). No FMA: "avx2" does not enable it.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
+#define GLEANMER_VEX_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GLEANMER_VEX_CLONES
+#endif
+
+// itemHash(key, first + i) for i < count. Integer operations only, so every instruction set
+// gives the same bits: where the compiler and the loader support it, a clone for CPUs with
+// 64-bit vector multiplies (x86-64-v4: AVX-512) or 256-bit integer lanes (v3: AVX2) is picked
+// at load time.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+void pixelHashes(std::uint64_t key, std::size_t first, int count, std::uint64_t* out) {
+  for (int i = 0; i < count; ++i)
+    out[i] = itemHash(key, first + static_cast<std::size_t>(i));
+}
+
+// Step 3 for one row: marks (sets to 1) the pixels the projector does not illuminate.
 void shadowRow(const float* row, int width, float fb, std::uint8_t* out) {
   // The projector at x = b sees the camera's pixel u (depth z) at column u - fx b / z (same row:
   // camera and projector are rectified along x). Walking away from the projector's side (right
@@ -567,6 +587,7 @@ namespace {
 // operations in their order on every pixel, with selects for their branches (a pixel's weak-return
 // test is computed whether or not it is needed; only the selected lanes count). Step 4's loss is
 // or-ed into the pixel's drop directly: a lost pixel is never examined again.
+GLEANMER_VEX_CLONES
 int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16_t* out) {
   const SensorConstants& k = f.k;
   const int w = f.w;
@@ -839,8 +860,8 @@ void sensorRow(const SensorFrame& f, int v, bool lanes, SensorRowScratch& s, std
 #else
   const int hash_from = 0;
 #endif
-  for (int u = hash_from; u < w; ++u)
-    s.hash[static_cast<std::size_t>(u)] = itemHash(f.key, p0 + static_cast<std::size_t>(u));
+  pixelHashes(f.key, p0 + static_cast<std::size_t>(hash_from), w - hash_from,
+              s.hash.data() + hash_from);
   int u = 0;
 #if defined(__SSE2__)
   if (lanes) u = sensorRowLanes(f, v, s, out);
