@@ -13,6 +13,10 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define GLEANMER_AVX_PASS 1  // the compiler can target AVX per function and test for it
+#endif
 
 #include "gleanmer/scenarios/coherent_ray_caster.h"
 
@@ -457,9 +461,9 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
                 for (int i = 0; i < 4; ++i)
                   hit_bytes[i] = packet.hit[g + i] ? 1 : 0;
                 const __m128 depth = _mm_mul_ps(_mm_load_ps(packet.t + g), _mm_loadu_ps(inv + g));
-                const __m128 bad = _mm_or_ps(
-                    _mm_or_ps(_mm_cmpgt_ps(depth, max_z4), _mm_cmplt_ps(depth, min_z4)),
-                    _mm_cmpngt_ps(depth, _mm_setzero_ps()));
+                const __m128 bad =
+                    _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(depth, max_z4), _mm_cmplt_ps(depth, min_z4)),
+                              _mm_cmpngt_ps(depth, _mm_setzero_ps()));
                 const __m128 ok = _mm_andnot_ps(bad, nonZeroBytes4(hit_bytes));
                 _mm_storeu_ps(out + u + g, _mm_and_ps(ok, depth));
                 if (mat) {
@@ -583,6 +587,145 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
 namespace {
 
 #if defined(__SSE2__)
+#if defined(GLEANMER_AVX_PASS)
+// The pass of steps 3-4 of sensorRowLanes eight pixels at a time on AVX CPUs (picked at run
+// time): the same operations, each on eight lanes instead of four (AVX has no FMA; compares keep
+// SSE's ordered / unordered results).
+__attribute__((target("avx"))) inline __m256 select8(__m256 mask, __m256 x, __m256 y) {
+  return _mm256_or_ps(_mm256_and_ps(mask, x), _mm256_andnot_ps(mask, y));
+}
+
+__attribute__((target("avx"))) inline __m256 nonZeroBytes8(const std::uint8_t* bytes) {
+  std::int64_t word;
+  std::memcpy(&word, bytes, sizeof word);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i b16 = _mm_unpacklo_epi8(_mm_cvtsi64_si128(word), zero);
+  const __m128i lo = _mm_cmpgt_epi32(_mm_unpacklo_epi16(b16, zero), zero);
+  const __m128i hi = _mm_cmpgt_epi32(_mm_unpackhi_epi16(b16, zero), zero);
+  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_castsi128_ps(lo)), _mm_castsi128_ps(hi),
+                              1);
+}
+
+// pickNeighbour: -1 (mask `minus`) or +1 (mask `plus`), neither if both are 0.
+__attribute__((target("avx"))) inline void pick8(__m256 here, __m256 m, __m256 p, __m256& minus,
+                                                 __m256& plus) {
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 sign = _mm256_set1_ps(-0.0f);
+  const __m256 all = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+  const __m256 ok_m = _mm256_cmp_ps(m, zero, _CMP_NEQ_UQ);
+  const __m256 ok_p = _mm256_cmp_ps(p, zero, _CMP_NEQ_UQ);
+  const __m256 closer = _mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(m, here)),
+                                      _mm256_andnot_ps(sign, _mm256_sub_ps(p, here)), _CMP_LE_OQ);
+  minus = _mm256_and_ps(ok_m, _mm256_or_ps(_mm256_andnot_ps(ok_p, all), closer));
+  plus = _mm256_andnot_ps(minus, ok_p);
+}
+
+__attribute__((target("avx"))) void weakPass8(const SensorFrame& f, int v, const float* zp,
+                                              const float* weak_up, const float* weak_down,
+                                              const std::uint8_t* lost, int end, float* drop_mask) {
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const SensorModel& sensor = *f.k.sensor;
+  const bool far_on = sensor.weak_far_end_m > 0.0f;
+  const __m256 far_start = _mm256_set1_ps(sensor.weak_far_start_m);
+  const __m256 far_end = _mm256_set1_ps(sensor.weak_far_end_m);
+  const __m256 far_span = _mm256_set1_ps(sensor.weak_far_end_m - sensor.weak_far_start_m);
+  const __m256 bb = _mm256_set1_ps(f.ray_y[v]);
+  const __m256 b_minus = _mm256_set1_ps(v > 0 ? f.ray_y[v - 1] : 0.0f);
+  const __m256 b_plus = _mm256_set1_ps(v + 1 < f.h ? f.ray_y[v + 1] : 0.0f);
+  const __m256 c2s = _mm256_set1_ps(f.cos2_start);
+  const __m256 c2e = _mm256_set1_ps(f.cos2_end);
+  const __m256 ce = _mm256_set1_ps(f.cos_end);
+  const __m256 cspan = _mm256_set1_ps(f.cos_span);
+  const int j = v / f.cell;
+  const __m256 fv = _mm256_set1_ps(static_cast<float>(v - j * f.cell) * f.inv_cell);
+  const float* noise_top = f.weak ? f.noise_rows + static_cast<std::size_t>(j) * f.w : nullptr;
+  const float* noise_bottom = f.weak ? noise_top + f.w : nullptr;
+  const std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * f.w : nullptr;
+  for (int x = 0; x < end; x += 8) {
+    const __m256 d = _mm256_loadu_ps(zp + x + 1);
+    __m256 drop = nonZeroBytes8(lost + x);
+    if (f.weak) {
+      // SensorModel::farFactor.
+      __m256 sig = one;
+      if (far_on) {
+        const __m256 near = _mm256_cmp_ps(d, far_start, _CMP_LE_OQ);
+        const __m256 beyond_far = _mm256_cmp_ps(d, far_end, _CMP_GE_OQ);
+        // The ramp's division only where a lane is on the ramp.
+        const __m256 ramp = _mm256_movemask_ps(_mm256_or_ps(near, beyond_far)) == 0xFF
+                                ? zero
+                                : _mm256_div_ps(_mm256_sub_ps(far_end, d), far_span);
+        sig = select8(near, one, select8(beyond_far, zero, ramp));
+      }
+      if (mat) {
+        sig = _mm256_mul_ps(
+            sig,
+            _mm256_setr_ps(f.return_probability[mat[x]], f.return_probability[mat[x + 1]],
+                           f.return_probability[mat[x + 2]], f.return_probability[mat[x + 3]],
+                           f.return_probability[mat[x + 4]], f.return_probability[mat[x + 5]],
+                           f.return_probability[mat[x + 6]], f.return_probability[mat[x + 7]]));
+      }
+      if (f.grazing) {
+        const __m256 ax = _mm256_loadu_ps(f.ray_x_padded + x + 1);
+        const __m256 zl = _mm256_loadu_ps(zp + x);
+        const __m256 zr = _mm256_loadu_ps(zp + x + 2);
+        const __m256 zt = _mm256_loadu_ps(weak_up + x);
+        const __m256 zb = _mm256_loadu_ps(weak_down + x);
+        __m256 du_m, du_p, dv_m, dv_p;
+        pick8(d, zl, zr, du_m, du_p);
+        pick8(d, zt, zb, dv_m, dv_p);
+        const __m256 both = _mm256_and_ps(_mm256_or_ps(du_m, du_p), _mm256_or_ps(dv_m, dv_p));
+        const __m256 zu = select8(du_m, zl, zr);
+        const __m256 zv = select8(dv_m, zt, zb);
+        const __m256 au = select8(du_m, _mm256_loadu_ps(f.ray_x_padded + x),
+                                  _mm256_loadu_ps(f.ray_x_padded + x + 2));
+        const __m256 bv = select8(dv_m, b_minus, b_plus);
+        const __m256 tux = _mm256_sub_ps(_mm256_mul_ps(au, zu), _mm256_mul_ps(ax, d));
+        const __m256 tuy = _mm256_mul_ps(bb, _mm256_sub_ps(zu, d));
+        const __m256 tuz = _mm256_sub_ps(zu, d);
+        const __m256 tvx = _mm256_mul_ps(ax, _mm256_sub_ps(zv, d));
+        const __m256 tvy = _mm256_sub_ps(_mm256_mul_ps(bv, zv), _mm256_mul_ps(bb, d));
+        const __m256 tvz = _mm256_sub_ps(zv, d);
+        const __m256 nx = _mm256_sub_ps(_mm256_mul_ps(tuy, tvz), _mm256_mul_ps(tuz, tvy));
+        const __m256 ny = _mm256_sub_ps(_mm256_mul_ps(tuz, tvx), _mm256_mul_ps(tux, tvz));
+        const __m256 nz = _mm256_sub_ps(_mm256_mul_ps(tux, tvy), _mm256_mul_ps(tuy, tvx));
+        const __m256 nn = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nx, nx), _mm256_mul_ps(ny, ny)),
+                                        _mm256_mul_ps(nz, nz));
+        const __m256 dot = _mm256_mul_ps(
+            _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nx, ax), _mm256_mul_ps(ny, bb)), nz), d);
+        const __m256 pp = _mm256_mul_ps(
+            _mm256_mul_ps(
+                _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, ax), _mm256_mul_ps(bb, bb)), one), d),
+            d);
+        const __m256 dot2 = _mm256_mul_ps(dot, dot);
+        const __m256 grazes = _mm256_and_ps(
+            _mm256_and_ps(_mm256_cmp_ps(sig, zero, _CMP_GT_OQ), both),
+            _mm256_and_ps(
+                _mm256_cmp_ps(nn, zero, _CMP_GT_OQ),
+                _mm256_cmp_ps(dot2, _mm256_mul_ps(_mm256_mul_ps(c2s, nn), pp), _CMP_LT_OQ)));
+        const __m256 beyond =
+            _mm256_cmp_ps(dot2, _mm256_mul_ps(_mm256_mul_ps(c2e, nn), pp), _CMP_LE_OQ);
+        // The ramp (a square root and two divisions) only where a lane is on it.
+        if (_mm256_movemask_ps(_mm256_andnot_ps(beyond, grazes)) != 0) {
+          const __m256 c = _mm256_sqrt_ps(_mm256_div_ps(dot2, _mm256_mul_ps(nn, pp)));
+          const __m256 ramp = _mm256_mul_ps(sig, _mm256_div_ps(_mm256_sub_ps(c, ce), cspan));
+          sig = select8(grazes, select8(beyond, zero, ramp), sig);
+        } else {
+          sig = select8(grazes, zero, sig);
+        }
+      }
+      const __m256 nt = _mm256_loadu_ps(noise_top + x);
+      const __m256 nb = _mm256_loadu_ps(noise_bottom + x);
+      const __m256 n = _mm256_add_ps(nt, _mm256_mul_ps(_mm256_sub_ps(nb, nt), fv));
+      drop = _mm256_or_ps(drop, _mm256_andnot_ps(_mm256_cmp_ps(n, sig, _CMP_LT_OQ),
+                                                 _mm256_cmp_ps(sig, one, _CMP_LT_OQ)));
+    }
+    _mm256_storeu_ps(drop_mask + x, drop);
+  }
+}
+
+#endif
+
 // Steps 4-9 of row v eight pixels at a time, up to the last full eight (returned): the scalar
 // operations in their order on every pixel, with selects for their branches (a pixel's weak-return
 // test is computed whether or not it is needed; only the selected lanes count). Step 4's loss is
@@ -660,7 +803,13 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
   float* drop_mask = s.drop.data();  // all ones where the pixel returns nothing
   float* noisy_row = s.noisy.data();
   // Step 3's and 4's losses.
-  for (int x = 0; x < end; x += 4) {
+#if defined(GLEANMER_AVX_PASS)
+  static const bool avx = __builtin_cpu_supports("avx");
+  if (avx) weakPass8(f, v, zp, weak_up, weak_down, lost, end, drop_mask);
+#else
+  constexpr bool avx = false;
+#endif
+  for (int x = 0; x < end && !avx; x += 4) {
     const __m128 d = _mm_loadu_ps(zp + x + 1);
     __m128 drop = nonZeroBytes4(lost + x);
     if (f.weak) {
@@ -676,10 +825,9 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
         sig = select4(near, one, select4(beyond_far, zero, ramp));
       }
       if (mat) {
-        sig = _mm_mul_ps(sig, _mm_setr_ps(f.return_probability[mat[x]],
-                                          f.return_probability[mat[x + 1]],
-                                          f.return_probability[mat[x + 2]],
-                                          f.return_probability[mat[x + 3]]));
+        sig = _mm_mul_ps(
+            sig, _mm_setr_ps(f.return_probability[mat[x]], f.return_probability[mat[x + 1]],
+                             f.return_probability[mat[x + 2]], f.return_probability[mat[x + 3]]));
       }
       if (f.grazing) {
         const __m128 ax = _mm_loadu_ps(f.ray_x_padded + x + 1);
@@ -693,8 +841,8 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
         const __m128 both = _mm_and_ps(_mm_or_ps(du_m, du_p), _mm_or_ps(dv_m, dv_p));
         const __m128 zu = select4(du_m, zl, zr);
         const __m128 zv = select4(dv_m, zt, zb);
-        const __m128 au = select4(du_m, _mm_loadu_ps(f.ray_x_padded + x),
-                                  _mm_loadu_ps(f.ray_x_padded + x + 2));
+        const __m128 au =
+            select4(du_m, _mm_loadu_ps(f.ray_x_padded + x), _mm_loadu_ps(f.ray_x_padded + x + 2));
         const __m128 bv = select4(dv_m, b_minus, b_plus);
         const __m128 tux = _mm_sub_ps(_mm_mul_ps(au, zu), _mm_mul_ps(ax, d));
         const __m128 tuy = _mm_mul_ps(bb, _mm_sub_ps(zu, d));
@@ -710,8 +858,7 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
         const __m128 dot =
             _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, ax), _mm_mul_ps(ny, bb)), nz), d);
         const __m128 pp = _mm_mul_ps(
-            _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, ax), _mm_mul_ps(bb, bb)), one), d),
-            d);
+            _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, ax), _mm_mul_ps(bb, bb)), one), d), d);
         const __m128 dot2 = _mm_mul_ps(dot, dot);
         const __m128 grazes =
             _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(sig, zero), both),
@@ -757,23 +904,24 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
                             _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
                   _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
     // The four hashes' low and high 32 bits.
-    const __m128 h01 = _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(hash + x)));
+    const __m128 h01 =
+        _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(hash + x)));
     const __m128 h23 =
         _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(hash + x + 2)));
     const __m128i lo = _mm_castps_si128(_mm_shuffle_ps(h01, h23, _MM_SHUFFLE(2, 0, 2, 0)));
     const __m128i hi = _mm_castps_si128(_mm_shuffle_ps(h01, h23, _MM_SHUFFLE(3, 1, 3, 1)));
     const __m128 u01 = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(lo, low16)), inv65536);
     // approxNormal3(r >> 16): the 16-bit fields at bits 16, 32 and 48 (sums exact in floats).
-    const __m128i sum = _mm_add_epi32(_mm_add_epi32(_mm_srli_epi32(lo, 16), _mm_and_si128(hi, low16)),
-                                      _mm_srli_epi32(hi, 16));
-    const __m128 normal = _mm_mul_ps(
-        _mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_cvtepi32_ps(sum), normal_offset), inv65536),
-                   normal_offset),
-        two);
-    drop = _mm_or_ps(
-        _mm_or_ps(_mm_cmplt_ps(u01, p_drop),
-                  _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
-        drop);
+    const __m128i sum = _mm_add_epi32(
+        _mm_add_epi32(_mm_srli_epi32(lo, 16), _mm_and_si128(hi, low16)), _mm_srli_epi32(hi, 16));
+    const __m128 normal =
+        _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_cvtepi32_ps(sum), normal_offset), inv65536),
+                              normal_offset),
+                   two);
+    drop =
+        _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(u01, p_drop),
+                            _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
+                  drop);
     __m128 noisy =
         _mm_add_ps(d, _mm_mul_ps(_mm_add_ps(a, _mm_mul_ps(_mm_mul_ps(b, d), d)), normal));
     _mm_storeu_ps(drop_mask + x, _mm_or_ps(drop, _mm_cmpeq_ps(d, zero)));
@@ -795,9 +943,9 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
           _mm_store_si128(reinterpret_cast<__m128i*>(index),
                           _mm_cvttps_epi32(_mm_and_ps(in_table, level)));
           const std::uint16_t* t = k.disparity_units;
-          units32[half_i] = _mm_andnot_si128(_mm_castps_si128(drop),
-                                             _mm_setr_epi32(t[index[0]], t[index[1]],
-                                                            t[index[2]], t[index[3]]));
+          units32[half_i] =
+              _mm_andnot_si128(_mm_castps_si128(drop),
+                               _mm_setr_epi32(t[index[0]], t[index[1]], t[index[2]], t[index[3]]));
           continue;
         }
       }
@@ -813,8 +961,7 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
       }
       const __m128 units = _mm_add_ps(_mm_mul_ps(noisy, scale), half);
       const __m128 valid =
-          _mm_andnot_ps(drop,
-                        _mm_and_ps(_mm_cmpge_ps(units, one), _mm_cmplt_ps(units, top)));
+          _mm_andnot_ps(drop, _mm_and_ps(_mm_cmpge_ps(units, one), _mm_cmplt_ps(units, top)));
       // std::min(std::max(units, 0), 65535): max/min differ from std:: only in the sign of a
       // zero, which the conversion does not see.
       const __m128 clamped = _mm_min_ps(_mm_max_ps(units, zero), max_units);
@@ -970,9 +1117,8 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   f.ray_x_padded = ray_x_scratch.data();
   zero_scratch.assign(static_cast<std::size_t>(w), 0.0f);
   f.zero_row = zero_scratch.data();
-  f.fb = sensor_.projector_baseline_m != 0.0f
-             ? sensor_.intrinsics.fx * sensor_.projector_baseline_m
-             : 0.0f;
+  f.fb = sensor_.projector_baseline_m != 0.0f ? sensor_.intrinsics.fx * sensor_.projector_baseline_m
+                                              : 0.0f;
   f.weak = sensor_.weakReturns();
   if (f.weak) {
     f.grazing = sensor_.grazing_end_deg > 0.0f;

@@ -37,8 +37,8 @@ inline __m128i clampInt4(__m128i v, int lo, int hi) {
 // Lanes in `active` that hit the tile before `t_max`: the mask, their distances in `t_hit`
 // (Scene::hitPrimitive's test for a tile: hitTerrainTile and t < t_max). `inv_cell` is 1 / cell.
 inline __m128 hitTerrainTile4(const HeightField& f, float inv_cell, const Primitive& tile,
-                              const Eigen::Vector3f& o, const Rays4& r, __m128 t_max,
-                              __m128 active, __m128& t_hit) {
+                              const Eigen::Vector3f& o, const Rays4& r, __m128 t_max, __m128 active,
+                              __m128& t_hit) {
   const __m128 zero = _mm_setzero_ps();
   const __m128 sign = _mm_set1_ps(-0.0f);
   const int i_lo = tile.cell_i;
@@ -79,12 +79,12 @@ inline __m128 hitTerrainTile4(const HeightField& f, float inv_cell, const Primit
   const __m128 foy = _mm_set1_ps(f.origin.y());
   const __m128 cell = _mm_set1_ps(f.cell);
   const __m128 inv_c = _mm_set1_ps(inv_cell);
-  __m128i i = clampInt4(
-      _mm_cvttps_epi32(_mm_mul_ps(_mm_sub_ps(_mm_add_ps(ox_w, _mm_mul_ps(t0, r.d[0])), fox), inv_c)),
-      i_lo, i_hi);
-  __m128i j = clampInt4(
-      _mm_cvttps_epi32(_mm_mul_ps(_mm_sub_ps(_mm_add_ps(oy_w, _mm_mul_ps(t0, r.d[1])), foy), inv_c)),
-      j_lo, j_hi);
+  __m128i i = clampInt4(_mm_cvttps_epi32(_mm_mul_ps(
+                            _mm_sub_ps(_mm_add_ps(ox_w, _mm_mul_ps(t0, r.d[0])), fox), inv_c)),
+                        i_lo, i_hi);
+  __m128i j = clampInt4(_mm_cvttps_epi32(_mm_mul_ps(
+                            _mm_sub_ps(_mm_add_ps(oy_w, _mm_mul_ps(t0, r.d[1])), foy), inv_c)),
+                        j_lo, j_hi);
   const __m128i one_i = _mm_set1_epi32(1);
   const __m128i forward_i = _mm_castps_si128(_mm_cmpgt_ps(r.inv[0], zero));
   const __m128i forward_j = _mm_castps_si128(_mm_cmpgt_ps(r.inv[1], zero));
@@ -112,18 +112,15 @@ inline __m128 hitTerrainTile4(const HeightField& f, float inv_cell, const Primit
     const __m128 cy = _mm_add_ps(foy, _mm_mul_ps(cell, _mm_cvtepi32_ps(j)));
     const __m128 ox = _mm_mul_ps(_mm_sub_ps(ox_w, cx), inv_c);
     const __m128 oy = _mm_mul_ps(_mm_sub_ps(oy_w, cy), inv_c);
-    const __m128 tm =
-        _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(cx, ox_w), _mm_sub_ps(cy, oy_w)), inv_ddiag);
+    const __m128 tm = _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(cx, ox_w), _mm_sub_ps(cy, oy_w)), inv_ddiag);
     const __m128 split =
         _mm_and_ps(crosses, _mm_and_ps(_mm_cmpgt_ps(tm, ta), _mm_cmplt_ps(tm, tb)));
     // The cell's heights, one lane at a time (lanes no longer walking read cell (i_lo, j_lo)).
     alignas(16) std::int32_t ci[4], cj[4];
     alignas(16) float h00_l[4], h10_l[4], h01_l[4], h11_l[4];
     const __m128i live_i = _mm_castps_si128(live);
-    _mm_store_si128(reinterpret_cast<__m128i*>(ci),
-                    selectInt4(live_i, i, _mm_set1_epi32(i_lo)));
-    _mm_store_si128(reinterpret_cast<__m128i*>(cj),
-                    selectInt4(live_i, j, _mm_set1_epi32(j_lo)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(ci), selectInt4(live_i, i, _mm_set1_epi32(i_lo)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(cj), selectInt4(live_i, j, _mm_set1_epi32(j_lo)));
     for (int l = 0; l < 4; ++l) {
       h00_l[l] = f.vertex(ci[l], cj[l]);
       h10_l[l] = f.vertex(ci[l] + 1, cj[l]);
@@ -137,8 +134,8 @@ inline __m128 hitTerrainTile4(const HeightField& f, float inv_cell, const Primit
     // One piece [pa, pb] of the ray in the cell, for the lanes in `lanes`.
     auto piece = [&](__m128 lanes, __m128 pa, __m128 pb) {
       const __m128 pm = _mm_mul_ps(half, _mm_add_ps(pa, pb));
-      const __m128 lower = _mm_cmpge_ps(_mm_add_ps(ox, _mm_mul_ps(pm, dx)),
-                                        _mm_add_ps(oy, _mm_mul_ps(pm, dy)));
+      const __m128 lower =
+          _mm_cmpge_ps(_mm_add_ps(ox, _mm_mul_ps(pm, dx)), _mm_add_ps(oy, _mm_mul_ps(pm, dy)));
       const __m128 a = select4(lower, _mm_sub_ps(h10, h00), _mm_sub_ps(h11, h01));
       const __m128 b = select4(lower, _mm_sub_ps(h11, h10), _mm_sub_ps(h01, h00));
       auto g = [&](__m128 t) {

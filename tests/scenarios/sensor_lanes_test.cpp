@@ -29,8 +29,8 @@ Comparison compareLanes(const gs::Scenario& sc, int frame) {
   Comparison c;
   for (std::uint16_t u : ref.units)
     c.returns += u != 0;
-  for (const gs::RenderExecution e : {gs::RenderExecution{.threads = 1},
-                                      gs::RenderExecution{.threads = 2}}) {
+  for (const gs::RenderExecution e :
+       {gs::RenderExecution{.threads = 1}, gs::RenderExecution{.threads = 2}}) {
     const auto got = r.render(sc.pose(frame), frame, e);
     EXPECT_EQ(got.units.size(), ref.units.size());
     for (std::size_t i = 0; i < ref.units.size() && i < got.units.size(); ++i)
