@@ -65,17 +65,56 @@ int bundlePlanes(const Eigen::Vector3f (&corners)[4], Eigen::Vector3f (&normal)[
   return planes;
 }
 
+// The bundle's side planes, for insidePlanes; with SSE2, plane k in lane k.
+struct BundlePlanes {
+  Eigen::Vector3f normal[4];
+  int planes = 0;
+#if defined(__SSE2__)
+  __m128 n[3];             // normal component a of every plane
+  __m128 non_negative[3];  // n[a] >= 0
+  __m128 used;             // lanes below `planes`
+#endif
+  explicit BundlePlanes(const Eigen::Vector3f (&corners)[4]);
+};
+
 // Box (relative to the origin) not entirely outside one of the planes.
-bool insidePlanes(const Eigen::Vector3f (&normal)[4], int planes, const float lo[3],
-                  const float hi[3]) {
-  for (int k = 0; k < planes; ++k) {
-    const Eigen::Vector3f& nrm = normal[k];
+bool insidePlanes(const BundlePlanes& b, const float lo[3], const float hi[3]) {
+#if defined(__SSE2__)
+  // Every plane's sum at once, in the scalar order ((0 + n0 x0) + n1 x1) + n2 x2.
+  __m128 s = _mm_setzero_ps();
+  for (int a = 0; a < 3; ++a) {
+    const __m128 x = detail::select4(b.non_negative[a], _mm_set1_ps(hi[a]), _mm_set1_ps(lo[a]));
+    s = _mm_add_ps(s, _mm_mul_ps(b.n[a], x));
+  }
+  return _mm_movemask_ps(_mm_and_ps(b.used, _mm_cmplt_ps(s, _mm_set1_ps(-kPlaneTolerance)))) == 0;
+#else
+  for (int k = 0; k < b.planes; ++k) {
+    const Eigen::Vector3f& nrm = b.normal[k];
     float s = 0.0f;
     for (int a = 0; a < 3; ++a)
       s += nrm[a] * (nrm[a] >= 0.0f ? hi[a] : lo[a]);
     if (s < -kPlaneTolerance) return false;
   }
   return true;
+#endif
+}
+
+BundlePlanes::BundlePlanes(const Eigen::Vector3f (&corners)[4]) {
+  planes = bundlePlanes(corners, normal);
+#if defined(__SSE2__)
+  alignas(16) float c[3][4] = {};
+  alignas(16) std::int32_t u[4] = {};
+  for (int k = 0; k < planes; ++k) {
+    for (int a = 0; a < 3; ++a)
+      c[a][k] = normal[k][a];
+    u[k] = -1;
+  }
+  for (int a = 0; a < 3; ++a) {
+    n[a] = _mm_load_ps(c[a]);
+    non_negative[a] = _mm_cmpge_ps(n[a], _mm_setzero_ps());
+  }
+  used = _mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(u)));
+#endif
 }
 
 }  // namespace
@@ -84,14 +123,13 @@ void CoherentRayCaster::setBundle(const Eigen::Vector3f (&corners)[4], float max
   bundle_.clear();
   candidates_.clear();
   if (scene_.bvh_.empty() || inside_plane_) return;
-  Eigen::Vector3f normal[4];
-  const int planes = bundlePlanes(corners, normal);
+  const BundlePlanes planes(corners);
   auto visible = [&](const float lo_w[3], const float hi_w[3], float lo[3], float hi[3]) {
     for (int a = 0; a < 3; ++a) {
       lo[a] = lo_w[a] - origin_[a];
       hi[a] = hi_w[a] - origin_[a];
     }
-    return boxDistance(lo_w, hi_w, origin_) <= max_range && insidePlanes(normal, planes, lo, hi);
+    return boxDistance(lo_w, hi_w, origin_) <= max_range && insidePlanes(planes, lo, hi);
   };
   stack_.clear();
   stack_.push_back(0);
@@ -125,10 +163,9 @@ void CoherentRayCaster::setBundle(const Eigen::Vector3f (&corners)[4], float max
 
 void CoherentRayCaster::narrowBundle(const Eigen::Vector3f (&corners)[4]) {
   candidates_.clear();
-  Eigen::Vector3f normal[4];
-  const int planes = bundlePlanes(corners, normal);
+  const BundlePlanes planes(corners);
   for (const Candidate& c : bundle_) {
-    if (insidePlanes(normal, planes, c.lo, c.hi)) candidates_.push_back(c);
+    if (insidePlanes(planes, c.lo, c.hi)) candidates_.push_back(c);
   }
 }
 
