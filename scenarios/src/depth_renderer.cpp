@@ -46,18 +46,17 @@ struct SensorConstants {
 };
 
 // Steps 5-9 of pixel u, as the scalar code always computed it: `d` its true depth, `left` ..
-// `down` its neighbours' (a missing neighbour repeats the pixel, which is never an edge), `r`
-// its hash (bits 0-15 decide dropout, bits 16-63 make the noise).
+// `down` its neighbours' (a missing neighbour repeats the pixel, which is never an edge),
+// `u01` and `normal` its draws (pixelDraws).
 inline std::uint16_t sensorPixel(const SensorConstants& k, float d, float left, float right,
-                                 float up, float down, bool lost, std::uint64_t r) {
+                                 float up, float down, bool lost, float u01, float normal) {
   if (d == 0.0f) return 0;
   const float jump = k.rel * d;
   const bool edge = (left == 0.0f) | (right == 0.0f) | (up == 0.0f) | (down == 0.0f) |
                     (std::fabs(left - d) > jump) | (std::fabs(right - d) > jump) |
                     (std::fabs(up - d) > jump) | (std::fabs(down - d) > jump);
-  const float u01 = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
   const bool drop = (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) | lost;
-  float noisy = d + (k.a + k.b * d * d) * approxNormal3(r >> 16);
+  float noisy = d + (k.a + k.b * d * d) * normal;
   if (k.disparity) noisy = k.sensor->quantiseDisparity(noisy);
   if (k.output_step) noisy = k.sensor->roundToOutputStep(noisy);
   // Round half up; noise pushing the depth below zero, or beyond 16 bits, gives no return.
@@ -94,7 +93,7 @@ struct SensorRowScratch {
   std::vector<float> zero_padded, edge_padded;  // the row with 0 / its end pixels beyond its ends
   std::vector<float> shadow_column;             // step 3: the projector column of each pixel
   std::vector<std::uint8_t> lost;               // steps 3(-4): pixels lost for physical reasons
-  std::vector<std::uint64_t> hash;              // one per pixel
+  std::vector<float> u01, normal;               // the pixels' draws
   std::vector<float> drop, noisy;               // the lanes' passes: drop masks, noisy depths
   void resize(int w) {
     const auto n = static_cast<std::size_t>(w);
@@ -102,7 +101,8 @@ struct SensorRowScratch {
     edge_padded.resize(n + 2);
     shadow_column.resize(n);
     lost.resize(n);
-    hash.resize(n);
+    u01.resize(n);
+    normal.resize(n);
     drop.resize(n);
     noisy.resize(n);
   }
@@ -116,16 +116,21 @@ struct SensorRowScratch {
 #define GLEANMER_VEX_CLONES
 #endif
 
-// itemHash(key, first + i) for i < count. Integer operations only, so every instruction set
-// gives the same bits: where the compiler and the loader support it, a clone for CPUs with
+// The draws of pixels first .. first + count - 1 from their hashes itemHash(key, pixel): bits
+// 0-15 give the dropout uniform, bits 16-63 the noise. Integer operations and exact conversions
+// of integers below 2^18 to float, then the scalar float steps, so every instruction set gives
+// the same bits: where the compiler and the loader support it, a clone for CPUs with
 // 64-bit vector multiplies (x86-64-v4: AVX-512) or 256-bit integer lanes (v3: AVX2) is picked
 // at load time.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #endif
-void pixelHashes(std::uint64_t key, std::size_t first, int count, std::uint64_t* out) {
-  for (int i = 0; i < count; ++i)
-    out[i] = itemHash(key, first + static_cast<std::size_t>(i));
+void pixelDraws(std::uint64_t key, std::size_t first, int count, float* u01, float* normal) {
+  for (int i = 0; i < count; ++i) {
+    const std::uint64_t r = itemHash(key, first + static_cast<std::size_t>(i));
+    u01[i] = static_cast<float>(r & 0xFFFF) * (1.0f / 65536.0f);
+    normal[i] = approxNormal3(r >> 16);
+  }
 }
 
 // Step 3 for one row: marks (sets to 1) the pixels the projector does not illuminate.
@@ -724,6 +729,128 @@ __attribute__((target("avx"))) void weakPass8(const SensorFrame& f, int v, const
   }
 }
 
+// Steps 5-6 of sensorRowLanes eight pixels at a time on AVX CPUs (see weakPass8).
+__attribute__((target("avx"))) void noisePass8(const SensorConstants& k, const float* zp,
+                                               const float* ep, const float* edge_up,
+                                               const float* edge_down, const float* u01_row,
+                                               const float* normal_row, int end, float* drop_mask,
+                                               float* noisy_row) {
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 sign = _mm256_set1_ps(-0.0f);
+  const __m256 rel = _mm256_set1_ps(k.rel);
+  const __m256 p_drop = _mm256_set1_ps(k.p_drop);
+  const __m256 p_drop_or_edge = _mm256_set1_ps(k.p_drop_or_edge);
+  const __m256 edges = _mm256_castsi256_ps(_mm256_set1_epi32(k.edges ? -1 : 0));
+  const __m256 a = _mm256_set1_ps(k.a);
+  const __m256 b = _mm256_set1_ps(k.b);
+  for (int x = 0; x < end; x += 8) {
+    const __m256 d = _mm256_loadu_ps(zp + x + 1);
+    __m256 drop = _mm256_loadu_ps(drop_mask + x);
+    const __m256 left = _mm256_loadu_ps(ep + x);
+    const __m256 right = _mm256_loadu_ps(ep + x + 2);
+    const __m256 upd = _mm256_loadu_ps(edge_up + x);
+    const __m256 downd = _mm256_loadu_ps(edge_down + x);
+    const __m256 jump = _mm256_mul_ps(rel, d);
+    const __m256 far_l =
+        _mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(left, d)), jump, _CMP_GT_OQ);
+    const __m256 far_r =
+        _mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(right, d)), jump, _CMP_GT_OQ);
+    const __m256 far_u =
+        _mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(upd, d)), jump, _CMP_GT_OQ);
+    const __m256 far_d =
+        _mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(downd, d)), jump, _CMP_GT_OQ);
+    const __m256 edge =
+        _mm256_or_ps(_mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(left, zero, _CMP_EQ_OQ),
+                                               _mm256_cmp_ps(right, zero, _CMP_EQ_OQ)),
+                                  _mm256_or_ps(_mm256_cmp_ps(upd, zero, _CMP_EQ_OQ),
+                                               _mm256_cmp_ps(downd, zero, _CMP_EQ_OQ))),
+                     _mm256_or_ps(_mm256_or_ps(far_l, far_r), _mm256_or_ps(far_u, far_d)));
+    const __m256 u01 = _mm256_loadu_ps(u01_row + x);
+    const __m256 normal = _mm256_loadu_ps(normal_row + x);
+    drop = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(u01, p_drop, _CMP_LT_OQ),
+                                     _mm256_and_ps(_mm256_and_ps(edges, edge),
+                                                   _mm256_cmp_ps(u01, p_drop_or_edge, _CMP_LT_OQ))),
+                        drop);
+    const __m256 noisy = _mm256_add_ps(
+        d, _mm256_mul_ps(_mm256_add_ps(a, _mm256_mul_ps(_mm256_mul_ps(b, d), d)), normal));
+    _mm256_storeu_ps(drop_mask + x, _mm256_or_ps(drop, _mm256_cmp_ps(d, zero, _CMP_EQ_OQ)));
+    _mm256_storeu_ps(noisy_row + x, noisy);
+  }
+}
+
+__attribute__((target("avx"))) inline __m256 floor8(__m256 x) {
+  return _mm256_round_ps(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+}
+
+// Steps 7-9 of sensorRowLanes eight pixels at a time on AVX CPUs (see weakPass8); the floor is
+// roundps's, which is std::floor.
+__attribute__((target("avx"))) void quantisePass8(const SensorConstants& k, const float* noisy_row,
+                                                  const float* drop_mask, int end,
+                                                  std::uint16_t* out) {
+  const SensorModel& sensor = *k.sensor;
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 half = _mm256_set1_ps(0.5f);
+  const __m256 scale = _mm256_set1_ps(k.scale);
+  const __m256 top = _mm256_set1_ps(65536.0f);
+  const __m256 max_units = _mm256_set1_ps(65535.0f);
+  const __m256 dk = _mm256_set1_ps(sensor.disparity_step_per_m2);
+  const __m256 out_step = _mm256_set1_ps(sensor.output_step_m);
+  const __m256 levels = _mm256_set1_ps(static_cast<float>(k.disparity_levels));
+  const __m128i bias = _mm_set1_epi32(32768);
+  const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
+  for (int u = 0; u < end; u += 8) {
+    __m256 noisy = _mm256_loadu_ps(noisy_row + u);
+    const __m256 drop = _mm256_loadu_ps(drop_mask + u);
+    __m128i lo, hi;
+    bool done = false;
+    if (k.disparity_units) {
+      // Steps 7-9 from the table where every returning lane's level is in it.
+      const __m256 level =
+          floor8(_mm256_add_ps(_mm256_div_ps(one, _mm256_mul_ps(dk, noisy)), half));
+      const __m256 in_table = _mm256_and_ps(_mm256_cmp_ps(noisy, zero, _CMP_GT_OQ),
+                                            _mm256_cmp_ps(level, levels, _CMP_LT_OQ));
+      if (_mm256_movemask_ps(_mm256_or_ps(in_table, drop)) == 0xFF) {
+        alignas(32) std::int32_t index[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(index),
+                           _mm256_cvttps_epi32(_mm256_and_ps(in_table, level)));
+        const std::uint16_t* t = k.disparity_units;
+        lo = _mm_andnot_si128(_mm_castps_si128(_mm256_castps256_ps128(drop)),
+                              _mm_setr_epi32(t[index[0]], t[index[1]], t[index[2]], t[index[3]]));
+        hi = _mm_andnot_si128(_mm_castps_si128(_mm256_extractf128_ps(drop, 1)),
+                              _mm_setr_epi32(t[index[4]], t[index[5]], t[index[6]], t[index[7]]));
+        done = true;
+      }
+    }
+    if (!done) {
+      if (k.disparity) {
+        // quantiseDisparity: z itself if z <= 0; 0 beyond the last level.
+        const __m256 level =
+            floor8(_mm256_add_ps(_mm256_div_ps(one, _mm256_mul_ps(dk, noisy)), half));
+        const __m256 q = _mm256_and_ps(_mm256_cmp_ps(level, one, _CMP_GE_OQ),
+                                       _mm256_div_ps(one, _mm256_mul_ps(dk, level)));
+        noisy = _mm256_blendv_ps(noisy, q, _mm256_cmp_ps(noisy, zero, _CMP_GT_OQ));
+      }
+      if (k.output_step) {
+        noisy =
+            _mm256_mul_ps(floor8(_mm256_add_ps(_mm256_div_ps(noisy, out_step), half)), out_step);
+      }
+      const __m256 units = _mm256_add_ps(_mm256_mul_ps(noisy, scale), half);
+      const __m256 valid =
+          _mm256_andnot_ps(drop, _mm256_and_ps(_mm256_cmp_ps(units, one, _CMP_GE_OQ),
+                                               _mm256_cmp_ps(units, top, _CMP_LT_OQ)));
+      const __m256 clamped = _mm256_min_ps(_mm256_max_ps(units, zero), max_units);
+      const __m256i units32 = _mm256_castps_si256(
+          _mm256_and_ps(_mm256_castsi256_ps(_mm256_cvttps_epi32(clamped)), valid));
+      lo = _mm256_castsi256_si128(units32);
+      hi = _mm256_extractf128_si256(units32, 1);
+    }
+    // 0..65535 to 16 bits with the signed saturating pack: shift to -32768..32767 and back.
+    const __m128i packed = _mm_packs_epi32(_mm_sub_epi32(lo, bias), _mm_sub_epi32(hi, bias));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), _mm_xor_si128(packed, flip));
+  }
+}
+
 #endif
 
 // Steps 4-9 of row v eight pixels at a time, up to the last full eight (returned): the scalar
@@ -744,7 +871,6 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
   const float* edge_down = v + 1 < f.h ? row + w : row;
   const std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;
   const std::uint8_t* lost = s.lost.data();
-  const std::uint64_t* hash = s.hash.data();
 
   const __m128 zero = _mm_setzero_ps();
   const __m128 all = _mm_castsi128_ps(_mm_set1_epi32(-1));
@@ -790,10 +916,6 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
   const __m128 dk = _mm_set1_ps(sensor.disparity_step_per_m2);
   const __m128 out_step = _mm_set1_ps(sensor.output_step_m);
   const __m128 levels = _mm_set1_ps(static_cast<float>(k.disparity_levels));
-  const __m128i low16 = _mm_set1_epi32(0xFFFF);
-  const __m128 inv65536 = _mm_set1_ps(1.0f / 65536.0f);
-  const __m128 normal_offset = _mm_set1_ps(1.5f);
-  const __m128 two = _mm_set1_ps(2.0f);
   const __m128i bias = _mm_set1_epi32(32768);
   const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
 
@@ -887,7 +1009,13 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
     _mm_storeu_ps(drop_mask + x, _mm_or_ps(_mm_loadu_ps(drop_mask + x), _mm_cmpeq_ps(d, zero)));
     _mm_storeu_ps(noisy_row + x, d);
   }
-  for (int x = 0; x < end && k.random; x += 4) {
+#if defined(GLEANMER_AVX_PASS)
+  if (avx && k.random) {
+    noisePass8(k, zp, ep, edge_up, edge_down, s.u01.data(), s.normal.data(), end, drop_mask,
+               noisy_row);
+  }
+#endif
+  for (int x = 0; x < end && k.random && !avx; x += 4) {
     const __m128 d = _mm_loadu_ps(zp + x + 1);
     __m128 drop = _mm_loadu_ps(drop_mask + x);
     // Step 5: the edge test against the four neighbours.
@@ -903,21 +1031,8 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
         _mm_or_ps(_mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(left, zero), _mm_cmpeq_ps(right, zero)),
                             _mm_or_ps(_mm_cmpeq_ps(upd, zero), _mm_cmpeq_ps(downd, zero))),
                   _mm_or_ps(_mm_or_ps(far(left), far(right)), _mm_or_ps(far(upd), far(downd))));
-    // The four hashes' low and high 32 bits.
-    const __m128 h01 =
-        _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(hash + x)));
-    const __m128 h23 =
-        _mm_castsi128_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(hash + x + 2)));
-    const __m128i lo = _mm_castps_si128(_mm_shuffle_ps(h01, h23, _MM_SHUFFLE(2, 0, 2, 0)));
-    const __m128i hi = _mm_castps_si128(_mm_shuffle_ps(h01, h23, _MM_SHUFFLE(3, 1, 3, 1)));
-    const __m128 u01 = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(lo, low16)), inv65536);
-    // approxNormal3(r >> 16): the 16-bit fields at bits 16, 32 and 48 (sums exact in floats).
-    const __m128i sum = _mm_add_epi32(
-        _mm_add_epi32(_mm_srli_epi32(lo, 16), _mm_and_si128(hi, low16)), _mm_srli_epi32(hi, 16));
-    const __m128 normal =
-        _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_cvtepi32_ps(sum), normal_offset), inv65536),
-                              normal_offset),
-                   two);
+    const __m128 u01 = _mm_loadu_ps(s.u01.data() + x);
+    const __m128 normal = _mm_loadu_ps(s.normal.data() + x);
     drop =
         _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(u01, p_drop),
                             _mm_and_ps(_mm_and_ps(edges, edge), _mm_cmplt_ps(u01, p_drop_or_edge))),
@@ -928,7 +1043,10 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
     _mm_storeu_ps(noisy_row + x, noisy);
   }
   // Steps 7-9, eight pixels to one store.
-  for (int u = 0; u < end; u += 8) {
+#if defined(GLEANMER_AVX_PASS)
+  if (avx) quantisePass8(k, noisy_row, drop_mask, end, out);
+#endif
+  for (int u = 0; u < end && !avx; u += 8) {
     __m128i units32[2];
     for (int half_i = 0; half_i < 2; ++half_i) {
       const int x = u + 4 * half_i;
@@ -1002,13 +1120,13 @@ void sensorRow(const SensorFrame& f, int v, bool lanes, SensorRowScratch& s, std
   }
   const std::size_t p0 = static_cast<std::size_t>(v) * w;
 #if defined(__SSE2__)
-  // The lanes need no hashes when the sensor draws nothing.
-  const int hash_from = lanes && !f.k.random ? w - w % 8 : 0;
+  // The lanes need no draws when the sensor draws nothing.
+  const int draws_from = lanes && !f.k.random ? w - w % 8 : 0;
 #else
-  const int hash_from = 0;
+  const int draws_from = 0;
 #endif
-  pixelHashes(f.key, p0 + static_cast<std::size_t>(hash_from), w - hash_from,
-              s.hash.data() + hash_from);
+  pixelDraws(f.key, p0 + static_cast<std::size_t>(draws_from), w - draws_from,
+             s.u01.data() + draws_from, s.normal.data() + draws_from);
   int u = 0;
 #if defined(__SSE2__)
   if (lanes) u = sensorRowLanes(f, v, s, out);
@@ -1022,7 +1140,8 @@ void sensorRow(const SensorFrame& f, int v, bool lanes, SensorRowScratch& s, std
     if (f.weak && d != 0.0f && !lost_u) lost_u = weakReturnLost(f, row, up, down, v, u);
     out[u] = sensorPixel(f.k, d, s.edge_padded[static_cast<std::size_t>(u)],
                          s.edge_padded[static_cast<std::size_t>(u) + 2], up ? up[u] : d,
-                         down ? down[u] : d, lost_u, s.hash[static_cast<std::size_t>(u)]);
+                         down ? down[u] : d, lost_u, s.u01[static_cast<std::size_t>(u)],
+                         s.normal[static_cast<std::size_t>(u)]);
   }
 }
 
