@@ -86,6 +86,7 @@ struct SensorFrame {
   int cell = 1;
   float inv_cell = 1.0f;
   const float* noise_rows = nullptr;  // the noise field along lattice row j: noise_rows + j w
+  bool wide_lanes = true;             // RenderExecution::wide_lanes
 };
 
 // One thread's row buffers.
@@ -926,7 +927,8 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
   float* noisy_row = s.noisy.data();
   // Step 3's and 4's losses.
 #if defined(GLEANMER_AVX_PASS)
-  static const bool avx = __builtin_cpu_supports("avx");
+  static const bool has_avx = __builtin_cpu_supports("avx");
+  const bool avx = has_avx && f.wide_lanes;
   if (avx) weakPass8(f, v, zp, weak_up, weak_down, lost, end, drop_mask);
 #else
   constexpr bool avx = false;
@@ -1275,6 +1277,7 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
     f.noise_rows = noise_scratch.data();
   }
   const bool lanes = execution.lanes;
+  f.wide_lanes = execution.wide_lanes;
   // Steps 3-9 for rows [v_begin, v_end): each row needs only the true depth (complete by now).
   auto sensorRows = [&](int v_begin, int v_end) {
     thread_local SensorRowScratch scratch;

@@ -16,8 +16,8 @@ using Eigen::Vector3f;
 
 namespace {
 
-// Lanes on one and two threads against one pixel at a time; the number of pixels that differ,
-// and the returns of the reference image.
+// Lanes (eight wide where the CPU has AVX) on one and two threads, and four-wide lanes, against
+// one pixel at a time; the number of pixels that differ, and the returns of the reference image.
 struct Comparison {
   int differ = 0;
   int returns = 0;
@@ -30,7 +30,8 @@ Comparison compareLanes(const gs::Scenario& sc, int frame) {
   for (std::uint16_t u : ref.units)
     c.returns += u != 0;
   for (const gs::RenderExecution e :
-       {gs::RenderExecution{.threads = 1}, gs::RenderExecution{.threads = 2}}) {
+       {gs::RenderExecution{.threads = 1}, gs::RenderExecution{.threads = 2},
+        gs::RenderExecution{.threads = 1, .packets = true, .lanes = true, .wide_lanes = false}}) {
     const auto got = r.render(sc.pose(frame), frame, e);
     EXPECT_EQ(got.units.size(), ref.units.size());
     for (std::size_t i = 0; i < ref.units.size() && i < got.units.size(); ++i)

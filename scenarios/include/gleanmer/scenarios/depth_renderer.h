@@ -21,6 +21,8 @@ struct RenderExecution {
   // The sensor steps (3-9) four pixels at a time (SSE2 lanes); false computes one pixel at a
   // time (the reference).
   bool lanes = true;
+  // With lanes: eight pixels at a time where the CPU has AVX; false keeps four (SSE2).
+  bool wide_lanes = true;
 };
 
 class DepthRenderer {
