@@ -11,7 +11,6 @@
 namespace gleanmer::scenarios {
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
 // Boxes closer than this to a bundle plane (m) are kept: guards against rounding in the plane
 // normals of the corner rays.
 constexpr float kPlaneTolerance = 1e-4f;

@@ -52,16 +52,18 @@ inline std::uint16_t sensorPixel(const SensorConstants& k, float d, float left, 
                                  float up, float down, bool lost, float u01, float normal) {
   if (d == 0.0f) return 0;
   const float jump = k.rel * d;
-  const bool edge = (left == 0.0f) | (right == 0.0f) | (up == 0.0f) | (down == 0.0f) |
-                    (std::fabs(left - d) > jump) | (std::fabs(right - d) > jump) |
-                    (std::fabs(up - d) > jump) | (std::fabs(down - d) > jump);
-  const bool drop = (u01 < k.p_drop) | (k.edges & edge & (u01 < k.p_drop_or_edge)) | lost;
+  // Bitwise on 0/1 integers: every test is evaluated, without branches, as in the lanes.
+  const int edge = int(left == 0.0f) | int(right == 0.0f) | int(up == 0.0f) | int(down == 0.0f) |
+                   int(std::fabs(left - d) > jump) | int(std::fabs(right - d) > jump) |
+                   int(std::fabs(up - d) > jump) | int(std::fabs(down - d) > jump);
+  const bool drop =
+      (int(u01 < k.p_drop) | (int(k.edges) & edge & int(u01 < k.p_drop_or_edge)) | int(lost)) != 0;
   float noisy = d + (k.a + k.b * d * d) * normal;
   if (k.disparity) noisy = k.sensor->quantiseDisparity(noisy);
   if (k.output_step) noisy = k.sensor->roundToOutputStep(noisy);
   // Round half up; noise pushing the depth below zero, or beyond 16 bits, gives no return.
   const float units = noisy * k.scale + 0.5f;
-  const bool valid = (units >= 1.0f) & (units < 65536.0f) & !drop;
+  const bool valid = units >= 1.0f && units < 65536.0f && !drop;
   const float clamped = std::min(std::max(units, 0.0f), 65535.0f);  // a defined conversion
   return valid ? static_cast<std::uint16_t>(static_cast<int>(clamped)) : std::uint16_t{0};
 }

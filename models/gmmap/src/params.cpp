@@ -86,10 +86,10 @@ void validateIntrinsics(const CameraIntrinsics& k) {
   };
   if (k.width <= 0 || k.width > 16384) fail("width", k.width, "in [1, 16384]");
   if (k.height <= 0 || k.height > 16384) fail("height", k.height, "in [1, 16384]");
-  if (!(std::isfinite(k.fx) && k.fx > 0.0f)) fail("fx", k.fx, "finite and > 0");
-  if (!(std::isfinite(k.fy) && k.fy > 0.0f)) fail("fy", k.fy, "finite and > 0");
-  if (!std::isfinite(k.cx)) fail("cx", k.cx, "finite");
-  if (!std::isfinite(k.cy)) fail("cy", k.cy, "finite");
+  if (!(std::isfinite(k.fx) && k.fx > 0.0f)) fail("fx", static_cast<double>(k.fx), "finite and > 0");
+  if (!(std::isfinite(k.fy) && k.fy > 0.0f)) fail("fy", static_cast<double>(k.fy), "finite and > 0");
+  if (!std::isfinite(k.cx)) fail("cx", static_cast<double>(k.cx), "finite");
+  if (!std::isfinite(k.cy)) fail("cy", static_cast<double>(k.cy), "finite");
 }
 
 const char* toString(FreeBasesMethod m) {

@@ -14,7 +14,6 @@ ScanlineSegmenter::ScanlineSegmenter(const CameraIntrinsics& k, const GmmapParam
                                      const SlabTable& slabs)
     : p_(p),
       slabs_(&slabs),
-      f_(k.fx < k.fy ? k.fx : k.fy),
       s_over_f_(p.adaptive_thresh_scale / (k.fx < k.fy ? k.fx : k.fy)),
       pixel_rays_(p.free_bases == FreeBasesMethod::kPixelRays),
       approximate_slope_(p.slope == SlopeMode::kApproximate) {

@@ -76,8 +76,7 @@ class ScanlineSegmenter {
 
   GmmapParams p_;
   const SlabTable* slabs_;
-  float f_;         // min(fx, fy)
-  float s_over_f_;  // adaptive_thresh_scale / f
+  float s_over_f_;  // adaptive_thresh_scale / min(fx, fy)
   bool pixel_rays_;
   bool approximate_slope_;
 
