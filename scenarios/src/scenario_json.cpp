@@ -596,7 +596,8 @@ class ScenarioParser {
     const float h = hi.y() - lo.y();
     int gx = 1, gy = 1;
     if (spacing > 0.0f) {
-      const double cells = std::ceil(w / spacing) * std::ceil(h / spacing);
+      const double cells = static_cast<double>(std::ceil(w / spacing)) *
+                           static_cast<double>(std::ceil(h / spacing));
       if (cells > 4e6) o.fail("min_spacing", "too small for the area (more than 4e6 cells)");
       gx = std::max(1, static_cast<int>(std::ceil(w / spacing)));
       gy = std::max(1, static_cast<int>(std::ceil(h / spacing)));
