@@ -603,9 +603,18 @@ class ScenarioParser {
       gy = std::max(1, static_cast<int>(std::ceil(h / spacing)));
     }
     std::vector<std::vector<Eigen::Vector2f>> grid(static_cast<std::size_t>(gx) * gy);
+    // Clamped in floating point before the conversion: with no spacing (one cell) the quotient
+    // is unbounded, and converting an out-of-range float to int is undefined.
     auto cellOf = [&](const Eigen::Vector2f& p, int& cx, int& cy) {
-      cx = std::clamp(static_cast<int>((p.x() - lo.x()) / std::max(spacing, 1e-9f)), 0, gx - 1);
-      cy = std::clamp(static_cast<int>((p.y() - lo.y()) / std::max(spacing, 1e-9f)), 0, gy - 1);
+      if (spacing <= 0.0f) {
+        cx = cy = 0;
+        return;
+      }
+      const auto cell = [&](float offset, int n) {
+        return static_cast<int>(std::clamp(offset / spacing, 0.0f, static_cast<float>(n - 1)));
+      };
+      cx = cell(p.x() - lo.x(), gx);
+      cy = cell(p.y() - lo.y(), gy);
     };
     auto tooClose = [&](const Eigen::Vector2f& p) {
       if (spacing <= 0.0f) return false;
