@@ -11,6 +11,9 @@ endif()
 
 set(GLEANMER_FUZZ_SMOKE_SECONDS 10 CACHE STRING "Wall-time bound of each fuzz smoke test")
 set(GLEANMER_FUZZ_SMOKE_RUNS 20000 CACHE STRING "Executions bound of each fuzz smoke test")
+# A fixed seed: the smoke test is a gate, so a checkout passes or fails the same way every time
+# and a failure reruns as it failed. Finding new inputs is the long runs' job (docs/fuzzing.md).
+set(GLEANMER_FUZZ_SMOKE_SEED 1 CACHE STRING "libFuzzer seed of each fuzz smoke test")
 
 function(gleanmer_fuzz_target name)
   cmake_parse_arguments(F "" "" "LIBS" ${ARGN})
@@ -30,7 +33,7 @@ function(gleanmer_fuzz_target name)
     set(scratch ${CMAKE_CURRENT_BINARY_DIR}/smoke-corpus/${name})
     add_test(NAME fuzz-smoke.${name}
       COMMAND ${CMAKE_COMMAND} -DSCRATCH=${scratch} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake
-        $<TARGET_FILE:${t}> -max_total_time=${GLEANMER_FUZZ_SMOKE_SECONDS}
+        $<TARGET_FILE:${t}> -seed=${GLEANMER_FUZZ_SMOKE_SEED} -max_total_time=${GLEANMER_FUZZ_SMOKE_SECONDS}
         -runs=${GLEANMER_FUZZ_SMOKE_RUNS} -timeout=30 -rss_limit_mb=2048 -print_final_stats=1
         ${scratch} ${inputs})
     set_tests_properties(fuzz-smoke.${name} PROPERTIES LABELS fuzz-smoke TIMEOUT 300
