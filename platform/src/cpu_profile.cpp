@@ -62,17 +62,21 @@ CpuProfile::CpuProfile(const cpu::ElfImage& image) {
   flat_.resize(names_.size());
 }
 
-std::string CpuProfile::functionAt(std::uint32_t pc) const {
+int CpuProfile::symbolIndex(std::uint32_t pc) const {
   auto it = std::upper_bound(symbols_.begin(), symbols_.end(), pc,
                              [](std::uint32_t a, const auto& s) { return a < s.first; });
-  if (it == symbols_.begin()) return fmt::format("0x{:08x}", pc);
-  return std::prev(it)->second;
+  return static_cast<int>(it - symbols_.begin()) - 1;
+}
+
+std::string CpuProfile::functionAt(std::uint32_t pc) const {
+  const int symbol = symbolIndex(pc);
+  if (symbol < 0) return fmt::format("0x{:08x}", pc);
+  return symbols_[static_cast<std::size_t>(symbol)].second;
 }
 
 int CpuProfile::functionIdAt(std::uint32_t pc) {
-  auto it = std::upper_bound(symbols_.begin(), symbols_.end(), pc,
-                             [](std::uint32_t a, const auto& s) { return a < s.first; });
-  if (it != symbols_.begin()) return static_cast<int>(std::prev(it) - symbols_.begin());
+  const int symbol = symbolIndex(pc);
+  if (symbol >= 0) return symbol;
   auto [u, inserted] = unnamed_.try_emplace(pc, static_cast<int>(names_.size()));
   if (inserted) {
     names_.push_back(fmt::format("0x{:08x}", pc));

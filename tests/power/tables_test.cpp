@@ -34,9 +34,12 @@ std::vector<Architecture> architectures() {
 }
 
 TEST(Tables, EveryRowHasAProvenanceForEveryCornerAndArchitecture) {
+  const AreaModel area_model =
+      AreaModel::load(defaultCornerFile("construction").parent_path() / "area.json");
   for (const char* corner : {"construction", "query"}) {
     for (const Architecture& arch : architectures()) {
       const EnergyTable t = loadEnergyTable(defaultCornerFile(corner), arch);
+      const AreaBreakdown area = area_model.evaluate(arch);
       EXPECT_EQ(t.corner.name, corner);
       EXPECT_EQ(t.actions().size(), vocab::kAllActions.size());
       for (const auto& [k, e] : t.actions()) {
@@ -52,9 +55,10 @@ TEST(Tables, EveryRowHasAProvenanceForEveryCornerAndArchitecture) {
           // The idle state's clock is gated, unless the component is an accelerator engine
           // whose clock runs through the phase (accelerator-level gating, the chip's default).
           const double active = t.findState(k.first, PowerState::kActive)->clock_pj_per_cycle;
-          const bool engine_clock = arch.clock_gating == ClockGating::kAccelerator &&
-                                    k.first != "cpu" && k.first != "sram" && k.first != "glb" &&
-                                    k.first != "interconnect" && k.first != "io";
+          const ComponentArea* component = area.find(k.first);
+          ASSERT_NE(component, nullptr) << k.first;
+          const bool engine_clock =
+              arch.clock_gating == ClockGating::kAccelerator && component->accelerator;
           EXPECT_EQ(s.clock_pj_per_cycle, engine_clock ? active : 0) << k.first;
         }
       }

@@ -53,6 +53,7 @@ class CpuProfile {
     bool closed = false;  // an instruction of it ended: it is a stack of the output
   };
   void close(std::uint64_t end_cycle);
+  int symbolIndex(std::uint32_t pc) const;  // nearest symbol at or below pc; -1 if none
   int functionIdAt(std::uint32_t pc);
   int nodeOf(int parent, int function);  // the stack `parent`, then `function`
   std::string stackKey(int node) const;
