@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 using namespace gleanmer::platform;
@@ -149,4 +150,29 @@ TEST(ParamRegistry, AddingAParameterIsOneLineAndDuplicatesAreRejected) {
   Config c(r);
   c.set("cache.size_kb=0");
   EXPECT_EQ(c.getUint("cache.size_kb"), 0u);
+}
+
+// The configurations shipped in calibration/ (the Room fit and the two corners that bound the
+// cache's and batching's ratios) are points inside the declared plausible ranges: a fit or a
+// bound outside them would not be the chip the ranges describe.
+TEST(Config, ShippedCalibrationConfigsStayInsideThePlausibleRanges) {
+  for (const char* name : {"room_fitted.json", "ceiling_cache.json", "ceiling_batch.json"}) {
+    const std::string path = std::string(GLEANMER_CALIBRATION_DIR) + "/" + name;
+    Config c;
+    ASSERT_NO_THROW(c.loadFile(path)) << path;
+    std::ifstream in(path);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    int checked = 0;
+    for (const auto& [key, value] : j.items()) {
+      if (key.front() == '$') continue;
+      const ParamSpec* spec = platformRegistry().find(key);
+      ASSERT_NE(spec, nullptr) << name << ": " << key;
+      if (!value.is_number()) continue;
+      ASSERT_TRUE(spec->hasPlausibleRange()) << name << ": " << key << " has no plausible range";
+      EXPECT_GE(value.get<double>(), spec->plausible_min) << name << ": " << key;
+      EXPECT_LE(value.get<double>(), spec->plausible_max) << name << ": " << key;
+      ++checked;
+    }
+    EXPECT_GE(checked, 6) << name;
+  }
 }
