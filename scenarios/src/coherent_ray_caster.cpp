@@ -26,8 +26,15 @@ float boxDistance(const float lo[3], const float hi[3], const Eigen::Vector3f& p
 
 }  // namespace
 
-CoherentRayCaster::CoherentRayCaster(const Scene& scene, const Eigen::Vector3f& origin)
+CoherentRayCaster::CoherentRayCaster(const Scene& scene, const Eigen::Vector3f& origin,
+                                     bool wide_lanes)
     : scene_(scene), origin_(origin) {
+#if defined(GLEANMER_PACKET_AVX)
+  static const bool has_avx = __builtin_cpu_supports("avx");
+  wide_ = wide_lanes && has_avx;
+#else
+  (void)wide_lanes;
+#endif
   for (float h : scene_.planes_) {
     if (origin.z() <= h) inside_plane_ = true;
   }
@@ -223,28 +230,9 @@ bool CoherentRayCaster::castInto(const Eigen::Vector3f& dir, float max_range, st
   return t_best < limit;
 }
 
-void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
+void CoherentRayCaster::packetStart(const Packet& packet, float (&limit)[Packet::kRays],
+                                    float (&start)[Packet::kRays]) const {
   constexpr int kRays = Packet::kRays;
-#if defined(__SSE2__)
-  constexpr int kGroups = kRays / 4;  // groups of four SSE2 lanes
-  if (inside_plane_) {
-    for (int i = 0; i < kRays; ++i) {
-      packet.hit[i] = true;
-      packet.t[i] = 0.0f;
-      packet.primitive[i] = kNoPrimitive;
-    }
-    return;
-  }
-  const std::size_t n = scene_.prims_.size();
-  detail::Rays4 rays[kGroups];
-  for (int g = 0; g < kGroups; ++g) {
-    for (int a = 0; a < 3; ++a) {
-      rays[g].d[a] = _mm_load_ps(packet.dir[a] + 4 * g);
-      rays[g].inv[a] = detail::safeInverse4(rays[g].d[a]);
-    }
-  }
-  alignas(16) float limit[kRays];
-  alignas(16) float start[kRays];  // the distance to beat: the range, or a ground plane's
   for (int i = 0; i < kRays; ++i)
     limit[i] = detail::nextUp(packet.max_range[i]);
   std::copy(limit, limit + kRays, start);
@@ -262,10 +250,41 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
       start[i] = t_best;
     }
   }
+}
+
+void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
+  constexpr int kRays = Packet::kRays;
+#if defined(__SSE2__)
+  constexpr int kGroups = kRays / 4;  // groups of four SSE2 lanes
+  if (inside_plane_) {
+    for (int i = 0; i < kRays; ++i) {
+      packet.hit[i] = true;
+      packet.t[i] = 0.0f;
+      packet.primitive[i] = kNoPrimitive;
+    }
+    return;
+  }
+#if defined(GLEANMER_PACKET_AVX)
+  if (wide_) {
+    castPacketWide(packet, hint);
+    return;
+  }
+#endif
+  const std::size_t n = scene_.prims_.size();
+  detail::Rays4 rays[kGroups];
+  for (int g = 0; g < kGroups; ++g) {
+    for (int a = 0; a < 3; ++a) {
+      rays[g].d[a] = _mm_load_ps(packet.dir[a] + 4 * g);
+      rays[g].inv[a] = detail::safeInverse4(rays[g].d[a]);
+    }
+  }
+  alignas(32) float limit[kRays];
+  alignas(32) float start[kRays];  // the distance to beat: the range, or a ground plane's
+  packetStart(packet, limit, start);
   // One walk over the candidates for all rays with hint h: each ray's nearest distance in
   // `best`, whether it hit a primitive (bit i of `any`) and which (`index`).
-  alignas(16) float best[kRays];
-  alignas(16) std::uint32_t index[kRays];
+  alignas(32) float best[kRays];
+  alignas(32) std::uint32_t index[kRays];
   int any = 0;
   auto pass = [&](const std::uint32_t h) {
     __m128 t_best[kGroups];
@@ -395,5 +414,188 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
   }
 #endif
 }
+
+#if defined(GLEANMER_PACKET_AVX)
+namespace {
+
+// Lanes 4 g .. 4 g + 3 of x.
+__attribute__((target("avx"), always_inline)) inline __m128 half(__m256 x, int g) {
+  return g == 0 ? _mm256_castps256_ps128(x) : _mm256_extractf128_ps(x, 1);
+}
+
+}  // namespace
+
+// castPacket's SSE2 walk with the eight rays in one register: the same tests per lane, the same
+// passes; cones one ray at a time and terrain tiles four at a time, as there.
+__attribute__((target("avx"))) void CoherentRayCaster::castPacketWide(Packet& packet,
+                                                                      std::uint32_t& hint) const {
+  constexpr int kRays = Packet::kRays;
+  static_assert(kRays == 8);
+  const std::size_t n = scene_.prims_.size();
+  detail::Rays8 rays;
+  for (int a = 0; a < 3; ++a) {
+    // Two 16-byte loads: the renderer writes the directions four at a time, and one 32-byte load
+    // of two such stores would wait for both to reach the cache (no store forwarding).
+    rays.d[a] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(packet.dir[a])),
+                                     _mm_load_ps(packet.dir[a] + 4), 1);
+    rays.inv[a] = detail::safeInverse8(rays.d[a]);
+  }
+  // packetStart in lanes: the same nextUp and the same plane distances (the divisions of the
+  // lanes that do not look down are ignored, as the scalar code skips them).
+  const __m256 limit = _mm256_insertf128_ps(
+      _mm256_castps128_ps256(detail::nextUp4(_mm_load_ps(packet.max_range))),
+      detail::nextUp4(_mm_load_ps(packet.max_range + 4)), 1);
+  __m256 start = limit;
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 down = _mm256_cmp_ps(rays.d[2], zero, _CMP_LT_OQ);
+  for (float hp : scene_.planes_) {
+    const __m256 t = _mm256_div_ps(_mm256_set1_ps(hp - origin_.z()), rays.d[2]);
+    start = detail::select8(_mm256_and_ps(down, _mm256_cmp_ps(t, start, _CMP_LT_OQ)), t, start);
+  }
+  if (below_terrain_) {
+    alignas(32) float s[kRays];
+    _mm256_store_ps(s, start);
+    for (int i = 0; i < kRays; ++i)
+      s[i] = scene_.terrainUnderside(origin_, packet.direction(i), s[i]);
+    start = _mm256_load_ps(s);
+  }
+  alignas(32) float best[kRays];
+  alignas(32) std::uint32_t index[kRays];
+  int any = 0;
+  int other = 0;  // rays that hit a primitive other than the pass's hint
+  auto pass = [&](const std::uint32_t h) __attribute__((target("avx"))) {
+    __m256 t_best = start;
+    __m256 hit_any = _mm256_setzero_ps();
+    __m256 hit_other = _mm256_setzero_ps();
+    __m256 hit_index = _mm256_setzero_ps();  // the primitive's index bits
+    auto test = [&](std::uint32_t k, __m256 active) __attribute__((target("avx"))) {
+      const Primitive& p = scene_.prims_[k];
+      __m256 t;
+      __m256 hit;
+      if (detail::hasLaneForm(p.kind)) {
+        hit = _mm256_and_ps(active, detail::hitCanonical8(p, local_origin_[k], rays, t_best, t));
+      } else if (p.kind == PrimitiveKind::kTerrainTile) {
+        const auto field = static_cast<std::size_t>(p.field);
+        __m128 t_g[2], hit_g[2];
+        for (int g = 0; g < 2; ++g) {
+          const __m128 active_g = half(active, g);
+          t_g[g] = _mm_setzero_ps();
+          hit_g[g] = _mm_setzero_ps();
+          if (_mm_movemask_ps(active_g) == 0) continue;
+          detail::Rays4 rays_g;
+          for (int a = 0; a < 3; ++a) {
+            rays_g.d[a] = half(rays.d[a], g);
+            rays_g.inv[a] = half(rays.inv[a], g);
+          }
+          hit_g[g] = detail::hitTerrainTile4(scene_.fields_[field], scene_.field_inv_cell_[field],
+                                             p, origin_, rays_g, half(t_best, g), active_g, t_g[g]);
+        }
+        t = _mm256_insertf128_ps(_mm256_castps128_ps256(t_g[0]), t_g[1], 1);
+        hit = _mm256_insertf128_ps(_mm256_castps128_ps256(hit_g[0]), hit_g[1], 1);
+      } else {
+        const int mask = _mm256_movemask_ps(active);
+        alignas(32) float tl[kRays];
+        alignas(32) std::int32_t hl[kRays];
+        alignas(32) float inv[3][kRays];
+        _mm256_store_ps(tl, t_best);
+        for (int a = 0; a < 3; ++a)
+          _mm256_store_ps(inv[a], rays.inv[a]);
+        for (int i = 0; i < kRays; ++i) {
+          float ti;
+          hl[i] = ((mask >> i) & 1) &&
+                          scene_.hitPrimitive(k, origin_, packet.direction(i),
+                                              Eigen::Vector3f(inv[0][i], inv[1][i], inv[2][i]),
+                                              local_origin_[k], tl[i], ti)
+                      ? -1
+                      : 0;
+          if (hl[i]) tl[i] = ti;
+        }
+        t = _mm256_load_ps(tl);
+        hit = _mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(hl)));
+      }
+      t_best = detail::select8(hit, t, t_best);
+      const __m256 k_index = _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(k)));
+      hit_index = detail::select8(hit, k_index, hit_index);
+      hit_any = _mm256_or_ps(hit_any, hit);
+      if (k != h) hit_other = _mm256_or_ps(hit_other, hit);
+    };
+    if (h < n) test(h, _mm256_castsi256_ps(_mm256_set1_epi32(-1)));
+    for (const Candidate& c : candidates_) {
+      __m256 active = _mm256_cmp_ps(_mm256_set1_ps(c.dist), t_best, _CMP_LT_OQ);
+      if (_mm256_movemask_ps(active) == 0) break;
+      if (c.index == h) continue;
+      __m256 t0 = zero;
+      __m256 t1 = t_best;
+      for (int a = 0; a < 3; ++a) {
+        const __m256 lo = _mm256_mul_ps(_mm256_set1_ps(c.lo[a]), rays.inv[a]);
+        const __m256 hi = _mm256_mul_ps(_mm256_set1_ps(c.hi[a]), rays.inv[a]);
+        t0 = _mm256_max_ps(_mm256_min_ps(hi, lo), t0);
+        t1 = _mm256_min_ps(_mm256_max_ps(lo, hi), t1);
+      }
+      active = _mm256_andnot_ps(_mm256_cmp_ps(t0, t1, _CMP_GT_OQ), active);
+      if (_mm256_movemask_ps(active) == 0) continue;
+      test(c.index, active);
+    }
+    _mm256_store_ps(best, t_best);
+    _mm256_store_ps(reinterpret_cast<float*>(index), hit_index);
+    any = _mm256_movemask_ps(hit_any);
+    other = _mm256_movemask_ps(hit_other);
+  };
+  std::uint32_t pass_hint = hint;
+  pass(pass_hint);
+  if (other == 0) {
+    // Every ray that hit a primitive hit the hint: every ray's own hint is the pass's, so the
+    // one pass gives every result and the hint stays.
+    const __m256 t_best = _mm256_load_ps(best);
+    const __m256 in_range = _mm256_cmp_ps(t_best, limit, _CMP_LT_OQ);
+    const int hits = _mm256_movemask_ps(in_range);
+    _mm256_store_ps(packet.t, t_best);
+    for (int i = 0; i < kRays; ++i)
+      packet.hit[i] = (hits >> i) & 1;
+    const __m256 prim = _mm256_and_ps(in_range, _mm256_load_ps(reinterpret_cast<float*>(index)));
+    const __m256 none = _mm256_andnot_ps(
+        in_range, _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(kNoPrimitive))));
+    // A hit in range without a primitive (a ground plane, a terrain underside): kNoPrimitive.
+    const int prim_lanes = hits & any;
+    __m256 out = _mm256_or_ps(prim, none);
+    if (prim_lanes != hits) {
+      alignas(32) std::uint32_t p[kRays];
+      _mm256_store_ps(reinterpret_cast<float*>(p), out);
+      for (int i = 0; i < kRays; ++i) {
+        if (((hits >> i) & 1) && !((any >> i) & 1)) p[i] = kNoPrimitive;
+      }
+      out = _mm256_load_ps(reinterpret_cast<const float*>(p));
+    }
+    _mm256_store_ps(reinterpret_cast<float*>(packet.primitive), out);
+    return;
+  }
+  // The passes of castPacket.
+  alignas(32) float limit_l[kRays];
+  _mm256_store_ps(limit_l, limit);
+  std::uint32_t own_hint = pass_hint;
+  for (int i = 0; i < kRays; ++i) {
+    if (own_hint != pass_hint) {
+      if (kRays - i > 2) {
+        pass_hint = own_hint;
+        pass(pass_hint);
+      } else {
+        packet.hit[i] = castInto(packet.direction(i), packet.max_range[i], own_hint,
+                                 &packet.primitive[i], packet.t[i]);
+        continue;
+      }
+    }
+    const bool hit_prim = (any >> i) & 1;
+    packet.t[i] = best[i];
+    packet.hit[i] = best[i] < limit_l[i];
+    packet.primitive[i] = hit_prim && best[i] < limit_l[i] ? index[i] : kNoPrimitive;
+    if (hit_prim) own_hint = index[i];
+  }
+  hint = own_hint;
+}
+#else
+void CoherentRayCaster::castPacketWide(Packet& packet, std::uint32_t& hint) const {
+  castPacket(packet, hint);  // not reached: wide_ is false without the AVX build
+}
+#endif
 
 }  // namespace gleanmer::scenarios

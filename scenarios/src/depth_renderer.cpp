@@ -536,7 +536,7 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
   const int tile_rows = (h + kTile - 1) / kTile;
   const int threads = std::min(std::max(execution.threads, 1), tile_rows);
   if (threads == 1) {
-    CoherentRayCaster caster(scene_, pose.translation);
+    CoherentRayCaster caster(scene_, pose.translation, execution.wide_lanes);
     std::uint32_t hint = kNoHint;
     for (int r = 0; r < tile_rows; ++r)
       castTileRow(f, caster, r * kTile, hint, nullptr, nullptr);
@@ -556,7 +556,7 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
   std::mutex error_mutex;
   auto work = [&] {
     try {
-      CoherentRayCaster caster(scene_, pose.translation);
+      CoherentRayCaster caster(scene_, pose.translation, execution.wide_lanes);
       for (int r; (r = next.fetch_add(1)) < tile_rows;) {
         auto& log = logs[static_cast<std::size_t>(r)];
         log.clear();
@@ -581,7 +581,7 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
   for (int r = 1; r < tile_rows; ++r) {
     const auto& log = logs[static_cast<std::size_t>(r)];
     if (hint != kNoHint) {
-      if (!caster) caster.emplace(scene_, pose.translation);
+      if (!caster) caster.emplace(scene_, pose.translation, execution.wide_lanes);
       std::uint32_t own = hint;
       if (!castTileRow(f, *caster, r * kTile, own, nullptr, &log)) {
         hint = own;  // never met the log: the whole row is cast again

@@ -17,8 +17,9 @@ namespace gleanmer::scenarios {
 
 class CoherentRayCaster {
  public:
-  // Keeps a reference to `scene`.
-  CoherentRayCaster(const Scene& scene, const Eigen::Vector3f& origin);
+  // Keeps a reference to `scene`. `wide_lanes`: castPacket tests its eight rays in one AVX
+  // register where the CPU has AVX; false keeps two SSE2 groups of four (the same results).
+  CoherentRayCaster(const Scene& scene, const Eigen::Vector3f& origin, bool wide_lanes = true);
 
   // Prepares the candidates for rays inside the pyramid spanned by the four corner directions
   // (given in order around it, aperture below 180 degrees) up to `max_range`.
@@ -48,16 +49,17 @@ class CoherentRayCaster {
   // next (so ties between primitives at the same distance resolve as they do there). With SSE2
   // the rays share one walk over the candidates (the rays after one that hits another primitive
   // than the hint take another walk, with that hint) and every box, ellipsoid and cylinder test
-  // runs in lanes, four rays to a register; elsewhere it is the eight castInto calls.
+  // runs in lanes, four rays to a register (eight with AVX); elsewhere it is the eight castInto
+  // calls.
   struct Packet {
     static constexpr int kRays = 8;
-    alignas(16) float dir[3][kRays];  // dir[axis][ray]: unit directions
-    alignas(16) float max_range[kRays];
+    alignas(32) float dir[3][kRays];  // dir[axis][ray]: unit directions
+    alignas(32) float max_range[kRays];
     // Results, as castInto's: hit (return value), distance, and primitive (kNoPrimitive for a
     // ground plane, a terrain underside or no hit).
     bool hit[kRays];
-    alignas(16) float t[kRays];
-    alignas(16) std::uint32_t primitive[kRays];
+    alignas(32) float t[kRays];
+    alignas(32) std::uint32_t primitive[kRays];
     Eigen::Vector3f direction(int ray) const {
       return Eigen::Vector3f(dir[0][ray], dir[1][ray], dir[2][ray]);
     }
@@ -65,6 +67,13 @@ class CoherentRayCaster {
   void castPacket(Packet& packet, std::uint32_t& hint) const;
 
  private:
+  // castPacket in one group of eight AVX lanes (only where built and the CPU has AVX).
+  void castPacketWide(Packet& packet, std::uint32_t& hint) const;
+  // Per ray of `packet`: `limit`, the first distance that is no hit (nextUp of its range), and
+  // `start`, the distance to beat (the limit, or nearer: a ground plane, a terrain underside).
+  void packetStart(const Packet& packet, float (&limit)[Packet::kRays],
+                   float (&start)[Packet::kRays]) const;
+
   struct Candidate {
     float dist;  // distance from the origin to the primitive's bounds: a lower bound of any hit
     std::uint32_t index;
@@ -74,6 +83,7 @@ class CoherentRayCaster {
   Eigen::Vector3f origin_;
   bool inside_plane_ = false;   // origin inside the ground (plane or terrain): every ray returns 0
   bool below_terrain_ = false;  // origin below a terrain's bottom: rays may enter its underside
+  bool wide_ = false;           // castPacket runs castPacketWide
   std::vector<Eigen::Vector3f> local_origin_;
   std::vector<float> dist_;
   std::vector<Candidate> bundle_;      // of the last setBundle, sorted by distance

@@ -21,7 +21,8 @@ struct RenderExecution {
   // The sensor steps (3-9) four pixels at a time (SSE2 lanes); false computes one pixel at a
   // time (the reference).
   bool lanes = true;
-  // With lanes: eight pixels at a time where the CPU has AVX; false keeps four (SSE2).
+  // Where the CPU has AVX: with packets, a packet's eight rays in one register; with lanes,
+  // eight pixels at a time. false keeps four (SSE2) for both.
   bool wide_lanes = true;
 };
 
