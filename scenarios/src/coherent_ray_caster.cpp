@@ -463,12 +463,12 @@ __attribute__((target("avx"))) void CoherentRayCaster::castPacketWide(Packet& pa
   alignas(32) std::uint32_t index[kRays];
   int any = 0;
   int other = 0;  // rays that hit a primitive other than the pass's hint
-  auto pass = [&](const std::uint32_t h) __attribute__((target("avx"))) {
+  auto pass = [&](const std::uint32_t h) __attribute__((target("avx"), always_inline)) {
     __m256 t_best = start;
     __m256 hit_any = _mm256_setzero_ps();
     __m256 hit_other = _mm256_setzero_ps();
     __m256 hit_index = _mm256_setzero_ps();  // the primitive's index bits
-    auto test = [&](std::uint32_t k, __m256 active) __attribute__((target("avx"))) {
+    auto test = [&](std::uint32_t k, __m256 active) __attribute__((target("avx"), always_inline)) {
       const Primitive& p = scene_.prims_[k];
       __m256 t;
       __m256 hit;
