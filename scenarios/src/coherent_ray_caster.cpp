@@ -126,7 +126,6 @@ BundlePlanes::BundlePlanes(const Eigen::Vector3f (&corners)[4]) {
 }  // namespace
 
 void CoherentRayCaster::setBundle(const Eigen::Vector3f (&corners)[4], float max_range) {
-  bundle_.clear();
   candidates_.clear();
   if (scene_.bvh_.empty() || inside_plane_) return;
   const BundlePlanes planes(corners);
@@ -157,22 +156,13 @@ void CoherentRayCaster::setBundle(const Eigen::Vector3f (&corners)[4], float max
       const float hi_w[3] = {b.max().x(), b.max().y(), b.max().z()};
       if (visible(lo_w, hi_w, lo, hi)) {
         Candidate c{dist_[k], k, {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
-        bundle_.push_back(c);
+        candidates_.push_back(c);
       }
     }
   }
-  std::sort(bundle_.begin(), bundle_.end(), [](const Candidate& a, const Candidate& b) {
+  std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
     return a.dist < b.dist || (a.dist == b.dist && a.index < b.index);
   });
-  candidates_ = bundle_;
-}
-
-void CoherentRayCaster::narrowBundle(const Eigen::Vector3f (&corners)[4]) {
-  candidates_.clear();
-  const BundlePlanes planes(corners);
-  for (const Candidate& c : bundle_) {
-    if (insidePlanes(planes, c.lo, c.hi)) candidates_.push_back(c);
-  }
 }
 
 bool CoherentRayCaster::castInto(const Eigen::Vector3f& dir, float max_range, std::uint32_t& hint,

@@ -395,8 +395,8 @@ void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
 #endif
 }
 
-// Tiles of kTile x kTile pixels walk the BVH; sub-tiles of kSubTile x kSubTile filter their
-// tile's candidates; inside a sub-tile the rays go row by row, left to right, in packets
+// Tiles of kTile x kTile pixels walk the BVH; their rays go sub-tile by sub-tile (kSubTile x
+// kSubTile, row-major in the tile), inside a sub-tile row by row, left to right, in packets
 // where packets are on (eight, a sub-tile's row). `hint` runs through them in that order. With
 // `hint_log`, the hint after every cast (packet or single ray) is appended. With `stop_at` (the log
 // of an earlier pass over the same row that started from another hint) the pass stops, returning
@@ -449,9 +449,6 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
       const int sv1 = std::min(sv0 + kSubTile - 1, v1);
       for (int su0 = u0; su0 <= u1; su0 += kSubTile) {
         const int su1 = std::min(su0 + kSubTile - 1, u1);
-        const Eigen::Vector3f sub[4] = {ray(su0, sv0, inv_n, n), ray(su1, sv0, inv_n, n),
-                                        ray(su1, sv1, inv_n, n), ray(su0, sv1, inv_n, n)};
-        caster.narrowBundle(sub);
         for (int v = sv0; v <= sv1; ++v) {
           float* out = f.z + static_cast<std::size_t>(v) * w;
           std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;

@@ -23,10 +23,9 @@ class CoherentRayCaster {
 
   // Prepares the candidates for rays inside the pyramid spanned by the four corner directions
   // (given in order around it, aperture below 180 degrees) up to `max_range`.
+  // (Filtering the list again for smaller pyramids inside the bundle cost more than the tests it
+  // saved: the lists of the built-in scenes hold a handful of primitives.)
   void setBundle(const Eigen::Vector3f (&corners)[4], float max_range);
-  // Restricts the current bundle's candidates to a smaller pyramid inside it (cheap: filters
-  // the bundle's list instead of walking the BVH again).
-  void narrowBundle(const Eigen::Vector3f (&corners)[4]);
   // Distance along the unit `dir` to the first surface, or nullopt. `dir` must lie inside the
   // current bundle and max_range must not exceed the bundle's. `hint` as in castRayHinted.
   // `hit_primitive`, if given, receives the index of the primitive hit (Scene::
@@ -86,8 +85,7 @@ class CoherentRayCaster {
   bool wide_ = false;           // castPacket runs castPacketWide
   std::vector<Eigen::Vector3f> local_origin_;
   std::vector<float> dist_;
-  std::vector<Candidate> bundle_;      // of the last setBundle, sorted by distance
-  std::vector<Candidate> candidates_;  // of the last setBundle or narrowBundle
+  std::vector<Candidate> candidates_;  // of the last setBundle, sorted by distance
   std::vector<std::uint32_t> stack_;
 };
 

@@ -77,7 +77,7 @@ class DepthRenderer {
                    const std::vector<std::uint32_t>* stop_at) const;
 
   static constexpr int kTile = 32;    // pixels per side of a ray bundle (BVH walk)
-  static constexpr int kSubTile = 8;  // pixels per side of a sub-bundle (filtered list)
+  static constexpr int kSubTile = 8;  // pixels per side of a sub-tile (scan order, packets)
 
   const Scene& scene_;
   const SensorModel& sensor_;
