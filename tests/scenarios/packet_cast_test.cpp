@@ -46,16 +46,20 @@ TrueDepth trueDepth(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& pos
 
 // Packets on one thread, packets on two and three threads, and one ray at a time on two threads
 // against one ray at a time on one thread, pixel by pixel (bit patterns, so -0 and 0 differ).
+// Packets in eight AVX lanes (where the CPU has AVX) and in two groups of four SSE2 lanes.
 void expectSamePixels(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& pose,
                       const std::string& what) {
   const TrueDepth ref = trueDepth(r, pose, {.threads = 1, .packets = false});
   int returns = 0;
   for (float v : ref.z)
     returns += v > 0.0f;
-  for (const gs::RenderExecution e : {gs::RenderExecution{.threads = 1, .packets = true},
-                                      gs::RenderExecution{.threads = 2, .packets = true},
-                                      gs::RenderExecution{.threads = 3, .packets = true},
-                                      gs::RenderExecution{.threads = 2, .packets = false}}) {
+  for (const gs::RenderExecution e :
+       {gs::RenderExecution{.threads = 1, .packets = true},
+        gs::RenderExecution{.threads = 2, .packets = true},
+        gs::RenderExecution{.threads = 3, .packets = true},
+        gs::RenderExecution{.threads = 2, .packets = false},
+        gs::RenderExecution{.threads = 1, .packets = true, .lanes = true, .wide_lanes = false},
+        gs::RenderExecution{.threads = 2, .packets = true, .lanes = true, .wide_lanes = false}}) {
     const TrueDepth got = trueDepth(r, pose, e);
     ASSERT_EQ(got.z.size(), ref.z.size());
     int differ = 0;
@@ -63,8 +67,8 @@ void expectSamePixels(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& p
       differ += std::bit_cast<std::uint32_t>(got.z[i]) != std::bit_cast<std::uint32_t>(ref.z[i]) ||
                 got.material[i] != ref.material[i];
     }
-    EXPECT_EQ(differ, 0) << what << ": threads " << e.threads << ", packets " << e.packets << " ("
-                         << returns << " returns)";
+    EXPECT_EQ(differ, 0) << what << ": threads " << e.threads << ", packets " << e.packets
+                         << ", wide lanes " << e.wide_lanes << " (" << returns << " returns)";
   }
 }
 
@@ -113,15 +117,16 @@ TEST(PacketCast, BuiltinScenesAtHardPoses) {
 }
 
 // Rays through a bundle of the room from random camera positions of its trajectory: castPacket
-// against castInto once per ray, the hint carried along, for distance, hit and primitive.
-TEST(PacketCast, PacketsEqualSingleCasts) {
+// (eight AVX lanes where the CPU has them, and two groups of four SSE2 lanes) against castInto
+// once per ray, the hint carried along, for distance, hit and primitive.
+void expectPacketsEqualSingleCasts(bool wide_lanes) {
   const auto sc = gs::loadScenario("room");
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> jitter(-1.0f, 1.0f);
   int hits = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const gleanmer::gmmap::Pose pose = sc->pose((trial * 97) % sc->frameCount());
-    gs::CoherentRayCaster packet_caster(*sc->scene(), pose.translation);
+    gs::CoherentRayCaster packet_caster(*sc->scene(), pose.translation, wide_lanes);
     gs::CoherentRayCaster single_caster(*sc->scene(), pose.translation);
     const Vector3f centre = pose.rotation.col(2);
     const Vector3f side = pose.rotation.col(0) * 0.05f;
@@ -162,6 +167,14 @@ TEST(PacketCast, PacketsEqualSingleCasts) {
     }
   }
   EXPECT_GT(hits, 20000);
+}
+
+TEST(PacketCast, PacketsEqualSingleCasts) {
+  expectPacketsEqualSingleCasts(true);
+}
+
+TEST(PacketCast, FourLanePacketsEqualSingleCasts) {
+  expectPacketsEqualSingleCasts(false);
 }
 
 // Pairs of primitives of two materials sharing a surface (boxes with a common face, cylinders
