@@ -434,11 +434,45 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
     return stop_at && step < stop_at->size() && (*stop_at)[step++] == hint;
   };
   float n, inv_n;
-  CoherentRayCaster::Packet packet;
+  constexpr int kRays = CoherentRayCaster::Packet::kRays;
+  CoherentRayCaster::Packet packets[2];
+  float packet_inv[2][kRays];
 #if defined(__SSE2__)
   const __m128 max_z4 = _mm_set1_ps(f.max_z);
   const __m128 min_z4 = _mm_set1_ps(f.min_z);
 #endif
+  // The results of a cast packet (rays u .. u + kRays - 1 of row v) into the images.
+  auto storePacket = [&](const CoherentRayCaster::Packet& packet, const float (&inv)[kRays],
+                         int u, int v) {
+    float* out = f.z + static_cast<std::size_t>(v) * w;
+    std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;
+#if defined(__SSE2__)
+    // `store` four rays at a time, without its branches.
+    for (int g = 0; g < kRays; g += 4) {
+      std::uint8_t hit_bytes[4];
+      for (int i = 0; i < 4; ++i)
+        hit_bytes[i] = packet.hit[g + i] ? 1 : 0;
+      const __m128 depth = _mm_mul_ps(_mm_load_ps(packet.t + g), _mm_loadu_ps(inv + g));
+      const __m128 bad =
+          _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(depth, max_z4), _mm_cmplt_ps(depth, min_z4)),
+                    _mm_cmpngt_ps(depth, _mm_setzero_ps()));
+      const __m128 ok = _mm_andnot_ps(bad, nonZeroBytes4(hit_bytes));
+      _mm_storeu_ps(out + u + g, _mm_and_ps(ok, depth));
+      if (mat) {
+        const int bits = _mm_movemask_ps(ok);
+        for (int i = 0; i < 4; ++i) {
+          const std::uint32_t prim = packet.primitive[g + i];
+          mat[u + g + i] = ((bits >> i) & 1) && prim != CoherentRayCaster::kNoPrimitive
+                               ? scene_.primitiveMaterial(prim)
+                               : std::uint16_t{0};
+        }
+      }
+    }
+#else
+    for (int i = 0; i < kRays; ++i)
+      store(out, mat, u + i, packet.hit[i], packet.t[i], inv[i], packet.primitive[i]);
+#endif
+  };
   const int v1 = std::min(v0 + kTile, f.h) - 1;
   for (int u0 = 0; u0 < w; u0 += kTile) {
     const int u1 = std::min(u0 + kTile, w) - 1;
@@ -449,42 +483,27 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
       const int sv1 = std::min(sv0 + kSubTile - 1, v1);
       for (int su0 = u0; su0 <= u1; su0 += kSubTile) {
         const int su1 = std::min(su0 + kSubTile - 1, u1);
+        // Sub-tile rows one packet wide go two at a time (castPackets: one walk for both).
+        const bool pairs = f.packets && su1 - su0 + 1 == kRays;
         for (int v = sv0; v <= sv1; ++v) {
+          if (pairs && v + 1 <= sv1) {
+            packetRays(f, su0, v, packets[0], packet_inv[0]);
+            packetRays(f, su0, v + 1, packets[1], packet_inv[1]);
+            caster.castPackets(packets[0], packets[1], hint);
+            storePacket(packets[0], packet_inv[0], su0, v);
+            storePacket(packets[1], packet_inv[1], su0, v + 1);
+            ++v;
+            if (stepDone()) return true;
+            continue;
+          }
           float* out = f.z + static_cast<std::size_t>(v) * w;
           std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;
           int u = su0;
           if (f.packets) {
-            constexpr int kRays = CoherentRayCaster::Packet::kRays;
             for (; u + kRays - 1 <= su1; u += kRays) {
-              float inv[kRays];
-              packetRays(f, u, v, packet, inv);
-              caster.castPacket(packet, hint);
-#if defined(__SSE2__)
-              // `store` four rays at a time, without its branches.
-              for (int g = 0; g < kRays; g += 4) {
-                std::uint8_t hit_bytes[4];
-                for (int i = 0; i < 4; ++i)
-                  hit_bytes[i] = packet.hit[g + i] ? 1 : 0;
-                const __m128 depth = _mm_mul_ps(_mm_load_ps(packet.t + g), _mm_loadu_ps(inv + g));
-                const __m128 bad =
-                    _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(depth, max_z4), _mm_cmplt_ps(depth, min_z4)),
-                              _mm_cmpngt_ps(depth, _mm_setzero_ps()));
-                const __m128 ok = _mm_andnot_ps(bad, nonZeroBytes4(hit_bytes));
-                _mm_storeu_ps(out + u + g, _mm_and_ps(ok, depth));
-                if (mat) {
-                  const int bits = _mm_movemask_ps(ok);
-                  for (int i = 0; i < 4; ++i) {
-                    const std::uint32_t prim = packet.primitive[g + i];
-                    mat[u + g + i] = ((bits >> i) & 1) && prim != CoherentRayCaster::kNoPrimitive
-                                         ? scene_.primitiveMaterial(prim)
-                                         : std::uint16_t{0};
-                  }
-                }
-              }
-#else
-              for (int i = 0; i < kRays; ++i)
-                store(out, mat, u + i, packet.hit[i], packet.t[i], inv[i], packet.primitive[i]);
-#endif
+              packetRays(f, u, v, packets[0], packet_inv[0]);
+              caster.castPacket(packets[0], hint);
+              storePacket(packets[0], packet_inv[0], u, v);
               if (stepDone()) return true;
             }
           }

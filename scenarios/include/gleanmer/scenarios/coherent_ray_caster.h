@@ -64,10 +64,15 @@ class CoherentRayCaster {
     }
   };
   void castPacket(Packet& packet, std::uint32_t& hint) const;
+  // castPacket(first, hint) and then castPacket(second, hint); with AVX the two packets share
+  // their walk over the candidates (two registers of eight rays).
+  void castPackets(Packet& first, Packet& second, std::uint32_t& hint) const;
 
  private:
   // castPacket in one group of eight AVX lanes (only where built and the CPU has AVX).
   void castPacketWide(Packet& packet, std::uint32_t& hint) const;
+  template <int kPackets>
+  void castPacketsWide(Packet* const* packets, std::uint32_t& hint) const;
   // Per ray of `packet`: `limit`, the first distance that is no hit (nextUp of its range), and
   // `start`, the distance to beat (the limit, or nearer: a ground plane, a terrain underside).
   void packetStart(const Packet& packet, float (&limit)[Packet::kRays],
