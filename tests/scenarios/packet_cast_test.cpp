@@ -117,8 +117,8 @@ TEST(PacketCast, BuiltinScenesAtHardPoses) {
 }
 
 // Rays through a bundle of the room from random camera positions of its trajectory: castPacket
-// (eight AVX lanes where the CPU has them, and two groups of four SSE2 lanes) against castInto
-// once per ray, the hint carried along, for distance, hit and primitive.
+// and castPackets (eight AVX lanes where the CPU has them, and two groups of four SSE2 lanes)
+// against castInto once per ray, the hint carried along, for distance, hit and primitive.
 void expectPacketsEqualSingleCasts(bool wide_lanes) {
   const auto sc = gs::loadScenario("room");
   std::mt19937 rng(11);
@@ -138,20 +138,30 @@ void expectPacketsEqualSingleCasts(bool wide_lanes) {
     single_caster.setBundle(corners, 20.0f);
     std::uint32_t packet_hint = 0xFFFFFFFFu;
     std::uint32_t single_hint = 0xFFFFFFFFu;
-    for (int k = 0; k < 64; ++k) {
-      gs::CoherentRayCaster::Packet p;
-      for (int i = 0; i < gs::CoherentRayCaster::Packet::kRays; ++i) {
-        // Inside the bundle; sometimes nearly equal rays, sometimes scattered ones.
-        const float s = k % 4 == 0 ? 0.0f : 0.9f;
-        const float x = 0.9f * jitter(rng) + s * 0.1f * jitter(rng);
-        const float y = 0.9f * jitter(rng);
-        const Vector3f d = (centre + x * side + y * down).normalized();
-        for (int a = 0; a < 3; ++a)
-          p.dir[a][i] = d[a];
-        p.max_range[i] = 5.0f + 10.0f * (1.0f + jitter(rng));
+    for (int k = 0; k < 64; k += 2) {
+      gs::CoherentRayCaster::Packet pair[2];
+      for (int j = 0; j < 2; ++j) {
+        for (int i = 0; i < gs::CoherentRayCaster::Packet::kRays; ++i) {
+          // Inside the bundle; sometimes nearly equal rays, sometimes scattered ones.
+          const float s = (k + j) % 4 == 0 ? 0.0f : 0.9f;
+          const float x = 0.9f * jitter(rng) + s * 0.1f * jitter(rng);
+          const float y = 0.9f * jitter(rng);
+          const Vector3f d = (centre + x * side + y * down).normalized();
+          for (int a = 0; a < 3; ++a)
+            pair[j].dir[a][i] = d[a];
+          pair[j].max_range[i] = 5.0f + 10.0f * (1.0f + jitter(rng));
+        }
       }
-      packet_caster.castPacket(p, packet_hint);
-      for (int i = 0; i < gs::CoherentRayCaster::Packet::kRays; ++i) {
+      // One packet at a time, or both in one call (one shared walk with AVX).
+      if (k % 4 == 0) {
+        packet_caster.castPackets(pair[0], pair[1], packet_hint);
+      } else {
+        packet_caster.castPacket(pair[0], packet_hint);
+        packet_caster.castPacket(pair[1], packet_hint);
+      }
+      for (int q = 0; q < 2 * gs::CoherentRayCaster::Packet::kRays; ++q) {
+        const int i = q % gs::CoherentRayCaster::Packet::kRays;
+        const gs::CoherentRayCaster::Packet& p = pair[q / gs::CoherentRayCaster::Packet::kRays];
         std::uint32_t prim;
         float t = -1.0f;
         const bool hit =
