@@ -1,5 +1,5 @@
 // Rendering speed: ms per 640x480 frame of the built-in scenarios on one core (Render), and its
-// wall time on two threads (Render2T); the noise-free ray casting alone with four-ray packets
+// wall time on two threads (Render2T); the noise-free ray casting alone with ray packets
 // (TrueDepth), one ray at a time (TrueDepthOneRay) and on two threads (TrueDepth2T); single rays
 // through Scene::castRay, the ray-sampled labels, and loading (parse + scene build).
 //
