@@ -46,16 +46,20 @@ TrueDepth trueDepth(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& pos
 
 // Packets on one thread, packets on two and three threads, and one ray at a time on two threads
 // against one ray at a time on one thread, pixel by pixel (bit patterns, so -0 and 0 differ).
+// Packets in eight AVX lanes (where the CPU has AVX) and in two groups of four SSE2 lanes.
 void expectSamePixels(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& pose,
                       const std::string& what) {
   const TrueDepth ref = trueDepth(r, pose, {.threads = 1, .packets = false});
   int returns = 0;
   for (float v : ref.z)
     returns += v > 0.0f;
-  for (const gs::RenderExecution e : {gs::RenderExecution{.threads = 1, .packets = true},
-                                      gs::RenderExecution{.threads = 2, .packets = true},
-                                      gs::RenderExecution{.threads = 3, .packets = true},
-                                      gs::RenderExecution{.threads = 2, .packets = false}}) {
+  for (const gs::RenderExecution e :
+       {gs::RenderExecution{.threads = 1, .packets = true},
+        gs::RenderExecution{.threads = 2, .packets = true},
+        gs::RenderExecution{.threads = 3, .packets = true},
+        gs::RenderExecution{.threads = 2, .packets = false},
+        gs::RenderExecution{.threads = 1, .packets = true, .lanes = true, .wide_lanes = false},
+        gs::RenderExecution{.threads = 2, .packets = true, .lanes = true, .wide_lanes = false}}) {
     const TrueDepth got = trueDepth(r, pose, e);
     ASSERT_EQ(got.z.size(), ref.z.size());
     int differ = 0;
@@ -63,8 +67,8 @@ void expectSamePixels(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& p
       differ += std::bit_cast<std::uint32_t>(got.z[i]) != std::bit_cast<std::uint32_t>(ref.z[i]) ||
                 got.material[i] != ref.material[i];
     }
-    EXPECT_EQ(differ, 0) << what << ": threads " << e.threads << ", packets " << e.packets << " ("
-                         << returns << " returns)";
+    EXPECT_EQ(differ, 0) << what << ": threads " << e.threads << ", packets " << e.packets
+                         << ", wide lanes " << e.wide_lanes << " (" << returns << " returns)";
   }
 }
 
@@ -113,15 +117,16 @@ TEST(PacketCast, BuiltinScenesAtHardPoses) {
 }
 
 // Rays through a bundle of the room from random camera positions of its trajectory: castPacket
+// and castPackets (eight AVX lanes where the CPU has them, and two groups of four SSE2 lanes)
 // against castInto once per ray, the hint carried along, for distance, hit and primitive.
-TEST(PacketCast, PacketsEqualSingleCasts) {
+void expectPacketsEqualSingleCasts(bool wide_lanes) {
   const auto sc = gs::loadScenario("room");
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> jitter(-1.0f, 1.0f);
   int hits = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const gleanmer::gmmap::Pose pose = sc->pose((trial * 97) % sc->frameCount());
-    gs::CoherentRayCaster packet_caster(*sc->scene(), pose.translation);
+    gs::CoherentRayCaster packet_caster(*sc->scene(), pose.translation, wide_lanes);
     gs::CoherentRayCaster single_caster(*sc->scene(), pose.translation);
     const Vector3f centre = pose.rotation.col(2);
     const Vector3f side = pose.rotation.col(0) * 0.05f;
@@ -133,20 +138,30 @@ TEST(PacketCast, PacketsEqualSingleCasts) {
     single_caster.setBundle(corners, 20.0f);
     std::uint32_t packet_hint = 0xFFFFFFFFu;
     std::uint32_t single_hint = 0xFFFFFFFFu;
-    for (int k = 0; k < 64; ++k) {
-      gs::CoherentRayCaster::Packet p;
-      for (int i = 0; i < gs::CoherentRayCaster::Packet::kRays; ++i) {
-        // Inside the bundle; sometimes nearly equal rays, sometimes scattered ones.
-        const float s = k % 4 == 0 ? 0.0f : 0.9f;
-        const float x = 0.9f * jitter(rng) + s * 0.1f * jitter(rng);
-        const float y = 0.9f * jitter(rng);
-        const Vector3f d = (centre + x * side + y * down).normalized();
-        for (int a = 0; a < 3; ++a)
-          p.dir[a][i] = d[a];
-        p.max_range[i] = 5.0f + 10.0f * (1.0f + jitter(rng));
+    for (int k = 0; k < 64; k += 2) {
+      gs::CoherentRayCaster::Packet pair[2];
+      for (int j = 0; j < 2; ++j) {
+        for (int i = 0; i < gs::CoherentRayCaster::Packet::kRays; ++i) {
+          // Inside the bundle; sometimes nearly equal rays, sometimes scattered ones.
+          const float s = (k + j) % 4 == 0 ? 0.0f : 0.9f;
+          const float x = 0.9f * jitter(rng) + s * 0.1f * jitter(rng);
+          const float y = 0.9f * jitter(rng);
+          const Vector3f d = (centre + x * side + y * down).normalized();
+          for (int a = 0; a < 3; ++a)
+            pair[j].dir[a][i] = d[a];
+          pair[j].max_range[i] = 5.0f + 10.0f * (1.0f + jitter(rng));
+        }
       }
-      packet_caster.castPacket(p, packet_hint);
-      for (int i = 0; i < gs::CoherentRayCaster::Packet::kRays; ++i) {
+      // One packet at a time, or both in one call (one shared walk with AVX).
+      if (k % 4 == 0) {
+        packet_caster.castPackets(pair[0], pair[1], packet_hint);
+      } else {
+        packet_caster.castPacket(pair[0], packet_hint);
+        packet_caster.castPacket(pair[1], packet_hint);
+      }
+      for (int q = 0; q < 2 * gs::CoherentRayCaster::Packet::kRays; ++q) {
+        const int i = q % gs::CoherentRayCaster::Packet::kRays;
+        const gs::CoherentRayCaster::Packet& p = pair[q / gs::CoherentRayCaster::Packet::kRays];
         std::uint32_t prim;
         float t = -1.0f;
         const bool hit =
@@ -162,6 +177,14 @@ TEST(PacketCast, PacketsEqualSingleCasts) {
     }
   }
   EXPECT_GT(hits, 20000);
+}
+
+TEST(PacketCast, PacketsEqualSingleCasts) {
+  expectPacketsEqualSingleCasts(true);
+}
+
+TEST(PacketCast, FourLanePacketsEqualSingleCasts) {
+  expectPacketsEqualSingleCasts(false);
 }
 
 // Pairs of primitives of two materials sharing a surface (boxes with a common face, cylinders

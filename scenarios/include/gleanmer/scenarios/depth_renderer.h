@@ -21,7 +21,8 @@ struct RenderExecution {
   // The sensor steps (3-9) four pixels at a time (SSE2 lanes); false computes one pixel at a
   // time (the reference).
   bool lanes = true;
-  // With lanes: eight pixels at a time where the CPU has AVX; false keeps four (SSE2).
+  // Where the CPU has AVX: with packets, a packet's eight rays in one register; with lanes,
+  // eight pixels at a time. false keeps four (SSE2) for both.
   bool wide_lanes = true;
 };
 
@@ -76,7 +77,7 @@ class DepthRenderer {
                    const std::vector<std::uint32_t>* stop_at) const;
 
   static constexpr int kTile = 32;    // pixels per side of a ray bundle (BVH walk)
-  static constexpr int kSubTile = 8;  // pixels per side of a sub-bundle (filtered list)
+  static constexpr int kSubTile = 8;  // pixels per side of a sub-tile (scan order, packets)
 
   const Scene& scene_;
   const SensorModel& sensor_;
