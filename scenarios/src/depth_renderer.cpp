@@ -274,16 +274,60 @@ void shadowRowLanes(const float* row, int width, float fb, float* column, std::u
                                        : -std::numeric_limits<float>::infinity())
                           : static_cast<float>(u) - fb / d;
   }
+  // The walk as a scan four columns at a time: within a block the running bound by two shifted
+  // minima (maxima), then the bound carried in from the blocks before. min and max are exact, so
+  // the bounds (and the flags) are the walk's.
+  const __m128 none_fill = none;
+  auto storeFlags = [](std::uint8_t* dst, __m128 mask) {  // four 0/1 bytes
+    const __m128i words = _mm_packs_epi32(_mm_castps_si128(mask), _mm_castps_si128(mask));
+    const __m128i bytes = _mm_and_si128(_mm_packs_epi16(words, words), _mm_set1_epi8(1));
+    const std::int32_t flags = _mm_cvtsi128_si32(bytes);
+    std::memcpy(dst, &flags, sizeof flags);
+  };
   if (fb > 0.0f) {
     float seen = std::numeric_limits<float>::infinity();
-    for (int x = width - 1; x >= 0; --x) {
+    int x = width - 1;
+    for (; (x + 1) % 4 != 0; --x) {
       const float col = column[x];
       out[x] = col >= seen;
       seen = std::min(seen, col);
     }
+    // Lanes i <- i + 1 (i + 2), the last from `fill`.
+    auto down1 = [](__m128 m, __m128 fill) {
+      return _mm_shuffle_ps(m, _mm_shuffle_ps(m, fill, _MM_SHUFFLE(0, 0, 3, 3)),
+                            _MM_SHUFFLE(2, 0, 2, 1));
+    };
+    auto down2 = [](__m128 m, __m128 fill) {
+      return _mm_shuffle_ps(m, fill, _MM_SHUFFLE(0, 0, 3, 2));
+    };
+    __m128 carry = _mm_set1_ps(seen);
+    for (x -= 3; x >= 0; x -= 4) {
+      const __m128 col = _mm_loadu_ps(column + x);
+      const __m128 m1 = _mm_min_ps(col, down1(col, none_fill));
+      const __m128 incl = _mm_min_ps(_mm_min_ps(m1, down2(m1, none_fill)), carry);
+      storeFlags(out + x, _mm_cmpge_ps(col, down1(incl, carry)));
+      carry = _mm_shuffle_ps(incl, incl, _MM_SHUFFLE(0, 0, 0, 0));
+    }
   } else {
-    float seen = -std::numeric_limits<float>::infinity();
-    for (int x = 0; x < width; ++x) {
+    // Lanes i <- i - 1 (i - 2), the first from `fill`.
+    auto up1 = [](__m128 m, __m128 fill) {
+      return _mm_shuffle_ps(_mm_shuffle_ps(fill, m, _MM_SHUFFLE(0, 0, 0, 0)), m,
+                            _MM_SHUFFLE(2, 1, 2, 0));
+    };
+    auto up2 = [](__m128 m, __m128 fill) {
+      return _mm_shuffle_ps(fill, m, _MM_SHUFFLE(1, 0, 0, 0));
+    };
+    __m128 carry = _mm_set1_ps(-std::numeric_limits<float>::infinity());
+    int x = 0;
+    for (; x + 4 <= width; x += 4) {
+      const __m128 col = _mm_loadu_ps(column + x);
+      const __m128 m1 = _mm_max_ps(col, up1(col, none_fill));
+      const __m128 incl = _mm_max_ps(_mm_max_ps(m1, up2(m1, none_fill)), carry);
+      storeFlags(out + x, _mm_cmple_ps(col, up1(incl, carry)));
+      carry = _mm_shuffle_ps(incl, incl, _MM_SHUFFLE(3, 3, 3, 3));
+    }
+    float seen = _mm_cvtss_f32(carry);
+    for (; x < width; ++x) {
       const float col = column[x];
       out[x] = col <= seen;
       seen = std::max(seen, col);

@@ -110,8 +110,9 @@ TEST(SensorLanes, BuiltinScenesAtTrajectoryPoses) {
 }
 
 TEST(SensorLanes, EveryEffectAtEveryRowEnd) {
-  // Widths with 0, 1 and 7 pixels beyond the last eight; both projector sides.
-  for (const int width : {64, 65, 71}) {
+  // Widths with 0, 1, 2 and 7 pixels beyond the last eight (0-3 beyond the last four of the
+  // projector scan); both projector sides.
+  for (const int width : {64, 65, 66, 71}) {
     for (const float baseline : {0.075f, -0.075f}) {
       gs::SensorModel s = kinectLike(width, 37);
       s.projector_baseline_m = baseline;
