@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cpu_features.h"
 #include "primitive_packet_math.h"
 #include "scene_hit.h"
 #include "terrain_packet_math.h"
@@ -27,13 +28,14 @@ float boxDistance(const float lo[3], const float hi[3], const Eigen::Vector3f& p
 }  // namespace
 
 CoherentRayCaster::CoherentRayCaster(const Scene& scene, const Eigen::Vector3f& origin,
-                                     bool wide_lanes)
+                                     bool wide_lanes, bool avx512)
     : scene_(scene), origin_(origin) {
 #if defined(GLEANMER_PACKET_AVX)
-  static const bool has_avx = __builtin_cpu_supports("avx");
-  wide_ = wide_lanes && has_avx;
+  wide_ = wide_lanes && detail::cpuHasAvx();
+  avx512_ = wide_ && avx512 && detail::cpuHasAvx512();
 #else
   (void)wide_lanes;
+  (void)avx512;
 #endif
   for (float h : scene_.planes_) {
     if (origin.z() <= h) inside_plane_ = true;
@@ -220,6 +222,22 @@ bool CoherentRayCaster::castInto(const Eigen::Vector3f& dir, float max_range, st
   return t_best < limit;
 }
 
+template <int kLanes>
+void CoherentRayCaster::hitOneByOne(std::uint32_t k, const Packet& packet, int first, int mask,
+                                    const float (&inv)[3][kLanes], float (&t)[kLanes],
+                                    std::int32_t (&hit)[kLanes]) const {
+  for (int i = 0; i < kLanes; ++i) {
+    float ti;
+    hit[i] =
+        ((mask >> i) & 1) && scene_.hitPrimitive(k, origin_, packet.direction(first + i),
+                                                 Eigen::Vector3f(inv[0][i], inv[1][i], inv[2][i]),
+                                                 local_origin_[k], t[i], ti)
+            ? -1
+            : 0;
+    if (hit[i]) t[i] = ti;
+  }
+}
+
 void CoherentRayCaster::packetStart(const Packet& packet, float (&limit)[Packet::kRays],
                                     float (&start)[Packet::kRays]) const {
   constexpr int kRays = Packet::kRays;
@@ -309,16 +327,7 @@ void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
           _mm_store_ps(tl, t_best[g]);
           for (int a = 0; a < 3; ++a)
             _mm_store_ps(inv[a], rays[g].inv[a]);
-          for (int i = 0; i < 4; ++i) {
-            float ti;
-            hl[i] = ((mask >> i) & 1) &&
-                            scene_.hitPrimitive(k, origin_, packet.direction(4 * g + i),
-                                                Eigen::Vector3f(inv[0][i], inv[1][i], inv[2][i]),
-                                                local_origin_[k], tl[i], ti)
-                        ? -1
-                        : 0;
-            if (hl[i]) tl[i] = ti;
-          }
+          hitOneByOne(k, packet, 4 * g, mask, inv, tl, hl);
           t = _mm_load_ps(tl);
           hit = _mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(hl)));
         }
@@ -413,230 +422,39 @@ __attribute__((target("avx"), always_inline)) inline __m128 half(__m256 x, int g
   return g == 0 ? _mm256_castps256_ps128(x) : _mm256_extractf128_ps(x, 1);
 }
 
+// Bits 0-7 of `bits` as eight bools (bytes 1 or 0), stored at once (eight byte stores from a
+// loop over the bits were 8 % of a room frame's walk).
+__attribute__((target("avx"), always_inline)) inline void storeBools8(int bits, bool* out) {
+  const __m128i select = _mm_setr_epi8(1, 2, 4, 8, 16, 32, 64, -128, 0, 0, 0, 0, 0, 0, 0, 0);
+  const __m128i set = _mm_and_si128(_mm_set1_epi8(static_cast<char>(bits)), select);
+  const __m128i ones = _mm_and_si128(_mm_cmpeq_epi8(set, select), _mm_set1_epi8(1));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out), ones);
+}
+
 }  // namespace
 
-// castPacket's SSE2 walk with the eight rays of a packet in one register: the same tests per
-// lane, the same passes; cones one ray at a time and terrain tiles four at a time, as there.
-// kPackets consecutive packets share their first walk (a lane's result does not depend on the
-// other lanes of its walk); a packet after the first keeps its part of it if the hint it starts
-// from is the walk's, else it walks again.
-template <int kPackets>
-__attribute__((target("avx"))) void CoherentRayCaster::castPacketsWide(Packet* const* packets,
-                                                                       std::uint32_t& hint) const {
-  constexpr int kRays = Packet::kRays;
-  static_assert(kRays == 8);
-  const std::size_t n = scene_.prims_.size();
-  const __m256 zero = _mm256_setzero_ps();
-  detail::Rays8 rays[kPackets];
-  __m256 limit[kPackets];
-  __m256 start[kPackets];
-  for (int g = 0; g < kPackets; ++g) {
-    const Packet& packet = *packets[g];
-    for (int a = 0; a < 3; ++a) {
-      // Two 16-byte loads: the renderer writes the directions four at a time, and one 32-byte
-      // load of two such stores would wait for both to reach the cache (no store forwarding).
-      rays[g].d[a] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(packet.dir[a])),
-                                          _mm_load_ps(packet.dir[a] + 4), 1);
-      rays[g].inv[a] = detail::safeInverse8(rays[g].d[a]);
-    }
-    // packetStart in lanes: the same nextUp and the same plane distances (the divisions of the
-    // lanes that do not look down are ignored, as the scalar code skips them).
-    limit[g] = _mm256_insertf128_ps(
-        _mm256_castps128_ps256(detail::nextUp4(_mm_load_ps(packet.max_range))),
-        detail::nextUp4(_mm_load_ps(packet.max_range + 4)), 1);
-    start[g] = limit[g];
-    const __m256 down = _mm256_cmp_ps(rays[g].d[2], zero, _CMP_LT_OQ);
-    for (float hp : scene_.planes_) {
-      const __m256 t = _mm256_div_ps(_mm256_set1_ps(hp - origin_.z()), rays[g].d[2]);
-      start[g] = detail::select8(_mm256_and_ps(down, _mm256_cmp_ps(t, start[g], _CMP_LT_OQ)), t,
-                                 start[g]);
-    }
-    if (below_terrain_) {
-      alignas(32) float s[kRays];
-      _mm256_store_ps(s, start[g]);
-      for (int i = 0; i < kRays; ++i)
-        s[i] = scene_.terrainUnderside(origin_, packet.direction(i), s[i]);
-      start[g] = _mm256_load_ps(s);
-    }
-  }
-  alignas(32) float best[kPackets][kRays];
-  alignas(32) std::uint32_t index[kPackets][kRays];
-  int any[kPackets];
-  int other[kPackets];  // rays that hit a primitive other than the walk's hint
-  // One walk with hint h for packets g0 .. g1 - 1.
-  auto pass = [&](const std::uint32_t h, const int g0, const int g1)
-                  __attribute__((target("avx"), always_inline)) {
-    __m256 t_best[kPackets];
-    __m256 hit_any[kPackets];
-    __m256 hit_other[kPackets];
-    __m256 hit_index[kPackets];  // the primitive's index bits
-    for (int g = g0; g < g1; ++g) {
-      t_best[g] = start[g];
-      hit_any[g] = zero;
-      hit_other[g] = zero;
-      hit_index[g] = zero;
-    }
-    auto test = [&](std::uint32_t k, const __m256(&active)[kPackets])
-                    __attribute__((target("avx"), always_inline)) {
-      const Primitive& p = scene_.prims_[k];
-      const __m256 k_index = _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(k)));
-      for (int g = g0; g < g1; ++g) {
-        if (kPackets > 1 && _mm256_movemask_ps(active[g]) == 0) continue;
-        __m256 t;
-        __m256 hit;
-        if (detail::hasLaneForm(p.kind)) {
-          hit = _mm256_and_ps(active[g],
-                              detail::hitCanonical8(p, local_origin_[k], rays[g], t_best[g], t));
-        } else if (p.kind == PrimitiveKind::kTerrainTile) {
-          const auto field = static_cast<std::size_t>(p.field);
-          __m128 t_h[2], hit_h[2];
-          for (int q = 0; q < 2; ++q) {
-            const __m128 active_h = half(active[g], q);
-            t_h[q] = _mm_setzero_ps();
-            hit_h[q] = _mm_setzero_ps();
-            if (_mm_movemask_ps(active_h) == 0) continue;
-            detail::Rays4 rays_h;
-            for (int a = 0; a < 3; ++a) {
-              rays_h.d[a] = half(rays[g].d[a], q);
-              rays_h.inv[a] = half(rays[g].inv[a], q);
-            }
-            hit_h[q] = detail::hitTerrainTile4(scene_.fields_[field],
-                                               scene_.field_inv_cell_[field], p, origin_, rays_h,
-                                               half(t_best[g], q), active_h, t_h[q]);
-          }
-          t = _mm256_insertf128_ps(_mm256_castps128_ps256(t_h[0]), t_h[1], 1);
-          hit = _mm256_insertf128_ps(_mm256_castps128_ps256(hit_h[0]), hit_h[1], 1);
-        } else {
-          const int mask = _mm256_movemask_ps(active[g]);
-          alignas(32) float tl[kRays];
-          alignas(32) std::int32_t hl[kRays];
-          alignas(32) float inv[3][kRays];
-          _mm256_store_ps(tl, t_best[g]);
-          for (int a = 0; a < 3; ++a)
-            _mm256_store_ps(inv[a], rays[g].inv[a]);
-          for (int i = 0; i < kRays; ++i) {
-            float ti;
-            hl[i] = ((mask >> i) & 1) &&
-                            scene_.hitPrimitive(k, origin_, packets[g]->direction(i),
-                                                Eigen::Vector3f(inv[0][i], inv[1][i], inv[2][i]),
-                                                local_origin_[k], tl[i], ti)
-                        ? -1
-                        : 0;
-            if (hl[i]) tl[i] = ti;
-          }
-          t = _mm256_load_ps(tl);
-          hit = _mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(hl)));
-        }
-        t_best[g] = detail::select8(hit, t, t_best[g]);
-        hit_index[g] = detail::select8(hit, k_index, hit_index[g]);
-        hit_any[g] = _mm256_or_ps(hit_any[g], hit);
-        if (k != h) hit_other[g] = _mm256_or_ps(hit_other[g], hit);
-      }
-    };
-    __m256 active[kPackets];
-    if (h < n) {
-      for (int g = g0; g < g1; ++g)
-        active[g] = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
-      test(h, active);
-    }
-    for (const Candidate& c : candidates_) {
-      const __m256 dist = _mm256_set1_ps(c.dist);
-      int live = 0;
-      for (int g = g0; g < g1; ++g) {
-        active[g] = _mm256_cmp_ps(dist, t_best[g], _CMP_LT_OQ);
-        live |= _mm256_movemask_ps(active[g]);
-      }
-      if (live == 0) break;
-      if (c.index == h) continue;
-      const __m256 lo_a[3] = {_mm256_set1_ps(c.lo[0]), _mm256_set1_ps(c.lo[1]),
-                              _mm256_set1_ps(c.lo[2])};
-      const __m256 hi_a[3] = {_mm256_set1_ps(c.hi[0]), _mm256_set1_ps(c.hi[1]),
-                              _mm256_set1_ps(c.hi[2])};
-      live = 0;
-      for (int g = g0; g < g1; ++g) {
-        __m256 t0 = zero;
-        __m256 t1 = t_best[g];
-        for (int a = 0; a < 3; ++a) {
-          const __m256 lo = _mm256_mul_ps(lo_a[a], rays[g].inv[a]);
-          const __m256 hi = _mm256_mul_ps(hi_a[a], rays[g].inv[a]);
-          t0 = _mm256_max_ps(_mm256_min_ps(hi, lo), t0);
-          t1 = _mm256_min_ps(_mm256_max_ps(lo, hi), t1);
-        }
-        active[g] = _mm256_andnot_ps(_mm256_cmp_ps(t0, t1, _CMP_GT_OQ), active[g]);
-        live |= _mm256_movemask_ps(active[g]);
-      }
-      if (live == 0) continue;
-      test(c.index, active);
-    }
-    for (int g = g0; g < g1; ++g) {
-      _mm256_store_ps(best[g], t_best[g]);
-      _mm256_store_ps(reinterpret_cast<float*>(index[g]), hit_index[g]);
-      any[g] = _mm256_movemask_ps(hit_any[g]);
-      other[g] = _mm256_movemask_ps(hit_other[g]);
-    }
-  };
-  const std::uint32_t walk_hint = hint;
-  pass(walk_hint, 0, kPackets);
-  for (int g = 0; g < kPackets; ++g) {
-    Packet& packet = *packets[g];
-    std::uint32_t pass_hint = hint;
-    if (hint != walk_hint) pass(pass_hint, g, g + 1);
-    if (other[g] == 0) {
-      // Every ray that hit a primitive hit the hint: every ray's own hint is the pass's, so the
-      // one pass gives every result and the hint stays.
-      const __m256 t_best = _mm256_load_ps(best[g]);
-      const __m256 in_range = _mm256_cmp_ps(t_best, limit[g], _CMP_LT_OQ);
-      const int hits = _mm256_movemask_ps(in_range);
-      _mm256_store_ps(packet.t, t_best);
-      for (int i = 0; i < kRays; ++i)
-        packet.hit[i] = (hits >> i) & 1;
-      const __m256 prim =
-          _mm256_and_ps(in_range, _mm256_load_ps(reinterpret_cast<float*>(index[g])));
-      const __m256 none = _mm256_andnot_ps(
-          in_range, _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(kNoPrimitive))));
-      // A hit in range without a primitive (a ground plane, a terrain underside): kNoPrimitive.
-      const int prim_lanes = hits & any[g];
-      __m256 out = _mm256_or_ps(prim, none);
-      if (prim_lanes != hits) {
-        alignas(32) std::uint32_t p[kRays];
-        _mm256_store_ps(reinterpret_cast<float*>(p), out);
-        for (int i = 0; i < kRays; ++i) {
-          if (((hits >> i) & 1) && !((any[g] >> i) & 1)) p[i] = kNoPrimitive;
-        }
-        out = _mm256_load_ps(reinterpret_cast<const float*>(p));
-      }
-      _mm256_store_ps(reinterpret_cast<float*>(packet.primitive), out);
-      continue;
-    }
-    // The passes of castPacket.
-    alignas(32) float limit_l[kRays];
-    _mm256_store_ps(limit_l, limit[g]);
-    std::uint32_t own_hint = pass_hint;
-    for (int i = 0; i < kRays; ++i) {
-      if (own_hint != pass_hint) {
-        if (kRays - i > 2) {
-          pass_hint = own_hint;
-          pass(pass_hint, g, g + 1);
-        } else {
-          packet.hit[i] = castInto(packet.direction(i), packet.max_range[i], own_hint,
-                                   &packet.primitive[i], packet.t[i]);
-          continue;
-        }
-      }
-      const bool hit_prim = (any[g] >> i) & 1;
-      packet.t[i] = best[g][i];
-      packet.hit[i] = best[g][i] < limit_l[i];
-      packet.primitive[i] = hit_prim && best[g][i] < limit_l[i] ? index[g][i] : kNoPrimitive;
-      if (hit_prim) own_hint = index[g][i];
-    }
-    hint = own_hint;
-  }
-}
+// castPacketsWide for AVX, and castPacketsWideAvx512 for CPUs with AVX-512 (F and VL): the same
+// code, whose state (two packets' rays, bounds and results) fits the 32 registers of the EVEX
+// encoding but not the 16 of AVX. No FMA in either (-ffp-contract=off).
+#define GLEANMER_WALK_NAME castPacketsWide
+#define GLEANMER_WALK_TARGET "avx"
+#include "coherent_packet_walk.inc"
+#undef GLEANMER_WALK_NAME
+#undef GLEANMER_WALK_TARGET
+#define GLEANMER_WALK_NAME castPacketsWideAvx512
+#define GLEANMER_WALK_TARGET "avx,avx2,avx512f,avx512vl"
+#include "coherent_packet_walk.inc"
+#undef GLEANMER_WALK_NAME
+#undef GLEANMER_WALK_TARGET
 
 __attribute__((target("avx"))) void CoherentRayCaster::castPacketWide(Packet& packet,
                                                                       std::uint32_t& hint) const {
   Packet* const packets[1] = {&packet};
-  castPacketsWide<1>(packets, hint);
+  if (avx512_) {
+    castPacketsWideAvx512<1>(packets, hint);
+  } else {
+    castPacketsWide<1>(packets, hint);
+  }
 }
 
 __attribute__((target("avx"))) void CoherentRayCaster::castPackets(Packet& first, Packet& second,
@@ -647,7 +465,11 @@ __attribute__((target("avx"))) void CoherentRayCaster::castPackets(Packet& first
     return;
   }
   Packet* const packets[2] = {&first, &second};
-  castPacketsWide<2>(packets, hint);
+  if (avx512_) {
+    castPacketsWideAvx512<2>(packets, hint);
+  } else {
+    castPacketsWide<2>(packets, hint);
+  }
 }
 #else
 void CoherentRayCaster::castPacketWide(Packet& packet, std::uint32_t& hint) const {

@@ -18,6 +18,7 @@
 #define GLEANMER_AVX_PASS 1  // the compiler can target AVX per function and test for it
 #endif
 
+#include "cpu_features.h"
 #include "gleanmer/scenarios/coherent_ray_caster.h"
 
 namespace gleanmer::scenarios {
@@ -31,6 +32,18 @@ inline int pickNeighbour(float here, float minus, float plus) {
   const bool ok_p = plus != 0.0f;
   if (ok_m && (!ok_p || std::fabs(minus - here) <= std::fabs(plus - here))) return -1;
   return ok_p ? 1 : 0;
+}
+
+// A pixel ray's length per metre of z-depth, from its slopes x and y, and its inverse: the
+// operations of pixelRay, which every other form of a pixel's ray repeats.
+struct RayLength {
+  float n;
+  float inv_n;
+};
+
+inline RayLength rayLength(float x, float y) {
+  const float n = std::sqrt(x * x + y * y + 1.0f);
+  return {n, 1.0f / n};
 }
 
 struct SensorConstants {
@@ -85,10 +98,12 @@ struct SensorFrame {
   bool weak = false, grazing = false;
   float cos_end = 0.0f, cos_span = 0.0f, cos2_start = 0.0f, cos2_end = 0.0f;
   const float* return_probability = nullptr;  // per material index, with `material`
+  int materials = 0;                          // entries of return_probability
   int cell = 1;
   float inv_cell = 1.0f;
   const float* noise_rows = nullptr;  // the noise field along lattice row j: noise_rows + j w
   bool wide_lanes = true;             // RenderExecution::wide_lanes
+  bool avx512 = true;                 // RenderExecution::avx512
 };
 
 // One thread's row buffers.
@@ -347,17 +362,6 @@ DepthRenderer::DepthRenderer(const Scene& scene, const SensorModel& sensor, std:
     ray_x_[u] = (static_cast<float>(u) - k.cx) / k.fx;
   for (int v = 0; v < k.height; ++v)
     ray_y_[v] = (static_cast<float>(v) - k.cy) / k.fy;
-  // The same arithmetic as pixelRay, once per pixel instead of once per frame and pixel.
-  ray_length_.resize(static_cast<std::size_t>(k.width) * k.height);
-  for (int v = 0; v < k.height; ++v) {
-    for (int u = 0; u < k.width; ++u) {
-      const float x = ray_x_[u];
-      const float y = ray_y_[v];
-      RayLength& len = ray_length_[static_cast<std::size_t>(v) * k.width + u];
-      len.n = std::sqrt(x * x + y * y + 1.0f);
-      len.inv_n = 1.0f / len.n;
-    }
-  }
   // sensorPixel's steps 7-9 from a level d: z = 1 / (k d), 0 for d = 0.
   if (sensor_.disparity_step_per_m2 > 0.0f) {
     disparity_units_.resize(kDisparityLevels);
@@ -380,9 +384,10 @@ DepthRenderer::PixelRay DepthRenderer::pixelRay(const gmmap::Pose& pose, int u, 
   const Eigen::Vector3f c2 = pose.rotation.col(2);
   const float x = ray_x_[static_cast<std::size_t>(u)];
   const float y = ray_y_[static_cast<std::size_t>(v)];
+  const RayLength len = rayLength(x, y);
   PixelRay r;
-  r.length = std::sqrt(x * x + y * y + 1.0f);
-  r.inv_length = 1.0f / r.length;
+  r.length = len.n;
+  r.inv_length = len.inv_n;
   r.dir = (c0 * x + (c1 * y + c2)) * r.inv_length;
   return r;
 }
@@ -395,9 +400,35 @@ struct DepthRenderer::TrueDepthFrame {
   float max_z = 0.0f, min_z = 0.0f;
   float bundle_range = 0.0f;  // max_z times the longest ray (at a corner)
   bool packets = true;
+  bool wide = false;  // packetRays in AVX lanes
   float* z = nullptr;
   std::uint16_t* material = nullptr;
 };
+
+#if defined(GLEANMER_AVX_PASS)
+namespace {
+
+// packetRays' lanes in one AVX register: the same operations on eight lanes.
+__attribute__((target("avx"))) void packetRays8(const float* x_row, float y,
+                                                const Eigen::Vector3f& c0, const float (&c1y_c2)[3],
+                                                float max_z, CoherentRayCaster::Packet& packet,
+                                                float* inv_n) {
+  const __m256 x = _mm256_loadu_ps(x_row);
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 n =
+      _mm256_sqrt_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_set1_ps(y * y)), one));
+  const __m256 inv = _mm256_div_ps(one, n);
+  for (int a = 0; a < 3; ++a) {
+    const __m256 d =
+        _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(c0[a]), x), _mm256_set1_ps(c1y_c2[a]));
+    _mm256_store_ps(packet.dir[a], _mm256_mul_ps(d, inv));
+  }
+  _mm256_storeu_ps(inv_n, inv);
+  _mm256_store_ps(packet.max_range, _mm256_mul_ps(_mm256_set1_ps(max_z), n));
+}
+
+}  // namespace
+#endif
 
 // The rays of pixels (u .. u + Packet::kRays - 1, v), as `ray` in castTileRow computes them one
 // at a time (the same operations per component), and their inverse lengths.
@@ -405,20 +436,26 @@ void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
                                CoherentRayCaster::Packet& packet,
                                float (&inv_n)[CoherentRayCaster::Packet::kRays]) const {
   constexpr int kRays = CoherentRayCaster::Packet::kRays;
-  const std::size_t p = static_cast<std::size_t>(v) * f.w + u;
   const float y = ray_y_[static_cast<std::size_t>(v)];
 #if defined(__SSE2__)
-  static_assert(sizeof(RayLength) == 2 * sizeof(float) && kRays % 4 == 0);
+  static_assert(kRays % 4 == 0);
   float c1y_c2[3];
   for (int a = 0; a < 3; ++a)
     c1y_c2[a] = f.c1[a] * y + f.c2[a];
+#if defined(GLEANMER_AVX_PASS)
+  if (f.wide) {
+    static_assert(kRays == 8);
+    packetRays8(ray_x_.data() + u, y, f.c0, c1y_c2, f.max_z, packet, inv_n);
+    return;
+  }
+#endif
+  const __m128 y2_4 = _mm_set1_ps(y * y);
+  const __m128 one = _mm_set1_ps(1.0f);
   for (int g = 0; g < kRays; g += 4) {
-    const float* len = reinterpret_cast<const float*>(ray_length_.data() + p + g);
-    const __m128 l01 = _mm_loadu_ps(len);      // n0 i0 n1 i1
-    const __m128 l23 = _mm_loadu_ps(len + 4);  // n2 i2 n3 i3
-    const __m128 n = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(2, 0, 2, 0));
-    const __m128 inv = _mm_shuffle_ps(l01, l23, _MM_SHUFFLE(3, 1, 3, 1));
     const __m128 x = _mm_loadu_ps(ray_x_.data() + u + g);
+    // rayLength's operations, in its order (sqrt and division are exact in lanes too).
+    const __m128 n = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), y2_4), one));
+    const __m128 inv = _mm_div_ps(one, n);
     for (int a = 0; a < 3; ++a) {
       const __m128 d = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(f.c0[a]), x), _mm_set1_ps(c1y_c2[a]));
       _mm_store_ps(packet.dir[a] + g, _mm_mul_ps(d, inv));
@@ -428,8 +465,8 @@ void DepthRenderer::packetRays(const TrueDepthFrame& f, int u, int v,
   }
 #else
   for (int i = 0; i < kRays; ++i) {
-    const RayLength& len = ray_length_[p + static_cast<std::size_t>(i)];
     const float x = ray_x_[static_cast<std::size_t>(u + i)];
+    const RayLength len = rayLength(x, y);
     const Eigen::Vector3f d = (f.c0 * x + (f.c1 * y + f.c2)) * len.inv_n;
     for (int a = 0; a < 3; ++a)
       packet.dir[a][i] = d[a];
@@ -453,7 +490,7 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
   auto ray = [&](int u, int v, float& inv_n, float& n) {
     const float x = ray_x_[u];
     const float y = ray_y_[v];
-    const RayLength& len = ray_length_[static_cast<std::size_t>(v) * w + u];
+    const RayLength len = rayLength(x, y);
     n = len.n;
     inv_n = len.inv_n;
     return Eigen::Vector3f((f.c0 * x + (f.c1 * y + f.c2)) * inv_n);
@@ -486,8 +523,8 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
   const __m128 min_z4 = _mm_set1_ps(f.min_z);
 #endif
   // The results of a cast packet (rays u .. u + kRays - 1 of row v) into the images.
-  auto storePacket = [&](const CoherentRayCaster::Packet& packet, const float (&inv)[kRays],
-                         int u, int v) {
+  auto storePacket = [&](const CoherentRayCaster::Packet& packet, const float(&inv)[kRays], int u,
+                         int v) {
     float* out = f.z + static_cast<std::size_t>(v) * w;
     std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;
 #if defined(__SSE2__)
@@ -583,20 +620,25 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
   f.max_z = sensor_.max_range_m;
   f.min_z = sensor_.min_range_m;
   f.packets = execution.packets;
+#if defined(GLEANMER_AVX_PASS)
+  f.wide = execution.wide_lanes && detail::cpuHasAvx();
+#endif
   f.z = z.data();
   f.material = material ? material->data() : nullptr;
   // The longest ray of the image is at a corner.
   float n_max = 0.0f;
   for (int v : {0, h - 1}) {
     for (int u : {0, w - 1})
-      n_max = std::max(n_max, ray_length_[static_cast<std::size_t>(v) * w + u].n);
+      n_max = std::max(
+          n_max,
+          rayLength(ray_x_[static_cast<std::size_t>(u)], ray_y_[static_cast<std::size_t>(v)]).n);
   }
   f.bundle_range = f.max_z * n_max;
   constexpr std::uint32_t kNoHint = std::numeric_limits<std::uint32_t>::max();
   const int tile_rows = (h + kTile - 1) / kTile;
   const int threads = std::min(std::max(execution.threads, 1), tile_rows);
   if (threads == 1) {
-    CoherentRayCaster caster(scene_, pose.translation, execution.wide_lanes);
+    CoherentRayCaster caster(scene_, pose.translation, execution.wide_lanes, execution.avx512);
     std::uint32_t hint = kNoHint;
     for (int r = 0; r < tile_rows; ++r)
       castTileRow(f, caster, r * kTile, hint, nullptr, nullptr);
@@ -616,7 +658,7 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
   std::mutex error_mutex;
   auto work = [&] {
     try {
-      CoherentRayCaster caster(scene_, pose.translation, execution.wide_lanes);
+      CoherentRayCaster caster(scene_, pose.translation, execution.wide_lanes, execution.avx512);
       for (int r; (r = next.fetch_add(1)) < tile_rows;) {
         auto& log = logs[static_cast<std::size_t>(r)];
         log.clear();
@@ -641,7 +683,7 @@ void DepthRenderer::renderTrueDepth(const gmmap::Pose& pose, std::vector<float>&
   for (int r = 1; r < tile_rows; ++r) {
     const auto& log = logs[static_cast<std::size_t>(r)];
     if (hint != kNoHint) {
-      if (!caster) caster.emplace(scene_, pose.translation, execution.wide_lanes);
+      if (!caster) caster.emplace(scene_, pose.translation, execution.wide_lanes, execution.avx512);
       std::uint32_t own = hint;
       if (!castTileRow(f, *caster, r * kTile, own, nullptr, &log)) {
         hint = own;  // never met the log: the whole row is cast again
@@ -656,9 +698,7 @@ namespace {
 
 #if defined(__SSE2__)
 #if defined(GLEANMER_AVX_PASS)
-// The pass of steps 3-4 of sensorRowLanes eight pixels at a time on AVX CPUs (picked at run
-// time): the same operations, each on eight lanes instead of four (AVX has no FMA; compares keep
-// SSE's ordered / unordered results).
+// The eight-lane helpers of the sensor passes (sensor_passes8.inc).
 __attribute__((target("avx"))) inline __m256 select8(__m256 mask, __m256 x, __m256 y) {
   return _mm256_or_ps(_mm256_and_ps(mask, x), _mm256_andnot_ps(mask, y));
 }
@@ -688,231 +728,23 @@ __attribute__((target("avx"))) inline void pick8(__m256 here, __m256 m, __m256 p
   plus = _mm256_andnot_ps(minus, ok_p);
 }
 
-__attribute__((target("avx"))) void weakPass8(const SensorFrame& f, int v, const float* zp,
-                                              const float* weak_up, const float* weak_down,
-                                              const std::uint8_t* lost, int end, float* drop_mask) {
-  const __m256 zero = _mm256_setzero_ps();
-  const __m256 one = _mm256_set1_ps(1.0f);
-  const SensorModel& sensor = *f.k.sensor;
-  const bool far_on = sensor.weak_far_end_m > 0.0f;
-  const __m256 far_start = _mm256_set1_ps(sensor.weak_far_start_m);
-  const __m256 far_end = _mm256_set1_ps(sensor.weak_far_end_m);
-  const __m256 far_span = _mm256_set1_ps(sensor.weak_far_end_m - sensor.weak_far_start_m);
-  const __m256 bb = _mm256_set1_ps(f.ray_y[v]);
-  const __m256 b_minus = _mm256_set1_ps(v > 0 ? f.ray_y[v - 1] : 0.0f);
-  const __m256 b_plus = _mm256_set1_ps(v + 1 < f.h ? f.ray_y[v + 1] : 0.0f);
-  const __m256 c2s = _mm256_set1_ps(f.cos2_start);
-  const __m256 c2e = _mm256_set1_ps(f.cos2_end);
-  const __m256 ce = _mm256_set1_ps(f.cos_end);
-  const __m256 cspan = _mm256_set1_ps(f.cos_span);
-  const int j = v / f.cell;
-  const __m256 fv = _mm256_set1_ps(static_cast<float>(v - j * f.cell) * f.inv_cell);
-  const float* noise_top = f.weak ? f.noise_rows + static_cast<std::size_t>(j) * f.w : nullptr;
-  const float* noise_bottom = f.weak ? noise_top + f.w : nullptr;
-  const std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * f.w : nullptr;
-  for (int x = 0; x < end; x += 8) {
-    const __m256 d = _mm256_loadu_ps(zp + x + 1);
-    __m256 drop = nonZeroBytes8(lost + x);
-    if (f.weak) {
-      // SensorModel::farFactor.
-      __m256 sig = one;
-      if (far_on) {
-        const __m256 near = _mm256_cmp_ps(d, far_start, _CMP_LE_OQ);
-        const __m256 beyond_far = _mm256_cmp_ps(d, far_end, _CMP_GE_OQ);
-        // The ramp's division only where a lane is on the ramp.
-        const __m256 ramp = _mm256_movemask_ps(_mm256_or_ps(near, beyond_far)) == 0xFF
-                                ? zero
-                                : _mm256_div_ps(_mm256_sub_ps(far_end, d), far_span);
-        sig = select8(near, one, select8(beyond_far, zero, ramp));
-      }
-      if (mat) {
-        sig = _mm256_mul_ps(
-            sig,
-            _mm256_setr_ps(f.return_probability[mat[x]], f.return_probability[mat[x + 1]],
-                           f.return_probability[mat[x + 2]], f.return_probability[mat[x + 3]],
-                           f.return_probability[mat[x + 4]], f.return_probability[mat[x + 5]],
-                           f.return_probability[mat[x + 6]], f.return_probability[mat[x + 7]]));
-      }
-      if (f.grazing) {
-        const __m256 ax = _mm256_loadu_ps(f.ray_x_padded + x + 1);
-        const __m256 zl = _mm256_loadu_ps(zp + x);
-        const __m256 zr = _mm256_loadu_ps(zp + x + 2);
-        const __m256 zt = _mm256_loadu_ps(weak_up + x);
-        const __m256 zb = _mm256_loadu_ps(weak_down + x);
-        __m256 du_m, du_p, dv_m, dv_p;
-        pick8(d, zl, zr, du_m, du_p);
-        pick8(d, zt, zb, dv_m, dv_p);
-        const __m256 both = _mm256_and_ps(_mm256_or_ps(du_m, du_p), _mm256_or_ps(dv_m, dv_p));
-        const __m256 zu = select8(du_m, zl, zr);
-        const __m256 zv = select8(dv_m, zt, zb);
-        const __m256 au = select8(du_m, _mm256_loadu_ps(f.ray_x_padded + x),
-                                  _mm256_loadu_ps(f.ray_x_padded + x + 2));
-        const __m256 bv = select8(dv_m, b_minus, b_plus);
-        const __m256 tux = _mm256_sub_ps(_mm256_mul_ps(au, zu), _mm256_mul_ps(ax, d));
-        const __m256 tuy = _mm256_mul_ps(bb, _mm256_sub_ps(zu, d));
-        const __m256 tuz = _mm256_sub_ps(zu, d);
-        const __m256 tvx = _mm256_mul_ps(ax, _mm256_sub_ps(zv, d));
-        const __m256 tvy = _mm256_sub_ps(_mm256_mul_ps(bv, zv), _mm256_mul_ps(bb, d));
-        const __m256 tvz = _mm256_sub_ps(zv, d);
-        const __m256 nx = _mm256_sub_ps(_mm256_mul_ps(tuy, tvz), _mm256_mul_ps(tuz, tvy));
-        const __m256 ny = _mm256_sub_ps(_mm256_mul_ps(tuz, tvx), _mm256_mul_ps(tux, tvz));
-        const __m256 nz = _mm256_sub_ps(_mm256_mul_ps(tux, tvy), _mm256_mul_ps(tuy, tvx));
-        const __m256 nn = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nx, nx), _mm256_mul_ps(ny, ny)),
-                                        _mm256_mul_ps(nz, nz));
-        const __m256 dot = _mm256_mul_ps(
-            _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nx, ax), _mm256_mul_ps(ny, bb)), nz), d);
-        const __m256 pp = _mm256_mul_ps(
-            _mm256_mul_ps(
-                _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, ax), _mm256_mul_ps(bb, bb)), one), d),
-            d);
-        const __m256 dot2 = _mm256_mul_ps(dot, dot);
-        const __m256 grazes = _mm256_and_ps(
-            _mm256_and_ps(_mm256_cmp_ps(sig, zero, _CMP_GT_OQ), both),
-            _mm256_and_ps(
-                _mm256_cmp_ps(nn, zero, _CMP_GT_OQ),
-                _mm256_cmp_ps(dot2, _mm256_mul_ps(_mm256_mul_ps(c2s, nn), pp), _CMP_LT_OQ)));
-        const __m256 beyond =
-            _mm256_cmp_ps(dot2, _mm256_mul_ps(_mm256_mul_ps(c2e, nn), pp), _CMP_LE_OQ);
-        // The ramp (a square root and two divisions) only where a lane is on it.
-        if (_mm256_movemask_ps(_mm256_andnot_ps(beyond, grazes)) != 0) {
-          const __m256 c = _mm256_sqrt_ps(_mm256_div_ps(dot2, _mm256_mul_ps(nn, pp)));
-          const __m256 ramp = _mm256_mul_ps(sig, _mm256_div_ps(_mm256_sub_ps(c, ce), cspan));
-          sig = select8(grazes, select8(beyond, zero, ramp), sig);
-        } else {
-          sig = select8(grazes, zero, sig);
-        }
-      }
-      const __m256 nt = _mm256_loadu_ps(noise_top + x);
-      const __m256 nb = _mm256_loadu_ps(noise_bottom + x);
-      const __m256 n = _mm256_add_ps(nt, _mm256_mul_ps(_mm256_sub_ps(nb, nt), fv));
-      drop = _mm256_or_ps(drop, _mm256_andnot_ps(_mm256_cmp_ps(n, sig, _CMP_LT_OQ),
-                                                 _mm256_cmp_ps(sig, one, _CMP_LT_OQ)));
-    }
-    _mm256_storeu_ps(drop_mask + x, drop);
-  }
-}
-
-// Steps 5-6 of sensorRowLanes eight pixels at a time on AVX CPUs (see weakPass8).
-__attribute__((target("avx"))) void noisePass8(const SensorConstants& k, const float* zp,
-                                               const float* ep, const float* edge_up,
-                                               const float* edge_down, const float* u01_row,
-                                               const float* normal_row, int end, float* drop_mask,
-                                               float* noisy_row) {
-  const __m256 zero = _mm256_setzero_ps();
-  const __m256 sign = _mm256_set1_ps(-0.0f);
-  const __m256 rel = _mm256_set1_ps(k.rel);
-  const __m256 p_drop = _mm256_set1_ps(k.p_drop);
-  const __m256 p_drop_or_edge = _mm256_set1_ps(k.p_drop_or_edge);
-  const __m256 edges = _mm256_castsi256_ps(_mm256_set1_epi32(k.edges ? -1 : 0));
-  const __m256 a = _mm256_set1_ps(k.a);
-  const __m256 b = _mm256_set1_ps(k.b);
-  for (int x = 0; x < end; x += 8) {
-    const __m256 d = _mm256_loadu_ps(zp + x + 1);
-    __m256 drop = _mm256_loadu_ps(drop_mask + x);
-    const __m256 left = _mm256_loadu_ps(ep + x);
-    const __m256 right = _mm256_loadu_ps(ep + x + 2);
-    const __m256 upd = _mm256_loadu_ps(edge_up + x);
-    const __m256 downd = _mm256_loadu_ps(edge_down + x);
-    const __m256 jump = _mm256_mul_ps(rel, d);
-    const __m256 far_l =
-        _mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(left, d)), jump, _CMP_GT_OQ);
-    const __m256 far_r =
-        _mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(right, d)), jump, _CMP_GT_OQ);
-    const __m256 far_u =
-        _mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(upd, d)), jump, _CMP_GT_OQ);
-    const __m256 far_d =
-        _mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(downd, d)), jump, _CMP_GT_OQ);
-    const __m256 edge =
-        _mm256_or_ps(_mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(left, zero, _CMP_EQ_OQ),
-                                               _mm256_cmp_ps(right, zero, _CMP_EQ_OQ)),
-                                  _mm256_or_ps(_mm256_cmp_ps(upd, zero, _CMP_EQ_OQ),
-                                               _mm256_cmp_ps(downd, zero, _CMP_EQ_OQ))),
-                     _mm256_or_ps(_mm256_or_ps(far_l, far_r), _mm256_or_ps(far_u, far_d)));
-    const __m256 u01 = _mm256_loadu_ps(u01_row + x);
-    const __m256 normal = _mm256_loadu_ps(normal_row + x);
-    drop = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(u01, p_drop, _CMP_LT_OQ),
-                                     _mm256_and_ps(_mm256_and_ps(edges, edge),
-                                                   _mm256_cmp_ps(u01, p_drop_or_edge, _CMP_LT_OQ))),
-                        drop);
-    const __m256 noisy = _mm256_add_ps(
-        d, _mm256_mul_ps(_mm256_add_ps(a, _mm256_mul_ps(_mm256_mul_ps(b, d), d)), normal));
-    _mm256_storeu_ps(drop_mask + x, _mm256_or_ps(drop, _mm256_cmp_ps(d, zero, _CMP_EQ_OQ)));
-    _mm256_storeu_ps(noisy_row + x, noisy);
-  }
-}
-
 __attribute__((target("avx"))) inline __m256 floor8(__m256 x) {
   return _mm256_round_ps(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
 }
 
-// Steps 7-9 of sensorRowLanes eight pixels at a time on AVX CPUs (see weakPass8); the floor is
-// roundps's, which is std::floor.
-__attribute__((target("avx"))) void quantisePass8(const SensorConstants& k, const float* noisy_row,
-                                                  const float* drop_mask, int end,
-                                                  std::uint16_t* out) {
-  const SensorModel& sensor = *k.sensor;
-  const __m256 zero = _mm256_setzero_ps();
-  const __m256 one = _mm256_set1_ps(1.0f);
-  const __m256 half = _mm256_set1_ps(0.5f);
-  const __m256 scale = _mm256_set1_ps(k.scale);
-  const __m256 top = _mm256_set1_ps(65536.0f);
-  const __m256 max_units = _mm256_set1_ps(65535.0f);
-  const __m256 dk = _mm256_set1_ps(sensor.disparity_step_per_m2);
-  const __m256 out_step = _mm256_set1_ps(sensor.output_step_m);
-  const __m256 levels = _mm256_set1_ps(static_cast<float>(k.disparity_levels));
-  const __m128i bias = _mm_set1_epi32(32768);
-  const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
-  for (int u = 0; u < end; u += 8) {
-    __m256 noisy = _mm256_loadu_ps(noisy_row + u);
-    const __m256 drop = _mm256_loadu_ps(drop_mask + u);
-    __m128i lo, hi;
-    bool done = false;
-    if (k.disparity_units) {
-      // Steps 7-9 from the table where every returning lane's level is in it.
-      const __m256 level =
-          floor8(_mm256_add_ps(_mm256_div_ps(one, _mm256_mul_ps(dk, noisy)), half));
-      const __m256 in_table = _mm256_and_ps(_mm256_cmp_ps(noisy, zero, _CMP_GT_OQ),
-                                            _mm256_cmp_ps(level, levels, _CMP_LT_OQ));
-      if (_mm256_movemask_ps(_mm256_or_ps(in_table, drop)) == 0xFF) {
-        alignas(32) std::int32_t index[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(index),
-                           _mm256_cvttps_epi32(_mm256_and_ps(in_table, level)));
-        const std::uint16_t* t = k.disparity_units;
-        lo = _mm_andnot_si128(_mm_castps_si128(_mm256_castps256_ps128(drop)),
-                              _mm_setr_epi32(t[index[0]], t[index[1]], t[index[2]], t[index[3]]));
-        hi = _mm_andnot_si128(_mm_castps_si128(_mm256_extractf128_ps(drop, 1)),
-                              _mm_setr_epi32(t[index[4]], t[index[5]], t[index[6]], t[index[7]]));
-        done = true;
-      }
-    }
-    if (!done) {
-      if (k.disparity) {
-        // quantiseDisparity: z itself if z <= 0; 0 beyond the last level.
-        const __m256 level =
-            floor8(_mm256_add_ps(_mm256_div_ps(one, _mm256_mul_ps(dk, noisy)), half));
-        const __m256 q = _mm256_and_ps(_mm256_cmp_ps(level, one, _CMP_GE_OQ),
-                                       _mm256_div_ps(one, _mm256_mul_ps(dk, level)));
-        noisy = _mm256_blendv_ps(noisy, q, _mm256_cmp_ps(noisy, zero, _CMP_GT_OQ));
-      }
-      if (k.output_step) {
-        noisy =
-            _mm256_mul_ps(floor8(_mm256_add_ps(_mm256_div_ps(noisy, out_step), half)), out_step);
-      }
-      const __m256 units = _mm256_add_ps(_mm256_mul_ps(noisy, scale), half);
-      const __m256 valid =
-          _mm256_andnot_ps(drop, _mm256_and_ps(_mm256_cmp_ps(units, one, _CMP_GE_OQ),
-                                               _mm256_cmp_ps(units, top, _CMP_LT_OQ)));
-      const __m256 clamped = _mm256_min_ps(_mm256_max_ps(units, zero), max_units);
-      const __m256i units32 = _mm256_castps_si256(
-          _mm256_and_ps(_mm256_castsi256_ps(_mm256_cvttps_epi32(clamped)), valid));
-      lo = _mm256_castsi256_si128(units32);
-      hi = _mm256_extractf128_si256(units32, 1);
-    }
-    // 0..65535 to 16 bits with the signed saturating pack: shift to -32768..32767 and back.
-    const __m128i packed = _mm_packs_epi32(_mm_sub_epi32(lo, bias), _mm_sub_epi32(hi, bias));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), _mm_xor_si128(packed, flip));
-  }
-}
+// weakPass8, noisePass8 and quantisePass8 for AVX, and the same passes with the suffix Avx512
+// for CPUs with AVX-512 (F and VL), from one source: the EVEX encoding's 32 registers hold the
+// weak-return pass's state without spills. No FMA in either (-ffp-contract=off).
+#define GLEANMER_PASS_TARGET "avx"
+#define GLEANMER_PASS(name) name
+#include "sensor_passes8.inc"
+#undef GLEANMER_PASS_TARGET
+#undef GLEANMER_PASS
+#define GLEANMER_PASS_TARGET "avx,avx2,avx512f,avx512vl"
+#define GLEANMER_PASS(name) name##Avx512
+#include "sensor_passes8.inc"
+#undef GLEANMER_PASS_TARGET
+#undef GLEANMER_PASS
 
 #endif
 
@@ -989,9 +821,13 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
   float* noisy_row = s.noisy.data();
   // Step 3's and 4's losses.
 #if defined(GLEANMER_AVX_PASS)
-  static const bool has_avx = __builtin_cpu_supports("avx");
-  const bool avx = has_avx && f.wide_lanes;
-  if (avx) weakPass8(f, v, zp, weak_up, weak_down, lost, end, drop_mask);
+  const bool avx = detail::cpuHasAvx() && f.wide_lanes;
+  const bool avx512 = avx && detail::cpuHasAvx512() && f.avx512;
+  if (avx512) {
+    weakPass8Avx512(f, v, zp, weak_up, weak_down, lost, end, drop_mask);
+  } else if (avx) {
+    weakPass8(f, v, zp, weak_up, weak_down, lost, end, drop_mask);
+  }
 #else
   constexpr bool avx = false;
 #endif
@@ -1074,7 +910,10 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
     _mm_storeu_ps(noisy_row + x, d);
   }
 #if defined(GLEANMER_AVX_PASS)
-  if (avx && k.random) {
+  if (avx512 && k.random) {
+    noisePass8Avx512(k, zp, ep, edge_up, edge_down, s.u01.data(), s.normal.data(), end, drop_mask,
+                     noisy_row);
+  } else if (avx && k.random) {
     noisePass8(k, zp, ep, edge_up, edge_down, s.u01.data(), s.normal.data(), end, drop_mask,
                noisy_row);
   }
@@ -1108,7 +947,11 @@ int sensorRowLanes(const SensorFrame& f, int v, SensorRowScratch& s, std::uint16
   }
   // Steps 7-9, eight pixels to one store.
 #if defined(GLEANMER_AVX_PASS)
-  if (avx) quantisePass8(k, noisy_row, drop_mask, end, out);
+  if (avx512) {
+    quantisePass8Avx512(k, noisy_row, drop_mask, end, out);
+  } else if (avx) {
+    quantisePass8(k, noisy_row, drop_mask, end, out);
+  }
 #endif
   for (int u = 0; u < end && !avx; u += 8) {
     __m128i units32[2];
@@ -1316,6 +1159,7 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
       for (const Material& m : scene_.materials())
         probability_scratch.push_back(m.return_probability);
       f.return_probability = probability_scratch.data();
+      f.materials = static_cast<int>(probability_scratch.size());
     }
     // The noise field along every lattice row (weakReturnNoise computes the same values): a
     // pixel's value is interpolated between the rows above and below it.
@@ -1340,6 +1184,7 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
   }
   const bool lanes = execution.lanes;
   f.wide_lanes = execution.wide_lanes;
+  f.avx512 = execution.avx512;
   // Steps 3-9 for rows [v_begin, v_end): each row needs only the true depth (complete by now).
   auto sensorRows = [&](int v_begin, int v_end) {
     thread_local SensorRowScratch scratch;

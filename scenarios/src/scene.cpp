@@ -7,6 +7,7 @@
 
 #include "primitive_math.h"
 #include "scene_hit.h"
+#include "terrain_tile.h"
 
 namespace gleanmer::scenarios {
 namespace {
@@ -255,14 +256,7 @@ bool Scene::hitTerrainTile(const Primitive& tile, const Eigen::Vector3f& o,
                            float& t_hit) const {
   const HeightField& f = fields_[static_cast<std::size_t>(tile.field)];
   const float inv_cell = field_inv_cell_[static_cast<std::size_t>(tile.field)];
-  const int i_lo = tile.cell_i;
-  const int j_lo = tile.cell_j;
-  const int i_hi = tile.cell_i + static_cast<int>(tile.size.x()) - 1;  // inclusive
-  const int j_hi = tile.cell_j + static_cast<int>(tile.size.y()) - 1;
-  const float x0 = f.origin.x() + f.cell * static_cast<float>(i_lo);
-  const float y0 = f.origin.y() + f.cell * static_cast<float>(j_lo);
-  const float x1 = f.origin.x() + f.cell * static_cast<float>(i_hi + 1);
-  const float y1 = f.origin.y() + f.cell * static_cast<float>(j_hi + 1);
+  const auto [i_lo, j_lo, i_hi, j_hi, x0, y0, x1, y1] = detail::tileRect(f, tile);
 
   // Clip the ray to the tile's xy rectangle and to z >= bottom.
   float t0 = 0.0f;

@@ -14,6 +14,7 @@
 #include "gleanmer/scenarios/height_field.h"
 #include "gleanmer/scenarios/primitive.h"
 #include "primitive_packet_math.h"
+#include "terrain_tile.h"
 
 namespace gleanmer::scenarios::detail {
 
@@ -41,14 +42,7 @@ inline __m128 hitTerrainTile4(const HeightField& f, float inv_cell, const Primit
                               __m128& t_hit) {
   const __m128 zero = _mm_setzero_ps();
   const __m128 sign = _mm_set1_ps(-0.0f);
-  const int i_lo = tile.cell_i;
-  const int j_lo = tile.cell_j;
-  const int i_hi = tile.cell_i + static_cast<int>(tile.size.x()) - 1;  // inclusive
-  const int j_hi = tile.cell_j + static_cast<int>(tile.size.y()) - 1;
-  const float x0 = f.origin.x() + f.cell * static_cast<float>(i_lo);
-  const float y0 = f.origin.y() + f.cell * static_cast<float>(j_lo);
-  const float x1 = f.origin.x() + f.cell * static_cast<float>(i_hi + 1);
-  const float y1 = f.origin.y() + f.cell * static_cast<float>(j_hi + 1);
+  const auto [i_lo, j_lo, i_hi, j_hi, x0, y0, x1, y1] = detail::tileRect(f, tile);
 
   // Clip the ray to the tile's xy rectangle and to z >= bottom.
   __m128 t0 = zero;

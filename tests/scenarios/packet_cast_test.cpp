@@ -59,7 +59,8 @@ void expectSamePixels(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& p
         gs::RenderExecution{.threads = 3, .packets = true},
         gs::RenderExecution{.threads = 2, .packets = false},
         gs::RenderExecution{.threads = 1, .packets = true, .lanes = true, .wide_lanes = false},
-        gs::RenderExecution{.threads = 2, .packets = true, .lanes = true, .wide_lanes = false}}) {
+        gs::RenderExecution{.threads = 2, .packets = true, .lanes = true, .wide_lanes = false},
+        gs::RenderExecution{.threads = 1, .packets = true, .lanes = true, .avx512 = false}}) {
     const TrueDepth got = trueDepth(r, pose, e);
     ASSERT_EQ(got.z.size(), ref.z.size());
     int differ = 0;
@@ -68,7 +69,8 @@ void expectSamePixels(const gs::DepthRenderer& r, const gleanmer::gmmap::Pose& p
                 got.material[i] != ref.material[i];
     }
     EXPECT_EQ(differ, 0) << what << ": threads " << e.threads << ", packets " << e.packets
-                         << ", wide lanes " << e.wide_lanes << " (" << returns << " returns)";
+                         << ", wide lanes " << e.wide_lanes << ", avx512 " << e.avx512 << " ("
+                         << returns << " returns)";
   }
 }
 
@@ -117,16 +119,17 @@ TEST(PacketCast, BuiltinScenesAtHardPoses) {
 }
 
 // Rays through a bundle of the room from random camera positions of its trajectory: castPacket
-// and castPackets (eight AVX lanes where the CPU has them, and two groups of four SSE2 lanes)
-// against castInto once per ray, the hint carried along, for distance, hit and primitive.
-void expectPacketsEqualSingleCasts(bool wide_lanes) {
+// and castPackets (eight AVX lanes where the CPU has them, the walk compiled for AVX-512 where it
+// has that, and two groups of four SSE2 lanes) against castInto once per ray, the hint carried
+// along, for distance, hit and primitive.
+void expectPacketsEqualSingleCasts(bool wide_lanes, bool avx512) {
   const auto sc = gs::loadScenario("room");
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> jitter(-1.0f, 1.0f);
   int hits = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const gleanmer::gmmap::Pose pose = sc->pose((trial * 97) % sc->frameCount());
-    gs::CoherentRayCaster packet_caster(*sc->scene(), pose.translation, wide_lanes);
+    gs::CoherentRayCaster packet_caster(*sc->scene(), pose.translation, wide_lanes, avx512);
     gs::CoherentRayCaster single_caster(*sc->scene(), pose.translation);
     const Vector3f centre = pose.rotation.col(2);
     const Vector3f side = pose.rotation.col(0) * 0.05f;
@@ -180,11 +183,15 @@ void expectPacketsEqualSingleCasts(bool wide_lanes) {
 }
 
 TEST(PacketCast, PacketsEqualSingleCasts) {
-  expectPacketsEqualSingleCasts(true);
+  expectPacketsEqualSingleCasts(true, true);
+}
+
+TEST(PacketCast, AvxPacketsEqualSingleCasts) {
+  expectPacketsEqualSingleCasts(true, false);
 }
 
 TEST(PacketCast, FourLanePacketsEqualSingleCasts) {
-  expectPacketsEqualSingleCasts(false);
+  expectPacketsEqualSingleCasts(false, false);
 }
 
 // Pairs of primitives of two materials sharing a surface (boxes with a common face, cylinders

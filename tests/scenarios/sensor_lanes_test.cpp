@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "gleanmer/scenarios/builtin_scenarios.h"
 #include "gleanmer/scenarios/scenario.h"
@@ -16,8 +17,9 @@ using Eigen::Vector3f;
 
 namespace {
 
-// Lanes (eight wide where the CPU has AVX) on one and two threads, and four-wide lanes, against
-// one pixel at a time; the number of pixels that differ, and the returns of the reference image.
+// Lanes (eight wide where the CPU has AVX, compiled for AVX-512 where it has that) on one and two
+// threads, the AVX passes, and four-wide lanes, against one pixel at a time; the number of pixels
+// that differ, and the returns of the reference image.
 struct Comparison {
   int differ = 0;
   int returns = 0;
@@ -31,7 +33,8 @@ Comparison compareLanes(const gs::Scenario& sc, int frame) {
     c.returns += u != 0;
   for (const gs::RenderExecution e :
        {gs::RenderExecution{.threads = 1}, gs::RenderExecution{.threads = 2},
-        gs::RenderExecution{.threads = 1, .packets = true, .lanes = true, .wide_lanes = false}}) {
+        gs::RenderExecution{.threads = 1, .packets = true, .lanes = true, .wide_lanes = false},
+        gs::RenderExecution{.threads = 1, .packets = true, .lanes = true, .avx512 = false}}) {
     const auto got = r.render(sc.pose(frame), frame, e);
     EXPECT_EQ(got.units.size(), ref.units.size());
     for (std::size_t i = 0; i < ref.units.size() && i < got.units.size(); ++i)
@@ -69,8 +72,9 @@ gs::SensorModel kinectLike(int width, int height) {
 
 // A camera at the origin looking along world +x at a far wall (half of it a weak material), a
 // wall seen at a grazing angle, a sphere and a small box 5 cm in front of the camera (nearer
-// than the disparity table reaches).
-std::unique_ptr<gs::Scenario> testScene(const gs::SensorModel& sensor) {
+// than the disparity table reaches). `extra_materials` more materials go to the upper far wall,
+// the grazed wall and the sphere (the last ones first).
+std::unique_ptr<gs::Scenario> testScene(const gs::SensorModel& sensor, int extra_materials = 0) {
   gs::ScenarioDefinition def;
   def.name = "lanes";
   def.seed = 11;
@@ -82,9 +86,23 @@ std::unique_ptr<gs::Scenario> testScene(const gs::SensorModel& sensor) {
   gs::Primitive far_wall = gs::makeBox(Vector3f(4.5f, -100, -100), Vector3f(5.5f, 100, 0));
   far_wall.material = weak_id;
   b.add(far_wall);
-  b.add(gs::makeBox(Vector3f(4.5f, -100, 0), Vector3f(5.5f, 100, 100)));
-  b.add(gs::makeBox(Vector3f(0.5f, 1.0f, -100), Vector3f(8.0f, 1.2f, 100)));  // grazed
-  b.add(gs::makeSphere(Vector3f(1.5f, -0.3f, 0.1f), 0.3f));
+  std::vector<std::uint16_t> extra;
+  for (int i = 0; i < extra_materials; ++i) {
+    gs::Material m;
+    m.name = "extra" + std::to_string(i);
+    m.return_probability = 0.3f + 0.07f * static_cast<float>(i);
+    extra.push_back(b.addMaterial(m));
+  }
+  auto next = [&](gs::Primitive p) {
+    if (!extra.empty()) {
+      p.material = extra.back();
+      extra.pop_back();
+    }
+    return p;
+  };
+  b.add(next(gs::makeBox(Vector3f(4.5f, -100, 0), Vector3f(5.5f, 100, 100))));
+  b.add(next(gs::makeBox(Vector3f(0.5f, 1.0f, -100), Vector3f(8.0f, 1.2f, 100))));  // grazed
+  b.add(next(gs::makeSphere(Vector3f(1.5f, -0.3f, 0.1f), 0.3f)));
   b.add(gs::makeBox(Vector3f(0.05f, -0.01f, -0.01f), Vector3f(0.06f, 0.01f, 0.01f)));
   def.scene = std::move(b).build();
   def.sensor = sensor;
@@ -123,6 +141,20 @@ TEST(SensorLanes, EveryEffectAtEveryRowEnd) {
                                << frame;
         EXPECT_GT(c.returns, width * 37 / 4);
       }
+    }
+  }
+}
+
+TEST(SensorLanes, MaterialsInRegistersAndBeyond) {
+  // Eight materials (the eight-lane pass looks their probabilities up in registers, indices 5-7
+  // in the upper half) and ten (it reads them one pixel at a time).
+  for (const int extra : {6, 8}) {
+    const auto sc = testScene(kinectLike(96, 48), extra);
+    ASSERT_EQ(sc->scene()->materials().size(), static_cast<std::size_t>(2 + extra));
+    for (int frame : {0, 5}) {
+      const Comparison c = compareLanes(*sc, frame);
+      EXPECT_EQ(c.differ, 0) << extra << " extra materials, frame " << frame;
+      EXPECT_GT(c.returns, 96 * 48 / 4);
     }
   }
 }

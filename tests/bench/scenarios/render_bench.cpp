@@ -10,12 +10,18 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <random>
 
 #include "gleanmer/scenarios/builtin_scenarios.h"
+#include "gleanmer/scenarios/coherent_ray_caster.h"
 #include "gleanmer/scenarios/ray_labels.h"
+#if defined(GLEANMER_HAVE_EMBREE)
+#include "embree_ray_caster.h"
+#endif
 
 namespace gs = gleanmer::scenarios;
 
@@ -62,6 +68,126 @@ void trueDepth(benchmark::State& state, const std::string& name,
   }
   state.SetItemsProcessed(state.iterations() * sc.intrinsics().width * sc.intrinsics().height);
 }
+
+#if defined(GLEANMER_HAVE_EMBREE)
+// Steps 1-2's casts on the same rays, by CoherentRayCaster (PacketCasts) or by Embree in packets
+// of eight (PacketCastsEmbree) or one ray at a time (PacketCastsEmbree1; decision 0084): the
+// renderer's order (tiles of 32 pixels, sub-tile rows of eight, two rows per castPackets) and
+// pixelRay's rays, generated one at a time for all three. Counters: of the rays of eight frames,
+// how many differ from the coherent caster's in whether they hit, else in the distance's bits,
+// else only in the primitive hit.
+class PacketFrame {
+ public:
+  explicit PacketFrame(const gs::Scenario& sc) : sc_(sc), embree_(*sc.scene()) {}
+
+  // Casts every ray of frame `index`, calling `out(u, v, packet)` per packet.
+  // mode: 0 CoherentRayCaster, 1 Embree packets of eight, 2 Embree one ray at a time.
+  template <typename Out>
+  void cast(int index, int mode, Out&& out) {
+    const bool embree = mode != 0;
+    using Packet = gs::CoherentRayCaster::Packet;
+    const gs::DepthRenderer& r = sc_.renderer();
+    const gleanmer::gmmap::Pose pose = sc_.pose(index);
+    const int w = sc_.intrinsics().width;
+    const int h = sc_.intrinsics().height;
+    const float max_z = sc_.sensor().max_range_m;
+    float n_max = 0.0f;
+    for (int v : {0, h - 1}) {
+      for (int u : {0, w - 1})
+        n_max = std::max(n_max, r.pixelRay(pose, u, v).length);
+    }
+    gs::CoherentRayCaster caster(*sc_.scene(), pose.translation);
+    if (embree) embree_.setOrigin(pose.translation);
+    std::uint32_t hint = gs::CoherentRayCaster::kNoPrimitive;
+    Packet packets[2];
+    auto fill = [&](Packet& p, int u0, int v) {
+      for (int i = 0; i < Packet::kRays; ++i) {
+        const auto ray = r.pixelRay(pose, u0 + i, v);
+        for (int a = 0; a < 3; ++a)
+          p.dir[a][i] = ray.dir[a];
+        p.max_range[i] = max_z * ray.length;
+      }
+    };
+    for (int v0 = 0; v0 + kTile <= h; v0 += kTile) {
+      for (int u0 = 0; u0 + kTile <= w; u0 += kTile) {
+        if (!embree) {
+          const Eigen::Vector3f corners[4] = {r.pixelRay(pose, u0, v0).dir,
+                                              r.pixelRay(pose, u0 + kTile - 1, v0).dir,
+                                              r.pixelRay(pose, u0 + kTile - 1, v0 + kTile - 1).dir,
+                                              r.pixelRay(pose, u0, v0 + kTile - 1).dir};
+          caster.setBundle(corners, max_z * n_max);
+        }
+        for (int sv = v0; sv < v0 + kTile; sv += 8) {
+          for (int su = u0; su < u0 + kTile; su += 8) {
+            for (int v = sv; v < sv + 8; v += 2) {
+              fill(packets[0], su, v);
+              fill(packets[1], su, v + 1);
+              if (embree) {
+                embree_.castPacket(packets[0], mode == 2);
+                embree_.castPacket(packets[1], mode == 2);
+              } else {
+                caster.castPackets(packets[0], packets[1], hint);
+              }
+              out(su, v, packets[0]);
+              out(su, v + 1, packets[1]);
+            }
+          }
+        }
+      }
+    }
+  }
+
+ private:
+  static constexpr int kTile = 32;
+  const gs::Scenario& sc_;
+  gs::EmbreeRayCaster embree_;
+};
+
+void packetCasts(benchmark::State& state, const std::string& name, int mode) {
+  const gs::Scenario& sc = scenario(name);
+  PacketFrame frame(sc);
+  using Packet = gs::CoherentRayCaster::Packet;
+  float sum = 0.0f;
+  int k = 0;
+  for (auto _ : state) {
+    frame.cast((37 * k++) % sc.frameCount(), mode,
+               [&](int, int, const Packet& p) { sum += p.t[0]; });
+  }
+  benchmark::DoNotOptimize(sum);
+  // Agreement, outside the timed loop.
+  struct Result {
+    bool hit;
+    float t;
+    std::uint32_t primitive;
+  };
+  const int w = sc.intrinsics().width;
+  std::vector<Result> ours(static_cast<std::size_t>(w) * sc.intrinsics().height);
+  double hit_differs = 0.0, t_differs = 0.0, primitive_differs = 0.0;
+  for (int f = 0; f < 8; ++f) {
+    const int index = (97 * f) % sc.frameCount();
+    frame.cast(index, 0, [&](int u, int v, const Packet& p) {
+      for (int i = 0; i < Packet::kRays; ++i)
+        ours[static_cast<std::size_t>(v) * w + u + i] = {p.hit[i], p.t[i], p.primitive[i]};
+    });
+    frame.cast(index, mode, [&](int u, int v, const Packet& p) {
+      for (int i = 0; i < Packet::kRays; ++i) {
+        const Result& o = ours[static_cast<std::size_t>(v) * w + u + i];
+        if (o.hit != p.hit[i]) {
+          hit_differs += 1.0;
+        } else if (o.hit && std::memcmp(&o.t, &p.t[i], 4) != 0) {
+          t_differs += 1.0;
+        } else if (o.hit && o.primitive != p.primitive[i]) {
+          primitive_differs += 1.0;
+        }
+      }
+    });
+  }
+  state.counters["hit_differs"] = hit_differs;
+  state.counters["t_differs"] = t_differs;
+  state.counters["primitive_differs"] = primitive_differs;
+  state.SetItemsProcessed(state.iterations() * sc.intrinsics().width * sc.intrinsics().height);
+}
+#endif
 
 void castRay(benchmark::State& state, const std::string& name) {
   // Single rays from the trajectory's camera positions in random directions: the general path
@@ -115,6 +241,16 @@ const int kRegistered = [] {
                                  gs::RenderExecution{.threads = 2, .packets = true})
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
+#if defined(GLEANMER_HAVE_EMBREE)
+    benchmark::RegisterBenchmark((std::string("PacketCasts/") + name).c_str(), packetCasts, name, 0)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((std::string("PacketCastsEmbree/") + name).c_str(), packetCasts,
+                                 name, 1)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((std::string("PacketCastsEmbree1/") + name).c_str(), packetCasts,
+                                 name, 2)
+        ->Unit(benchmark::kMillisecond);
+#endif
     benchmark::RegisterBenchmark((std::string("CastRay1000/") + name).c_str(), castRay, name)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark((std::string("RayLabels/") + name).c_str(), rayLabels, name)

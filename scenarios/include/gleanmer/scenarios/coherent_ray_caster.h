@@ -18,8 +18,11 @@ namespace gleanmer::scenarios {
 class CoherentRayCaster {
  public:
   // Keeps a reference to `scene`. `wide_lanes`: castPacket tests its eight rays in one AVX
-  // register where the CPU has AVX; false keeps two SSE2 groups of four (the same results).
-  CoherentRayCaster(const Scene& scene, const Eigen::Vector3f& origin, bool wide_lanes = true);
+  // register where the CPU has AVX; false keeps two SSE2 groups of four. `avx512`: with wide
+  // lanes, where the CPU has AVX-512 (F and VL), the walk compiled for it (32 registers); false
+  // keeps the AVX one. Every choice gives the same results.
+  CoherentRayCaster(const Scene& scene, const Eigen::Vector3f& origin, bool wide_lanes = true,
+                    bool avx512 = true);
 
   // Prepares the candidates for rays inside the pyramid spanned by the four corner directions
   // (given in order around it, aperture below 180 degrees) up to `max_range`.
@@ -73,6 +76,15 @@ class CoherentRayCaster {
   void castPacketWide(Packet& packet, std::uint32_t& hint) const;
   template <int kPackets>
   void castPacketsWide(Packet* const* packets, std::uint32_t& hint) const;
+  template <int kPackets>
+  void castPacketsWideAvx512(Packet* const* packets, std::uint32_t& hint) const;
+  // Primitive k against rays first .. first + kLanes - 1 of `packet` one at a time (the kinds
+  // without a lane form): for the lanes set in `mask`, with the rays' inverses inv[axis][lane]
+  // and bounds t[lane], a hit nearer than the bound replaces it and sets hit[lane] to -1 (else 0).
+  template <int kLanes>
+  void hitOneByOne(std::uint32_t k, const Packet& packet, int first, int mask,
+                   const float (&inv)[3][kLanes], float (&t)[kLanes],
+                   std::int32_t (&hit)[kLanes]) const;
   // Per ray of `packet`: `limit`, the first distance that is no hit (nextUp of its range), and
   // `start`, the distance to beat (the limit, or nearer: a ground plane, a terrain underside).
   void packetStart(const Packet& packet, float (&limit)[Packet::kRays],
@@ -88,6 +100,7 @@ class CoherentRayCaster {
   bool inside_plane_ = false;   // origin inside the ground (plane or terrain): every ray returns 0
   bool below_terrain_ = false;  // origin below a terrain's bottom: rays may enter its underside
   bool wide_ = false;           // castPacket runs castPacketWide
+  bool avx512_ = false;         // ... which runs castPacketsWideAvx512
   std::vector<Eigen::Vector3f> local_origin_;
   std::vector<float> dist_;
   std::vector<Candidate> candidates_;  // of the last setBundle, sorted by distance

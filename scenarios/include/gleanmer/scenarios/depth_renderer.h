@@ -24,6 +24,9 @@ struct RenderExecution {
   // Where the CPU has AVX: with packets, a packet's eight rays in one register; with lanes,
   // eight pixels at a time. false keeps four (SSE2) for both.
   bool wide_lanes = true;
+  // With wide lanes, where the CPU has AVX-512 (F and VL): the packets' walk compiled for it;
+  // false keeps the AVX walk (tested too).
+  bool avx512 = true;
 };
 
 class DepthRenderer {
@@ -83,11 +86,9 @@ class DepthRenderer {
   const SensorModel& sensor_;
   std::uint64_t seed_;
   std::vector<float> ray_x_, ray_y_;  // camera-frame ray slopes per column / row
-  struct RayLength {
-    float n;      // ray length per metre of z-depth
-    float inv_n;  // its inverse
-  };
-  std::vector<RayLength> ray_length_;  // per pixel, row-major
+  // A pixel's ray length per metre of z-depth, sqrt(x^2 + y^2 + 1) of its slopes, and its inverse
+  // are computed where they are needed (in lanes for a packet): a per-pixel table of them is
+  // larger than the L2 cache, and a tile's rows read it at the image's stride.
   // With disparity steps: the 16-bit value (0 = no return) of each disparity level below
   // kDisparityLevels, after steps 7-9 (the level's depth, output rounding, quantisation).
   static constexpr int kDisparityLevels = 4096;

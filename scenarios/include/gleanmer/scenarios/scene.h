@@ -58,6 +58,7 @@ class Scene {
  private:
   friend class SceneBuilder;
   friend class CoherentRayCaster;
+  friend class EmbreeRayCaster;  // the comparison in bench_scenarios_render (decision 0084)
   // Hit of primitive `index` with t < t_max. `inv` = safeInverse(d); `o_local` = the primitive's
   // localPoint(o) (ignored for terrain tiles).
   bool hitPrimitive(std::uint32_t index, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
