@@ -117,34 +117,72 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
         active[g] = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
       test(h, active);
     }
-    for (const Candidate& c : candidates_) {
-      const __m256 dist = _mm256_set1_ps(c.dist);
-      int live = 0;
-      for (int g = g0; g < g1; ++g) {
-        active[g] = _mm256_cmp_ps(dist, t_best[g], _CMP_LT_OQ);
-        live |= _mm256_movemask_ps(active[g]);
-      }
-      if (live == 0) break;
-      if (c.index == h) continue;
-      const __m256 lo_a[3] = {_mm256_set1_ps(c.lo[0]), _mm256_set1_ps(c.lo[1]),
-                              _mm256_set1_ps(c.lo[2])};
-      const __m256 hi_a[3] = {_mm256_set1_ps(c.hi[0]), _mm256_set1_ps(c.hi[1]),
-                              _mm256_set1_ps(c.hi[2])};
-      live = 0;
-      for (int g = g0; g < g1; ++g) {
-        __m256 t0 = zero;
-        __m256 t1 = t_best[g];
-        for (int a = 0; a < 3; ++a) {
-          const __m256 lo = _mm256_mul_ps(lo_a[a], rays[g].inv[a]);
-          const __m256 hi = _mm256_mul_ps(hi_a[a], rays[g].inv[a]);
-          t0 = _mm256_max_ps(_mm256_min_ps(hi, lo), t0);
-          t1 = _mm256_min_ps(_mm256_max_ps(lo, hi), t1);
+    bool walked = false;
+#if GLEANMER_WALK_ZMM
+    if constexpr (kPackets == 2) {
+      walked = g1 - g0 == 2;
+    }
+    if constexpr (kPackets == 2) {
+      if (walked) {
+        // The same walk with both packets' sixteen rays in one register: the same operations on
+        // each lane, half the instructions.
+        const __m512 inv16[3] = {detail::packetPair16(rays[g0].inv[0], rays[g0 + 1].inv[0]),
+                                 detail::packetPair16(rays[g0].inv[1], rays[g0 + 1].inv[1]),
+                                 detail::packetPair16(rays[g0].inv[2], rays[g0 + 1].inv[2])};
+        const __m256i all = _mm256_set1_epi32(-1);
+        __m512 t_best16 = detail::packetPair16(t_best[g0], t_best[g0 + 1]);
+        for (const Candidate& c : candidates_) {
+          const __mmask16 nearer = _mm512_cmp_ps_mask(_mm512_set1_ps(c.dist), t_best16, _CMP_LT_OQ);
+          if (nearer == 0) break;
+          if (c.index == h) continue;
+          __m512 t0 = _mm512_setzero_ps();
+          __m512 t1 = t_best16;
+          for (int a = 0; a < 3; ++a) {
+            const __m512 lo = _mm512_mul_ps(_mm512_set1_ps(c.lo[a]), inv16[a]);
+            const __m512 hi = _mm512_mul_ps(_mm512_set1_ps(c.hi[a]), inv16[a]);
+            t0 = _mm512_max_ps(_mm512_min_ps(hi, lo), t0);
+            t1 = _mm512_min_ps(_mm512_max_ps(lo, hi), t1);
+          }
+          const __mmask16 live = _mm512_mask_cmp_ps_mask(nearer, t0, t1, _CMP_NGT_UQ);
+          if (live == 0) continue;
+          active[g0] = _mm256_castsi256_ps(_mm256_maskz_mov_epi32(live & 0xFF, all));
+          active[g0 + 1] = _mm256_castsi256_ps(_mm256_maskz_mov_epi32(live >> 8, all));
+          test(c.index, active);
+          t_best16 = detail::packetPair16(t_best[g0], t_best[g0 + 1]);
         }
-        active[g] = _mm256_andnot_ps(_mm256_cmp_ps(t0, t1, _CMP_GT_OQ), active[g]);
-        live |= _mm256_movemask_ps(active[g]);
       }
-      if (live == 0) continue;
-      test(c.index, active);
+    }
+#endif
+    if (!walked) {
+      for (const Candidate& c : candidates_) {
+        const __m256 dist = _mm256_set1_ps(c.dist);
+        int live = 0;
+        for (int g = g0; g < g1; ++g) {
+          active[g] = _mm256_cmp_ps(dist, t_best[g], _CMP_LT_OQ);
+          live |= _mm256_movemask_ps(active[g]);
+        }
+        if (live == 0) break;
+        if (c.index == h) continue;
+        const __m256 lo_a[3] = {_mm256_set1_ps(c.lo[0]), _mm256_set1_ps(c.lo[1]),
+                                _mm256_set1_ps(c.lo[2])};
+        const __m256 hi_a[3] = {_mm256_set1_ps(c.hi[0]), _mm256_set1_ps(c.hi[1]),
+                                _mm256_set1_ps(c.hi[2])};
+        live = 0;
+        for (int g = g0; g < g1; ++g) {
+          __m256 t0 = zero;
+          __m256 t1 = t_best[g];
+          for (int a = 0; a < 3; ++a) {
+            const __m256 lo = _mm256_mul_ps(lo_a[a], rays[g].inv[a]);
+            const __m256 hi = _mm256_mul_ps(hi_a[a], rays[g].inv[a]);
+            t0 = _mm256_max_ps(_mm256_min_ps(hi, lo), t0);
+            t1 = _mm256_min_ps(_mm256_max_ps(lo, hi), t1);
+          }
+          active[g] = _mm256_andnot_ps(_mm256_cmp_ps(t0, t1, _CMP_GT_OQ), active[g]);
+          live |= _mm256_movemask_ps(active[g]);
+        }
+        if (live == 0) continue;
+        test(c.index, active);
+      }
     }
     for (int g = g0; g < g1; ++g) {
       _mm256_store_ps(best[g], t_best[g]);

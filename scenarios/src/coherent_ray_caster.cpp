@@ -438,14 +438,32 @@ __attribute__((target("avx"), always_inline)) inline void storeBools8(int bits, 
 // encoding but not the 16 of AVX. No FMA in either (-ffp-contract=off).
 #define GLEANMER_WALK_NAME castPacketsWide
 #define GLEANMER_WALK_TARGET "avx"
+#define GLEANMER_WALK_ZMM 0
 #include "coherent_packet_walk.inc"
 #undef GLEANMER_WALK_NAME
 #undef GLEANMER_WALK_TARGET
+#undef GLEANMER_WALK_ZMM
+// GCC 12's 512-bit intrinsics pass an undefined register as their unused merge source, which
+// its -Wuninitialized reports at every use; the code below has no uninitialised value.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+namespace detail {
+// Two packets' eight lanes as one register of sixteen (the first packet in the low half).
+__attribute__((target("avx,avx2,avx512f,avx512vl"), always_inline)) inline __m512 packetPair16(
+    __m256 first, __m256 second) {
+  return _mm512_castpd_ps(_mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_castps_pd(first)),
+                                             _mm256_castps_pd(second), 1));
+}
+}  // namespace detail
 #define GLEANMER_WALK_NAME castPacketsWideAvx512
 #define GLEANMER_WALK_TARGET "avx,avx2,avx512f,avx512vl"
+#define GLEANMER_WALK_ZMM 1
 #include "coherent_packet_walk.inc"
 #undef GLEANMER_WALK_NAME
 #undef GLEANMER_WALK_TARGET
+#undef GLEANMER_WALK_ZMM
+#pragma GCC diagnostic pop
 
 __attribute__((target("avx"))) void CoherentRayCaster::castPacketWide(Packet& packet,
                                                                       std::uint32_t& hint) const {

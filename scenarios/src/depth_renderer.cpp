@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -364,7 +365,8 @@ DepthRenderer::DepthRenderer(const Scene& scene, const SensorModel& sensor, std:
     ray_y_[v] = (static_cast<float>(v) - k.cy) / k.fy;
   // sensorPixel's steps 7-9 from a level d: z = 1 / (k d), 0 for d = 0.
   if (sensor_.disparity_step_per_m2 > 0.0f) {
-    disparity_units_.resize(kDisparityLevels);
+    // One entry more than the levels: a 32-bit gather of the last level reads two bytes past it.
+    disparity_units_.assign(kDisparityLevels + 1, std::uint16_t{0});
     const float dk = sensor_.disparity_step_per_m2;
     for (int level = 0; level < kDisparityLevels; ++level) {
       const auto d = static_cast<float>(level);
@@ -529,23 +531,44 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
     std::uint16_t* mat = f.material ? f.material + static_cast<std::size_t>(v) * w : nullptr;
 #if defined(__SSE2__)
     // `store` four rays at a time, without its branches.
+    __m128i ok[kRays / 4];
+    int ok_bits = 0;
     for (int g = 0; g < kRays; g += 4) {
-      std::uint8_t hit_bytes[4];
-      for (int i = 0; i < 4; ++i)
-        hit_bytes[i] = packet.hit[g + i] ? 1 : 0;
       const __m128 depth = _mm_mul_ps(_mm_load_ps(packet.t + g), _mm_loadu_ps(inv + g));
       const __m128 bad =
           _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(depth, max_z4), _mm_cmplt_ps(depth, min_z4)),
                     _mm_cmpngt_ps(depth, _mm_setzero_ps()));
-      const __m128 ok = _mm_andnot_ps(bad, nonZeroBytes4(hit_bytes));
-      _mm_storeu_ps(out + u + g, _mm_and_ps(ok, depth));
-      if (mat) {
-        const int bits = _mm_movemask_ps(ok);
-        for (int i = 0; i < 4; ++i) {
-          const std::uint32_t prim = packet.primitive[g + i];
-          mat[u + g + i] = ((bits >> i) & 1) && prim != CoherentRayCaster::kNoPrimitive
-                               ? scene_.primitiveMaterial(prim)
-                               : std::uint16_t{0};
+      const __m128 ok_g =
+          _mm_andnot_ps(bad, nonZeroBytes4(reinterpret_cast<const std::uint8_t*>(packet.hit + g)));
+      _mm_storeu_ps(out + u + g, _mm_and_ps(ok_g, depth));
+      ok[g / 4] = _mm_castps_si128(ok_g);
+      ok_bits |= _mm_movemask_ps(ok_g) << g;
+    }
+    if (mat) {
+      static_assert(kRays == 8);
+      // A packet's returns mostly hit one primitive: then one material for all of them.
+      const std::uint32_t first = ok_bits != 0
+                                      ? packet.primitive[std::countr_zero(unsigned(ok_bits))]
+                                      : CoherentRayCaster::kNoPrimitive;
+      const __m128i first4 = _mm_set1_epi32(static_cast<int>(first));
+      const int same =
+          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(
+              _mm_load_si128(reinterpret_cast<const __m128i*>(packet.primitive)), first4))) |
+          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(
+              _mm_load_si128(reinterpret_cast<const __m128i*>(packet.primitive + 4)), first4)))
+              << 4;
+      if (ok_bits == 0 ||
+          (first != CoherentRayCaster::kNoPrimitive && (same & ok_bits) == ok_bits)) {
+        const std::uint16_t m = ok_bits != 0 ? scene_.primitiveMaterial(first) : std::uint16_t{0};
+        _mm_storeu_si128(
+            reinterpret_cast<__m128i*>(mat + u),
+            _mm_and_si128(_mm_set1_epi16(static_cast<short>(m)), _mm_packs_epi32(ok[0], ok[1])));
+      } else {
+        for (int i = 0; i < kRays; ++i) {
+          const std::uint32_t prim = packet.primitive[i];
+          mat[u + i] = ((ok_bits >> i) & 1) && prim != CoherentRayCaster::kNoPrimitive
+                           ? scene_.primitiveMaterial(prim)
+                           : std::uint16_t{0};
         }
       }
     }
@@ -737,14 +760,18 @@ __attribute__((target("avx"))) inline __m256 floor8(__m256 x) {
 // weak-return pass's state without spills. No FMA in either (-ffp-contract=off).
 #define GLEANMER_PASS_TARGET "avx"
 #define GLEANMER_PASS(name) name
+#define GLEANMER_PASS_GATHER 0
 #include "sensor_passes8.inc"
 #undef GLEANMER_PASS_TARGET
 #undef GLEANMER_PASS
+#undef GLEANMER_PASS_GATHER
 #define GLEANMER_PASS_TARGET "avx,avx2,avx512f,avx512vl"
 #define GLEANMER_PASS(name) name##Avx512
+#define GLEANMER_PASS_GATHER 1
 #include "sensor_passes8.inc"
 #undef GLEANMER_PASS_TARGET
 #undef GLEANMER_PASS
+#undef GLEANMER_PASS_GATHER
 
 #endif
 

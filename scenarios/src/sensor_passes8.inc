@@ -1,7 +1,8 @@
 // The eight-lane sensor passes of sensorRowLanes (steps 3-4, 5-6 and 7-9), included by
 // depth_renderer.cpp once per instruction set it compiles them for: GLEANMER_PASS(name) is a
-// pass's name in that set, GLEANMER_PASS_TARGET its target attribute. The operations are the
-// same in each.
+// pass's name in that set, GLEANMER_PASS_TARGET its target attribute, GLEANMER_PASS_GATHER 1
+// where the set has AVX2's gathers (the disparity table read in one instruction). The
+// operations are the same in each.
 
 // The pass of steps 3-4 of sensorRowLanes eight pixels at a time on AVX CPUs (picked at run
 // time): the same operations, each on eight lanes instead of four (no FMA; compares keep SSE's
@@ -211,14 +212,24 @@ __attribute__((target(GLEANMER_PASS_TARGET))) void GLEANMER_PASS(quantisePass8)(
       const __m256 in_table = _mm256_and_ps(_mm256_cmp_ps(noisy, zero, _CMP_GT_OQ),
                                             _mm256_cmp_ps(level, levels, _CMP_LT_OQ));
       if (_mm256_movemask_ps(_mm256_or_ps(in_table, drop)) == 0xFF) {
-        alignas(32) std::int32_t index[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(index),
-                           _mm256_cvttps_epi32(_mm256_and_ps(in_table, level)));
+        const __m256i index = _mm256_cvttps_epi32(_mm256_and_ps(in_table, level));
         const std::uint16_t* t = k.disparity_units;
+#if GLEANMER_PASS_GATHER
+        // Eight 32-bit reads at the entries (the table has one entry of padding), low halves kept.
+        const __m256i units =
+            _mm256_and_si256(_mm256_i32gather_epi32(reinterpret_cast<const int*>(t), index, 2),
+                             _mm256_set1_epi32(0xFFFF));
+        const __m256i kept = _mm256_andnot_si256(_mm256_castps_si256(drop), units);
+        lo = _mm256_castsi256_si128(kept);
+        hi = _mm256_extracti128_si256(kept, 1);
+#else
+        alignas(32) std::int32_t at[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(at), index);
         lo = _mm_andnot_si128(_mm_castps_si128(_mm256_castps256_ps128(drop)),
-                              _mm_setr_epi32(t[index[0]], t[index[1]], t[index[2]], t[index[3]]));
+                              _mm_setr_epi32(t[at[0]], t[at[1]], t[at[2]], t[at[3]]));
         hi = _mm_andnot_si128(_mm_castps_si128(_mm256_extractf128_ps(drop, 1)),
-                              _mm_setr_epi32(t[index[4]], t[index[5]], t[index[6]], t[index[7]]));
+                              _mm_setr_epi32(t[at[4]], t[at[5]], t[at[6]], t[at[7]]));
+#endif
         done = true;
       }
     }
