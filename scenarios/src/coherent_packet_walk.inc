@@ -20,10 +20,8 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
   for (int g = 0; g < kPackets; ++g) {
     const Packet& packet = *packets[g];
     for (int a = 0; a < 3; ++a) {
-      // Two 16-byte loads: the renderer writes the directions four at a time, and one 32-byte
-      // load of two such stores would wait for both to reach the cache (no store forwarding).
-      rays[g].d[a] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(packet.dir[a])),
-                                          _mm_load_ps(packet.dir[a] + 4), 1);
+      // One load of the renderer's one eight-lane store (packetRays8): forwarded from the store.
+      rays[g].d[a] = _mm256_load_ps(packet.dir[a]);
       rays[g].inv[a] = detail::safeInverse8(rays[g].d[a]);
     }
     // packetStart in lanes: the same nextUp and the same plane distances (the divisions of the
@@ -120,10 +118,8 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
     bool walked = false;
 #if GLEANMER_WALK_ZMM
     if constexpr (kPackets == 2) {
-      walked = g1 - g0 == 2;
-    }
-    if constexpr (kPackets == 2) {
-      if (walked) {
+      if (g1 - g0 == 2) {
+        walked = true;
         // The same walk with both packets' sixteen rays in one register: the same operations on
         // each lane, half the instructions.
         const __m512 inv16[3] = {detail::packetPair16(rays[g0].inv[0], rays[g0 + 1].inv[0]),
