@@ -44,10 +44,49 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
       start[g] = _mm256_load_ps(s);
     }
   }
+  // Primitive k against the rays of packet g in `active`: the lanes it hits nearer than their
+  // `bound` (castInto's strict t < bound) in `hit`, their distances in `t`.
+  auto hitLanes = [&](std::uint32_t k, int g, const __m256& active, const __m256& bound, __m256& t,
+                      __m256& hit) __attribute__((target(GLEANMER_WALK_TARGET), always_inline)) {
+    const Primitive& p = scene_.prims_[k];
+    if (detail::hasLaneForm(p.kind)) {
+      hit = _mm256_and_ps(active, detail::hitCanonical8(p, local_origin_[k], rays[g], bound, t));
+    } else if (p.kind == PrimitiveKind::kTerrainTile) {
+      const auto field = static_cast<std::size_t>(p.field);
+      __m128 t_h[2], hit_h[2];
+      for (int q = 0; q < 2; ++q) {
+        const __m128 active_h = half(active, q);
+        t_h[q] = _mm_setzero_ps();
+        hit_h[q] = _mm_setzero_ps();
+        if (_mm_movemask_ps(active_h) == 0) continue;
+        detail::Rays4 rays_h;
+        for (int a = 0; a < 3; ++a) {
+          rays_h.d[a] = half(rays[g].d[a], q);
+          rays_h.inv[a] = half(rays[g].inv[a], q);
+        }
+        hit_h[q] = detail::hitTerrainTile4(scene_.fields_[field], scene_.field_inv_cell_[field], p,
+                                           origin_, rays_h, half(bound, q), active_h, t_h[q]);
+      }
+      t = _mm256_insertf128_ps(_mm256_castps128_ps256(t_h[0]), t_h[1], 1);
+      hit = _mm256_insertf128_ps(_mm256_castps128_ps256(hit_h[0]), hit_h[1], 1);
+    } else {
+      const int mask = _mm256_movemask_ps(active);
+      alignas(32) float tl[kRays];
+      alignas(32) std::int32_t hl[kRays];
+      alignas(32) float inv[3][kRays];
+      _mm256_store_ps(tl, bound);
+      for (int a = 0; a < 3; ++a)
+        _mm256_store_ps(inv[a], rays[g].inv[a]);
+      hitOneByOne(k, *packets[g], 0, mask, inv, tl, hl);
+      t = _mm256_load_ps(tl);
+      hit = _mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(hl)));
+    }
+  };
   alignas(32) float best[kPackets][kRays];
   alignas(32) std::uint32_t index[kPackets][kRays];
   int any[kPackets];
-  int other[kPackets];  // rays that hit a primitive other than the walk's hint
+  int other[kPackets];      // rays that hit a primitive other than the walk's hint
+  int hint_hits[kPackets];  // rays the walk's hint itself hits (before their start)
   // One walk with hint h for packets g0 .. g1 - 1.
   auto pass = [&](const std::uint32_t h, const int g0, const int g1)
       __attribute__((target(GLEANMER_WALK_TARGET), always_inline)) {
@@ -63,46 +102,12 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
     }
     auto test = [&](std::uint32_t k, const __m256(&active)[kPackets])
         __attribute__((target(GLEANMER_WALK_TARGET), always_inline)) {
-      const Primitive& p = scene_.prims_[k];
       const __m256 k_index = _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(k)));
       for (int g = g0; g < g1; ++g) {
         if (kPackets > 1 && _mm256_movemask_ps(active[g]) == 0) continue;
         __m256 t;
         __m256 hit;
-        if (detail::hasLaneForm(p.kind)) {
-          hit = _mm256_and_ps(active[g],
-                              detail::hitCanonical8(p, local_origin_[k], rays[g], t_best[g], t));
-        } else if (p.kind == PrimitiveKind::kTerrainTile) {
-          const auto field = static_cast<std::size_t>(p.field);
-          __m128 t_h[2], hit_h[2];
-          for (int q = 0; q < 2; ++q) {
-            const __m128 active_h = half(active[g], q);
-            t_h[q] = _mm_setzero_ps();
-            hit_h[q] = _mm_setzero_ps();
-            if (_mm_movemask_ps(active_h) == 0) continue;
-            detail::Rays4 rays_h;
-            for (int a = 0; a < 3; ++a) {
-              rays_h.d[a] = half(rays[g].d[a], q);
-              rays_h.inv[a] = half(rays[g].inv[a], q);
-            }
-            hit_h[q] =
-                detail::hitTerrainTile4(scene_.fields_[field], scene_.field_inv_cell_[field], p,
-                                        origin_, rays_h, half(t_best[g], q), active_h, t_h[q]);
-          }
-          t = _mm256_insertf128_ps(_mm256_castps128_ps256(t_h[0]), t_h[1], 1);
-          hit = _mm256_insertf128_ps(_mm256_castps128_ps256(hit_h[0]), hit_h[1], 1);
-        } else {
-          const int mask = _mm256_movemask_ps(active[g]);
-          alignas(32) float tl[kRays];
-          alignas(32) std::int32_t hl[kRays];
-          alignas(32) float inv[3][kRays];
-          _mm256_store_ps(tl, t_best[g]);
-          for (int a = 0; a < 3; ++a)
-            _mm256_store_ps(inv[a], rays[g].inv[a]);
-          hitOneByOne(k, *packets[g], 0, mask, inv, tl, hl);
-          t = _mm256_load_ps(tl);
-          hit = _mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(hl)));
-        }
+        hitLanes(k, g, active[g], t_best[g], t, hit);
         t_best[g] = detail::select8(hit, t, t_best[g]);
         hit_index[g] = detail::select8(hit, k_index, hit_index[g]);
         hit_any[g] = _mm256_or_ps(hit_any[g], hit);
@@ -115,6 +120,8 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
         active[g] = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
       test(h, active);
     }
+    for (int g = g0; g < g1; ++g)
+      hint_hits[g] = _mm256_movemask_ps(hit_any[g]);  // the hint's own hits, before the walk
     bool walked = false;
 #if GLEANMER_WALK_ZMM
     if constexpr (kPackets == 2) {
@@ -191,11 +198,9 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
   pass(walk_hint, 0, kPackets);
   for (int g = 0; g < kPackets; ++g) {
     Packet& packet = *packets[g];
-    std::uint32_t pass_hint = hint;
-    if (hint != walk_hint) pass(pass_hint, g, g + 1);
-    if (other[g] == 0) {
-      // Every ray that hit a primitive hit the hint: every ray's own hint is the pass's, so the
-      // one pass gives every result and the hint stays.
+    if (other[g] == 0 && hint == walk_hint) {
+      // Every ray that hit a primitive hit the hint: every ray's own hint is the walk's, so the
+      // walk gives every result and the hint stays.
       const __m256 t_best = _mm256_load_ps(best[g]);
       const __m256 in_range = _mm256_cmp_ps(t_best, limit[g], _CMP_LT_OQ);
       const int hits = _mm256_movemask_ps(in_range);
@@ -217,29 +222,14 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
         out = _mm256_load_ps(reinterpret_cast<const float*>(p));
       }
       _mm256_store_ps(reinterpret_cast<float*>(packet.primitive), out);
+      packet.sole = hits != 0 && prim_lanes == hits ? walk_hint : kNoPrimitive;
       continue;
     }
-    // The passes of castPacket.
+    alignas(32) float start_l[kRays];
     alignas(32) float limit_l[kRays];
+    _mm256_store_ps(start_l, start[g]);
     _mm256_store_ps(limit_l, limit[g]);
-    std::uint32_t own_hint = pass_hint;
-    for (int i = 0; i < kRays; ++i) {
-      if (own_hint != pass_hint) {
-        if (kRays - i > 2) {
-          pass_hint = own_hint;
-          pass(pass_hint, g, g + 1);
-        } else {
-          packet.hit[i] = castInto(packet.direction(i), packet.max_range[i], own_hint,
-                                   &packet.primitive[i], packet.t[i]);
-          continue;
-        }
-      }
-      const bool hit_prim = (any[g] >> i) & 1;
-      packet.t[i] = best[g][i];
-      packet.hit[i] = best[g][i] < limit_l[i];
-      packet.primitive[i] = hit_prim && best[g][i] < limit_l[i] ? index[g][i] : kNoPrimitive;
-      if (hit_prim) own_hint = index[g][i];
-    }
-    hint = own_hint;
+    packet.sole = kNoPrimitive;
+    resolveRays(packet, walk_hint, best[g], index[g], any[g], hint_hits[g], start_l, limit_l, hint);
   }
 }

@@ -222,6 +222,109 @@ bool CoherentRayCaster::castInto(const Eigen::Vector3f& dir, float max_range, st
   return t_best < limit;
 }
 
+void CoherentRayCaster::resolveRays(Packet& packet, std::uint32_t walk_hint, const float* best,
+                                    const std::uint32_t* index, int any, int hint_hits,
+                                    const float* start, const float* limit,
+                                    std::uint32_t& hint) const {
+  // With its own hint B other than the walk's hint A, castInto tests B first, then the
+  // candidates in order, keeping a hit only if strictly nearer; a bounds test that passes at one
+  // bound passes at any higher one. So the walk's result is castInto's where (decision 0086):
+  // - the walk found B: nothing passes the bounds tests nearer, up to B's distance;
+  // - B is hit at or before the walk's distance: B, by the same argument;
+  // - B is not hit before the start, and neither was A when the walk tested it first: both test
+  //   the same candidates with the same bounds.
+  // Where the walk found A, which may have won a tie as the walk's hint, retie follows castInto.
+  std::uint32_t own = hint;
+  for (int i = 0; i < Packet::kRays; ++i) {
+    const bool hit_prim = (any >> i) & 1;
+    if (own != walk_hint && !(hit_prim && index[i] == own)) {
+      const Eigen::Vector3f dir = packet.direction(i);
+      float t = best[i];
+      std::uint32_t prim = kNoPrimitive;
+      bool known = false;
+      if (hit_prim && index[i] == walk_hint) {
+        known = retie(dir, start[i], own, walk_hint, t, prim);
+      } else {
+        float t_own;
+        if (scene_.hitPrimitive(own, origin_, dir, safeInverse(dir), local_origin_[own], start[i],
+                                t_own)) {
+          if (t_own <= t) {
+            t = t_own;
+            prim = own;
+            known = true;
+          }
+        } else if (!((hint_hits >> i) & 1)) {
+          prim = hit_prim && t < limit[i] ? index[i] : kNoPrimitive;
+          known = true;
+        }
+      }
+      if (!known) {
+        packet.hit[i] = castInto(dir, packet.max_range[i], own, &packet.primitive[i], packet.t[i]);
+        continue;
+      }
+      packet.t[i] = t;
+      packet.hit[i] = t < limit[i];
+      packet.primitive[i] = packet.hit[i] ? prim : kNoPrimitive;
+      if (prim != kNoPrimitive) own = prim;
+      continue;
+    }
+    packet.t[i] = best[i];
+    packet.hit[i] = best[i] < limit[i];
+    packet.primitive[i] = hit_prim && best[i] < limit[i] ? index[i] : kNoPrimitive;
+    if (hit_prim) own = index[i];
+  }
+  hint = own;
+}
+
+bool CoherentRayCaster::retie(const Eigen::Vector3f& dir, float start, std::uint32_t hint,
+                              std::uint32_t walk_hint, float& t,
+                              std::uint32_t& primitive) const {
+  // castInto's bound falls from `start` and stays above t until something is hit at or before
+  // t. Its outcome up to walk_hint is then decided by which primitives are hit at or before t
+  // (a test with the bound just past t) and pass its bounds tests: those that pass them at that
+  // bound pass them at any higher one; those that fail them at `start` fail them at any lower
+  // one; in between only castInto can tell.
+  const float past = detail::nextUp(t);
+  const Eigen::Vector3f inv = safeInverse(dir);
+  float t_hit;
+  if (scene_.hitPrimitive(hint, origin_, dir, inv, local_origin_[hint], past, t_hit)) {
+    t = t_hit;
+    primitive = hint;
+    return true;
+  }
+  for (const Candidate& c : candidates_) {
+    if (c.index == hint) continue;
+    // castInto's rejection by the bounds at bound b is !(c.dist < b) || t0 > min(t1, b).
+    float t0 = 0.0f;
+    float t1 = std::numeric_limits<float>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      float lo = c.lo[a] * inv[a];
+      float hi = c.hi[a] * inv[a];
+      if (lo > hi) std::swap(lo, hi);
+      t0 = lo > t0 ? lo : t0;
+      t1 = hi < t1 ? hi : t1;
+    }
+    const bool passes_past = c.dist < past && !(t0 > t1) && !(t0 > past);
+    if (c.index == walk_hint) {
+      if (!passes_past) return false;
+      primitive = walk_hint;  // hit at t (the walk's test), where castInto's bound is above t
+      return true;
+    }
+    const bool passes_start = c.dist < start && !(t0 > t1) && !(t0 > start);
+    if (!passes_start) {
+      if (c.dist >= start) return false;  // castInto may stop before walk_hint
+      continue;
+    }
+    if (!scene_.hitPrimitive(c.index, origin_, dir, inv, local_origin_[c.index], past, t_hit))
+      continue;  // not hit at or before t: it may only lower castInto's bound, not below t
+    if (!passes_past || t_hit < t) return false;
+    primitive = c.index;  // hit at t before walk_hint: a tie walk_hint cannot break
+    t = t_hit;
+    return true;
+  }
+  return false;
+}
+
 template <int kLanes>
 void CoherentRayCaster::hitOneByOne(std::uint32_t k, const Packet& packet, int first, int mask,
                                     const float (&inv)[3][kLanes], float (&t)[kLanes],
@@ -262,6 +365,7 @@ void CoherentRayCaster::packetStart(const Packet& packet, float (&limit)[Packet:
 
 void CoherentRayCaster::castPacket(Packet& packet, std::uint32_t& hint) const {
   constexpr int kRays = Packet::kRays;
+  packet.sole = kNoPrimitive;
 #if defined(__SSE2__)
   constexpr int kGroups = kRays / 4;  // groups of four SSE2 lanes
   if (inside_plane_) {

@@ -544,7 +544,13 @@ bool DepthRenderer::castTileRow(const TrueDepthFrame& f, CoherentRayCaster& cast
       ok[g / 4] = _mm_castps_si128(ok_g);
       ok_bits |= _mm_movemask_ps(ok_g) << g;
     }
-    if (mat) {
+    if (mat && packet.sole != CoherentRayCaster::kNoPrimitive) {
+      // Every return hit one primitive: its material for all of them.
+      const std::uint16_t m = scene_.primitiveMaterial(packet.sole);
+      _mm_storeu_si128(
+          reinterpret_cast<__m128i*>(mat + u),
+          _mm_and_si128(_mm_set1_epi16(static_cast<short>(m)), _mm_packs_epi32(ok[0], ok[1])));
+    } else if (mat) {
       static_assert(kRays == 8);
       // A packet's returns mostly hit one primitive: then one material for all of them.
       const std::uint32_t first = ok_bits != 0

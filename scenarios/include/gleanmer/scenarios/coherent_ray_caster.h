@@ -62,6 +62,9 @@ class CoherentRayCaster {
     bool hit[kRays];
     alignas(32) float t[kRays];
     alignas(32) std::uint32_t primitive[kRays];
+    // Where every ray that hit something in range hit one primitive: that primitive (a hint for
+    // the caller, set by every cast); else kNoPrimitive.
+    std::uint32_t sole = kNoPrimitive;
     Eigen::Vector3f direction(int ray) const {
       return Eigen::Vector3f(dir[0][ray], dir[1][ray], dir[2][ray]);
     }
@@ -85,6 +88,27 @@ class CoherentRayCaster {
   void hitOneByOne(std::uint32_t k, const Packet& packet, int first, int mask,
                    const float (&inv)[3][kLanes], float (&t)[kLanes],
                    std::int32_t (&hit)[kLanes]) const;
+  // castInto(dir, .., hint) for a ray whose walk with another hint found walk_hint at `t` (a
+  // distance below the ray's start), where walk_hint may owe that to winning a tie as the walk's
+  // hint: `hint` if it is hit at or before t, else the first candidate before walk_hint that is
+  // (walk_hint if none). Sets t and `primitive`; false (castInto must tell) if walk_hint is not a
+  // candidate.
+  bool retie(const Eigen::Vector3f& dir, std::uint32_t hint, std::uint32_t walk_hint, float& t,
+             std::uint32_t& primitive) const;
+  // The results of a packet's rays, each cast with its own hint (the primitive the ray before
+  // it hit; `hint` for the first, and on return what the last leaves), from a walk over them
+  // with `walk_hint` tested first: per ray its nearest distance `best`, whether a primitive gave
+  // it (bit i of `any`) and which (`index`), whether walk_hint itself was hit (bit i of
+  // `hint_hits`); `start` and `limit` as packetStart gives them. Where the walk's result is not
+  // provably castInto's with the ray's own hint, castInto.
+  void resolveRays(Packet& packet, std::uint32_t walk_hint, const float* best,
+                   const std::uint32_t* index, int any, int hint_hits, const float* start,
+                   const float* limit, std::uint32_t& hint) const;
+  // castInto(dir, .., hint) for a ray whose walk with another hint (tested first) found that
+  // hint, walk_hint, at `t`, below the ray's `start`. Sets t and `primitive`; false where that
+  // cannot be told without castInto.
+  bool retie(const Eigen::Vector3f& dir, float start, std::uint32_t hint,
+             std::uint32_t walk_hint, float& t, std::uint32_t& primitive) const;
   // Per ray of `packet`: `limit`, the first distance that is no hit (nextUp of its range), and
   // `start`, the distance to beat (the limit, or nearer: a ground plane, a terrain underside).
   void packetStart(const Packet& packet, float (&limit)[Packet::kRays],
