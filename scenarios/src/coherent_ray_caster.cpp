@@ -53,6 +53,10 @@ CoherentRayCaster::CoherentRayCaster(const Scene& scene, const Eigen::Vector3f& 
     const float hi[3] = {b.max().x(), b.max().y(), b.max().z()};
     dist_[k] = boxDistance(lo, hi, origin);
   }
+  // Once per origin rather than once per bundle that reaches the node.
+  node_dist_.resize(scene_.bvh_.size());
+  for (std::size_t i = 0; i < scene_.bvh_.size(); ++i)
+    node_dist_[i] = boxDistance(scene_.bvh_[i].lo, scene_.bvh_[i].hi, origin);
   stack_.reserve(2 * kMaxBvhDepth + 2);
 }
 
@@ -131,12 +135,14 @@ void CoherentRayCaster::setBundle(const Eigen::Vector3f (&corners)[4], float max
   candidates_.clear();
   if (scene_.bvh_.empty() || inside_plane_) return;
   const BundlePlanes planes(corners);
-  auto visible = [&](const float lo_w[3], const float hi_w[3], float lo[3], float hi[3]) {
+  auto visible = [&](float dist, const float lo_w[3], const float hi_w[3], float lo[3],
+                     float hi[3]) {
+    if (!(dist <= max_range)) return false;
     for (int a = 0; a < 3; ++a) {
       lo[a] = lo_w[a] - origin_[a];
       hi[a] = hi_w[a] - origin_[a];
     }
-    return boxDistance(lo_w, hi_w, origin_) <= max_range && insidePlanes(planes, lo, hi);
+    return insidePlanes(planes, lo, hi);
   };
   stack_.clear();
   stack_.push_back(0);
@@ -146,7 +152,7 @@ void CoherentRayCaster::setBundle(const Eigen::Vector3f (&corners)[4], float max
     const std::uint32_t ni = stack_.back();
     stack_.pop_back();
     const BvhNode& n = nodes[ni];
-    if (!visible(n.lo, n.hi, lo, hi)) continue;
+    if (!visible(node_dist_[ni], n.lo, n.hi, lo, hi)) continue;
     if (n.count == 0) {
       stack_.push_back(n.next);
       stack_.push_back(ni + 1);
@@ -156,7 +162,7 @@ void CoherentRayCaster::setBundle(const Eigen::Vector3f (&corners)[4], float max
       const Eigen::AlignedBox3f& b = scene_.prim_bounds_[k];
       const float lo_w[3] = {b.min().x(), b.min().y(), b.min().z()};
       const float hi_w[3] = {b.max().x(), b.max().y(), b.max().z()};
-      if (visible(lo_w, hi_w, lo, hi)) {
+      if (visible(dist_[k], lo_w, hi_w, lo, hi)) {
         Candidate c{dist_[k], k, {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
         candidates_.push_back(c);
       }

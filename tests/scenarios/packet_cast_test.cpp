@@ -83,6 +83,15 @@ TEST(PacketCast, BuiltinScenesAtTrajectoryPoses) {
   }
 }
 
+// City frames where a packet's walk finds, first, its hint (a lamp post's cylinder) for a ray
+// whose own hint is another primitive, while that ray's single cast rejects the cylinder by its
+// bounds and sees the ground: the packet must follow the single cast, not its walk.
+TEST(PacketCast, CityFramesWhereTheWalksHintIsRejectedByItsBounds) {
+  const auto sc = gs::loadScenario("city");
+  for (int k : {220, 313})
+    expectSamePixels(sc->renderer(), sc->pose(k), "city frame " + std::to_string(k));
+}
+
 TEST(PacketCast, BuiltinScenesAtHardPoses) {
   for (const char* name : {"room", "city", "forest"}) {
     const auto sc = gs::loadScenario(name);

@@ -126,7 +126,8 @@ class CoherentRayCaster {
   bool wide_ = false;           // castPacket runs castPacketWide
   bool avx512_ = false;         // ... which runs castPacketsWideAvx512
   std::vector<Eigen::Vector3f> local_origin_;
-  std::vector<float> dist_;
+  std::vector<float> dist_;       // per primitive: the distance from the origin to its bounds
+  std::vector<float> node_dist_;  // the same per BVH node
   std::vector<Candidate> candidates_;  // of the last setBundle, sorted by distance
   std::vector<std::uint32_t> stack_;
 };
