@@ -4,9 +4,10 @@
 
 // castPacket's SSE2 walk with the eight rays of a packet in one register: the same tests per
 // lane, the same passes; cones one ray at a time and terrain tiles four at a time, as there.
-// kPackets consecutive packets share their first walk (a lane's result does not depend on the
-// other lanes of its walk); a packet after the first keeps its part of it if the hint it starts
-// from is the walk's, else it walks again.
+// kPackets consecutive packets share one walk (a lane's result does not depend on the other
+// lanes of its walk) with the hint the first ray starts from. A packet whose rays all keep that
+// hint takes its results at once; the rays of any other go through resolveRays, which keeps
+// the walk's result where it is provably castInto's with the ray's own hint (decision 0086).
 template <int kPackets>
 __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_WALK_NAME(
     Packet* const* packets, std::uint32_t& hint) const {

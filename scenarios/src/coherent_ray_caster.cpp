@@ -299,8 +299,11 @@ bool CoherentRayCaster::retie(const Eigen::Vector3f& dir, float start, std::uint
     return true;
   }
   for (const Candidate& c : candidates_) {
+    // castInto stops at the first candidate with dist >= its bound (past or more); walk_hint,
+    // no nearer than this one, would fail its bounds test at past.
+    if (!(c.dist < past)) return false;
     if (c.index == hint) continue;
-    // castInto's rejection by the bounds at bound b is !(c.dist < b) || t0 > min(t1, b).
+    // castInto's rejection by the bounds at bound b (c.dist < b here) is t0 > min(t1, b).
     float t0 = 0.0f;
     float t1 = std::numeric_limits<float>::infinity();
     for (int a = 0; a < 3; ++a) {
@@ -310,17 +313,13 @@ bool CoherentRayCaster::retie(const Eigen::Vector3f& dir, float start, std::uint
       t0 = lo > t0 ? lo : t0;
       t1 = hi < t1 ? hi : t1;
     }
-    const bool passes_past = c.dist < past && !(t0 > t1) && !(t0 > past);
+    const bool passes_past = !(t0 > t1) && !(t0 > past);
     if (c.index == walk_hint) {
       if (!passes_past) return false;
       primitive = walk_hint;  // hit at t (the walk's test), where castInto's bound is above t
       return true;
     }
-    const bool passes_start = c.dist < start && !(t0 > t1) && !(t0 > start);
-    if (!passes_start) {
-      if (c.dist >= start) return false;  // castInto may stop before walk_hint
-      continue;
-    }
+    if (t0 > t1 || t0 > start) continue;  // rejected at start, so at any lower bound
     if (!scene_.hitPrimitive(c.index, origin_, dir, inv, local_origin_[c.index], past, t_hit))
       continue;  // not hit at or before t: it may only lower castInto's bound, not below t
     if (!passes_past || t_hit < t) return false;

@@ -51,8 +51,8 @@ class CoherentRayCaster {
   // next (so ties between primitives at the same distance resolve as they do there). With SSE2
   // the rays share one walk over the candidates (the rays after one that hits another primitive
   // than the hint take another walk, with that hint) and every box, ellipsoid and cylinder test
-  // runs in lanes, four rays to a register (eight with AVX); elsewhere it is the eight castInto
-  // calls.
+  // runs in lanes, four rays to a register; with AVX, eight to a register and one walk only
+  // (resolveRays); elsewhere it is the eight castInto calls.
   struct Packet {
     static constexpr int kRays = 8;
     alignas(32) float dir[3][kRays];  // dir[axis][ray]: unit directions
@@ -71,7 +71,7 @@ class CoherentRayCaster {
   };
   void castPacket(Packet& packet, std::uint32_t& hint) const;
   // castPacket(first, hint) and then castPacket(second, hint); with AVX the two packets share
-  // their walk over the candidates (two registers of eight rays).
+  // one walk over the candidates (two registers of eight rays).
   void castPackets(Packet& first, Packet& second, std::uint32_t& hint) const;
 
  private:
