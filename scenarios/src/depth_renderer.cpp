@@ -1202,15 +1202,21 @@ gmmap::RawDepthImage DepthRenderer::render(const gmmap::Pose& pose, int frame_in
     const int lh = h / f.cell + 2;
     noise_scratch.resize(static_cast<std::size_t>(lh) * w);
     std::vector<float> lattice(static_cast<std::size_t>(lw));
+    // A pixel's weight between its two lattice columns depends only on its offset in its cell.
+    std::vector<float> weight(static_cast<std::size_t>(f.cell));
+    for (int o = 0; o < f.cell; ++o)
+      weight[static_cast<std::size_t>(o)] = static_cast<float>(o) * f.inv_cell;
     for (int j = 0; j < lh; ++j) {
       for (int i = 0; i < lw; ++i)
         lattice[static_cast<std::size_t>(i)] = weakLattice(i, j, frame_index);
       float* out = noise_scratch.data() + static_cast<std::size_t>(j) * w;
-      for (int u = 0; u < w; ++u) {
-        const int i = u / f.cell;
-        const float fu = static_cast<float>(u - i * f.cell) * f.inv_cell;
-        const float l0 = lattice[static_cast<std::size_t>(i)];
-        out[u] = l0 + (lattice[static_cast<std::size_t>(i) + 1] - l0) * fu;
+      for (int u0 = 0; u0 < w; u0 += f.cell) {
+        const auto i = static_cast<std::size_t>(u0 / f.cell);
+        const float l0 = lattice[i];
+        const float step = lattice[i + 1] - l0;
+        const int cell_end = std::min(f.cell, w - u0);
+        for (int o = 0; o < cell_end; ++o)
+          out[u0 + o] = l0 + step * weight[static_cast<std::size_t>(o)];
       }
     }
     f.noise_rows = noise_scratch.data();
