@@ -88,14 +88,14 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
   int any[kPackets];
   int other[kPackets];      // rays that hit a primitive other than the walk's hint
   int hint_hits[kPackets];  // rays the walk's hint itself hits (before their start)
-  // One walk with hint h for packets g0 .. g1 - 1.
-  auto pass = [&](const std::uint32_t h, const int g0, const int g1)
+  // One walk with hint h for the kPackets packets.
+  auto pass = [&](const std::uint32_t h)
       __attribute__((target(GLEANMER_WALK_TARGET), always_inline)) {
     __m256 t_best[kPackets];
     __m256 hit_any[kPackets];
     __m256 hit_other[kPackets];
     __m256 hit_index[kPackets];  // the primitive's index bits
-    for (int g = g0; g < g1; ++g) {
+    for (int g = 0; g < kPackets; ++g) {
       t_best[g] = start[g];
       hit_any[g] = zero;
       hit_other[g] = zero;
@@ -104,7 +104,7 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
     auto test = [&](std::uint32_t k, const __m256(&active)[kPackets])
         __attribute__((target(GLEANMER_WALK_TARGET), always_inline)) {
       const __m256 k_index = _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(k)));
-      for (int g = g0; g < g1; ++g) {
+      for (int g = 0; g < kPackets; ++g) {
         if (kPackets > 1 && _mm256_movemask_ps(active[g]) == 0) continue;
         __m256 t;
         __m256 hit;
@@ -117,43 +117,41 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
     };
     __m256 active[kPackets];
     if (h < n) {
-      for (int g = g0; g < g1; ++g)
+      for (int g = 0; g < kPackets; ++g)
         active[g] = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
       test(h, active);
     }
-    for (int g = g0; g < g1; ++g)
+    for (int g = 0; g < kPackets; ++g)
       hint_hits[g] = _mm256_movemask_ps(hit_any[g]);  // the hint's own hits, before the walk
     bool walked = false;
 #if GLEANMER_WALK_ZMM
     if constexpr (kPackets == 2) {
-      if (g1 - g0 == 2) {
-        walked = true;
-        // The same walk with both packets' sixteen rays in one register: the same operations on
-        // each lane, half the instructions.
-        const __m512 inv16[3] = {detail::packetPair16(rays[g0].inv[0], rays[g0 + 1].inv[0]),
-                                 detail::packetPair16(rays[g0].inv[1], rays[g0 + 1].inv[1]),
-                                 detail::packetPair16(rays[g0].inv[2], rays[g0 + 1].inv[2])};
-        const __m256i all = _mm256_set1_epi32(-1);
-        __m512 t_best16 = detail::packetPair16(t_best[g0], t_best[g0 + 1]);
-        for (const Candidate& c : candidates_) {
-          const __mmask16 nearer = _mm512_cmp_ps_mask(_mm512_set1_ps(c.dist), t_best16, _CMP_LT_OQ);
-          if (nearer == 0) break;
-          if (c.index == h) continue;
-          __m512 t0 = _mm512_setzero_ps();
-          __m512 t1 = t_best16;
-          for (int a = 0; a < 3; ++a) {
-            const __m512 lo = _mm512_mul_ps(_mm512_set1_ps(c.lo[a]), inv16[a]);
-            const __m512 hi = _mm512_mul_ps(_mm512_set1_ps(c.hi[a]), inv16[a]);
-            t0 = _mm512_max_ps(_mm512_min_ps(hi, lo), t0);
-            t1 = _mm512_min_ps(_mm512_max_ps(lo, hi), t1);
-          }
-          const __mmask16 live = _mm512_mask_cmp_ps_mask(nearer, t0, t1, _CMP_NGT_UQ);
-          if (live == 0) continue;
-          active[g0] = _mm256_castsi256_ps(_mm256_maskz_mov_epi32(live & 0xFF, all));
-          active[g0 + 1] = _mm256_castsi256_ps(_mm256_maskz_mov_epi32(live >> 8, all));
-          test(c.index, active);
-          t_best16 = detail::packetPair16(t_best[g0], t_best[g0 + 1]);
+      walked = true;
+      // The same walk with both packets' sixteen rays in one register: the same operations on
+      // each lane, half the instructions.
+      const __m512 inv16[3] = {detail::packetPair16(rays[0].inv[0], rays[1].inv[0]),
+                               detail::packetPair16(rays[0].inv[1], rays[1].inv[1]),
+                               detail::packetPair16(rays[0].inv[2], rays[1].inv[2])};
+      const __m256i all = _mm256_set1_epi32(-1);
+      __m512 t_best16 = detail::packetPair16(t_best[0], t_best[1]);
+      for (const Candidate& c : candidates_) {
+        const __mmask16 nearer = _mm512_cmp_ps_mask(_mm512_set1_ps(c.dist), t_best16, _CMP_LT_OQ);
+        if (nearer == 0) break;
+        if (c.index == h) continue;
+        __m512 t0 = _mm512_setzero_ps();
+        __m512 t1 = t_best16;
+        for (int a = 0; a < 3; ++a) {
+          const __m512 lo = _mm512_mul_ps(_mm512_set1_ps(c.lo[a]), inv16[a]);
+          const __m512 hi = _mm512_mul_ps(_mm512_set1_ps(c.hi[a]), inv16[a]);
+          t0 = _mm512_max_ps(_mm512_min_ps(hi, lo), t0);
+          t1 = _mm512_min_ps(_mm512_max_ps(lo, hi), t1);
         }
+        const __mmask16 live = _mm512_mask_cmp_ps_mask(nearer, t0, t1, _CMP_NGT_UQ);
+        if (live == 0) continue;
+        active[0] = _mm256_castsi256_ps(_mm256_maskz_mov_epi32(live & 0xFF, all));
+        active[1] = _mm256_castsi256_ps(_mm256_maskz_mov_epi32(live >> 8, all));
+        test(c.index, active);
+        t_best16 = detail::packetPair16(t_best[0], t_best[1]);
       }
     }
 #endif
@@ -161,7 +159,7 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
       for (const Candidate& c : candidates_) {
         const __m256 dist = _mm256_set1_ps(c.dist);
         int live = 0;
-        for (int g = g0; g < g1; ++g) {
+        for (int g = 0; g < kPackets; ++g) {
           active[g] = _mm256_cmp_ps(dist, t_best[g], _CMP_LT_OQ);
           live |= _mm256_movemask_ps(active[g]);
         }
@@ -172,7 +170,7 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
         const __m256 hi_a[3] = {_mm256_set1_ps(c.hi[0]), _mm256_set1_ps(c.hi[1]),
                                 _mm256_set1_ps(c.hi[2])};
         live = 0;
-        for (int g = g0; g < g1; ++g) {
+        for (int g = 0; g < kPackets; ++g) {
           __m256 t0 = zero;
           __m256 t1 = t_best[g];
           for (int a = 0; a < 3; ++a) {
@@ -188,7 +186,7 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
         test(c.index, active);
       }
     }
-    for (int g = g0; g < g1; ++g) {
+    for (int g = 0; g < kPackets; ++g) {
       _mm256_store_ps(best[g], t_best[g]);
       _mm256_store_ps(reinterpret_cast<float*>(index[g]), hit_index[g]);
       any[g] = _mm256_movemask_ps(hit_any[g]);
@@ -196,7 +194,7 @@ __attribute__((target(GLEANMER_WALK_TARGET))) void CoherentRayCaster::GLEANMER_W
     }
   };
   const std::uint32_t walk_hint = hint;
-  pass(walk_hint, 0, kPackets);
+  pass(walk_hint);
   for (int g = 0; g < kPackets; ++g) {
     Packet& packet = *packets[g];
     if (other[g] == 0 && hint == walk_hint) {

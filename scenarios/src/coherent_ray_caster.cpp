@@ -260,7 +260,7 @@ void CoherentRayCaster::resolveRays(Packet& packet, std::uint32_t walk_hint, con
             known = true;
           }
         } else if (!((hint_hits >> i) & 1)) {
-          prim = hit_prim && t < limit[i] ? index[i] : kNoPrimitive;
+          prim = hit_prim ? index[i] : kNoPrimitive;
           known = true;
         }
       }

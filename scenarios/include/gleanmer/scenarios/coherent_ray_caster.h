@@ -88,13 +88,6 @@ class CoherentRayCaster {
   void hitOneByOne(std::uint32_t k, const Packet& packet, int first, int mask,
                    const float (&inv)[3][kLanes], float (&t)[kLanes],
                    std::int32_t (&hit)[kLanes]) const;
-  // castInto(dir, .., hint) for a ray whose walk with another hint found walk_hint at `t` (a
-  // distance below the ray's start), where walk_hint may owe that to winning a tie as the walk's
-  // hint: `hint` if it is hit at or before t, else the first candidate before walk_hint that is
-  // (walk_hint if none). Sets t and `primitive`; false (castInto must tell) if walk_hint is not a
-  // candidate.
-  bool retie(const Eigen::Vector3f& dir, std::uint32_t hint, std::uint32_t walk_hint, float& t,
-             std::uint32_t& primitive) const;
   // The results of a packet's rays, each cast with its own hint (the primitive the ray before
   // it hit; `hint` for the first, and on return what the last leaves), from a walk over them
   // with `walk_hint` tested first: per ray its nearest distance `best`, whether a primitive gave
